@@ -1,0 +1,76 @@
+//! Time integration (physics.md §8): a kick–drift–kick leapfrog in which the density is advanced like
+//! a position, after the drift, from the continuity equation at the new positions:
+//!
+//! ```text
+//! v½ = v + dt/2 · a(x, ρ)
+//! x' = x + dt · v½
+//! ρ' = ρ + dt · Dρ(x', v½)
+//! v' = v½ + dt/2 · a(x', ρ')
+//! ```
+//!
+//! Kicking ρ beside v with the old rates reduces to forward Euler for sound waves and grows without
+//! bound; staggering ρ like x makes the scheme symplectic for the acoustic (x, ρ, v) system and second
+//! order. Rigid bodies take the same kicks and drift.
+//!
+//! Time step: `dt = C_cfl · min_a h/(c_a + |v_a|)` and `dt ≤ 0.25 · min_a √(h/|a_a|)`.
+
+use crate::math::{Real, Vector};
+use rayon::prelude::*;
+
+/// The largest stable time step for the current sound speeds, velocities and accelerations [s].
+pub fn stable_dt(h: Real, cfl: Real, c: &[Real], vel: &[Vector], acc: &[Vector]) -> Real {
+    let (wave, force) = c
+        .par_iter()
+        .zip(vel.par_iter())
+        .zip(acc.par_iter())
+        .map(|((&c, v), a)| (c + v.length(), a.length_squared()))
+        .reduce(|| (0.0, 0.0), |x, y| (x.0.max(y.0), x.1.max(y.1)));
+    let mut dt = Real::INFINITY;
+    if wave > 0.0 {
+        dt = cfl * h / wave;
+    }
+    if force > 0.0 {
+        dt = dt.min(0.25 * (h / force.sqrt()).sqrt());
+    }
+    dt
+}
+
+/// `v += dt_half · a`, and reports whether every velocity stays finite.
+pub fn kick(vel: &mut [Vector], acc: &[Vector], dt_half: Real) -> bool {
+    vel.par_iter_mut()
+        .zip(acc.par_iter())
+        .map(|(v, a)| {
+            *v += dt_half * *a;
+            v.is_finite()
+        })
+        .reduce(|| true, |x, y| x && y)
+}
+
+/// `x += dt · v`.
+pub fn drift(pos: &mut [Vector], vel: &[Vector], dt: Real) {
+    pos.par_iter_mut().zip(vel.par_iter()).for_each(|(x, v)| *x += dt * *v);
+}
+
+/// `ρ += dt · Dρ`, and reports whether every density stays finite and positive.
+pub fn advance_density(rho: &mut [Real], drho: &[Real], dt: Real) -> bool {
+    rho.par_iter_mut()
+        .zip(drho.par_iter())
+        .map(|(r, d)| {
+            *r += dt * *d;
+            r.is_finite() && *r > 0.0
+        })
+        .reduce(|| true, |x, y| x && y)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn time_step_takes_the_tighter_limit() {
+        let dt = stable_dt(0.01, 0.25, &[10.0, 20.0], &[Vector::ZERO, Vector::new(0.0, 5.0)], &[Vector::ZERO; 2]);
+        assert!((dt - 0.25 * 0.01 / 25.0).abs() < 1e-15);
+        let dt = stable_dt(0.01, 0.25, &[10.0], &[Vector::ZERO], &[Vector::new(1e6, 0.0)]);
+        assert!((dt - 0.25 * (0.01f64 / 1e6).sqrt()).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,131 @@
+//! The smoothing kernel: Wendland C2 in two dimensions (Wendland 1995; Dehnen & Aly 2012).
+//!
+//! `W(r, h) = 7/(4π h²) · (1 − q/2)⁴ (1 + 2q)` for `q = r/h ≤ 2`, zero beyond, support radius `2h`.
+//! `dW/dr = −7/(4π h²) · (5q/h) (1 − q/2)³`.
+//! Its gradient with respect to particle a is `∇_a W_ab = (r_ab / r) dW/dr`, `r_ab = r_a − r_b`.
+
+use crate::math::{Real, Vector};
+use std::f64::consts::PI;
+
+/// Wendland C2 kernel of smoothing length `h` in 2D.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WendlandC2 {
+    /// Smoothing length [m].
+    pub h: Real,
+    inv_h: Real,
+    /// 7/(4π h²) [1/m²].
+    norm: Real,
+}
+
+impl WendlandC2 {
+    /// A kernel of smoothing length `h` [m].
+    pub fn new(h: Real) -> Self {
+        Self {
+            h,
+            inv_h: 1.0 / h,
+            norm: 7.0 / (4.0 * PI * h * h),
+        }
+    }
+
+    /// Support radius `2h` [m].
+    #[inline]
+    pub fn support(&self) -> Real {
+        2.0 * self.h
+    }
+
+    /// `W(r)` [1/m²].
+    #[inline]
+    pub fn w(&self, r: Real) -> Real {
+        let q = r * self.inv_h;
+        if q >= 2.0 {
+            return 0.0;
+        }
+        let s = 1.0 - 0.5 * q;
+        let s2 = s * s;
+        self.norm * s2 * s2 * (1.0 + 2.0 * q)
+    }
+
+    /// `(1/r) dW/dr` [1/m⁴]: multiply by `r_ab` to get `∇_a W_ab`. Finite at `r = 0`.
+    #[inline]
+    pub fn dw_dr_over_r(&self, r: Real) -> Real {
+        let q = r * self.inv_h;
+        if q >= 2.0 {
+            return 0.0;
+        }
+        let s = 1.0 - 0.5 * q;
+        -self.norm * 5.0 * self.inv_h * self.inv_h * s * s * s
+    }
+
+    /// `dW/dr` [1/m³].
+    #[inline]
+    pub fn dw_dr(&self, r: Real) -> Real {
+        r * self.dw_dr_over_r(r)
+    }
+
+    /// `∇_a W_ab` for `r_ab = r_a − r_b` [1/m³].
+    #[inline]
+    pub fn grad_w(&self, r_ab: Vector) -> Vector {
+        r_ab * self.dw_dr_over_r(r_ab.length())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Σ_b V_b W_ab and Σ_b V_b ∇W_ab over a full square lattice around a particle.
+    fn lattice_moments(h_over_dx: Real) -> (Real, Vector) {
+        let dx = 0.01;
+        let k = WendlandC2::new(h_over_dx * dx);
+        let n = (2.0 * h_over_dx).ceil() as i32 + 2;
+        let a = Vector::ZERO;
+        let mut sum = 0.0;
+        let mut grad = Vector::ZERO;
+        for i in -n..=n {
+            for j in -n..=n {
+                let b = Vector::new(i as Real, j as Real) * dx;
+                let r_ab = a - b;
+                sum += dx * dx * k.w(r_ab.length());
+                grad += dx * dx * k.grad_w(r_ab);
+            }
+        }
+        (sum, grad * k.h)
+    }
+
+    #[test]
+    fn partition_of_unity_and_zero_gradient_on_a_lattice() {
+        // h = 1.5 dx is the default; h = 1.3 dx misses by 1.05 % (Σ V W = 1.0105), hence not the default.
+        for h_over_dx in [1.5, 2.0] {
+            let (sum, grad_h) = lattice_moments(h_over_dx);
+            assert!((sum - 1.0).abs() < 0.005, "h/dx = {h_over_dx}: Σ V W = {sum}");
+            assert!(grad_h.length() < 1e-6, "h/dx = {h_over_dx}: |Σ V ∇W| h = {}", grad_h.length());
+        }
+    }
+
+    #[test]
+    fn normalised_in_the_continuum() {
+        // ∫ W dA = 1 by a fine radial quadrature.
+        let k = WendlandC2::new(1.0);
+        let n = 20_000;
+        let dr = 2.0 / n as Real;
+        let integral: Real = (0..n)
+            .map(|i| {
+                let r = (i as Real + 0.5) * dr;
+                2.0 * PI * r * k.w(r) * dr
+            })
+            .sum();
+        assert!((integral - 1.0).abs() < 1e-8, "∫W = {integral}");
+    }
+
+    #[test]
+    fn derivative_matches_finite_difference() {
+        let k = WendlandC2::new(0.015);
+        for r in [0.001, 0.01, 0.02, 0.029] {
+            let e = 1e-8;
+            let fd = (k.w(r + e) - k.w(r - e)) / (2.0 * e);
+            assert!((fd - k.dw_dr(r)).abs() < 1e-5 * k.dw_dr(r).abs().max(1.0));
+        }
+        assert_eq!(k.w(0.031), 0.0);
+        assert_eq!(k.dw_dr(0.031), 0.0);
+    }
+}

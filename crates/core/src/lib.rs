@@ -1,0 +1,20 @@
+//! airwater-core: two-phase weakly compressible SPH (Monaghan & Rafiee 2013) with boundary force
+//! particles (Monaghan & Kajtar 2009), after Yan, Monaghan, Valizadeh & Xu (2015).
+//!
+//! The core knows nothing of files or terminals: `airwater-case` builds a [`Simulation`], the outputs
+//! observe it, and the command-line tool wires them together.
+
+pub mod diagnostics;
+pub mod fluid;
+pub mod integrator;
+pub mod kernel;
+pub mod math;
+pub mod neighbours;
+pub mod particles;
+pub mod physics;
+pub mod simulation;
+
+pub use diagnostics::Diagnostics;
+pub use fluid::{Eos, Fluid};
+pub use math::{Real, Vector};
+pub use simulation::{Settings, SetupError, Simulation, StepError};

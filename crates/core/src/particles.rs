@@ -1,0 +1,96 @@
+//! Particle storage as structures of arrays (physics.md §1).
+//!
+//! One [`FluidParticles`] set holds every fluid, each particle tagged by its fluid's index; the set is
+//! reordered by cell every step, so `id` keeps each particle's original number for outputs.
+//! [`BoundaryParticles`] are the walls' and bodies' force particles: their density is constant, their
+//! volume is one fluid layer per length of boundary (`dx²/β`), and a body's particles are placed from
+//! the body's pose (`owner`, `offset`), never integrated on their own.
+
+use crate::math::{Real, Vector};
+
+/// Fluid particles: state, derived fields and rates, one entry per particle.
+#[derive(Clone, Debug, Default)]
+pub struct FluidParticles {
+    /// Position [m].
+    pub pos: Vec<Vector>,
+    /// Velocity [m/s].
+    pub vel: Vec<Vector>,
+    /// Density [kg/m³].
+    pub rho: Vec<Real>,
+    /// Mass [kg/m].
+    pub mass: Vec<Real>,
+    /// Index of the particle's fluid in `Simulation::fluids`.
+    pub fluid: Vec<u16>,
+    /// Original particle number (stable across reordering).
+    pub id: Vec<u32>,
+    /// Acceleration from the last force evaluation [m/s²].
+    pub acc: Vec<Vector>,
+    /// Absolute pressure from the last force evaluation [Pa].
+    pub p: Vec<Real>,
+    /// Density rate from the last continuity pass [kg/m³/s].
+    pub drho: Vec<Real>,
+}
+
+impl FluidParticles {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// True when there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+
+    /// Adds a particle at rest-state values; rates start at zero.
+    pub fn push(&mut self, pos: Vector, vel: Vector, rho: Real, mass: Real, fluid: u16) {
+        self.id.push(self.pos.len() as u32);
+        self.pos.push(pos);
+        self.vel.push(vel);
+        self.rho.push(rho);
+        self.mass.push(mass);
+        self.fluid.push(fluid);
+        self.acc.push(Vector::ZERO);
+        self.p.push(0.0);
+        self.drho.push(0.0);
+    }
+}
+
+/// Who a boundary particle belongs to.
+pub const WALL: u32 = u32::MAX;
+
+/// Boundary force particles of walls and bodies.
+#[derive(Clone, Debug, Default)]
+pub struct BoundaryParticles {
+    /// Position [m].
+    pub pos: Vec<Vector>,
+    /// Velocity [m/s] (zero on walls).
+    pub vel: Vec<Vector>,
+    /// Unit normal of the boundary line at the particle, or zero at a corner (used to detect crossings).
+    pub normal: Vec<Vector>,
+    /// [`WALL`] or the index of the owning body.
+    pub owner: Vec<u32>,
+    /// Position in the owner's body frame, relative to its centre of mass [m] (walls: the position).
+    pub offset: Vec<Vector>,
+}
+
+impl BoundaryParticles {
+    /// Number of boundary particles.
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// True when there are no boundary particles.
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+
+    /// Adds a wall particle.
+    pub fn push_wall(&mut self, pos: Vector, normal: Vector) {
+        self.pos.push(pos);
+        self.vel.push(Vector::ZERO);
+        self.normal.push(normal);
+        self.owner.push(WALL);
+        self.offset.push(pos);
+    }
+}

@@ -1,0 +1,125 @@
+//! Boundary force particles (Monaghan & Kajtar 2009, eqs. 3.1–3.3; physics.md §6).
+//!
+//! Acceleration of fluid particle a due to boundary particle k, `r = |r_ak|`, `q = r/h`:
+//!
+//! `f_ak = (K/β) (r_ak/r²) Φ(q) · 2 m_k/(m_a + m_k)`,
+//! `Φ(q) = (1.77/32)(1 + 5q/2 + 2q²)(2 − q)⁵` for `q < 2` (a 1D Wendland C4 profile, `Φ(0) = 1.77`).
+//!
+//! The reaction `−m_a f_ak` acts on k: equal, opposite and along the line of centres, so linear and
+//! angular momentum are conserved and a body receives the exact reaction.
+//!
+//! **A wall holds a given pressure at one gap only.** Beside a wall a particle's kernel support is cut,
+//! so the pressure term pushes it toward the wall with `(2P/ρ) |Σ_b V_b ∇W_ab|`; the wall force balances
+//! that at the gap `d` where `K · 2m_k/(m_a+m_k) / (P/ρ) = 2β |Σ_b V_b ∇W_ab| / Σ_k Φ(q_k) r_k⊥/r_k²`.
+//! [`balance_ratio`] evaluates the right-hand side on a half lattice and [`balance_gap`] inverts it, so
+//! the case builder sets fluid back from every boundary line by the gap its pressure needs (ours).
+
+use crate::kernel::WendlandC2;
+use crate::math::{Real, Vector};
+
+/// `Φ(q)`, zero for `q ≥ 2`.
+#[inline(always)]
+pub fn phi(q: Real) -> Real {
+    if q >= 2.0 {
+        return 0.0;
+    }
+    let s = 2.0 - q;
+    let s2 = s * s;
+    (1.77 / 32.0) * (1.0 + 2.5 * q + 2.0 * q * q) * s2 * s2 * s
+}
+
+/// `f_ak / (K/β · mass factor)`: `(r_ak/r²) Φ(r/h)` [1/m]; zero outside the support.
+#[inline(always)]
+pub fn shape(r_ak: Vector, r2: Real, inv_h: Real) -> Vector {
+    let r = r2.sqrt();
+    r_ak * (phi(r * inv_h) / r2)
+}
+
+/// The mass factor `2 m_k/(m_a + m_k)`.
+#[inline(always)]
+pub fn mass_factor(m_a: Real, m_k: Real) -> Real {
+    2.0 * m_k / (m_a + m_k)
+}
+
+/// `K_eq · 2m_k/(m_a+m_k) / (P/ρ)` that holds the first fluid layer at `gap = d/dx` from a straight
+/// wall in a uniform pressure, for kernel `h/dx` and `β` boundary particles per fluid spacing.
+pub fn balance_ratio(gap: Real, h_over_dx: Real, beta: Real) -> Real {
+    let dx = 1.0;
+    let k = WendlandC2::new(h_over_dx * dx);
+    let reach = (2.0 * h_over_dx).ceil() as i32 + 1;
+    // Average over the particle's lateral offsets against the boundary particles.
+    let offsets = 8;
+    let mut ratio = 0.0;
+    for o in 0..offsets {
+        let xa = (o as Real + 0.5) / offsets as Real * dx / beta;
+        let a = Vector::new(xa, gap * dx);
+        // Fluid: the half lattice y = gap + j dx, j ≥ 0, x = xa + i dx.
+        let mut grad_y = 0.0;
+        for j in 0..=reach {
+            for i in -reach..=reach {
+                let b = Vector::new(xa + i as Real * dx, (gap + j as Real) * dx);
+                let r_ab = a - b;
+                if r_ab.length_squared() > 0.0 {
+                    grad_y += dx * dx * k.grad_w(r_ab).y;
+                }
+            }
+        }
+        // Wall: y = 0, x = n dx/β.
+        let mut wall_y = 0.0;
+        let nb = (reach as Real * beta).ceil() as i32 + 2;
+        for n in -nb..=nb {
+            let r_ak = a - Vector::new(n as Real * dx / beta, 0.0);
+            wall_y += shape(r_ak, r_ak.length_squared(), 1.0 / k.h).y / beta;
+        }
+        ratio += 2.0 * grad_y / wall_y;
+    }
+    ratio / offsets as Real
+}
+
+/// The gap `d/dx` at which a wall of strength `ratio = K · 2m_k/(m_a+m_k) / (P/ρ)` holds the fluid,
+/// limited to `[min_gap, max_gap]` (a non-positive pressure gives `max_gap`).
+pub fn balance_gap(ratio: Real, h_over_dx: Real, beta: Real, min_gap: Real, max_gap: Real) -> Real {
+    if !(ratio > 0.0) || !ratio.is_finite() {
+        return max_gap;
+    }
+    // balance_ratio increases with the gap: bisect.
+    let (mut lo, mut hi) = (min_gap, max_gap);
+    if balance_ratio(lo, h_over_dx, beta) >= ratio {
+        return min_gap;
+    }
+    if balance_ratio(hi, h_over_dx, beta) <= ratio {
+        return max_gap;
+    }
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if balance_ratio(mid, h_over_dx, beta) < ratio {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn phi_is_the_wendland_c4_profile() {
+        assert!((phi(0.0) - 1.77).abs() < 1e-12);
+        assert_eq!(phi(2.0), 0.0);
+        assert!(phi(1.0) > phi(1.5));
+    }
+
+    #[test]
+    fn balance_matches_the_prototype_table() {
+        // physics.md §12 (h = 1.5 dx, β = 2): 0.28 (0.5), 0.71 (1.0), 2.66 (1.5), 19.8 (2.0).
+        for (gap, expected) in [(0.5, 0.28), (1.0, 0.71), (1.5, 2.66), (2.0, 19.8)] {
+            let r = balance_ratio(gap, 1.5, 2.0);
+            assert!((r / expected - 1.0).abs() < 0.08, "gap {gap}: {r} vs {expected}");
+        }
+        let d = balance_gap(balance_ratio(1.3, 1.5, 2.0), 1.5, 2.0, 0.5, 2.5);
+        assert!((d - 1.3).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,219 @@
+//! The force and density terms, one file per term, and the two neighbour passes that evaluate them.
+//!
+//! - [`continuity`]: `dρ/dt` (paper eq. 2.1), fluid and boundary neighbours.
+//! - [`momentum`]: pressure and interface terms (paper eq. 2.2).
+//! - [`viscosity`]: artificial viscosity Π_ab.
+//! - [`boundary_force`]: Monaghan & Kajtar (2009) boundary force particles.
+//! - [`body_force`]: gravity and the optional central force.
+//!
+//! The integrator needs `dρ/dt` at the new positions before it can evaluate the pressure there
+//! (physics.md §8), so there are two passes: [`continuity_pass`] and [`momentum_pass`]. Both are gather
+//! loops: each particle sums over its neighbours in the fixed cell order and writes only its own entry,
+//! so the result does not depend on the number of threads. Options are resolved by a `match` into
+//! const-generic instances before the loop, never per pair.
+
+pub mod body_force;
+pub mod boundary_force;
+pub mod continuity;
+pub mod momentum;
+pub mod viscosity;
+
+use crate::fluid::EosConstants;
+use crate::kernel::WendlandC2;
+use crate::math::{Real, Vector};
+use crate::neighbours::CellGrid;
+use crate::particles::{BoundaryParticles, FluidParticles};
+use body_force::BodyForce;
+use rayon::prelude::*;
+use viscosity::ViscosityPairs;
+
+/// Parameters of the force terms, resolved from the case.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PhysicsParams {
+    /// Artificial viscosity α.
+    pub alpha: Real,
+    /// The pairs α acts on.
+    pub viscosity_pairs: ViscosityPairs,
+    /// Interface coefficient ε.
+    pub epsilon: Real,
+    /// Gravity and other body forces.
+    pub body_force: BodyForce,
+    /// β: fluid spacing / boundary particle spacing.
+    pub beta: Real,
+    /// Volume of a boundary particle, `dx²/β` [m²].
+    pub boundary_volume: Real,
+    /// Mass of a boundary particle, `ρ_max dx²/β` [kg/m].
+    pub boundary_mass: Real,
+}
+
+/// Per-fluid constants the passes need.
+#[derive(Clone, Copy, Debug)]
+pub struct FluidConstants {
+    /// EOS constants.
+    pub eos: EosConstants,
+    /// Background pressure [Pa].
+    pub p_bg: Real,
+    /// K/β [m²/s²].
+    pub k_over_beta: Real,
+}
+
+/// Everything a pass reads.
+pub struct PassInput<'a> {
+    /// The kernel.
+    pub kernel: WendlandC2,
+    /// Force parameters.
+    pub params: &'a PhysicsParams,
+    /// Per fluid.
+    pub fluids: &'a [FluidConstants],
+    /// The cell grid, sorted for the current positions.
+    pub grid: &'a CellGrid,
+    /// Fluid particles (sorted by cell).
+    pub particles: &'a FluidParticles,
+    /// Boundary particles.
+    pub boundary: &'a BoundaryParticles,
+}
+
+/// Continuity pass: writes `dρ/dt` of every fluid particle at the current positions and velocities.
+/// Also counts boundary-line crossings over the last drift of length `dt` (positions were
+/// `x − dt v` before it); `spacing` is the boundary-particle spacing.
+pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: Real) -> u64 {
+    let PassInput { kernel, grid, particles: fp, boundary: bp, params, .. } = *input;
+    let support2 = kernel.support() * kernel.support();
+    let vol_k = params.boundary_volume;
+    let half = 0.5 * spacing;
+    drho.par_iter_mut()
+        .enumerate()
+        .map(|(a, drho_a)| {
+            let x_a = fp.pos[a];
+            let v_a = fp.vel[a];
+            let mut div = 0.0;
+            for range in grid.fluid_ranges(x_a) {
+                for b in range {
+                    let r_ab = x_a - fp.pos[b];
+                    let r2 = r_ab.length_squared();
+                    if r2 < support2 && b != a {
+                        let grad = r_ab * kernel.dw_dr_over_r(r2.sqrt());
+                        div += continuity::divergence_term(fp.mass[b] / fp.rho[b], v_a - fp.vel[b], grad);
+                    }
+                }
+            }
+            let mut crossings = 0;
+            let x_old = x_a - dt * v_a;
+            for range in grid.boundary_ranges(x_a) {
+                for &k in &grid.boundary_order[range] {
+                    let k = k as usize;
+                    let r_ak = x_a - bp.pos[k];
+                    let r2 = r_ak.length_squared();
+                    if r2 < support2 {
+                        let grad = r_ak * kernel.dw_dr_over_r(r2.sqrt());
+                        div += continuity::divergence_term(vol_k, v_a - bp.vel[k], grad);
+                        let n = bp.normal[k];
+                        if n != Vector::ZERO {
+                            // Crossed the line through k within half a spacing of k.
+                            let old = (x_old - (bp.pos[k] - dt * bp.vel[k])).dot(n);
+                            let new = r_ak.dot(n);
+                            if (old > 0.0) != (new > 0.0) && crate::math::cross(n, r_ak).abs() <= half {
+                                crossings += 1;
+                            }
+                        }
+                    }
+                }
+            }
+            *drho_a = fp.rho[a] * div;
+            crossings
+        })
+        .sum()
+}
+
+/// Updates the absolute pressure `p` and writes the sound speed `c` of every particle.
+pub fn equation_of_state(fluids: &[FluidConstants], fp: &mut FluidParticles, c: &mut [Real]) {
+    let (rho, fluid) = (&fp.rho, &fp.fluid);
+    fp.p.par_iter_mut()
+        .zip(c.par_iter_mut())
+        .enumerate()
+        .for_each(|(a, (p, c))| {
+            (*p, *c) = fluids[fluid[a] as usize].eos.pressure_and_sound_speed(rho[a]);
+        });
+}
+
+/// Momentum pass: writes `dv/dt` of every fluid particle from the current positions, densities,
+/// pressures (`particles.p`), sound speeds `c` and velocities.
+pub fn momentum_pass(input: &PassInput, c: &[Real], acc: &mut [Vector]) {
+    let same_fluid_visc = input.params.viscosity_pairs == ViscosityPairs::SameFluid;
+    let interface = input.params.epsilon != 0.0;
+    match (same_fluid_visc, interface) {
+        (false, false) => momentum_impl::<false, false>(input, c, acc),
+        (false, true) => momentum_impl::<false, true>(input, c, acc),
+        (true, false) => momentum_impl::<true, false>(input, c, acc),
+        (true, true) => momentum_impl::<true, true>(input, c, acc),
+    }
+}
+
+fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
+    input: &PassInput,
+    c: &[Real],
+    acc: &mut [Vector],
+) {
+    let PassInput { kernel, grid, particles: fp, boundary: bp, params, fluids } = *input;
+    let h = kernel.h;
+    let inv_h = 1.0 / h;
+    let support2 = kernel.support() * kernel.support();
+    let alpha_h = params.alpha * h;
+    let eta2 = 0.01 * h * h;
+    let eps = params.epsilon;
+    let m_k = params.boundary_mass;
+    let body_force = params.body_force;
+    acc.par_iter_mut().enumerate().for_each(|(a, acc_a)| {
+        let x_a = fp.pos[a];
+        let v_a = fp.vel[a];
+        let rho_a = fp.rho[a];
+        let p_a = fp.p[a];
+        let c_a = c[a];
+        let f_a = fp.fluid[a];
+        let consts_a = &fluids[f_a as usize];
+        let pg_a = p_a - consts_a.p_bg;
+        let mut sum = Vector::ZERO;
+        for range in grid.fluid_ranges(x_a) {
+            for b in range {
+                let r_ab = x_a - fp.pos[b];
+                let r2 = r_ab.length_squared();
+                if r2 >= support2 || b == a {
+                    continue;
+                }
+                let rho_b = fp.rho[b];
+                let inv_rho_ab = 1.0 / (rho_a * rho_b);
+                let p_b = fp.p[b];
+                let mut bracket = momentum::pressure_term(p_a, p_b, inv_rho_ab);
+                let f_b = fp.fluid[b];
+                if INTERFACE && f_a != f_b {
+                    let pg_b = p_b - fluids[f_b as usize].p_bg;
+                    bracket += momentum::interface_term(eps, pg_a, pg_b, inv_rho_ab);
+                }
+                if !SAME_FLUID_VISC || f_a == f_b {
+                    let vr = (v_a - fp.vel[b]).dot(r_ab);
+                    bracket += viscosity::pi_ab(
+                        alpha_h,
+                        vr,
+                        r2,
+                        eta2,
+                        0.5 * (c_a + c[b]),
+                        0.5 * (rho_a + rho_b),
+                    );
+                }
+                sum -= (fp.mass[b] * bracket * kernel.dw_dr_over_r(r2.sqrt())) * r_ab;
+            }
+        }
+        let wall = consts_a.k_over_beta * boundary_force::mass_factor(fp.mass[a], m_k);
+        let mut wall_sum = Vector::ZERO;
+        for range in grid.boundary_ranges(x_a) {
+            for &k in &grid.boundary_order[range] {
+                let r_ak = x_a - bp.pos[k as usize];
+                let r2 = r_ak.length_squared();
+                if r2 < support2 {
+                    wall_sum += boundary_force::shape(r_ak, r2, inv_h);
+                }
+            }
+        }
+        *acc_a = sum + wall * wall_sum + body_force.at(x_a);
+    });
+}

@@ -94,8 +94,8 @@ mod tests {
 
     #[test]
     fn partition_of_unity_and_zero_gradient_on_a_lattice() {
-        // h = 1.5 dx is the default; h = 1.3 dx misses by 1.05 % (Σ V W = 1.0105), hence not the default.
-        for h_over_dx in [1.5, 2.0] {
+        // h = 1.6 dx is the default (Σ V W = 1.0042): 1.5 dx misses by 0.51 %, 1.3 dx by 1.05 %.
+        for h_over_dx in [1.6, 2.0] {
             let (sum, grad_h) = lattice_moments(h_over_dx);
             assert!((sum - 1.0).abs() < 0.005, "h/dx = {h_over_dx}: Σ V W = {sum}");
             assert!(grad_h.length() < 1e-6, "h/dx = {h_over_dx}: |Σ V ∇W| h = {}", grad_h.length());

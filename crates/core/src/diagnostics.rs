@@ -51,9 +51,15 @@ impl Diagnostics {
         let mut fluids: Vec<FluidDiagnostics> = sim
             .fluids
             .iter()
-            .map(|_| FluidDiagnostics { mass: 0.0, rho_min: Real::INFINITY, rho_max: 0.0, count: 0 })
+            .map(|_| FluidDiagnostics {
+                mass: 0.0,
+                rho_min: Real::INFINITY,
+                rho_max: 0.0,
+                count: 0,
+            })
             .collect();
-        let (mut ke, mut pe, mut ie, mut mom, mut ang, mut vmax) = (0.0, 0.0, 0.0, Vector::ZERO, 0.0, 0.0);
+        let (mut ke, mut pe, mut ie, mut mom, mut ang, mut vmax) =
+            (0.0, 0.0, 0.0, Vector::ZERO, 0.0, 0.0);
         // Sum in particle-id order so the figures do not depend on the cell ordering.
         for i in sim.id_order() {
             let i = i as usize;

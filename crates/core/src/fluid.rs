@@ -133,7 +133,10 @@ mod tests {
         Fluid {
             name: "water".into(),
             rho0: 1000.0,
-            eos: Eos::Tait { c0: 60.0, gamma: 7.0 },
+            eos: Eos::Tait {
+                c0: 60.0,
+                gamma: 7.0,
+            },
             p_bg: P_ATM,
             k_wall: 3600.0,
         }
@@ -143,7 +146,10 @@ mod tests {
         Fluid {
             name: "air".into(),
             rho0: 1.2,
-            eos: Eos::Adiabatic { p_ref: P_ATM, gamma: 1.4 },
+            eos: Eos::Adiabatic {
+                p_ref: P_ATM,
+                gamma: 1.4,
+            },
             p_bg: P_ATM,
             k_wall: 0.0,
         }

@@ -48,7 +48,9 @@ pub fn kick(vel: &mut [Vector], acc: &[Vector], dt_half: Real) -> bool {
 
 /// `x += dt · v`.
 pub fn drift(pos: &mut [Vector], vel: &[Vector], dt: Real) {
-    pos.par_iter_mut().zip(vel.par_iter()).for_each(|(x, v)| *x += dt * *v);
+    pos.par_iter_mut()
+        .zip(vel.par_iter())
+        .for_each(|(x, v)| *x += dt * *v);
 }
 
 /// `ρ += dt · Dρ`, and reports whether every density stays finite and positive.
@@ -68,9 +70,21 @@ mod tests {
 
     #[test]
     fn time_step_takes_the_tighter_limit() {
-        let dt = stable_dt(0.01, 0.25, &[10.0, 20.0], &[Vector::ZERO, Vector::new(0.0, 5.0)], &[Vector::ZERO; 2]);
+        let dt = stable_dt(
+            0.01,
+            0.25,
+            &[10.0, 20.0],
+            &[Vector::ZERO, Vector::new(0.0, 5.0)],
+            &[Vector::ZERO; 2],
+        );
         assert!((dt - 0.25 * 0.01 / 25.0).abs() < 1e-15);
-        let dt = stable_dt(0.01, 0.25, &[10.0], &[Vector::ZERO], &[Vector::new(1e6, 0.0)]);
+        let dt = stable_dt(
+            0.01,
+            0.25,
+            &[10.0],
+            &[Vector::ZERO],
+            &[Vector::new(1e6, 0.0)],
+        );
         assert!((dt - 0.25 * (0.01f64 / 1e6).sqrt()).abs() < 1e-15);
     }
 }

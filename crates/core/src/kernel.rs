@@ -97,8 +97,15 @@ mod tests {
         // h = 1.6 dx is the default (Σ V W = 1.0042): 1.5 dx misses by 0.51 %, 1.3 dx by 1.05 %.
         for h_over_dx in [1.6, 2.0] {
             let (sum, grad_h) = lattice_moments(h_over_dx);
-            assert!((sum - 1.0).abs() < 0.005, "h/dx = {h_over_dx}: Σ V W = {sum}");
-            assert!(grad_h.length() < 1e-6, "h/dx = {h_over_dx}: |Σ V ∇W| h = {}", grad_h.length());
+            assert!(
+                (sum - 1.0).abs() < 0.005,
+                "h/dx = {h_over_dx}: Σ V W = {sum}"
+            );
+            assert!(
+                grad_h.length() < 1e-6,
+                "h/dx = {h_over_dx}: |Σ V ∇W| h = {}",
+                grad_h.length()
+            );
         }
     }
 

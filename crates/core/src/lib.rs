@@ -13,6 +13,7 @@ pub mod neighbours;
 pub mod particles;
 pub mod physics;
 pub mod simulation;
+pub mod theory;
 
 pub use diagnostics::Diagnostics;
 pub use fluid::{Eos, Fluid};

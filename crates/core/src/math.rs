@@ -43,7 +43,13 @@ mod tests {
         let a = Vector::new(1.0, 2.0);
         let b = Vector::new(-3.0, 0.5);
         assert_eq!(cross(a, b), perp(a).dot(b));
-        assert_eq!(distance_to_segment(Vector::new(0.5, 1.0), Vector::ZERO, Vector::X), 1.0);
-        assert_eq!(distance_to_segment(Vector::new(2.0, 0.0), Vector::ZERO, Vector::X), 1.0);
+        assert_eq!(
+            distance_to_segment(Vector::new(0.5, 1.0), Vector::ZERO, Vector::X),
+            1.0
+        );
+        assert_eq!(
+            distance_to_segment(Vector::new(2.0, 0.0), Vector::ZERO, Vector::X),
+            1.0
+        );
     }
 }

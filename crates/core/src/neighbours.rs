@@ -77,11 +77,7 @@ impl CellGrid {
 
     /// Counting sort of positions into cells: fills `starts` and `order` (indices sorted by cell,
     /// stable, so equal cells keep their previous order).
-    fn counting_sort(
-        &mut self,
-        pos: &[Vector],
-        which: Which,
-    ) -> Result<(), OutOfGrid> {
+    fn counting_sort(&mut self, pos: &[Vector], which: Which) -> Result<(), OutOfGrid> {
         let ncell = self.nx * self.ny;
         self.cell_of.resize(pos.len(), 0);
         for (i, &p) in pos.iter().enumerate() {
@@ -174,7 +170,9 @@ mod tests {
         // A pseudo-random cloud.
         let mut s = 12345u64;
         let mut rnd = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (s >> 11) as Real / (1u64 << 53) as Real
         };
         let pos: Vec<Vector> = (0..2000).map(|_| Vector::new(rnd(), 0.7 * rnd())).collect();
@@ -187,15 +185,18 @@ mod tests {
                 .flatten()
                 .filter(|&b| (sorted[b] - pa).length() < support)
                 .collect();
-            let mut brute: Vec<usize> =
-                (0..sorted.len()).filter(|&b| (sorted[b] - pa).length() < support).collect();
+            let mut brute: Vec<usize> = (0..sorted.len())
+                .filter(|&b| (sorted[b] - pa).length() < support)
+                .collect();
             found.sort();
             brute.sort();
             assert_eq!(found, brute, "particle {a}");
         }
         assert!(grid.coords(Vector::new(-0.2, 0.1)).is_none());
         assert!(grid.coords(Vector::new(Real::NAN, 0.1)).is_none());
-        let err = grid.sort_fluid(&[Vector::new(0.5, 0.5), Vector::new(5.0, 0.5)]).unwrap_err();
+        let err = grid
+            .sort_fluid(&[Vector::new(0.5, 0.5), Vector::new(5.0, 0.5)])
+            .unwrap_err();
         assert_eq!(err.index, 1);
     }
 }

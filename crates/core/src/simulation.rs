@@ -63,7 +63,9 @@ pub enum StepError {
         what: String,
     },
     /// The time step fell below its floor.
-    #[error("at t = {time:.6} s (step {step}) the time step {dt:.3e} s fell below the floor {floor:.3e} s ({why})")]
+    #[error(
+        "at t = {time:.6} s (step {step}) the time step {dt:.3e} s fell below the floor {floor:.3e} s ({why})"
+    )]
     TimeStepTooSmall {
         /// Time [s].
         time: Real,
@@ -142,13 +144,19 @@ impl Simulation {
             return Err(SetupError::NoParticles);
         }
         if !(settings.dx > 0.0 && settings.h_over_dx > 0.0 && settings.cfl > 0.0) {
-            return Err(SetupError::Invalid("dx, h_over_dx and cfl must be positive".into()));
+            return Err(SetupError::Invalid(
+                "dx, h_over_dx and cfl must be positive".into(),
+            ));
         }
         let kernel = WendlandC2::new(settings.h_over_dx * settings.dx);
         let grid = CellGrid::new(settings.domain_min, settings.domain_max, kernel.support());
         let consts = fluids
             .iter()
-            .map(|f| FluidConstants { eos: f.eos_constants(), p_bg: f.p_bg, k_over_beta: f.k_wall / params.beta })
+            .map(|f| FluidConstants {
+                eos: f.eos_constants(),
+                p_bg: f.p_bg,
+                k_over_beta: f.k_wall / params.beta,
+            })
             .collect();
         let n = particles.len();
         let mut sim = Self {
@@ -175,12 +183,19 @@ impl Simulation {
         let (lo, hi) = (sim.settings.domain_min, sim.settings.domain_max);
         let inside = |p: Vector| p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y;
         if let Some(i) = sim.particles.pos.iter().position(|&p| !inside(p)) {
-            return Err(SetupError::Outside(format!("fluid particle {i} at {:?}", sim.particles.pos[i])));
+            return Err(SetupError::Outside(format!(
+                "fluid particle {i} at {:?}",
+                sim.particles.pos[i]
+            )));
         }
         if let Some(k) = sim.boundary.pos.iter().position(|&p| !inside(p)) {
-            return Err(SetupError::Outside(format!("boundary particle {k} at {:?}", sim.boundary.pos[k])));
+            return Err(SetupError::Outside(format!(
+                "boundary particle {k} at {:?}",
+                sim.boundary.pos[k]
+            )));
         }
-        sim.sort().map_err(|e| SetupError::Outside(format!("{e}")))?;
+        sim.sort()
+            .map_err(|e| SetupError::Outside(format!("{e}")))?;
         sim.evaluate_forces();
         sim.dt = sim.stable_dt();
         sim.dt_floor = sim.dt * sim.settings.dt_floor_fraction;
@@ -217,7 +232,13 @@ impl Simulation {
     }
 
     fn stable_dt(&self) -> Real {
-        integrator::stable_dt(self.kernel.h, self.settings.cfl, &self.c, &self.particles.vel, &self.particles.acc)
+        integrator::stable_dt(
+            self.kernel.h,
+            self.settings.cfl,
+            &self.c,
+            &self.particles.vel,
+            &self.particles.acc,
+        )
     }
 
     fn input(&self) -> PassInput<'_> {
@@ -279,7 +300,7 @@ impl Simulation {
         if self.time < 0.0 {
             dt = dt.min(-self.time);
         }
-        if !(dt >= self.dt_floor) {
+        if dt.is_nan() || dt < self.dt_floor {
             return Err(StepError::TimeStepTooSmall {
                 time: self.time,
                 step: self.step_count,
@@ -296,7 +317,8 @@ impl Simulation {
         integrator::drift(&mut fp.pos, &fp.vel, dt);
         self.sort()?;
         let mut drho = std::mem::take(&mut self.particles.drho);
-        self.crossings += physics::continuity_pass(&self.input(), &mut drho, dt, self.boundary_spacing());
+        self.crossings +=
+            physics::continuity_pass(&self.input(), &mut drho, dt, self.boundary_spacing());
         self.particles.drho = drho;
         let fp = &mut self.particles;
         if !integrator::advance_density(&mut fp.rho, &fp.drho, dt) {
@@ -315,7 +337,10 @@ impl Simulation {
             self.particles.vel.iter_mut().for_each(|v| *v *= damp);
             if self.time >= 0.0 {
                 self.time = 0.0;
-                self.particles.vel.iter_mut().for_each(|v| *v = Vector::ZERO);
+                self.particles
+                    .vel
+                    .iter_mut()
+                    .for_each(|v| *v = Vector::ZERO);
                 self.evaluate_forces();
             }
         }
@@ -329,7 +354,8 @@ impl Simulation {
 
     fn non_finite(&self, what: &str) -> StepError {
         let fp = &self.particles;
-        let bad = (0..fp.len()).find(|&i| !(fp.vel[i].is_finite() && fp.rho[i].is_finite() && fp.rho[i] > 0.0));
+        let bad = (0..fp.len())
+            .find(|&i| !(fp.vel[i].is_finite() && fp.rho[i].is_finite() && fp.rho[i] > 0.0));
         let whereabouts = match bad {
             Some(i) => format!(
                 ": fluid particle {} ({}) at ({:.4}, {:.4}) m, ρ = {:.4e}, v = ({:.3e}, {:.3e})",
@@ -343,13 +369,21 @@ impl Simulation {
             ),
             None => String::new(),
         };
-        StepError::NonFinite { time: self.time, step: self.step_count, what: format!("{what}{whereabouts}") }
+        StepError::NonFinite {
+            time: self.time,
+            step: self.step_count,
+            what: format!("{what}{whereabouts}"),
+        }
     }
 
     fn describe_fastest(&self) -> String {
         let fp = &self.particles;
         let i = (0..fp.len())
-            .max_by(|&a, &b| fp.acc[a].length_squared().total_cmp(&fp.acc[b].length_squared()))
+            .max_by(|&a, &b| {
+                fp.acc[a]
+                    .length_squared()
+                    .total_cmp(&fp.acc[b].length_squared())
+            })
             .unwrap_or(0);
         format!(
             "largest acceleration {:.3e} m/s² on fluid particle {} ({}) at ({:.4}, {:.4}) m",

@@ -79,7 +79,7 @@ pub fn balance_ratio(gap: Real, h_over_dx: Real, beta: Real) -> Real {
 /// The gap `d/dx` at which a wall of strength `ratio = K · 2m_k/(m_a+m_k) / (P/ρ)` holds the fluid,
 /// limited to `[min_gap, max_gap]` (a non-positive pressure gives `max_gap`).
 pub fn balance_gap(ratio: Real, h_over_dx: Real, beta: Real, min_gap: Real, max_gap: Real) -> Real {
-    if !(ratio > 0.0) || !ratio.is_finite() {
+    if ratio.is_nan() || ratio <= 0.0 || ratio.is_infinite() {
         return max_gap;
     }
     // balance_ratio increases with the gap: bisect.
@@ -117,7 +117,10 @@ mod tests {
         // physics.md §12 (h = 1.5 dx, β = 2): 0.28 (0.5), 0.71 (1.0), 2.66 (1.5), 19.8 (2.0).
         for (gap, expected) in [(0.5, 0.28), (1.0, 0.71), (1.5, 2.66), (2.0, 19.8)] {
             let r = balance_ratio(gap, 1.5, 2.0);
-            assert!((r / expected - 1.0).abs() < 0.08, "gap {gap}: {r} vs {expected}");
+            assert!(
+                (r / expected - 1.0).abs() < 0.08,
+                "gap {gap}: {r} vs {expected}"
+            );
         }
         let d = balance_gap(balance_ratio(1.3, 1.5, 2.0), 1.5, 2.0, 0.5, 2.5);
         assert!((d - 1.3).abs() < 1e-6);

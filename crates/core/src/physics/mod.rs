@@ -77,7 +77,14 @@ pub struct PassInput<'a> {
 /// Also counts boundary-line crossings over the last drift of length `dt` (positions were
 /// `x − dt v` before it); `spacing` is the boundary-particle spacing.
 pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: Real) -> u64 {
-    let PassInput { kernel, grid, particles: fp, boundary: bp, params, .. } = *input;
+    let PassInput {
+        kernel,
+        grid,
+        particles: fp,
+        boundary: bp,
+        params,
+        ..
+    } = *input;
     let support2 = kernel.support() * kernel.support();
     let vol_k = params.boundary_volume;
     let half = 0.5 * spacing;
@@ -93,7 +100,11 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
                     let r2 = r_ab.length_squared();
                     if r2 < support2 && b != a {
                         let grad = r_ab * kernel.dw_dr_over_r(r2.sqrt());
-                        div += continuity::divergence_term(fp.mass[b] / fp.rho[b], v_a - fp.vel[b], grad);
+                        div += continuity::divergence_term(
+                            fp.mass[b] / fp.rho[b],
+                            v_a - fp.vel[b],
+                            grad,
+                        );
                     }
                 }
             }
@@ -112,7 +123,9 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
                             // Crossed the line through k within half a spacing of k.
                             let old = (x_old - (bp.pos[k] - dt * bp.vel[k])).dot(n);
                             let new = r_ak.dot(n);
-                            if (old > 0.0) != (new > 0.0) && crate::math::cross(n, r_ak).abs() <= half {
+                            if (old > 0.0) != (new > 0.0)
+                                && crate::math::cross(n, r_ak).abs() <= half
+                            {
                                 crossings += 1;
                             }
                         }
@@ -132,7 +145,9 @@ pub fn equation_of_state(fluids: &[FluidConstants], fp: &mut FluidParticles, c: 
         .zip(c.par_iter_mut())
         .enumerate()
         .for_each(|(a, (p, c))| {
-            (*p, *c) = fluids[fluid[a] as usize].eos.pressure_and_sound_speed(rho[a]);
+            (*p, *c) = fluids[fluid[a] as usize]
+                .eos
+                .pressure_and_sound_speed(rho[a]);
         });
 }
 
@@ -154,7 +169,14 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
     c: &[Real],
     acc: &mut [Vector],
 ) {
-    let PassInput { kernel, grid, particles: fp, boundary: bp, params, fluids } = *input;
+    let PassInput {
+        kernel,
+        grid,
+        particles: fp,
+        boundary: bp,
+        params,
+        fluids,
+    } = *input;
     let h = kernel.h;
     let inv_h = 1.0 / h;
     let support2 = kernel.support() * kernel.support();

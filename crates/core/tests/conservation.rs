@@ -1,0 +1,119 @@
+//! Every pair term conserves linear and angular momentum: a free cloud of water and air particles
+//! with random velocities, no gravity, no walls, pressure, interface and viscosity terms all on.
+
+use airwater_core::math::{Real, Vector, cross};
+use airwater_core::particles::{BoundaryParticles, FluidParticles};
+use airwater_core::physics::PhysicsParams;
+use airwater_core::physics::body_force::BodyForce;
+use airwater_core::physics::viscosity::ViscosityPairs;
+use airwater_core::{Eos, Fluid, Settings, Simulation};
+
+fn cloud(viscosity_pairs: ViscosityPairs) -> Simulation {
+    let dx = 0.01;
+    let fluids = vec![
+        Fluid {
+            name: "water".into(),
+            rho0: 1000.0,
+            eos: Eos::Tait {
+                c0: 20.0,
+                gamma: 7.0,
+            },
+            p_bg: 0.0,
+            k_wall: 400.0,
+        },
+        Fluid {
+            name: "air".into(),
+            rho0: 1.2,
+            eos: Eos::Adiabatic {
+                p_ref: 101_325.0,
+                gamma: 1.4,
+            },
+            p_bg: 0.0,
+            k_wall: 0.0,
+        },
+    ];
+    let mut p = FluidParticles::default();
+    let mut s = 7u64;
+    let mut rnd = || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (s >> 11) as Real / (1u64 << 53) as Real - 0.5
+    };
+    for i in 0..20 {
+        for j in 0..20 {
+            let x = Vector::new(0.5 + i as Real * dx, 0.5 + j as Real * dx)
+                + 0.1 * dx * Vector::new(rnd(), rnd());
+            let fluid = if j < 10 { 0 } else { 1 };
+            let rho = fluids[fluid].rho0 * (1.0 + 0.001 * rnd());
+            p.push(
+                x,
+                Vector::new(rnd(), rnd()),
+                rho,
+                fluids[fluid].rho0 * dx * dx,
+                fluid as u16,
+            );
+        }
+    }
+    let params = PhysicsParams {
+        alpha: 0.1,
+        viscosity_pairs,
+        epsilon: 0.3,
+        body_force: BodyForce {
+            gravity: Vector::ZERO,
+            central: None,
+        },
+        beta: 2.0,
+        boundary_volume: dx * dx / 2.0,
+        boundary_mass: 1000.0 * dx * dx / 2.0,
+    };
+    let settings = Settings {
+        dx,
+        h_over_dx: 1.6,
+        cfl: 0.25,
+        domain_min: Vector::ZERO,
+        domain_max: Vector::splat(1.5),
+        settle_time: 0.0,
+        settle_damping: 0.0,
+        dt_floor_fraction: 1e-6,
+    };
+    Simulation::new(fluids, p, BoundaryParticles::default(), params, settings).unwrap()
+}
+
+fn momenta(sim: &Simulation) -> (Vector, Real, Real) {
+    let fp = &sim.particles;
+    let mut mom = Vector::ZERO;
+    let mut ang = 0.0;
+    let mut scale = 0.0;
+    for i in 0..fp.len() {
+        mom += fp.mass[i] * fp.vel[i];
+        ang += fp.mass[i] * cross(fp.pos[i], fp.vel[i]);
+        scale += fp.mass[i] * fp.vel[i].length() * (1.0 + fp.pos[i].length());
+    }
+    (mom, ang, scale)
+}
+
+#[test]
+fn pair_terms_conserve_linear_and_angular_momentum() {
+    for pairs in [ViscosityPairs::All, ViscosityPairs::SameFluid] {
+        let mut sim = cloud(pairs);
+        let (m0, l0, scale) = momenta(&sim);
+        for _ in 0..200 {
+            sim.step().unwrap();
+        }
+        let (m1, l1, _) = momenta(&sim);
+        // Round-off: relative to Σ m |v| (1 + |r|), a few hundred steps of f64 sums.
+        assert!(
+            (m1 - m0).length() < 1e-12 * scale,
+            "{pairs:?}: Δp = {:?}, scale {scale}",
+            m1 - m0
+        );
+        assert!(
+            (l1 - l0).abs() < 1e-12 * scale,
+            "{pairs:?}: ΔL = {}, scale {scale}",
+            l1 - l0
+        );
+        // The cloud did move: the test is not vacuous.
+        assert!(sim.time > 0.0 && sim.particles.acc.iter().any(|a| a.length() > 1.0));
+    }
+}

@@ -1,0 +1,95 @@
+//! Small helpers shared by the writers: atomic whole-file writes (temporary file in the same
+//! directory, then rename), creating series files, and quoting for CSV and XML.
+
+use crate::error::IoError;
+use std::borrow::Cow;
+use std::fs::{self, File};
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// Size of the write buffer of every output file [bytes].
+pub(crate) const BUFFER: usize = 1 << 16;
+
+/// The temporary sibling of `path`: `DIR/.NAME.PID.tmp`.
+fn temporary(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+}
+
+/// Writes `path` as a whole: `fill` writes into a temporary file in the same directory, which then
+/// replaces `path` by a rename, so `path` is never seen half-written. On failure the temporary file
+/// is removed and the error names `path`.
+pub(crate) fn write_atomically(
+    path: &Path,
+    fill: impl FnOnce(&mut BufWriter<File>) -> io::Result<()>,
+) -> Result<(), IoError> {
+    let tmp = temporary(path);
+    let file = File::create(&tmp).map_err(|e| IoError::new("write", path, e))?;
+    let mut w = BufWriter::with_capacity(BUFFER, file);
+    let written = fill(&mut w).and_then(|()| w.flush());
+    drop(w);
+    if let Err(e) = written {
+        let _ = fs::remove_file(&tmp);
+        return Err(IoError::new("write", path, e));
+    }
+    fs::rename(&tmp, path).map_err(|e| {
+        let _ = fs::remove_file(&tmp);
+        IoError::new(format_args!("rename {} to", tmp.display()), path, e)
+    })
+}
+
+/// Creates (truncates) `path` for writing.
+pub(crate) fn create(path: &Path) -> Result<BufWriter<File>, IoError> {
+    let file = File::create(path).map_err(|e| IoError::new("create", path, e))?;
+    Ok(BufWriter::with_capacity(BUFFER, file))
+}
+
+/// Creates directory `path` and its parents.
+pub(crate) fn create_dir(path: &Path) -> Result<(), IoError> {
+    fs::create_dir_all(path).map_err(|e| IoError::new("create directory", path, e))
+}
+
+/// A CSV field: quoted (RFC 4180) when it holds a comma, a quote or a line break.
+pub(crate) fn csv_field(s: &str) -> Cow<'_, str> {
+    if s.contains([',', '"', '\n', '\r']) {
+        Cow::Owned(format!("\"{}\"", s.replace('"', "\"\"")))
+    } else {
+        Cow::Borrowed(s)
+    }
+}
+
+/// Text escaped for an XML attribute value or element content.
+pub(crate) fn xml_escape(s: &str) -> Cow<'_, str> {
+    if !s.contains(['&', '<', '>', '"', '\'']) {
+        return Cow::Borrowed(s);
+    }
+    let mut out = String::with_capacity(s.len() + 8);
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            c => out.push(c),
+        }
+    }
+    Cow::Owned(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quoting() {
+        assert_eq!(csv_field("water"), "water");
+        assert_eq!(csv_field("a,b"), "\"a,b\"");
+        assert_eq!(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+        assert_eq!(xml_escape("a<b & 'c'"), "a&lt;b &amp; &apos;c&apos;");
+        assert_eq!(xml_escape("plain"), "plain");
+    }
+}

@@ -1,0 +1,225 @@
+//! Time series as CSV, one row per output time, each row flushed as soon as it is written so that a
+//! crash loses nothing:
+//!
+//! - [`DiagnosticsWriter`]: `DIR/diagnostics.csv`, the global [`Diagnostics`];
+//! - [`ProbesWriter`]: `DIR/probes.csv`, gauge pressure at named points;
+//! - [`BodiesWriter`]: `DIR/bodies.csv`, the state of rigid bodies.
+//!
+//! Numbers use Rust's shortest round-trip form of `f64` (`{}`), so they parse back exactly.
+
+use crate::error::IoError;
+use crate::fsutil::{create, csv_field};
+use airwater_core::Diagnostics;
+use std::fmt::Write as _;
+use std::fs::File;
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// The fixed leading columns of `diagnostics.csv`.
+pub const DIAGNOSTICS_COLUMNS: &str = "time,step,dt,kinetic_energy,potential_energy,internal_energy,max_speed,momentum_x,momentum_y,angular_momentum,crossings";
+
+/// The header of `bodies.csv`.
+pub const BODIES_HEADER: &str = "time,body,x,y,theta,vx,vy,omega,ax,ay,fx,fy,torque";
+
+/// A CSV file written row by row, flushed after each.
+#[derive(Debug)]
+struct Series {
+    w: BufWriter<File>,
+    path: PathBuf,
+    line: String,
+}
+
+impl Series {
+    fn create(path: PathBuf, header: &str) -> Result<Self, IoError> {
+        let w = create(&path)?;
+        let mut s = Self {
+            w,
+            path,
+            line: String::with_capacity(256),
+        };
+        s.line.push_str(header);
+        s.emit()?;
+        Ok(s)
+    }
+
+    /// Writes `self.line` plus a newline, flushes, and empties the line.
+    fn emit(&mut self) -> Result<(), IoError> {
+        self.line.push('\n');
+        let r = self
+            .w
+            .write_all(self.line.as_bytes())
+            .and_then(|()| self.w.flush());
+        self.line.clear();
+        r.map_err(|e| IoError::new("write", &self.path, e))
+    }
+
+    fn mismatch(&mut self, what: String) -> IoError {
+        self.line.clear();
+        IoError::new(
+            "write",
+            &self.path,
+            io::Error::new(io::ErrorKind::InvalidInput, what),
+        )
+    }
+}
+
+/// Writes `DIR/diagnostics.csv`: `time` \[s\], `step`, `dt` \[s\], `kinetic_energy`,
+/// `potential_energy`, `internal_energy` [J/m], `max_speed` [m/s], `momentum_x`, `momentum_y`
+/// [kg/s], `angular_momentum` [kg m/s], `crossings`, then per fluid `mass_NAME` [kg/m],
+/// `rho_min_NAME`, `rho_max_NAME` [kg/m³], `count_NAME`.
+#[derive(Debug)]
+pub struct DiagnosticsWriter {
+    series: Series,
+    fluids: usize,
+}
+
+impl DiagnosticsWriter {
+    /// Creates (truncates) `dir/diagnostics.csv` with the header for the fluids `fluid_names`, in the
+    /// order of `Simulation::fluids`.
+    pub fn new<I, S>(dir: &Path, fluid_names: I) -> Result<Self, IoError>
+    where
+        I: IntoIterator<Item = S>,
+        S: AsRef<str>,
+    {
+        let mut header = String::from(DIAGNOSTICS_COLUMNS);
+        let mut fluids = 0;
+        for name in fluid_names {
+            let name = name.as_ref();
+            for column in ["mass", "rho_min", "rho_max", "count"] {
+                header.push(',');
+                header.push_str(&csv_field(&format!("{column}_{name}")));
+            }
+            fluids += 1;
+        }
+        Ok(Self {
+            series: Series::create(dir.join("diagnostics.csv"), &header)?,
+            fluids,
+        })
+    }
+
+    /// The file's path.
+    pub fn path(&self) -> &Path {
+        &self.series.path
+    }
+
+    /// Appends one row and flushes it. Fails (naming the file) when `d` has another number of fluids
+    /// than the header.
+    pub fn row(&mut self, d: &Diagnostics) -> Result<(), IoError> {
+        if d.fluids.len() != self.fluids {
+            let what = format!(
+                "diagnostics of {} fluids for a header of {}",
+                d.fluids.len(),
+                self.fluids
+            );
+            return Err(self.series.mismatch(what));
+        }
+        let line = &mut self.series.line;
+        let _ = write!(
+            line,
+            "{},{},{},{},{},{},{},{},{},{},{}",
+            d.time,
+            d.step,
+            d.dt,
+            d.kinetic_energy,
+            d.potential_energy,
+            d.internal_energy,
+            d.max_speed,
+            d.momentum.x,
+            d.momentum.y,
+            d.angular_momentum,
+            d.crossings
+        );
+        for f in &d.fluids {
+            let _ = write!(line, ",{},{},{},{}", f.mass, f.rho_min, f.rho_max, f.count);
+        }
+        self.series.emit()
+    }
+}
+
+/// Writes `DIR/probes.csv`: `time` \[s\], then one column of gauge pressure \[Pa\] per probe; an empty
+/// cell where a probe had no fluid around it.
+#[derive(Debug)]
+pub struct ProbesWriter {
+    series: Series,
+    probes: usize,
+}
+
+impl ProbesWriter {
+    /// Creates (truncates) `dir/probes.csv` with header `time,<probe name>...`.
+    pub fn new<I, S>(dir: &Path, probe_names: I) -> Result<Self, IoError>
+    where
+        I: IntoIterator<Item = S>,
+        S: AsRef<str>,
+    {
+        let mut header = String::from("time");
+        let mut probes = 0;
+        for name in probe_names {
+            header.push(',');
+            header.push_str(&csv_field(name.as_ref()));
+            probes += 1;
+        }
+        Ok(Self {
+            series: Series::create(dir.join("probes.csv"), &header)?,
+            probes,
+        })
+    }
+
+    /// The file's path.
+    pub fn path(&self) -> &Path {
+        &self.series.path
+    }
+
+    /// Appends the values at `time` \[s\] (one per probe, in header order) and flushes.
+    pub fn row(&mut self, time: f64, values: &[Option<f64>]) -> Result<(), IoError> {
+        if values.len() != self.probes {
+            let what = format!(
+                "{} probe values for a header of {}",
+                values.len(),
+                self.probes
+            );
+            return Err(self.series.mismatch(what));
+        }
+        let line = &mut self.series.line;
+        let _ = write!(line, "{time}");
+        for v in values {
+            line.push(',');
+            if let Some(v) = v {
+                let _ = write!(line, "{v}");
+            }
+        }
+        self.series.emit()
+    }
+}
+
+/// Writes `DIR/bodies.csv` with header [`BODIES_HEADER`]: `time` \[s\], `body` (name), centre of mass
+/// `x`, `y` \[m\], angle `theta` \[rad\], `vx`, `vy` [m/s], `omega` [rad/s], `ax`, `ay` [m/s²], force
+/// `fx`, `fy` [N/m] and `torque` \[N\] (per unit depth).
+#[derive(Debug)]
+pub struct BodiesWriter {
+    series: Series,
+}
+
+impl BodiesWriter {
+    /// Creates (truncates) `dir/bodies.csv` with its header.
+    pub fn new(dir: &Path) -> Result<Self, IoError> {
+        Ok(Self {
+            series: Series::create(dir.join("bodies.csv"), BODIES_HEADER)?,
+        })
+    }
+
+    /// The file's path.
+    pub fn path(&self) -> &Path {
+        &self.series.path
+    }
+
+    /// Appends the state of body `name` at `time` \[s\]: `values` are `x, y, theta, vx, vy, omega,
+    /// ax, ay, fx, fy, torque` in the units of the header. Flushes.
+    pub fn row(&mut self, time: f64, name: &str, values: &[f64; 11]) -> Result<(), IoError> {
+        let line = &mut self.series.line;
+        let _ = write!(line, "{time},{}", csv_field(name));
+        for v in values {
+            let _ = write!(line, ",{v}");
+        }
+        self.series.emit()
+    }
+}

@@ -1,0 +1,235 @@
+//! One snapshot of a simulation as a VTK XML UnstructuredGrid (`.vtu`) file that ParaView opens.
+//!
+//! Points are the fluid particles in id order followed by the boundary particles (`z = 0`), one
+//! `VTK_VERTEX` cell each. Point data:
+//!
+//! | array      | type       | meaning |
+//! | ---------- | ---------- | ------- |
+//! | `velocity` | Float64 ×3 | velocity [m/s], `z = 0`; boundary particles: their velocity |
+//! | `density`  | Float64    | density [kg/m³]; boundary particles: the largest fluid `ρ0` |
+//! | `pressure` | Float64    | gauge pressure `P − P_bg` \[Pa\]; boundary particles: 0 |
+//! | `fluid`    | Int32      | fluid index; boundary particles: −1 |
+//! | `kind`     | Int32      | 0 fluid, 1 wall, 2 body |
+//! | `body`     | Int32      | index of the owning body, else −1 |
+//! | `id`       | Int32      | particle id (fluid), boundary index `k` (boundary) |
+//!
+//! Field data holds `TimeValue` (the simulated time \[s\], which ParaView shows) and the fluid names
+//! (`fluid_names`, a VTK String array); an XML comment repeats both for human readers.
+//!
+//! Arrays are written inline as base64 of the raw little-endian bytes preceded by a UInt64 byte
+//! count (`format="binary"`, `header_type="UInt64"`, uncompressed). One byte buffer sized for the
+//! largest array is filled per array and streamed through the base64 encoder, so the cost is a few
+//! passes over the particles and no per-particle allocation. The file is written to a temporary
+//! sibling and renamed into place.
+
+use crate::error::IoError;
+use crate::fsutil::{write_atomically, xml_escape};
+use airwater_core::Simulation;
+use airwater_core::particles::WALL;
+use base64::engine::general_purpose::STANDARD;
+use base64::write::EncoderWriter;
+use std::io::{self, Write};
+use std::path::Path;
+
+/// `VTK_VERTEX`.
+const VTK_VERTEX: u8 = 1;
+
+/// Writes the snapshot of `sim` to `path` (a `.vtu` file), atomically.
+pub fn write_vtu(path: &Path, sim: &Simulation) -> Result<(), IoError> {
+    write_atomically(path, |w| write_vtu_to(w, sim))
+}
+
+/// Writes the `.vtu` document of `sim` to `w`.
+pub fn write_vtu_to<W: Write>(w: &mut W, sim: &Simulation) -> io::Result<()> {
+    let fp = &sim.particles;
+    let bp = &sim.boundary;
+    let order = sim.id_order();
+    let nf = order.len();
+    let n = nf + bp.len();
+    let rho_boundary = sim.fluids.iter().map(|f| f.rho0).fold(0.0, f64::max);
+
+    writeln!(w, "<?xml version=\"1.0\"?>")?;
+    let names: Vec<&str> = sim.fluids.iter().map(|f| f.name.as_str()).collect();
+    // "--" may not appear inside an XML comment.
+    let listed = names.join(", ").replace("--", "- -");
+    writeln!(
+        w,
+        "<!-- airwater snapshot: time = {} s, step {}, {nf} fluid particles ({listed}), {} boundary particles -->",
+        sim.time,
+        sim.step_count,
+        bp.len()
+    )?;
+    writeln!(
+        w,
+        "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">"
+    )?;
+    writeln!(w, "  <UnstructuredGrid>")?;
+    writeln!(w, "    <FieldData>")?;
+    writeln!(
+        w,
+        "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">{}</DataArray>",
+        sim.time
+    )?;
+    // VTK's ASCII String arrays: each string as its byte values, each followed by a 0.
+    write!(
+        w,
+        "      <Array type=\"String\" Name=\"fluid_names\" NumberOfTuples=\"{}\" format=\"ascii\">",
+        names.len()
+    )?;
+    let mut first = true;
+    for name in &names {
+        for b in name.bytes().chain(std::iter::once(0)) {
+            if !first {
+                w.write_all(b" ")?;
+            }
+            first = false;
+            write!(w, "{b}")?;
+        }
+    }
+    writeln!(w, "</Array>")?;
+    writeln!(w, "    </FieldData>")?;
+    writeln!(
+        w,
+        "    <Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">"
+    )?;
+
+    // One buffer, sized for the largest array (three f64 per point), reused for every array.
+    let mut buf = Vec::with_capacity(8 + 24 * n);
+    writeln!(
+        w,
+        "      <PointData Scalars=\"density\" Vectors=\"velocity\">"
+    )?;
+    binary_array(w, &mut buf, "Float64", Some("velocity"), 3, |b| {
+        for &i in &order {
+            let v = fp.vel[i as usize];
+            put_f64s(b, [v.x, v.y, 0.0]);
+        }
+        for v in &bp.vel {
+            put_f64s(b, [v.x, v.y, 0.0]);
+        }
+    })?;
+    binary_array(w, &mut buf, "Float64", Some("density"), 1, |b| {
+        for &i in &order {
+            put_f64s(b, [fp.rho[i as usize]]);
+        }
+        for _ in 0..bp.len() {
+            put_f64s(b, [rho_boundary]);
+        }
+    })?;
+    binary_array(w, &mut buf, "Float64", Some("pressure"), 1, |b| {
+        for &i in &order {
+            put_f64s(b, [sim.gauge_pressure(i as usize)]);
+        }
+        for _ in 0..bp.len() {
+            put_f64s(b, [0.0]);
+        }
+    })?;
+    binary_array(w, &mut buf, "Int32", Some("fluid"), 1, |b| {
+        for &i in &order {
+            put_i32(b, i32::from(fp.fluid[i as usize]));
+        }
+        for _ in 0..bp.len() {
+            put_i32(b, -1);
+        }
+    })?;
+    binary_array(w, &mut buf, "Int32", Some("kind"), 1, |b| {
+        for _ in 0..nf {
+            put_i32(b, 0);
+        }
+        for &owner in &bp.owner {
+            put_i32(b, if owner == WALL { 1 } else { 2 });
+        }
+    })?;
+    binary_array(w, &mut buf, "Int32", Some("body"), 1, |b| {
+        for _ in 0..nf {
+            put_i32(b, -1);
+        }
+        for &owner in &bp.owner {
+            put_i32(b, if owner == WALL { -1 } else { owner as i32 });
+        }
+    })?;
+    binary_array(w, &mut buf, "Int32", Some("id"), 1, |b| {
+        for &i in &order {
+            put_i32(b, fp.id[i as usize] as i32);
+        }
+        for k in 0..bp.len() {
+            put_i32(b, k as i32);
+        }
+    })?;
+    writeln!(w, "      </PointData>")?;
+
+    writeln!(w, "      <Points>")?;
+    binary_array(w, &mut buf, "Float64", Some("Points"), 3, |b| {
+        for &i in &order {
+            let x = fp.pos[i as usize];
+            put_f64s(b, [x.x, x.y, 0.0]);
+        }
+        for x in &bp.pos {
+            put_f64s(b, [x.x, x.y, 0.0]);
+        }
+    })?;
+    writeln!(w, "      </Points>")?;
+
+    writeln!(w, "      <Cells>")?;
+    binary_array(w, &mut buf, "Int64", Some("connectivity"), 1, |b| {
+        for c in 0..n as i64 {
+            b.extend_from_slice(&c.to_le_bytes());
+        }
+    })?;
+    binary_array(w, &mut buf, "Int64", Some("offsets"), 1, |b| {
+        for c in 1..=n as i64 {
+            b.extend_from_slice(&c.to_le_bytes());
+        }
+    })?;
+    binary_array(w, &mut buf, "UInt8", Some("types"), 1, |b| {
+        b.resize(b.len() + n, VTK_VERTEX);
+    })?;
+    writeln!(w, "      </Cells>")?;
+    writeln!(w, "    </Piece>")?;
+    writeln!(w, "  </UnstructuredGrid>")?;
+    writeln!(w, "</VTKFile>")?;
+    Ok(())
+}
+
+#[inline]
+fn put_f64s<const N: usize>(b: &mut Vec<u8>, values: [f64; N]) {
+    for v in values {
+        b.extend_from_slice(&v.to_le_bytes());
+    }
+}
+
+#[inline]
+fn put_i32(b: &mut Vec<u8>, v: i32) {
+    b.extend_from_slice(&v.to_le_bytes());
+}
+
+/// Writes one inline binary `DataArray`: `fill` appends the little-endian values to `buf` (emptied
+/// first), which goes out base64-encoded behind its UInt64 byte count.
+fn binary_array<W: Write>(
+    w: &mut W,
+    buf: &mut Vec<u8>,
+    ty: &str,
+    name: Option<&str>,
+    components: usize,
+    fill: impl FnOnce(&mut Vec<u8>),
+) -> io::Result<()> {
+    buf.clear();
+    buf.extend_from_slice(&[0; 8]);
+    fill(buf);
+    let bytes = (buf.len() - 8) as u64;
+    buf[..8].copy_from_slice(&bytes.to_le_bytes());
+    write!(w, "        <DataArray type=\"{ty}\"")?;
+    if let Some(name) = name {
+        write!(w, " Name=\"{}\"", xml_escape(name))?;
+    }
+    if components != 1 {
+        write!(w, " NumberOfComponents=\"{components}\"")?;
+    }
+    write!(w, " format=\"binary\">")?;
+    {
+        let mut enc = EncoderWriter::new(&mut *w, &STANDARD);
+        enc.write_all(buf)?;
+        enc.finish()?;
+    }
+    writeln!(w, "</DataArray>")
+}

@@ -1,0 +1,518 @@
+//! End-to-end tests of the outputs on a tiny simulation: a 5×5 block of water, two air particles,
+//! two wall particles and one body particle in a 1 m × 1 m box.
+
+use airwater_core::math::P_ATM;
+use airwater_core::particles::{BoundaryParticles, FluidParticles};
+use airwater_core::physics::PhysicsParams;
+use airwater_core::physics::body_force::BodyForce;
+use airwater_core::physics::viscosity::ViscosityPairs;
+use airwater_core::{Diagnostics, Eos, Fluid, Settings, Simulation, Vector};
+use airwater_io::*;
+use std::fs;
+use std::path::{Path, PathBuf};
+use vtkio::model::{Attribute, DataSet, IOBuffer, Piece, VertexNumbers};
+
+const NF: usize = 27;
+const NB: usize = 3;
+
+/// A fresh, empty directory under the system's temporary directory.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("airwater-io-{}-{name}", std::process::id()));
+    let _ = fs::remove_dir_all(&dir);
+    fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn tiny_sim() -> Simulation {
+    let dx = 0.1;
+    let water = Fluid {
+        name: "water".into(),
+        rho0: 1000.0,
+        eos: Eos::Tait {
+            c0: 20.0,
+            gamma: 7.0,
+        },
+        p_bg: P_ATM,
+        k_wall: 400.0,
+    };
+    let air = Fluid {
+        name: "air".into(),
+        rho0: 1.2,
+        eos: Eos::Adiabatic {
+            p_ref: P_ATM,
+            gamma: 1.4,
+        },
+        p_bg: P_ATM,
+        k_wall: 0.0,
+    };
+    let mut fp = FluidParticles::default();
+    for j in 0..5 {
+        for i in 0..5 {
+            let x = Vector::new(0.3 + dx * i as f64, 0.2 + dx * j as f64);
+            fp.push(
+                x,
+                Vector::new(0.01 * i as f64, -0.02 * j as f64),
+                1000.0 + j as f64,
+                1000.0 * dx * dx,
+                0,
+            );
+        }
+    }
+    fp.push(Vector::new(0.45, 0.85), Vector::ZERO, 1.2, 1.2 * dx * dx, 1);
+    fp.push(Vector::new(0.55, 0.85), Vector::ZERO, 1.2, 1.2 * dx * dx, 1);
+    let mut bp = BoundaryParticles::default();
+    bp.push_wall(Vector::new(0.05, 0.05), Vector::Y);
+    bp.push_wall(Vector::new(0.95, 0.05), Vector::Y);
+    // A body particle (owner 0), as the body code will add them.
+    bp.pos.push(Vector::new(0.9, 0.9));
+    bp.vel.push(Vector::new(0.5, -0.25));
+    bp.normal.push(Vector::ZERO);
+    bp.owner.push(0);
+    bp.offset.push(Vector::ZERO);
+    let beta = 2.0;
+    let params = PhysicsParams {
+        alpha: 0.1,
+        viscosity_pairs: ViscosityPairs::All,
+        epsilon: 0.0,
+        body_force: BodyForce {
+            gravity: Vector::new(0.0, -9.81),
+            central: None,
+        },
+        beta,
+        boundary_volume: dx * dx / beta,
+        boundary_mass: 1000.0 * dx * dx / beta,
+    };
+    let settings = Settings {
+        dx,
+        h_over_dx: 1.3,
+        cfl: 0.2,
+        domain_min: Vector::ZERO,
+        domain_max: Vector::ONE,
+        settle_time: 0.0,
+        settle_damping: 0.0,
+        dt_floor_fraction: 1e-6,
+    };
+    let mut sim = Simulation::new(vec![water, air], fp, bp, params, settings).unwrap();
+    sim.step().unwrap();
+    sim.step().unwrap();
+    sim
+}
+
+fn point_array<'a>(
+    piece: &'a vtkio::model::UnstructuredGridPiece,
+    name: &str,
+) -> (&'a IOBuffer, u32) {
+    for a in &piece.data.point {
+        if let Attribute::DataArray(d) = a
+            && d.name == name
+        {
+            return (&d.data, d.elem.num_comp());
+        }
+    }
+    panic!("no point array {name:?}");
+}
+
+#[test]
+fn vtu_reads_back_with_vtkio() {
+    let dir = scratch("vtu");
+    let sim = tiny_sim();
+    assert_eq!(sim.len(), NF);
+    let path = dir.join("snap.vtu");
+    write_vtu(&path, &sim).unwrap();
+    // No temporary file is left behind.
+    assert_eq!(fs::read_dir(&dir).unwrap().count(), 1);
+    let text = fs::read_to_string(&path).unwrap();
+    assert!(text.contains("water, air"), "fluid names in the comment");
+    assert!(text.contains("Name=\"TimeValue\""));
+
+    let vtk = vtkio::Vtk::import(&path).unwrap();
+    let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
+        panic!("not an unstructured grid")
+    };
+    assert_eq!(pieces.len(), 1);
+    let Piece::Inline(piece) = &pieces[0] else {
+        panic!("piece not inline")
+    };
+    let n = NF + NB;
+    assert_eq!(piece.num_points(), n);
+    assert_eq!(piece.cells.types.len(), n);
+    assert!(
+        piece
+            .cells
+            .types
+            .iter()
+            .all(|t| *t == vtkio::model::CellType::Vertex)
+    );
+    match &piece.cells.cell_verts {
+        VertexNumbers::XML {
+            connectivity,
+            offsets,
+        } => {
+            assert_eq!(connectivity, &(0..n as u64).collect::<Vec<_>>());
+            assert_eq!(offsets, &(1..=n as u64).collect::<Vec<_>>());
+        }
+        other => panic!("unexpected cells {other:?}"),
+    }
+    let IOBuffer::F64(points) = &piece.points else {
+        panic!("points not f64")
+    };
+
+    let order = sim.id_order();
+    let fp = &sim.particles;
+    // Fluid points in id order, then boundary points, z = 0.
+    for (j, &i) in order.iter().enumerate() {
+        let x = fp.pos[i as usize];
+        assert_eq!(&points[3 * j..3 * j + 3], &[x.x, x.y, 0.0]);
+    }
+    assert_eq!(&points[3 * NF..3 * NF + 3], &[0.05, 0.05, 0.0]);
+    assert_eq!(&points[3 * (n - 1)..], &[0.9, 0.9, 0.0]);
+
+    let expect_len = |name: &str, comps: u32| {
+        let (buf, c) = point_array(piece, name);
+        assert_eq!(c, comps, "{name} components");
+        assert_eq!(buf.len(), n * comps as usize, "{name} values");
+        buf
+    };
+    let IOBuffer::F64(vel) = expect_len("velocity", 3) else {
+        panic!("velocity not f64")
+    };
+    let IOBuffer::F64(rho) = expect_len("density", 1) else {
+        panic!("density not f64")
+    };
+    let IOBuffer::F64(p) = expect_len("pressure", 1) else {
+        panic!("pressure not f64")
+    };
+    let IOBuffer::I32(fluid) = expect_len("fluid", 1) else {
+        panic!("fluid not i32")
+    };
+    let IOBuffer::I32(kind) = expect_len("kind", 1) else {
+        panic!("kind not i32")
+    };
+    let IOBuffer::I32(body) = expect_len("body", 1) else {
+        panic!("body not i32")
+    };
+    let IOBuffer::I32(id) = expect_len("id", 1) else {
+        panic!("id not i32")
+    };
+
+    for (j, &i) in order.iter().enumerate() {
+        let i = i as usize;
+        assert_eq!(&vel[3 * j..3 * j + 3], &[fp.vel[i].x, fp.vel[i].y, 0.0]);
+        assert_eq!(rho[j], fp.rho[i]);
+        assert_eq!(p[j], sim.gauge_pressure(i));
+        assert_eq!(fluid[j], fp.fluid[i] as i32);
+    }
+    let expected_ids: Vec<i32> = (0..NF as i32).chain(0..NB as i32).collect();
+    assert_eq!(id, &expected_ids);
+    assert_eq!(&fluid[NF - 2..], &[1, 1, -1, -1, -1]);
+    assert_eq!(&kind[NF - 1..], &[0, 1, 1, 2]);
+    assert_eq!(&body[NF - 1..], &[-1, -1, -1, 0]);
+    assert_eq!(&rho[NF..], &[1000.0; NB]);
+    assert_eq!(&p[NF..], &[0.0; NB]);
+    assert_eq!(&vel[3 * (n - 1)..], &[0.5, -0.25, 0.0]);
+    // The particles did move: the gauge pressure of the water is not all zero.
+    assert!(p[..NF].iter().any(|&v| v != 0.0));
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn csv_snapshot_header_and_rows() {
+    let dir = scratch("csv");
+    let sim = tiny_sim();
+    let path = dir.join("snap.csv");
+    write_csv_snapshot(&path, &sim).unwrap();
+    let mut r = csv::Reader::from_path(&path).unwrap();
+    assert_eq!(
+        r.headers().unwrap().iter().collect::<Vec<_>>().join(","),
+        "x,y,vx,vy,rho,p,fluid"
+    );
+    let rows: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), NF);
+    let order = sim.id_order();
+    for (j, row) in rows.iter().enumerate() {
+        let i = order[j] as usize;
+        let num = |k: usize| row[k].parse::<f64>().unwrap();
+        assert_eq!(num(0), sim.particles.pos[i].x);
+        assert_eq!(num(1), sim.particles.pos[i].y);
+        assert_eq!(num(3), sim.particles.vel[i].y);
+        assert_eq!(num(4), sim.particles.rho[i]);
+        assert_eq!(num(5), sim.gauge_pressure(i));
+    }
+    assert_eq!(&rows[0][6], "water");
+    assert_eq!(&rows[NF - 1][6], "air");
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn snapshot_writer_vtu_times_and_pvd() {
+    let dir = scratch("snapshots");
+    let mut sim = tiny_sim();
+    let mut w = SnapshotWriter::new(&dir, SnapshotFormat::Vtu).unwrap();
+    let first = w.write(&sim).unwrap().unwrap();
+    let t0 = sim.time;
+    sim.step().unwrap();
+    let second = w.write(&sim).unwrap().unwrap();
+    assert_eq!(first, dir.join("particles/particles_000000.vtu"));
+    assert_eq!(second, dir.join("particles/particles_000001.vtu"));
+    assert_eq!(w.count(), 2);
+    assert!(vtkio::Vtk::import(&second).is_ok());
+
+    let times = fs::read_to_string(dir.join("particles/times.csv")).unwrap();
+    let lines: Vec<&str> = times.lines().collect();
+    assert_eq!(lines[0], "index,time,file");
+    assert_eq!(lines[1], format!("0,{t0},particles_000000.vtu"));
+    assert_eq!(lines[2], format!("1,{},particles_000001.vtu", sim.time));
+    assert_eq!(lines.len(), 3);
+
+    let pvd = fs::read_to_string(dir.join("particles.pvd")).unwrap();
+    assert!(pvd.contains("type=\"Collection\""));
+    assert!(pvd.contains(&format!(
+        "timestep=\"{t0}\" group=\"\" part=\"0\" file=\"particles/particles_000000.vtu\""
+    )));
+    assert!(pvd.contains(&format!(
+        "timestep=\"{}\" group=\"\" part=\"0\" file=\"particles/particles_000001.vtu\"",
+        sim.time
+    )));
+    assert_eq!(pvd.matches("<DataSet ").count(), 2);
+    // Only the two snapshots and times.csv: no temporary files.
+    assert_eq!(fs::read_dir(dir.join("particles")).unwrap().count(), 3);
+    assert_eq!(fs::read_dir(&dir).unwrap().count(), 2);
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn snapshot_writer_csv_and_none() {
+    let dir = scratch("snapshots-csv");
+    let sim = tiny_sim();
+    let mut w = SnapshotWriter::new(&dir, SnapshotFormat::Csv).unwrap();
+    assert_eq!(
+        w.write(&sim).unwrap().unwrap(),
+        dir.join("particles/particles_000000.csv")
+    );
+    assert!(!dir.join("particles.pvd").exists());
+    let times = fs::read_to_string(dir.join("particles/times.csv")).unwrap();
+    assert_eq!(
+        times,
+        format!("index,time,file\n0,{},particles_000000.csv\n", sim.time)
+    );
+
+    let none_dir = dir.join("none");
+    let mut w = SnapshotWriter::new(&none_dir, SnapshotFormat::None).unwrap();
+    assert_eq!(w.write(&sim).unwrap(), None);
+    assert!(!none_dir.exists());
+    assert_eq!(
+        "VTU".parse::<SnapshotFormat>().unwrap(),
+        SnapshotFormat::Vtu
+    );
+    assert!("xml".parse::<SnapshotFormat>().is_err());
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn pvd_content() {
+    let dir = scratch("pvd");
+    let path = dir.join("c.pvd");
+    write_pvd(
+        &path,
+        &[(0.0, "a/x_0.vtu".into()), (0.25, "a/x&1.vtu".into())],
+    )
+    .unwrap();
+    let text = fs::read_to_string(&path).unwrap();
+    let expected = "<?xml version=\"1.0\"?>\n\
+        <VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n    \
+        <DataSet timestep=\"0\" group=\"\" part=\"0\" file=\"a/x_0.vtu\"/>\n    \
+        <DataSet timestep=\"0.25\" group=\"\" part=\"0\" file=\"a/x&amp;1.vtu\"/>\n  </Collection>\n</VTKFile>\n";
+    assert_eq!(text, expected);
+    // Rewritten whole.
+    write_pvd(&path, &[]).unwrap();
+    assert!(!fs::read_to_string(&path).unwrap().contains("DataSet"));
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn diagnostics_round_trip() {
+    let dir = scratch("diagnostics");
+    let sim = tiny_sim();
+    let d = Diagnostics::of(&sim);
+    let mut w = DiagnosticsWriter::new(&dir, sim.fluids.iter().map(|f| &f.name)).unwrap();
+    w.row(&d).unwrap();
+    // Flushed: readable while the writer is still open.
+    let text = fs::read_to_string(dir.join("diagnostics.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "time,step,dt,kinetic_energy,potential_energy,internal_energy,max_speed,momentum_x,momentum_y,\
+         angular_momentum,crossings,mass_water,rho_min_water,rho_max_water,count_water,\
+         mass_air,rho_min_air,rho_max_air,count_air"
+    );
+    let row: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|s| s.parse().unwrap())
+        .collect();
+    assert!(lines.next().is_none());
+    let f = &d.fluids;
+    let expected = [
+        d.time,
+        d.step as f64,
+        d.dt,
+        d.kinetic_energy,
+        d.potential_energy,
+        d.internal_energy,
+        d.max_speed,
+        d.momentum.x,
+        d.momentum.y,
+        d.angular_momentum,
+        d.crossings as f64,
+        f[0].mass,
+        f[0].rho_min,
+        f[0].rho_max,
+        f[0].count as f64,
+        f[1].mass,
+        f[1].rho_min,
+        f[1].rho_max,
+        f[1].count as f64,
+    ];
+    assert_eq!(row, expected);
+    assert_eq!(row[1], 2.0);
+    assert_eq!(row[14], 25.0);
+    assert!(d.kinetic_energy > 0.0);
+
+    // A row for another number of fluids is refused, naming the file.
+    let mut short = d.clone();
+    short.fluids.pop();
+    let e = w.row(&short).unwrap_err();
+    assert!(e.to_string().contains("diagnostics.csv"), "{e}");
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn probes_and_bodies() {
+    let dir = scratch("series");
+    let mut p = ProbesWriter::new(&dir, ["p1", "wall,left"]).unwrap();
+    p.row(0.5, &[Some(12.25), None]).unwrap();
+    p.row(1.0, &[None, Some(-3.0)]).unwrap();
+    assert!(p.row(1.5, &[None]).is_err());
+    let text = fs::read_to_string(dir.join("probes.csv")).unwrap();
+    assert_eq!(text, "time,p1,\"wall,left\"\n0.5,12.25,\n1,,-3\n");
+
+    let mut b = BodiesWriter::new(&dir).unwrap();
+    let v = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.0 / 3.0];
+    b.row(0.25, "box", &v).unwrap();
+    let text = fs::read_to_string(dir.join("bodies.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "time,body,x,y,theta,vx,vy,omega,ax,ay,fx,fy,torque"
+    );
+    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(row[0], "0.25");
+    assert_eq!(row[1], "box");
+    let back: Vec<f64> = row[2..].iter().map(|s| s.parse().unwrap()).collect();
+    assert_eq!(back, v);
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn summary_json() {
+    let dir = scratch("summary");
+    let mut results = serde_json::Map::new();
+    results.insert("max_pressure".into(), serde_json::json!(1234.5));
+    let s = Summary {
+        case: "dam-break".into(),
+        status: Status::Completed,
+        reason: None,
+        particles: 27,
+        boundary_particles: 3,
+        steps: 100,
+        simulated_time: 0.5,
+        wall_seconds: 2.0,
+        particle_steps_per_second: 1350.0,
+        results,
+    };
+    let path = s.write(&dir).unwrap();
+    assert_eq!(path, dir.join("summary.json"));
+    let text = fs::read_to_string(&path).unwrap();
+    assert!(text.contains("\n  \"status\": \"completed\""), "{text}");
+    assert!(!text.contains("reason"));
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(v["results"]["max_pressure"], 1234.5);
+    assert_eq!(v["particles"], 27);
+    let back: Summary = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, s);
+
+    let failed = Summary {
+        status: Status::Failed,
+        reason: Some("a particle left".into()),
+        ..s
+    };
+    failed.write(&dir).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(v["status"], "failed");
+    assert_eq!(v["reason"], "a particle left");
+    assert_eq!(fs::read_dir(&dir).unwrap().count(), 1);
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+fn assert_names(e: &IoError, path: &Path) {
+    let msg = e.to_string();
+    assert!(msg.starts_with("cannot "), "{msg}");
+    assert!(
+        msg.contains(&path.display().to_string()),
+        "{msg} does not name {}",
+        path.display()
+    );
+}
+
+#[test]
+fn errors_name_the_path() {
+    let dir = scratch("errors");
+    let missing = dir.join("no/such/dir");
+    let sim = tiny_sim();
+
+    let target = missing.join("snap.vtu");
+    let e = write_vtu(&target, &sim).unwrap_err();
+    assert_names(&e, &target);
+    assert_eq!(e.kind(), std::io::ErrorKind::NotFound);
+    let target = missing.join("snap.csv");
+    assert_names(&write_csv_snapshot(&target, &sim).unwrap_err(), &target);
+    let target = missing.join("p.pvd");
+    assert_names(&write_pvd(&target, &[]).unwrap_err(), &target);
+    assert_names(
+        &DiagnosticsWriter::new(&missing, ["water"]).unwrap_err(),
+        &missing.join("diagnostics.csv"),
+    );
+    assert_names(
+        &ProbesWriter::new(&missing, ["a"]).unwrap_err(),
+        &missing.join("probes.csv"),
+    );
+    assert_names(
+        &BodiesWriter::new(&missing).unwrap_err(),
+        &missing.join("bodies.csv"),
+    );
+
+    // A directory that cannot be created, even by root: its parent is a file.
+    let blocker = dir.join("blocker");
+    fs::write(&blocker, "x").unwrap();
+    let e = SnapshotWriter::new(&blocker, SnapshotFormat::Vtu).unwrap_err();
+    assert_names(&e, &blocker.join("particles"));
+    assert!(e.to_string().starts_with("cannot create directory "), "{e}");
+    let s = Summary {
+        case: "c".into(),
+        status: Status::Interrupted,
+        reason: None,
+        particles: 0,
+        boundary_particles: 0,
+        steps: 0,
+        simulated_time: 0.0,
+        wall_seconds: 0.0,
+        particle_steps_per_second: 0.0,
+        results: Default::default(),
+    };
+    assert_names(
+        &s.write(&blocker).unwrap_err(),
+        &blocker.join("summary.json"),
+    );
+    fs::remove_dir_all(&dir).unwrap();
+}

@@ -1,1 +1,269 @@
-//! placeholder
+//! airwater-case: case files (TOML, `version = 1`) and the geometry that turns a case into an
+//! [`airwater_core::Simulation`].
+//!
+//! - [`load`] / [`parse`]: text → [`Case`], with `--set` overrides, every default filled in, validated;
+//!   errors name the origin, the key path and what is allowed ([`CaseError`]).
+//! - [`Case::to_toml`]: the resolved case, which parses back to an identical [`Case`].
+//! - [`Case::build`]: the lattice, hydrostatic start, walls and setback → [`Built`].
+//! - [`builtins`]: the cases under `cases/`, embedded.
+
+#![warn(missing_docs)]
+
+mod build;
+mod builtins;
+mod error;
+mod overrides;
+mod schema;
+pub mod shapes;
+mod validate;
+
+pub use build::{Built, MAX_GAP, MIN_GAP};
+pub use builtins::{Builtin, builtin, builtins};
+pub use error::CaseError;
+pub use schema::{
+    Case, CentralForce, Circle, Domain, EosKind, FluidSpec, Output, Paraboloid, Physics, Probe,
+    Rect, Region, Resolution, Run, Snapshots, VERSION, ViscosityPairs, Wall, default_settling,
+};
+pub use validate::{MAX_CELLS, MAX_PARTICLES, MAX_SPAN};
+
+use error::line_column;
+use std::path::Path;
+
+/// Loads a case: `source` is a built-in case name or a path to a TOML file; `overrides` are
+/// `dotted.path=value` strings (`--set`).
+pub fn load(source: &str, overrides: &[String]) -> Result<Case, CaseError> {
+    if let Some(b) = builtin(source) {
+        return parse(b.toml, &format!("built-in case \"{}\"", b.name), overrides);
+    }
+    match std::fs::read_to_string(Path::new(source)) {
+        Ok(text) => parse(&text, source, overrides),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            let names: Vec<_> = builtins().iter().map(|b| b.name).collect();
+            Err(CaseError::whole(
+                source,
+                format!(
+                    "no built-in case of this name and no such file; the built-in cases are: {}",
+                    names.join(", ")
+                ),
+            ))
+        }
+        Err(e) => Err(CaseError::whole(
+            source,
+            format!("cannot read the case file: {e}"),
+        )),
+    }
+}
+
+/// A field of the case whose default depends on other keys (see [`Case::resolved`]).
+#[derive(Clone, Copy)]
+enum Derived {
+    Background,
+    SettleTime,
+    SettleDamping,
+    Gamma(usize),
+    ReferencePressure(usize),
+    WallStrength(usize),
+}
+
+impl Derived {
+    fn of(case: &Case) -> Vec<Derived> {
+        let mut out = Vec::new();
+        if case.physics.background_pressure.is_none() {
+            out.push(Derived::Background);
+        }
+        if case.run.settle_time.is_none() {
+            out.push(Derived::SettleTime);
+        }
+        if case.run.settle_damping.is_none() {
+            out.push(Derived::SettleDamping);
+        }
+        for (i, f) in case.fluids.iter().enumerate() {
+            if f.gamma.is_none() {
+                out.push(Derived::Gamma(i));
+            }
+            if f.reference_pressure.is_none() {
+                out.push(Derived::ReferencePressure(i));
+            }
+            if f.wall_strength.is_none() {
+                out.push(Derived::WallStrength(i));
+            }
+        }
+        out
+    }
+
+    fn path(self) -> Vec<String> {
+        let p = |s: &[&str]| s.iter().map(|s| s.to_string()).collect();
+        match self {
+            Derived::Background => p(&["physics", "background_pressure"]),
+            Derived::SettleTime => p(&["run", "settle_time"]),
+            Derived::SettleDamping => p(&["run", "settle_damping"]),
+            Derived::Gamma(i) => p(&["fluid", &i.to_string(), "gamma"]),
+            Derived::ReferencePressure(i) => p(&["fluid", &i.to_string(), "reference_pressure"]),
+            Derived::WallStrength(i) => p(&["fluid", &i.to_string(), "wall_strength"]),
+        }
+    }
+
+    /// Forgets the filled-in value, so it is derived again from the overridden keys.
+    fn clear(self, case: &mut Case) {
+        match self {
+            Derived::Background => case.physics.background_pressure = None,
+            Derived::SettleTime => case.run.settle_time = None,
+            Derived::SettleDamping => case.run.settle_damping = None,
+            Derived::Gamma(i) => {
+                if let Some(f) = case.fluids.get_mut(i) {
+                    f.gamma = None;
+                }
+            }
+            Derived::ReferencePressure(i) => {
+                if let Some(f) = case.fluids.get_mut(i) {
+                    f.reference_pressure = None;
+                }
+            }
+            Derived::WallStrength(i) => {
+                if let Some(f) = case.fluids.get_mut(i) {
+                    f.wall_strength = None;
+                }
+            }
+        }
+    }
+}
+
+fn de_error(
+    origin: &str,
+    text: Option<&str>,
+    e: serde_path_to_error::Error<toml::de::Error>,
+) -> CaseError {
+    let path = e.path().to_string();
+    let inner = e.inner();
+    let mut message = inner.message().to_owned();
+    let mut key = if path == "." { None } else { Some(path) };
+    // Name the missing key itself: `resolution.dx`, not `resolution`.
+    if let Some(field) = message
+        .strip_prefix("missing field `")
+        .and_then(|m| m.strip_suffix('`'))
+    {
+        key = Some(match key {
+            Some(k) => format!("{k}.{field}"),
+            None => field.to_owned(),
+        });
+        message = "missing: this key is required".to_owned();
+    }
+    if let (Some(text), Some(span)) = (text, inner.span()) {
+        let (line, column) = line_column(text, span.start);
+        message = format!("{message} (line {line}, column {column})");
+    }
+    match key {
+        Some(k) => CaseError::at(origin, k, message),
+        None => CaseError::whole(origin, message),
+    }
+}
+
+/// The table at `path` (array elements by index).
+fn table_at<'a>(root: &'a toml::Table, path: &[String]) -> Option<&'a toml::Table> {
+    let mut value: Option<&toml::Value> = None;
+    for seg in path {
+        value = match value {
+            None => root.get(seg.as_str()),
+            Some(toml::Value::Table(t)) => t.get(seg.as_str()),
+            Some(toml::Value::Array(a)) => seg.parse::<usize>().ok().and_then(|i| a.get(i)),
+            Some(_) => None,
+        };
+        value?;
+    }
+    match value {
+        None => Some(root),
+        Some(v) => v.as_table(),
+    }
+}
+
+/// Parses a case from `text`; `origin` names it in errors (a file path or `built-in case "NAME"`);
+/// `overrides` are `dotted.path=value` strings applied after the defaults are filled in.
+pub fn parse(text: &str, origin: &str, overrides: &[String]) -> Result<Case, CaseError> {
+    let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        let at = e.span().map(|s| line_column(text, s.start));
+        let message = match at {
+            Some((line, column)) => format!(
+                "TOML syntax error at line {line}, column {column}: {}",
+                e.message()
+            ),
+            None => format!("TOML syntax error: {}", e.message()),
+        };
+        CaseError::whole(origin, message)
+    })?;
+    match table.get("version") {
+        None => {
+            return Err(CaseError::at(
+                origin,
+                "version",
+                format!("missing: a case file starts with `version = {VERSION}`"),
+            ));
+        }
+        Some(toml::Value::Integer(VERSION)) => {}
+        Some(v) => {
+            return Err(CaseError::at(
+                origin,
+                "version",
+                format!("unsupported version {v}; this airwater reads version = {VERSION}"),
+            ));
+        }
+    }
+    if table.contains_key("body") {
+        return Err(CaseError::at(
+            origin,
+            "body",
+            "rigid bodies are not supported yet by this version of airwater",
+        ));
+    }
+    let de = toml::Deserializer::parse(text)
+        .map_err(|e| CaseError::whole(origin, e.message().to_owned()))?;
+    let written: Case =
+        serde_path_to_error::deserialize(de).map_err(|e| de_error(origin, Some(text), e))?;
+    let case = written.resolved();
+    if overrides.is_empty() {
+        case.validate(origin)?;
+        return Ok(case);
+    }
+
+    let origin = format!("{origin} (with --set {})", overrides.join(", --set "));
+    let mut table = toml::Table::try_from(&case)
+        .map_err(|e| CaseError::whole(&origin, format!("cannot apply the overrides: {e}")))?;
+    let mut applied = Vec::new();
+    for ov in overrides {
+        let before = table.clone();
+        let (a, is_index) = overrides::apply(&mut table, ov, &origin)?;
+        if a.inserted {
+            // A key the case leaves out: fine if the schema has it.
+            if let Err(e) = overrides::from_table(table.clone()) {
+                let at = overrides::serde_path(&a.path, &is_index);
+                if e.inner().message().starts_with("unknown field") && e.path().to_string() == at {
+                    let full = a.path.join(".");
+                    let keys = table_at(&before, &a.path[..a.path.len() - 1])
+                        .map(|t| t.keys().cloned().collect::<Vec<_>>().join(", "))
+                        .unwrap_or_default();
+                    let parent_name = a.path[..a.path.len() - 1].join(".");
+                    let which = if parent_name.is_empty() {
+                        "top-level keys are".to_owned()
+                    } else {
+                        format!("keys of `{parent_name}` are")
+                    };
+                    return Err(CaseError::whole(
+                        &origin,
+                        format!("--set {ov}: no key `{full}` in the case; {which}: {keys}"),
+                    ));
+                }
+            }
+        }
+        applied.push(a.path);
+    }
+    let mut case = overrides::from_table(table).map_err(|e| de_error(&origin, None, e))?;
+    // Defaults that depend on other keys follow the overrides, unless an override set them.
+    for d in Derived::of(&written) {
+        let path = d.path();
+        if !applied.iter().any(|a| path.starts_with(a)) {
+            d.clear(&mut case);
+        }
+    }
+    let case = case.resolved();
+    case.validate(&origin)?;
+    Ok(case)
+}

@@ -1,0 +1,82 @@
+//! The one error type of the case crate: a single paragraph naming where the case came from (a file
+//! path, or `built-in case "NAME"`), the key path inside it (`fluid[1].eos`, serde_path_to_error's
+//! notation) and what is allowed there.
+
+use std::fmt;
+
+/// A bad case: origin, key path and message, displayed as `ORIGIN: key `KEY`: MESSAGE`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CaseError {
+    /// Where the case came from: a file path, `built-in case "NAME"`, or `case "NAME"` for a built case,
+    /// followed by the `--set` overrides when they took part.
+    pub origin: String,
+    /// The key path the problem is at (`resolution.dx`, `region[2]`), when there is one.
+    pub key: Option<String>,
+    /// What is wrong and what is allowed.
+    pub message: String,
+}
+
+impl CaseError {
+    /// An error at a key path.
+    pub fn at(origin: &str, key: impl Into<String>, message: impl Into<String>) -> Self {
+        Self {
+            origin: origin.to_owned(),
+            key: Some(key.into()),
+            message: message.into(),
+        }
+    }
+
+    /// An error about the case as a whole.
+    pub fn whole(origin: &str, message: impl Into<String>) -> Self {
+        Self {
+            origin: origin.to_owned(),
+            key: None,
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for CaseError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // One paragraph: messages from the TOML parser may carry newlines.
+        let message = self
+            .message
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ");
+        match &self.key {
+            Some(key) => write!(f, "{}: key `{key}`: {message}", self.origin),
+            None => write!(f, "{}: {message}", self.origin),
+        }
+    }
+}
+
+impl std::error::Error for CaseError {}
+
+/// 1-based line and column of byte `offset` in `text`.
+pub(crate) fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let mut offset = offset.min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn displays_one_paragraph() {
+        let e = CaseError::at("cases/x.toml", "resolution.dx", "must be\npositive");
+        assert_eq!(
+            e.to_string(),
+            "cases/x.toml: key `resolution.dx`: must be positive"
+        );
+        assert_eq!(line_column("a = 1\nbc = é2", 12), (2, 6));
+        assert_eq!(line_column("", 5), (1, 1));
+    }
+}

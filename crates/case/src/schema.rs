@@ -1,0 +1,525 @@
+//! The case file's schema, version 1 (conventions.md, "The case file's shape"): serde structs with
+//! `deny_unknown_fields` everywhere. The table and key names are a public interface.
+//!
+//! A few defaults depend on other keys, so they are `Option`s that [`Case::resolved`] fills in:
+//! `physics.background_pressure` (`"auto"`: [`P_ATM`] when any fluid is adiabatic, else 0),
+//! `fluid[i].gamma` (7 for Tait, 1.4 for adiabatic), `fluid[i].reference_pressure` (adiabatic: [`P_ATM`]),
+//! `fluid[i].wall_strength` (`c0²`) and `run.settle_time` / `run.settle_damping` ([`default_settling`]).
+//! A parsed [`Case`] always has them filled, so [`Case::to_toml`] writes every value the run used.
+//!
+//! Room for bodies: a future `[[body]]` table becomes one more `Vec` field here and one more step in
+//! `build.rs`; today a `body` key is refused with its own message.
+
+use airwater_core::math::P_ATM;
+use airwater_core::physics::viscosity::ViscosityPairs as CorePairs;
+use airwater_core::{Eos, Fluid, Real};
+use serde::{Deserialize, Serialize};
+
+/// The schema version this crate reads and writes.
+pub const VERSION: i64 = 1;
+
+/// A case: everything a run needs, SI units throughout.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Schema version, must be 1.
+    pub version: i64,
+    /// Short name (`out/<name>` by default).
+    pub name: String,
+    /// One line, shown by `airwater cases`.
+    #[serde(default)]
+    pub description: String,
+    /// The box everything must lie in.
+    pub domain: Domain,
+    /// Lattice spacing and kernel.
+    pub resolution: Resolution,
+    /// Time span and stepping.
+    pub run: Run,
+    /// What the run writes.
+    #[serde(default)]
+    pub output: Output,
+    /// Body forces and force-term options.
+    #[serde(default)]
+    pub physics: Physics,
+    /// The fluids (`[[fluid]]`).
+    #[serde(rename = "fluid", default)]
+    pub fluids: Vec<FluidSpec>,
+    /// Regions filled with fluid (`[[region]]`); later regions override earlier ones.
+    #[serde(rename = "region", default)]
+    pub regions: Vec<Region>,
+    /// Walls of boundary force particles (`[[wall]]`).
+    #[serde(rename = "wall", default, skip_serializing_if = "Vec::is_empty")]
+    pub walls: Vec<Wall>,
+    /// Pressure probes (`[[probe]]`).
+    #[serde(rename = "probe", default, skip_serializing_if = "Vec::is_empty")]
+    pub probes: Vec<Probe>,
+}
+
+/// `[domain]`: the axis-aligned box everything must stay in [m].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Domain {
+    /// Lower corner [m].
+    pub min: [Real; 2],
+    /// Upper corner [m].
+    pub max: [Real; 2],
+}
+
+/// `[resolution]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Resolution {
+    /// Fluid lattice spacing dx [m].
+    pub dx: Real,
+    /// Smoothing length over spacing, h/dx.
+    #[serde(default = "default_h_over_dx")]
+    pub h_over_dx: Real,
+    /// β: fluid spacing over boundary-particle spacing (≥ 1).
+    #[serde(default = "default_boundary_ratio")]
+    pub boundary_ratio: Real,
+}
+
+/// `[run]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Run {
+    /// Simulated time to reach [s].
+    pub end_time: Real,
+    /// Interval of snapshots and series [s].
+    pub output_interval: Real,
+    /// Courant number.
+    #[serde(default = "default_cfl")]
+    pub cfl: Real,
+    /// Damped settling before t = 0 [s]; `None` until resolved by [`default_settling`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle_time: Option<Real>,
+    /// Velocity damping rate while settling [1/s]; `None` until resolved by [`default_settling`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle_damping: Option<Real>,
+    /// A time step below this fraction of the first one stops the run.
+    #[serde(default = "default_dt_floor_fraction")]
+    pub dt_floor_fraction: Real,
+}
+
+/// `[output]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    /// Snapshot format.
+    #[serde(default)]
+    pub snapshots: Snapshots,
+    /// Interval of `bodies.csv` rows [s] (`None`: the output interval).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body_interval: Option<Real>,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Self {
+            snapshots: Snapshots::Vtu,
+            body_interval: None,
+        }
+    }
+}
+
+/// `output.snapshots`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Snapshots {
+    /// VTU files and a PVD collection (ParaView).
+    #[default]
+    Vtu,
+    /// CSV files `x,y,vx,vy,rho,p,fluid`.
+    Csv,
+    /// No snapshots.
+    None,
+}
+
+/// `[physics]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Physics {
+    /// Gravity [m/s²].
+    #[serde(default = "default_gravity")]
+    pub gravity: [Real; 2],
+    /// Background pressure P_bg added to every fluid [Pa]; `None` is `"auto"`.
+    #[serde(default, with = "auto_or_number")]
+    pub background_pressure: Option<Real>,
+    /// Artificial viscosity α.
+    #[serde(default = "default_viscosity_alpha")]
+    pub viscosity_alpha: Real,
+    /// Which pairs the artificial viscosity acts on.
+    #[serde(default)]
+    pub viscosity_pairs: ViscosityPairs,
+    /// Interface coefficient ε (physics.md §4).
+    #[serde(default)]
+    pub interface_epsilon: Real,
+    /// Optional central force `−Ω² (r − center)` per unit mass.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub central_force: Option<CentralForce>,
+}
+
+impl Default for Physics {
+    fn default() -> Self {
+        Self {
+            gravity: default_gravity(),
+            background_pressure: None,
+            viscosity_alpha: default_viscosity_alpha(),
+            viscosity_pairs: ViscosityPairs::All,
+            interface_epsilon: 0.0,
+            central_force: None,
+        }
+    }
+}
+
+/// `physics.viscosity_pairs`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ViscosityPairs {
+    /// Every fluid pair.
+    #[default]
+    All,
+    /// Only pairs of the same fluid.
+    SameFluid,
+}
+
+impl From<ViscosityPairs> for CorePairs {
+    fn from(p: ViscosityPairs) -> Self {
+        match p {
+            ViscosityPairs::All => CorePairs::All,
+            ViscosityPairs::SameFluid => CorePairs::SameFluid,
+        }
+    }
+}
+
+/// `physics.central_force`: acceleration `−Ω² (r − center)`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CentralForce {
+    /// Centre [m].
+    pub center: [Real; 2],
+    /// Ω [1/s].
+    pub omega: Real,
+}
+
+/// `[[fluid]]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidSpec {
+    /// Unique name ("water").
+    pub name: String,
+    /// Equation of state.
+    pub eos: EosKind,
+    /// Reference density ρ0 [kg/m³].
+    pub rho0: Real,
+    /// Reference sound speed c0 [m/s] (Tait only, required there).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sound_speed: Option<Real>,
+    /// EOS exponent γ (default 7 for Tait, 1.4 for adiabatic).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gamma: Option<Real>,
+    /// Absolute pressure at ρ0 [Pa] (adiabatic only, default 101325).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference_pressure: Option<Real>,
+    /// Boundary-force strength K [m²/s²] (default c0²).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_strength: Option<Real>,
+}
+
+/// `fluid[i].eos`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EosKind {
+    /// Tait: `P = P_bg + B((ρ/ρ0)^γ − 1)`, `B = ρ0 c0²/γ`.
+    Tait,
+    /// Adiabatic ideal gas: `P = P_bg + p_ref((ρ/ρ0)^γ − 1)`.
+    Adiabatic,
+}
+
+/// `[[region]]`: a shape filled with one fluid.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Region {
+    /// Name of the fluid.
+    pub fluid: String,
+    /// A rectangle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rectangle: Option<Rect>,
+    /// A circle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub circle: Option<Circle>,
+    /// A polygon (vertices [m]; even-odd rule).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polygon: Option<Vec<[Real; 2]>>,
+    /// Initial velocity [m/s].
+    #[serde(default)]
+    pub velocity: [Real; 2],
+    /// Velocity gradient G [1/s]: `v = velocity + G·x`, rows `[dvx/dx, dvx/dy]`, `[dvy/dx, dvy/dy]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_gradient: Option<[[Real; 2]; 2]>,
+    /// Initial gauge pressure `peak (1 − r²/R²)` instead of the hydrostatic one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure_paraboloid: Option<Paraboloid>,
+}
+
+/// An axis-aligned rectangle [m].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rect {
+    /// Lower corner [m].
+    pub min: [Real; 2],
+    /// Upper corner [m].
+    pub max: [Real; 2],
+}
+
+/// A circle [m].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Circle {
+    /// Centre [m].
+    pub center: [Real; 2],
+    /// Radius [m].
+    pub radius: Real,
+}
+
+/// `region.pressure_paraboloid`: gauge pressure `peak (1 − |x − center|²/radius²)`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Paraboloid {
+    /// Centre [m].
+    pub center: [Real; 2],
+    /// Radius R [m].
+    pub radius: Real,
+    /// Gauge pressure at the centre [Pa].
+    pub peak: Real,
+}
+
+/// `[[wall]]`: a polyline (`points`, closed when the last point equals the first) or a closed `box`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Wall {
+    /// Polyline vertices [m].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub points: Option<Vec<[Real; 2]>>,
+    /// A closed rectangle [m].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub r#box: Option<Rect>,
+}
+
+impl Wall {
+    /// The wall as a polyline (a box as a closed counter-clockwise loop) [m].
+    pub fn polyline(&self) -> Vec<[Real; 2]> {
+        match (&self.points, &self.r#box) {
+            (Some(p), _) => p.clone(),
+            (None, Some(b)) => {
+                let (lo, hi) = (b.min, b.max);
+                vec![lo, [hi[0], lo[1]], hi, [lo[0], hi[1]], lo]
+            }
+            (None, None) => Vec::new(),
+        }
+    }
+}
+
+/// `[[probe]]`: a gauge-pressure probe.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Probe {
+    /// Column name in `probes.csv`.
+    pub name: String,
+    /// Position [m].
+    pub position: [Real; 2],
+}
+
+fn default_h_over_dx() -> Real {
+    1.6
+}
+fn default_boundary_ratio() -> Real {
+    2.0
+}
+fn default_cfl() -> Real {
+    0.25
+}
+fn default_dt_floor_fraction() -> Real {
+    1e-3
+}
+fn default_gravity() -> [Real; 2] {
+    [0.0, -airwater_core::math::G]
+}
+fn default_viscosity_alpha() -> Real {
+    0.02
+}
+
+/// The settling phase a case gets when it does not set `run.settle_time` / `run.settle_damping`:
+/// `(settle_time [s], settle_damping [1/s])`.
+///
+/// PLACEHOLDER, to be tuned by measurement (physics.md §8): 0.1 s at 20 /s for every case. A case that
+/// must start undisturbed (the elliptical drop) sets `settle_time = 0.0`.
+pub fn default_settling(case: &Case) -> (Real, Real) {
+    let _ = case;
+    (0.1, 20.0)
+}
+
+impl FluidSpec {
+    /// The resolved EOS exponent γ.
+    pub fn gamma(&self) -> Real {
+        self.gamma.unwrap_or(match self.eos {
+            EosKind::Tait => 7.0,
+            EosKind::Adiabatic => 1.4,
+        })
+    }
+
+    /// The core equation of state (NaN sound speed when a Tait fluid lacks one).
+    pub fn core_eos(&self) -> Eos {
+        match self.eos {
+            EosKind::Tait => Eos::Tait {
+                c0: self.sound_speed.unwrap_or(Real::NAN),
+                gamma: self.gamma(),
+            },
+            EosKind::Adiabatic => Eos::Adiabatic {
+                p_ref: self.reference_pressure.unwrap_or(P_ATM),
+                gamma: self.gamma(),
+            },
+        }
+    }
+
+    /// The core fluid with background pressure `p_bg` [Pa].
+    pub fn to_fluid(&self, p_bg: Real) -> Fluid {
+        let mut f = Fluid {
+            name: self.name.clone(),
+            rho0: self.rho0,
+            eos: self.core_eos(),
+            p_bg,
+            k_wall: 0.0,
+        };
+        f.k_wall = self.wall_strength.unwrap_or_else(|| {
+            let c0 = f.c0();
+            c0 * c0
+        });
+        f
+    }
+}
+
+impl Case {
+    /// The background pressure [Pa]: the given number, or for `"auto"` [`P_ATM`] when any fluid is
+    /// adiabatic and 0 otherwise.
+    pub fn background_pressure(&self) -> Real {
+        self.physics.background_pressure.unwrap_or_else(|| {
+            if self.fluids.iter().any(|f| f.eos == EosKind::Adiabatic) {
+                P_ATM
+            } else {
+                0.0
+            }
+        })
+    }
+
+    /// The default boundary-force strength K of a fluid [m²/s²] (physics.md §6; ours, measured).
+    ///
+    /// K is chosen so that the wall holds the fluid's first layer exactly on the lattice, at 1.5 dx,
+    /// at the fluid's reference pressure `P_ref = P_bg + ρ0 |g| H` (H the height of its regions):
+    /// `K = ratio(1.5 dx) · (P_ref/ρ0) / (2 m_k/(m_a + m_k))`, `ratio` from
+    /// [`airwater_core::physics::boundary_force::balance_ratio`]. physics.md suggests `K = c²`; with
+    /// h = 1.6 dx that holds air at 1.63 dx, off the lattice, so the first air layer sat at 2.5 dx,
+    /// was accelerated at 3.3e6 m/s² toward the wall, and the still tank blew up (244 m/s within 5 ms).
+    /// Where `P_ref` is zero (no gravity, no background) K falls back to `c0²`.
+    pub fn default_wall_strength(&self, f: &FluidSpec) -> Real {
+        use airwater_core::physics::boundary_force::{balance_ratio, mass_factor};
+        let beta = self.resolution.boundary_ratio;
+        let rho_max = self.fluids.iter().map(|f| f.rho0).fold(0.0, Real::max);
+        let dx2 = self.resolution.dx * self.resolution.dx;
+        let mf = mass_factor(f.rho0 * dx2, rho_max * dx2 / beta);
+        let height = self
+            .regions
+            .iter()
+            .filter(|r| r.fluid == f.name)
+            .map(|r| {
+                let (lo, hi) = crate::shapes::Shape::of(r).bbox();
+                hi.y - lo.y
+            })
+            .fold(0.0, Real::max);
+        let g = self.physics.gravity[0].hypot(self.physics.gravity[1]);
+        let p_ref = self.background_pressure() + f.rho0 * g * height;
+        let k = balance_ratio(1.5, self.resolution.h_over_dx, beta) * (p_ref / f.rho0) / mf;
+        if k.is_finite() && k > 0.0 {
+            k
+        } else {
+            let c0 = f.to_fluid(0.0).c0();
+            c0 * c0
+        }
+    }
+
+    /// The case with every context-dependent default filled in (see the module doc).
+    pub fn resolved(&self) -> Case {
+        let mut c = self.clone();
+        c.physics.background_pressure = Some(self.background_pressure());
+        for f in &mut c.fluids {
+            f.gamma = Some(f.gamma());
+            if f.eos == EosKind::Adiabatic && f.reference_pressure.is_none() {
+                f.reference_pressure = Some(P_ATM);
+            }
+            // A Tait fluid without a sound speed is reported by validation; leave K open then.
+            if f.wall_strength.is_none() && (f.eos == EosKind::Adiabatic || f.sound_speed.is_some())
+            {
+                f.wall_strength = Some(self.default_wall_strength(f));
+            }
+        }
+        let (time, damping) = default_settling(self);
+        c.run.settle_time = Some(self.run.settle_time.unwrap_or(time));
+        c.run.settle_damping = Some(self.run.settle_damping.unwrap_or(damping));
+        c
+    }
+
+    /// The resolved case as TOML with every default filled in; it parses back to an identical case.
+    pub fn to_toml(&self) -> String {
+        let body = toml::to_string(&self.resolved())
+            .unwrap_or_else(|e| format!("# this case could not be written as TOML: {e}\n"));
+        format!(
+            "# The case `{}` with every default filled in, as airwater ran it.\n# Run it again with `airwater run case.toml`.\n{body}",
+            self.name
+                .chars()
+                .filter(|c| !c.is_control())
+                .collect::<String>()
+        )
+    }
+}
+
+/// `"auto"` or a number, for `physics.background_pressure`.
+mod auto_or_number {
+    use airwater_core::Real;
+    use serde::de::{self, Visitor};
+    use serde::{Deserializer, Serializer};
+    use std::fmt;
+
+    pub fn serialize<S: Serializer>(v: &Option<Real>, s: S) -> Result<S::Ok, S::Error> {
+        match v {
+            Some(x) => s.serialize_f64(*x),
+            None => s.serialize_str("auto"),
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Real>, D::Error> {
+        struct V;
+        impl Visitor<'_> for V {
+            type Value = Option<Real>;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("\"auto\" or a pressure in Pa")
+            }
+            fn visit_str<E: de::Error>(self, s: &str) -> Result<Self::Value, E> {
+                if s == "auto" {
+                    Ok(None)
+                } else {
+                    Err(E::invalid_value(de::Unexpected::Str(s), &self))
+                }
+            }
+            fn visit_f64<E: de::Error>(self, x: f64) -> Result<Self::Value, E> {
+                Ok(Some(x))
+            }
+            fn visit_i64<E: de::Error>(self, x: i64) -> Result<Self::Value, E> {
+                Ok(Some(x as Real))
+            }
+            fn visit_u64<E: de::Error>(self, x: u64) -> Result<Self::Value, E> {
+                Ok(Some(x as Real))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}

@@ -1,0 +1,671 @@
+//! Case files: parsing, errors with key paths, `--set`, round trips, and what a build produces.
+
+use airwater_case::{Case, CaseError, builtin, builtins, load, parse};
+use airwater_core::Vector;
+use airwater_core::math::{G, distance_to_segment};
+use airwater_core::physics::boundary_force::{balance_gap, mass_factor};
+
+const ORIGIN: &str = "cases/x.toml";
+
+/// The still tank without its comment lines (so edits hit keys, not comments).
+fn base() -> String {
+    let text = builtin("still-tank").unwrap().toml;
+    text.lines()
+        .filter(|l| !l.starts_with('#'))
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n"
+}
+
+/// The still tank with `from` replaced by `to` (which must occur).
+fn edited(from: &str, to: &str) -> String {
+    let b = base();
+    assert!(b.contains(from), "`{from}` not in the base case");
+    b.replacen(from, to, 1)
+}
+
+fn parse_err(text: &str) -> CaseError {
+    match parse(text, ORIGIN, &[]) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => e,
+    }
+}
+
+fn assert_error(text: &str, key: &str, words: &[&str]) {
+    let e = parse_err(text);
+    let msg = e.to_string();
+    assert!(msg.starts_with(ORIGIN), "no origin: {msg}");
+    assert!(
+        msg.contains(&format!("key `{key}`")),
+        "no key `{key}`: {msg}"
+    );
+    for w in words {
+        assert!(msg.contains(w), "no `{w}`: {msg}");
+    }
+    assert!(!msg.contains('\n'), "not one paragraph: {msg}");
+}
+
+fn sets(s: &[&str]) -> Vec<String> {
+    s.iter().map(|s| s.to_string()).collect()
+}
+
+#[test]
+fn every_builtin_parses_builds_and_round_trips() {
+    for b in builtins() {
+        let case = load(b.name, &[]).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(case.name, b.name);
+        assert_eq!(
+            case.description, b.description,
+            "{}: description differs from the file",
+            b.name
+        );
+        let text = case.to_toml();
+        let again =
+            parse(&text, "case.toml", &[]).unwrap_or_else(|e| panic!("{}: {e}\n{text}", b.name));
+        assert_eq!(again, case, "{} does not round-trip:\n{text}", b.name);
+        assert_eq!(again.to_toml(), text);
+        assert!(
+            text.contains("settle_time")
+                && text.contains("wall_strength")
+                && text.contains("gamma")
+        );
+        if b.name == "dam-break" {
+            continue; // 20k particles: built below only where cheap; covered by the same code.
+        }
+        let built = case.build().unwrap_or_else(|e| panic!("{e}"));
+        assert!(!built.simulation.is_empty());
+        assert_eq!(built.probes.len(), case.probes.len());
+    }
+    assert!(load("dam-break", &[]).unwrap().build().is_ok());
+}
+
+#[test]
+fn defaults_are_filled_in() {
+    let case = load("still-tank", &[]).unwrap();
+    assert_eq!(case.resolution.h_over_dx, 1.6);
+    assert_eq!(case.resolution.boundary_ratio, 2.0);
+    assert_eq!(case.run.cfl, 0.25);
+    assert_eq!(case.physics.background_pressure, Some(101_325.0));
+    assert_eq!(case.fluids[0].gamma, Some(7.0));
+    assert_eq!(case.fluids[0].wall_strength, Some(900.0));
+    assert_eq!(case.fluids[1].gamma, Some(1.4));
+    assert_eq!(case.fluids[1].reference_pressure, Some(101_325.0));
+    let k_air = case.fluids[1].wall_strength.unwrap();
+    assert!((k_air - 1.4 * 101_325.0 / 1.2).abs() < 1e-6);
+    let water = load("still-tank-water", &[]).unwrap();
+    assert_eq!(water.physics.background_pressure, Some(0.0));
+    let drop = load("elliptical-drop", &[]).unwrap();
+    assert_eq!(drop.run.settle_time, Some(0.0));
+}
+
+#[test]
+fn bad_inputs_name_the_key() {
+    assert_error(
+        &edited("dx = 0.02", "dx = -0.01"),
+        "resolution.dx",
+        &["must be positive", "-0.01"],
+    );
+    assert_error(
+        &edited("dx = 0.02", "dx = 0.0"),
+        "resolution.dx",
+        &["positive"],
+    );
+    assert_error(
+        &edited("dx = 0.02", "dx = nan"),
+        "resolution.dx",
+        &["positive"],
+    );
+    assert_error(
+        &edited(
+            "output_interval = 0.01",
+            "output_interval = 0.01\nsnapshots = \"vtu\"",
+        ),
+        "run.snapshots",
+        &["unknown field", "expected one of"],
+    );
+    assert_error(
+        &edited("eos = \"adiabatic\"", "eos = \"gass\""),
+        "fluid[1].eos",
+        &["unknown variant `gass`", "tait", "adiabatic"],
+    );
+    assert_error(
+        &edited("dx = 0.02", "dx = \"fine\""),
+        "resolution.dx",
+        &["invalid type", "line"],
+    );
+    assert_error(
+        &edited("[resolution]\ndx = 0.02", "[resolution]\nh_over_dx = 1.5"),
+        "resolution.dx",
+        &["missing"],
+    );
+    assert_error(
+        &edited("end_time = 1.0\n", ""),
+        "run.end_time",
+        &["missing"],
+    );
+    assert_error(
+        &edited("max = [1.0, 0.6]", "max = [1.0, 1.2]"),
+        "region[0]",
+        &["not inside the domain"],
+    );
+    assert_error(
+        &edited(
+            "rectangle = { min = [0.0, 0.6], max = [1.0, 1.0] }",
+            "circle = { center = [0.5, 0.9], radius = 0.2 }",
+        ),
+        "region[1]",
+        &["not inside the domain"],
+    );
+    assert_error(
+        &edited("fluid = \"air\"", "fluid = \"steam\""),
+        "region[1].fluid",
+        &["unknown fluid `steam`", "water, air"],
+    );
+    assert_error(
+        &edited(
+            "box = { min = [0.0, 0.0], max = [1.0, 1.0] }",
+            "points = [[0.0, 0.0], [1.5, 0.0]]",
+        ),
+        "wall[0].points[1]",
+        &["outside the domain"],
+    );
+    assert_error(
+        &edited(
+            "box = { min = [0.0, 0.0], max = [1.0, 1.0] }",
+            "box = { min = [0.0, 0.0], max = [1.0, 1.1] }",
+        ),
+        "wall[0].box",
+        &["not inside"],
+    );
+    assert_error(
+        &edited("position = [0.5, 0.3]", "position = [0.5, -0.3]"),
+        "probe[1].position",
+        &["outside the domain"],
+    );
+    assert_error(
+        &edited("name = \"air\"", "name = \"water\""),
+        "fluid[1].name",
+        &["duplicate fluid name"],
+    );
+    assert_error(
+        &edited("version = 1", "version = 2"),
+        "version",
+        &["unsupported version 2"],
+    );
+    assert_error(&edited("version = 1\n", ""), "version", &["missing"]);
+    assert_error(
+        &edited("dx = 0.02", "dx = 1e-6"),
+        "resolution.dx",
+        &["particles", "at most 20000000"],
+    );
+    assert_error(
+        &edited("dx = 0.02", "dx = 1e-300"),
+        "resolution.dx",
+        &["particles"],
+    );
+    assert_error(
+        &edited(
+            "max = [1.0, 1.0]\n\n[resolution]",
+            "max = [1e6, 1.0]\n\n[resolution]",
+        ),
+        "domain",
+        &["spans"],
+    );
+    assert_error(
+        &edited("rho0 = 1.2", "rho0 = 1.2\nsound_speed = 340.0"),
+        "fluid[1].sound_speed",
+        &["not allowed"],
+    );
+    assert_error(
+        &edited("sound_speed = 30.0\n", ""),
+        "fluid[0].sound_speed",
+        &["missing"],
+    );
+    assert_error(
+        &edited("dx = 0.02", "dx = 0.02\nboundary_ratio = 0.5"),
+        "resolution.boundary_ratio",
+        &["β ≥ 1"],
+    );
+    assert_error(
+        &edited(
+            "rectangle = { min = [0.0, 0.0], max = [1.0, 0.6] }",
+            "rectangle = { min = [0.0, 0.0], max = [1.0, 0.6] }\ncircle = { center = [0.5, 0.5], radius = 0.1 }",
+        ),
+        "region[0]",
+        &["exactly one shape"],
+    );
+    assert_error(
+        &format!("{}\n[[body]]\nname = \"b\"\n", base()),
+        "body",
+        &["not supported"],
+    );
+    assert_error(
+        &edited(
+            "max = [1.0, 1.0]\n\n[resolution]",
+            "max = [inf, 1.0]\n\n[resolution]",
+        ),
+        "domain.max",
+        &["finite"],
+    );
+}
+
+#[test]
+fn syntax_errors_give_line_and_column() {
+    let e = parse_err(&edited("dx = 0.02", "dx = = 0.02"));
+    let msg = e.to_string();
+    assert!(
+        msg.starts_with(ORIGIN) && msg.contains("TOML syntax error at line 10, column 6"),
+        "{msg}"
+    );
+    assert!(msg.contains("column"), "{msg}");
+    assert!(!msg.contains('\n'));
+}
+
+#[test]
+fn odd_inputs_never_panic() {
+    let odd = [
+        "",
+        "version = 1",
+        "version = 1\nname = \"x\"",
+        "version = \"1\"",
+        "version = 1.0",
+        "[[fluid]]",
+        "version = 1\nfluid = 3",
+        "\u{0}\u{1}",
+    ];
+    for text in odd {
+        assert!(parse(text, ORIGIN, &[]).is_err(), "accepted {text:?}");
+    }
+    let edits = [
+        ("max = [1.0, 0.6]", "max = [1e308, 0.6]"),
+        (
+            "rectangle = { min = [0.0, 0.6], max = [1.0, 1.0] }",
+            "polygon = []",
+        ),
+        (
+            "rectangle = { min = [0.0, 0.6], max = [1.0, 1.0] }",
+            "polygon = [[0.1, 0.7], [0.9, 0.9], [0.9, 0.7], [0.1, 0.9]]",
+        ),
+        (
+            "rectangle = { min = [0.0, 0.6], max = [1.0, 1.0] }",
+            "polygon = [[0.1, 0.7], [0.1, 0.7], [0.1, 0.7]]",
+        ),
+        (
+            "box = { min = [0.0, 0.0], max = [1.0, 1.0] }",
+            "points = []",
+        ),
+        (
+            "box = { min = [0.0, 0.0], max = [1.0, 1.0] }",
+            "points = [[0.5, 0.5], [0.5, 0.5]]",
+        ),
+        (
+            "box = { min = [0.0, 0.0], max = [1.0, 1.0] }",
+            "points = [[0.0, 0.0], [1.0, 0.0], [0.0, 0.0]]",
+        ),
+        ("dx = 0.02", "dx = 0.02\nh_over_dx = 1e-300"),
+        ("dx = 0.02", "dx = 1e308"),
+        (
+            "dx = 0.02",
+            "dx = 0.2\nh_over_dx = 10.0\nboundary_ratio = 10.0",
+        ),
+        ("rho0 = 1000.0", "rho0 = 1e308"),
+        ("rho0 = 1000.0", "rho0 = -inf"),
+        ("sound_speed = 30.0", "sound_speed = 1e-300"),
+        (
+            "output_interval = 0.01",
+            "output_interval = 0.01\nsettle_time = nan",
+        ),
+        (
+            "[[fluid]]\nname = \"water\"",
+            "[physics]\ngravity = [1e308, -1e308]\n\n[[fluid]]\nname = \"water\"",
+        ),
+        (
+            "[[fluid]]\nname = \"water\"",
+            "[physics]\nbackground_pressure = -1e6\n\n[[fluid]]\nname = \"water\"",
+        ),
+        (
+            "[[fluid]]\nname = \"water\"",
+            "[physics]\nbackground_pressure = \"none\"\n\n[[fluid]]\nname = \"water\"",
+        ),
+        (
+            "fluid = \"water\"",
+            "fluid = \"water\"\nvelocity_gradient = [[1e308, 0.0], [0.0, 1e308]]",
+        ),
+        (
+            "fluid = \"water\"",
+            "fluid = \"water\"\npressure_paraboloid = { center = [0.5, 0.3], radius = 1e-300, peak = 1e308 }",
+        ),
+        ("position = [0.5, 0.3]", "position = [0.5]"),
+        ("name = \"half\"", "name = \"\""),
+    ];
+    for (from, to) in edits {
+        let text = edited(from, to);
+        if let Ok(case) = parse(&text, ORIGIN, &[]) {
+            let _ = case.build();
+        }
+    }
+}
+
+#[test]
+fn set_changes_an_existing_key() {
+    let case = load(
+        "still-tank",
+        &sets(&[
+            "run.end_time=0.05",
+            "output.snapshots=csv",
+            "fluid.water.sound_speed=60",
+        ]),
+    )
+    .unwrap();
+    assert_eq!(case.run.end_time, 0.05);
+    assert_eq!(case.output.snapshots, airwater_case::Snapshots::Csv);
+    assert_eq!(case.fluids[0].sound_speed, Some(60.0));
+    // A derived default follows the key it derives from.
+    assert_eq!(case.fluids[0].wall_strength, Some(3600.0));
+    let case = load(
+        "still-tank",
+        &sets(&[
+            "fluid.1.rho0=1.25",
+            "physics.gravity=[0.0, -1.0]",
+            "domain.max.1=1.0",
+        ]),
+    )
+    .unwrap();
+    assert_eq!(case.fluids[1].rho0, 1.25);
+    assert_eq!(case.physics.gravity, [0.0, -1.0]);
+    // An explicit --set of a derived key sticks; an optional key the case leaves out can be added.
+    let case = load(
+        "still-tank",
+        &sets(&[
+            "fluid.water.wall_strength=100",
+            "fluid.water.sound_speed=60",
+            "output.body_interval=0.001",
+        ]),
+    )
+    .unwrap();
+    assert_eq!(case.fluids[0].wall_strength, Some(100.0));
+    assert_eq!(case.output.body_interval, Some(0.001));
+    // The resolved case repeats the run exactly.
+    assert_eq!(parse(&case.to_toml(), "case.toml", &[]).unwrap(), case);
+}
+
+#[test]
+fn set_on_a_missing_key_names_it() {
+    let e = load("still-tank", &sets(&["run.end_tim=1"]))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("--set run.end_tim=1: no key `run.end_tim` in the case; keys of `run` are:"),
+        "{e}"
+    );
+    assert!(
+        e.contains("end_time") && e.contains("output_interval"),
+        "{e}"
+    );
+    assert!(e.starts_with("built-in case \"still-tank\""), "{e}");
+    let e = load("still-tank", &sets(&["runn.end_time=1"]))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("no key `runn`") && e.contains("top-level keys are"),
+        "{e}"
+    );
+    let e = load("still-tank", &sets(&["fluid.steam.rho0=1"]))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("no element `steam`") && e.contains("0 (water), 1 (air)"),
+        "{e}"
+    );
+    let e = load("still-tank", &sets(&["fluid.water.colour=1"]))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("no key `fluid.0.colour`")
+            && e.contains("keys of `fluid.0` are")
+            && e.contains("rho0"),
+        "{e}"
+    );
+    let e = load("still-tank", &sets(&["resolution.dx=-1"]))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("(with --set resolution.dx=-1): key `resolution.dx`: must be positive"),
+        "{e}"
+    );
+    let e = load("still-tank", &sets(&["run.end_time=soon"]))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("key `run.end_time`") && e.contains("invalid type"),
+        "{e}"
+    );
+    let e = load("still-tank", &sets(&["run.end_time"]))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("expected `dotted.key=value`"), "{e}");
+    let e = load("still-tank", &sets(&["run.end_time.x=1"]))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("is a value, not a table"), "{e}");
+}
+
+#[test]
+fn load_reports_unknown_sources() {
+    let e = load("no-such-case", &[]).unwrap_err().to_string();
+    assert!(
+        e.contains("no-such-case") && e.contains("still-tank"),
+        "{e}"
+    );
+}
+
+fn build(case: &Case) -> airwater_case::Built {
+    case.build().unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn box_wall_particles_lie_on_the_outline() {
+    let case = load("still-tank", &[]).unwrap();
+    let sim = build(&case).simulation;
+    let b = &sim.boundary;
+    // 4 sides of 1 m at dx/β = 0.01 m.
+    assert_eq!(b.len(), 400);
+    for (k, &p) in b.pos.iter().enumerate() {
+        let off = [p.x, 1.0 - p.x, p.y, 1.0 - p.y]
+            .into_iter()
+            .fold(f64::INFINITY, f64::min)
+            .abs();
+        assert!(off < 1e-12, "{p:?} off the outline");
+        let nearest = b
+            .pos
+            .iter()
+            .enumerate()
+            .filter(|&(j, _)| j != k)
+            .map(|(_, q)| (*q - p).length())
+            .fold(f64::INFINITY, f64::min);
+        assert!((nearest - 0.01).abs() < 1e-12, "spacing {nearest} at {p:?}");
+    }
+    let corners = b.normal.iter().filter(|n| **n == Vector::ZERO).count();
+    assert_eq!(corners, 4);
+}
+
+#[test]
+fn still_tank_is_hydrostatic_and_set_back_from_the_walls() {
+    let case = load("still-tank", &[]).unwrap();
+    let sim = build(&case).simulation;
+    let lattice = 50 * 50;
+    let n = sim.len();
+    assert!(
+        n < lattice && n > lattice * 3 / 4,
+        "{n} particles of {lattice} lattice points"
+    );
+    let fp = &sim.particles;
+    let water: Vec<usize> = (0..n)
+        .filter(|&i| sim.fluids[fp.fluid[i] as usize].name == "water")
+        .collect();
+    // Deepest water particle: the hydrostatic pressure of its depth under 0.6 m of water and 0.4 m of air.
+    let &deep = water
+        .iter()
+        .min_by(|&&a, &&b| fp.pos[a].y.total_cmp(&fp.pos[b].y))
+        .unwrap();
+    let y = fp.pos[deep].y;
+    let expected = 1000.0 * G * (0.6 - y) + 1.2 * G * 0.4;
+    let p = sim.gauge_pressure(deep);
+    assert!(
+        (p / expected - 1.0).abs() < 0.03,
+        "gauge {p} Pa at y = {y}, expected {expected}"
+    );
+    // Against the pressure at the bottom ρ g H: within the setback (a gap under 2 dx) of it.
+    assert!(
+        p > 1000.0 * G * (0.6 - 2.5 * 0.02) && p < 1000.0 * G * 0.6,
+        "{p}"
+    );
+    // Every particle's gauge pressure is hydrostatic.
+    for &i in &water {
+        let e = 1000.0 * G * (0.6 - fp.pos[i].y) + 1.2 * G * 0.4;
+        assert!(
+            (sim.gauge_pressure(i) - e).abs() < 0.03 * e + 1.0,
+            "{} vs {e}",
+            sim.gauge_pressure(i)
+        );
+    }
+    // The nearest water particle to a wall sits at its balance gap (rounded up to the lattice).
+    let segs = [
+        (0.0, 0.0, 1.0, 0.0),
+        (1.0, 0.0, 1.0, 1.0),
+        (1.0, 1.0, 0.0, 1.0),
+        (0.0, 1.0, 0.0, 0.0),
+    ];
+    let dist = |p: Vector| {
+        segs.iter()
+            .map(|&(ax, ay, bx, by)| {
+                distance_to_segment(p, Vector::new(ax, ay), Vector::new(bx, by))
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let &near = water
+        .iter()
+        .min_by(|&&a, &&b| dist(fp.pos[a]).total_cmp(&dist(fp.pos[b])))
+        .unwrap();
+    let (dx, h_over_dx, beta) = (0.02, 1.6, 2.0);
+    let f = &sim.fluids[0];
+    let ratio = f.k_wall * mass_factor(fp.mass[near], sim.params.boundary_mass)
+        / (fp.p[near] / fp.rho[near]);
+    let gap = balance_gap(ratio, h_over_dx, beta, 0.5, 2.0);
+    let d = dist(fp.pos[near]) / dx;
+    assert!(gap > 1.0 && gap < 2.0, "gap {gap}");
+    assert!(
+        d >= gap * (1.0 - 1e-6) && d < gap + 1.0,
+        "nearest water at {d} dx, balance gap {gap} dx"
+    );
+    // The air too, and no fluid particle closer than half a spacing.
+    for i in 0..n {
+        assert!(dist(fp.pos[i]) >= 0.5 * dx);
+    }
+}
+
+#[test]
+fn elliptical_drop_starts_from_its_analytic_state() {
+    let sim = build(&load("elliptical-drop", &[]).unwrap()).simulation;
+    let fp = &sim.particles;
+    // π R²/dx² = 1257 lattice points in the unit circle at dx = 0.05.
+    assert!(
+        (sim.len() as f64 - std::f64::consts::PI / 0.0025).abs() < 20.0,
+        "{}",
+        sim.len()
+    );
+    assert!(sim.boundary.is_empty());
+    assert_eq!(sim.time, 0.0);
+    for i in 0..sim.len() {
+        let x = fp.pos[i];
+        assert!((fp.vel[i] - Vector::new(x.x, -x.y)).length() < 1e-12);
+        let q = 1000.0 * (1.0 - x.length_squared());
+        assert!(
+            (sim.gauge_pressure(i) - q).abs() < 1e-6 * 1000.0,
+            "{} vs {q}",
+            sim.gauge_pressure(i)
+        );
+    }
+    assert_eq!(sim.params.body_force.central, Some((Vector::ZERO, 1.0)));
+    assert_eq!(sim.params.body_force.gravity, Vector::ZERO);
+}
+
+#[test]
+fn later_regions_override_earlier_ones() {
+    let sim = build(&load("dam-break-air", &[]).unwrap()).simulation;
+    let fp = &sim.particles;
+    for i in 0..sim.len() {
+        let name = &sim.fluids[fp.fluid[i] as usize].name;
+        let in_column = fp.pos[i].x < 1.0 && fp.pos[i].y < 2.0;
+        assert_eq!(name == "water", in_column, "{name} at {:?}", fp.pos[i]);
+        assert!((fp.mass[i] / fp.rho[i] - 0.0004).abs() < 1e-15);
+    }
+    // Where the fluid changes, the pressure adds half a cell of each.
+    let below_interface = (0..sim.len())
+        .filter(|&i| (fp.pos[i].y - 1.99).abs() < 1e-9 && (fp.pos[i].x - 0.51).abs() < 1e-9)
+        .map(|i| sim.gauge_pressure(i))
+        .next()
+        .unwrap();
+    let air_above = 1.2 * G * 1.0;
+    let expected = air_above - 1.2 * G * 0.01 + G * 0.02 * (1.2 + 1000.0) / 2.0;
+    assert!(
+        (below_interface - expected).abs() < 1e-6,
+        "{below_interface} vs {expected}"
+    );
+}
+
+/// Every number of the small built-ins (and a polygon variant) replaced by odd values: errors, no panics.
+#[test]
+fn mutated_numbers_never_panic() {
+    let polygon = builtin("still-tank").unwrap().toml.replace(
+        "rectangle = { min = [0.0, 0.6], max = [1.0, 1.0] }",
+        "polygon = [[0.0, 0.6], [1.0, 0.6], [0.5, 1.0], [0.2, 0.7]]",
+    );
+    let texts = [
+        builtin("still-tank").unwrap().toml.to_owned(),
+        builtin("still-tank-water").unwrap().toml.to_owned(),
+        builtin("elliptical-drop").unwrap().toml.to_owned(),
+        polygon,
+    ];
+    let odd = [
+        "0", "-1", "1e308", "-1e308", "1e-308", "nan", "inf", "-inf", "\"x\"", "[]", "{}", "3",
+    ];
+    let mut built = 0;
+    for text in &texts {
+        let body: String = text
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .collect::<Vec<_>>()
+            .join("\n");
+        // Byte ranges of numeric tokens.
+        let bytes = body.as_bytes();
+        let mut tokens = Vec::new();
+        let mut i = 0;
+        while i < bytes.len() {
+            let starts = (bytes[i].is_ascii_digit() || bytes[i] == b'-')
+                && (i == 0 || b" [=,".contains(&bytes[i - 1]));
+            if starts {
+                let j = (i + 1..bytes.len())
+                    .find(|&j| !(bytes[j].is_ascii_digit() || b".e-".contains(&bytes[j])))
+                    .unwrap_or(bytes.len());
+                tokens.push((i, j));
+                i = j;
+            } else {
+                i += 1;
+            }
+        }
+        assert!(tokens.len() > 10);
+        for &(a, b) in &tokens {
+            for v in odd {
+                let t = format!("{}{v}{}", &body[..a], &body[b..]);
+                if let Ok(case) = parse(&t, ORIGIN, &[]) {
+                    if case.build().is_ok() {
+                        built += 1;
+                    }
+                    let _ = parse(&case.to_toml(), "case.toml", &[]).map(|c| assert_eq!(c, case));
+                }
+            }
+        }
+    }
+    assert!(built > 0);
+}

@@ -1,0 +1,230 @@
+//! The command line: every built-in case runs a few steps and writes the output contract; a VTU
+//! written by the program reads back; bad input exits 2 with the key path in the message (issue 2,
+//! items 5 and 6).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn airwater() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_airwater"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("airwater-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn builtin_names() -> Vec<String> {
+    let out = airwater().arg("cases").output().unwrap();
+    assert!(out.status.success());
+    String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| l.split_whitespace().next().unwrap().to_string())
+        .collect()
+}
+
+#[test]
+fn every_builtin_case_runs_a_few_steps_and_writes_the_contract() {
+    let names = builtin_names();
+    for required in [
+        "still-tank",
+        "still-tank-water",
+        "elliptical-drop",
+        "dam-break",
+        "dam-break-air",
+    ] {
+        assert!(
+            names.iter().any(|n| n == required),
+            "missing built-in {required}"
+        );
+    }
+    for name in &names {
+        let dir = scratch(name);
+        let out = airwater()
+            .args(["run", name, "--quiet", "--out"])
+            .arg(&dir)
+            .args([
+                "--set",
+                "run.settle_time=0",
+                "--set",
+                "run.end_time=1e-5",
+                "--set",
+                "run.output_interval=5e-6",
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        for f in [
+            "case.toml",
+            "diagnostics.csv",
+            "summary.json",
+            "particles.pvd",
+            "particles/times.csv",
+        ] {
+            assert!(dir.join(f).exists(), "{name}: no {f}");
+        }
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(summary["status"], "completed", "{name}");
+        assert!(summary["steps"].as_u64().unwrap() > 0);
+        // case.toml runs again as it is.
+        let again = scratch(&format!("{name}-again"));
+        let out = airwater()
+            .arg("run")
+            .arg(dir.join("case.toml"))
+            .args(["--quiet", "--out"])
+            .arg(&again)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{name} from case.toml: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let _ = std::fs::remove_dir_all(&again);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+#[test]
+fn vtu_snapshot_reads_back_with_every_field() {
+    let dir = scratch("vtu");
+    let out = airwater()
+        .args(["run", "still-tank", "--quiet", "--out"])
+        .arg(&dir)
+        .args([
+            "--set",
+            "run.settle_time=0",
+            "--set",
+            "run.end_time=1e-5",
+            "--set",
+            "resolution.dx=0.05",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let n =
+        summary["particles"].as_u64().unwrap() + summary["boundary_particles"].as_u64().unwrap();
+    let vtk = vtkio::Vtk::import(dir.join("particles/particles_000000.vtu")).unwrap();
+    let vtkio::model::DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
+        panic!("not an unstructured grid")
+    };
+    let vtkio::model::Piece::Inline(piece) = &pieces[0] else {
+        panic!("not inline")
+    };
+    assert_eq!(piece.num_points() as u64, n);
+    let names: Vec<String> = piece
+        .data
+        .point
+        .iter()
+        .map(|a| match a {
+            vtkio::model::Attribute::DataArray(d) => d.name.clone(),
+            vtkio::model::Attribute::Field { name, .. } => name.clone(),
+        })
+        .collect();
+    for f in ["velocity", "density", "pressure", "fluid", "kind"] {
+        assert!(names.iter().any(|n| n == f), "no field {f} in {names:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn run_bad(args: &[&str], file: Option<(&Path, &str)>) -> (i32, String) {
+    if let Some((path, text)) = file {
+        std::fs::write(path, text).unwrap();
+    }
+    let out = airwater().args(args).output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn bad_input_exits_2_naming_the_key() {
+    let dir = scratch("bad");
+    let good = airwater()
+        .args(["cases", "--show", "still-tank"])
+        .output()
+        .unwrap();
+    let good = String::from_utf8(good.stdout).unwrap();
+    let path = dir.join("case.toml");
+    let p = path.to_str().unwrap();
+    let cases: Vec<(&str, String, &str)> = vec![
+        (
+            "syntax error",
+            good.replacen("\n[domain]", "\n[domain", 1),
+            "case.toml",
+        ),
+        (
+            "unknown key",
+            good.replacen("\n[resolution]", "\n[resolution]\ndxx = 1.0", 1),
+            "dxx",
+        ),
+        (
+            "wrong type",
+            good.replacen("\nend_time = 1.0", "\nend_time = \"long\"", 1),
+            "run.end_time",
+        ),
+        (
+            "missing key",
+            good.replacen("\nend_time = 1.0", "\n", 1),
+            "end_time",
+        ),
+        (
+            "non-positive dx",
+            good.replacen("\ndx = 0.02", "\ndx = -0.02", 1),
+            "resolution.dx",
+        ),
+        (
+            "region outside",
+            good.replacen("max = [1.0, 0.6] }", "max = [1.5, 0.6] }", 1),
+            "region",
+        ),
+    ];
+    for (what, text, key) in &cases {
+        assert_ne!(text, &good, "{what}: the mutation did not apply");
+        let (code, err) = run_bad(
+            &[
+                "run",
+                p,
+                "--quiet",
+                "--out",
+                dir.join("o").to_str().unwrap(),
+            ],
+            Some((&path, text)),
+        );
+        assert_eq!(code, 2, "{what}: exit {code}: {err}");
+        assert!(
+            err.contains(key),
+            "{what}: message does not name `{key}`: {err}"
+        );
+        assert!(
+            err.contains("case.toml"),
+            "{what}: message does not name the file: {err}"
+        );
+        assert!(!err.contains("panicked"), "{what}: {err}");
+    }
+    let (code, err) = run_bad(
+        &["run", "still-tank", "--quiet", "--set", "run.end_tim=1"],
+        None,
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("run.end_tim"), "{err}");
+    let (code, err) = run_bad(&["run", "no-such-case", "--quiet"], None);
+    assert_eq!(code, 2, "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

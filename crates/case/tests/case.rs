@@ -87,11 +87,17 @@ fn defaults_are_filled_in() {
     assert_eq!(case.run.cfl, 0.25);
     assert_eq!(case.physics.background_pressure, Some(101_325.0));
     assert_eq!(case.fluids[0].gamma, Some(7.0));
-    assert_eq!(case.fluids[0].wall_strength, Some(900.0));
     assert_eq!(case.fluids[1].gamma, Some(1.4));
     assert_eq!(case.fluids[1].reference_pressure, Some(101_325.0));
-    let k_air = case.fluids[1].wall_strength.unwrap();
-    assert!((k_air - 1.4 * 101_325.0 / 1.2).abs() < 1e-6);
+    // The default K holds each fluid's first layer at 1.5 dx at its reference pressure
+    // P_bg + ρ0 g H (H = 0.6 m of water, 0.4 m of air).
+    for (f, height) in [(&case.fluids[0], 0.6), (&case.fluids[1], 0.4)] {
+        let k = f.wall_strength.unwrap();
+        let p_ref = 101_325.0 + f.rho0 * G * height;
+        let mf = mass_factor(f.rho0 * 0.0004, 1000.0 * 0.0004 / 2.0);
+        let gap = balance_gap(k * mf / (p_ref / f.rho0), 1.6, 2.0, 0.5, 2.0);
+        assert!((gap - 1.5).abs() < 1e-3, "{}: K = {k}, gap {gap}", f.name);
+    }
     let water = load("still-tank-water", &[]).unwrap();
     assert_eq!(water.physics.background_pressure, Some(0.0));
     let drop = load("elliptical-drop", &[]).unwrap();
@@ -360,8 +366,11 @@ fn set_changes_an_existing_key() {
     assert_eq!(case.run.end_time, 0.05);
     assert_eq!(case.output.snapshots, airwater_case::Snapshots::Csv);
     assert_eq!(case.fluids[0].sound_speed, Some(60.0));
-    // A derived default follows the key it derives from.
-    assert_eq!(case.fluids[0].wall_strength, Some(3600.0));
+    // A derived default follows the keys it derives from.
+    assert_eq!(
+        case.fluids[0].wall_strength,
+        Some(case.default_wall_strength(&case.fluids[0]))
+    );
     let case = load(
         "still-tank",
         &sets(&[
@@ -529,7 +538,7 @@ fn still_tank_is_hydrostatic_and_set_back_from_the_walls() {
             sim.gauge_pressure(i)
         );
     }
-    // The nearest water particle to a wall sits at its balance gap (rounded up to the lattice).
+    // The nearest water particle to a wall sits on the lattice layer nearest its balance gap.
     let segs = [
         (0.0, 0.0, 1.0, 0.0),
         (1.0, 0.0, 1.0, 1.0),
@@ -555,7 +564,7 @@ fn still_tank_is_hydrostatic_and_set_back_from_the_walls() {
     let d = dist(fp.pos[near]) / dx;
     assert!(gap > 1.0 && gap < 2.0, "gap {gap}");
     assert!(
-        d >= gap * (1.0 - 1e-6) && d < gap + 1.0,
+        d >= (gap - 0.5) * (1.0 - 1e-6) && d < gap + 0.5,
         "nearest water at {d} dx, balance gap {gap} dx"
     );
     // The air too, and no fluid particle closer than half a spacing.

@@ -4,7 +4,7 @@
 //! A few defaults depend on other keys, so they are `Option`s that [`Case::resolved`] fills in:
 //! `physics.background_pressure` (`"auto"`: [`P_ATM`] when any fluid is adiabatic, else 0),
 //! `fluid[i].gamma` (7 for Tait, 1.4 for adiabatic), `fluid[i].reference_pressure` (adiabatic: [`P_ATM`]),
-//! `fluid[i].wall_strength` (`c0²`) and `run.settle_time` / `run.settle_damping` ([`default_settling`]).
+//! `fluid[i].wall_strength` ([`Case::default_wall_strength`]) and `run.settle_time` / `run.settle_damping` ([`default_settling`]).
 //! A parsed [`Case`] always has them filled, so [`Case::to_toml`] writes every value the run used.
 //!
 //! Room for bodies: a future `[[body]]` table becomes one more `Vec` field here and one more step in
@@ -221,7 +221,7 @@ pub struct FluidSpec {
     /// Absolute pressure at ρ0 [Pa] (adiabatic only, default 101325).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference_pressure: Option<Real>,
-    /// Boundary-force strength K [m²/s²] (default c0²).
+    /// Boundary-force strength K [m²/s²] (default: [`Case::default_wall_strength`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wall_strength: Option<Real>,
 }

@@ -7,28 +7,31 @@
 //!   `|g_y| dx (ρ0_upper + ρ0_lower)/2` (gravity pointing up walks the columns upward). A region with a
 //!   `pressure_paraboloid` uses `peak (1 − r²/R²)` instead. Density from the inverted EOS, mass
 //!   `ρ dx²`, so every particle starts with the lattice volume dx².
-//! - **Walls**: boundary particles at spacing `dx/β` ([`crate::shapes::wall_particles`]).
-//! - **Setback** (§6, ours): a wall holds a pressure at one gap only, so every fluid point within 2.5 dx
-//!   of a wall segment is removed when it is closer than the balance gap less dx/2 (so the lattice layer nearest the gap is kept) for its absolute pressure
-//!   `P = P_bg + p_gauge`, `ratio = K · 2m_k/(m_a + m_k) / (P/ρ)`, gap in `[0.5, 2.0] dx`. The gap comes
-//!   from a table of [`balance_ratio`] at 0.5, 0.51, …, 2.0 dx, inverted by linear interpolation.
+//! - **Walls**: boundary particles at spacing `dx/β` ([`crate::shapes::wall_particles`]) on the case's
+//!   polyline moved half a dx away from the side the fluid is on (ours): the boundary particles then
+//!   stand where a lattice layer beyond the fluid's edge would, the fluid fills the geometry up to the
+//!   given line, and a lattice aligned with the wall has its first layer at 1.0 dx from the particles —
+//!   the gap at which the default wall strength balances it (`Case::default_wall_strength`). A
+//!   segment with fluid on both sides (a baffle) or none stays where it is.
+//! - **Setback**: lattice points closer than 1.0 dx to a boundary-particle line are left out.
 
 use crate::error::CaseError;
 use crate::schema::Case;
 use crate::shapes::{SegmentIndex, Shape, merge_particles, wall_particles};
 use crate::validate::MAX_PARTICLES;
+use airwater_core::math::{cross, distance_to_segment, perp};
 use airwater_core::particles::{BoundaryParticles, FluidParticles};
 use airwater_core::physics::PhysicsParams;
 use airwater_core::physics::body_force::BodyForce;
-use airwater_core::physics::boundary_force::{balance_ratio, mass_factor};
 use airwater_core::{Real, Settings, Simulation, Vector};
+use std::collections::HashSet;
 
-/// Smallest gap a wall is asked to hold [dx].
-pub const MIN_GAP: Real = 0.5;
-/// Largest gap a wall is asked to hold [dx].
-pub const MAX_GAP: Real = 2.0;
-/// Step of the balance-gap table [dx].
-const GAP_STEP: Real = 0.01;
+/// Fluid lattice points closer than this to a wall line are left out [dx] (a lattice aligned with the
+/// wall has its first layer at 0.5 dx in front of the line, the wall's first row 0.5 dx behind it).
+const SETBACK: Real = 0.35;
+/// Depth of the band of boundary particles behind a wall line [dx]: three lattice layers, as far as
+/// the kernel support (3.2 dx) reaches from the first fluid layer.
+pub const WALL_DEPTH: Real = 3.0;
 /// Fluid points farther than this from every wall are never set back [dx].
 const SETBACK_REACH: Real = 2.5;
 
@@ -39,48 +42,6 @@ pub struct Built {
     pub simulation: Simulation,
     /// Pressure probes: name and position [m].
     pub probes: Vec<(String, Vector)>,
-}
-
-/// `balance_ratio` tabulated over the gaps `MIN_GAP..=MAX_GAP`, inverted by linear interpolation.
-pub(crate) struct GapTable {
-    ratios: Vec<Real>,
-}
-
-impl GapTable {
-    pub(crate) fn new(h_over_dx: Real, beta: Real) -> Self {
-        let n = ((MAX_GAP - MIN_GAP) / GAP_STEP).round() as usize;
-        Self {
-            ratios: (0..=n)
-                .map(|k| balance_ratio(Self::gap_at(k), h_over_dx, beta))
-                .collect(),
-        }
-    }
-
-    fn gap_at(k: usize) -> Real {
-        MIN_GAP + k as Real * GAP_STEP
-    }
-
-    /// The gap [dx] that holds `ratio`, as `balance_gap(ratio, h/dx, β, MIN_GAP, MAX_GAP)` does.
-    pub(crate) fn gap(&self, ratio: Real) -> Real {
-        if ratio.is_nan() || ratio <= 0.0 || ratio.is_infinite() {
-            return MAX_GAP;
-        }
-        if self.ratios.first().is_some_and(|&r0| r0 >= ratio) {
-            return MIN_GAP;
-        }
-        match self.ratios.iter().position(|&r| r >= ratio) {
-            None => MAX_GAP,
-            Some(k) => {
-                let (r0, r1) = (self.ratios[k - 1], self.ratios[k]);
-                let t = if r1 > r0 && r0.is_finite() {
-                    ((ratio - r0) / (r1 - r0)).clamp(0.0, 1.0)
-                } else {
-                    1.0
-                };
-                Self::gap_at(k - 1) + t * GAP_STEP
-            }
-        }
-    }
 }
 
 /// A filled lattice point before the setback.
@@ -116,27 +77,6 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
     let domain_max = v(case.domain.max);
     let gravity = v(case.physics.gravity);
 
-    // Walls.
-    let mut wall = Vec::new();
-    let mut segments = Vec::new();
-    for w in &case.walls {
-        let line = w.polyline();
-        segments.extend(
-            line.windows(2)
-                .map(|s| (v(s[0]), v(s[1])))
-                .filter(|(a, b)| a != b),
-        );
-        merge_particles(
-            &mut wall,
-            wall_particles(&line, dx / beta),
-            1e-6 * dx / beta,
-        );
-    }
-    let mut boundary = BoundaryParticles::default();
-    for &(p, n) in &wall {
-        boundary.push_wall(p, n);
-    }
-
     // Lattice, column by column.
     let shapes: Vec<Shape> = case.regions.iter().map(Shape::of).collect();
     let region_fluid: Vec<u16> = case
@@ -150,6 +90,109 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
         })
         .collect();
     let bboxes: Vec<(Vector, Vector)> = shapes.iter().map(Shape::bbox).collect();
+    // Walls: with the wall pressure model a band of boundary particles on the fluid lattice behind
+    // each wall line, 3 dx deep — for a wall along the lattice, exactly the mirror image of the fluid,
+    // so a particle beside the wall sees a complete, symmetric support; otherwise (or where a segment
+    // has fluid on both sides or none) one row of particles on the line at spacing dx/β.
+    let step = dx / beta;
+    let mut wall: Vec<(Vector, Vector, bool)> = Vec::new();
+    let mut taken: HashSet<(i64, i64)> = HashSet::new();
+    let mut segments = Vec::new();
+    let wet = |p: Vector| shapes.iter().any(|s| s.contains(p));
+    for w in &case.walls {
+        let mut line: Vec<Vector> = Vec::new();
+        for p in w.polyline() {
+            if line.last() != Some(&v(p)) {
+                line.push(v(p));
+            }
+        }
+        let segs: Vec<(Vector, Vector)> = line.windows(2).map(|s| (s[0], s[1])).collect();
+        segments.extend(segs.iter().copied());
+        // The solid side of each segment relative to its normal perp(b − a): +1, −1, or 0 (none).
+        let mut solid: Vec<Real> = segs
+            .iter()
+            .map(|&(a, b)| {
+                let m = 0.5 * (a + b);
+                let n = perp((b - a).normalize_or_zero()) * (0.5 * dx);
+                match (wet(m + n), wet(m - n)) {
+                    (true, false) => -1.0,
+                    (false, true) => 1.0,
+                    _ => 0.0,
+                }
+            })
+            .collect();
+        let closed = line.len() >= 4 && line[0] == line[line.len() - 1];
+        if closed {
+            // A closed wall is solid on one side all round: the side its wetted segments say.
+            let area: Real = segs.iter().map(|&(a, b)| cross(a, b)).sum();
+            let inward = area.signum();
+            if let Some(&s0) = solid.iter().find(|&&s| s != 0.0) {
+                let solid_inside = s0 == inward;
+                let sign = if solid_inside { inward } else { -inward };
+                solid.iter_mut().for_each(|s| *s = sign);
+            }
+        }
+        if !case.physics.wall_pressure {
+            merge_particles(&mut wall, wall_particles(&w.polyline(), step), 1e-6 * step);
+            continue;
+        }
+        for (k, &(a, b)) in segs.iter().enumerate() {
+            if solid[k] == 0.0 {
+                merge_particles(
+                    &mut wall,
+                    wall_particles(&[[a.x, a.y], [b.x, b.y]], step),
+                    1e-6 * step,
+                );
+            }
+        }
+        // Visit the lattice cells of each segment's band by sampling its strip at half a dx.
+        let index = |p: Vector| {
+            let q = (p - domain_min) / dx - Vector::splat(0.5);
+            (q.x.round() as i64, q.y.round() as i64)
+        };
+        for (k, &(a, b)) in segs.iter().enumerate() {
+            if solid[k] == 0.0 {
+                continue;
+            }
+            let len = (b - a).length();
+            let d = (b - a) / len;
+            let n = perp(d);
+            let (ns, no) = (
+                (len / (0.5 * dx)).ceil() as i64,
+                (WALL_DEPTH / 0.5).ceil() as i64,
+            );
+            for is in -no..=ns + no {
+                for io in 0..=no {
+                    let probe =
+                        a + d * (is as Real * 0.5 * dx) + n * (solid[k] * io as Real * 0.5 * dx);
+                    let (i, j) = index(probe);
+                    if taken.contains(&(i, j)) {
+                        continue;
+                    }
+                    let p = domain_min + Vector::new(i as Real + 0.5, j as Real + 0.5) * dx;
+                    // The nearest wetted segment decides whether the point is solid.
+                    let nearest = segs
+                        .iter()
+                        .enumerate()
+                        .filter(|&(k, _)| solid[k] != 0.0)
+                        .map(|(k, &(a, b))| (distance_to_segment(p, a, b), k))
+                        .min_by(|x, y| x.0.total_cmp(&y.0));
+                    let Some((dist, m)) = nearest else { continue };
+                    let (a, b) = segs[m];
+                    let n = perp((b - a).normalize_or_zero());
+                    if dist < WALL_DEPTH * dx && solid[m] * (p - a).dot(n) > 0.0 {
+                        taken.insert((i, j));
+                        wall.push((p, n, dist < dx));
+                    }
+                }
+            }
+        }
+    }
+    let mut boundary = BoundaryParticles::default();
+    for &(p, n, watch) in &wall {
+        boundary.push_wall(p, n, watch);
+    }
+
     let (ulo, uhi) = bboxes
         .iter()
         .fold((domain_max, domain_min), |(lo, hi), &(a, b)| {
@@ -236,22 +279,23 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
 
     // Setback from the walls, and the particles.
     let max_rho0 = fluids.iter().map(|f| f.rho0).fold(0.0, Real::max);
-    let boundary_mass = max_rho0 * dx * dx / beta;
+    let boundary_volume = if case.physics.wall_pressure {
+        dx * dx
+    } else {
+        dx * step
+    };
+    let boundary_mass = max_rho0 * boundary_volume;
     let index = SegmentIndex::new(segments, SETBACK_REACH * dx);
-    let table = (!case.walls.is_empty()).then(|| GapTable::new(h_over_dx, beta));
     let mut particles = FluidParticles::default();
     for c in candidates {
         let fluid = &fluids[c.fluid as usize];
         let rho = fluid.density_at_gauge(c.gauge);
         let mass = rho * dx * dx;
-        if let (Some(table), Some(d)) = (&table, index.nearest(c.pos)) {
-            let p = p_bg + c.gauge;
-            let ratio = fluid.k_wall * mass_factor(mass, boundary_mass) / (p / rho);
-            // Keep the lattice layer nearest to the balance gap: a layer half a dx off is pushed
-            // gently into place, a whole dx off it is kicked (physics.md §6).
-            if d < (table.gap(ratio) - 0.5) * dx * (1.0 - 1e-9) {
-                continue;
-            }
+        if index
+            .nearest(c.pos)
+            .is_some_and(|d| d < SETBACK * dx * (1.0 - 1e-6))
+        {
+            continue;
         }
         let region = &case.regions[c.region];
         let mut vel = v(region.velocity);
@@ -277,8 +321,10 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
                 .map(|cf| (v(cf.center), cf.omega * cf.omega)),
         },
         beta,
-        boundary_volume: dx * dx / beta,
+        boundary_volume,
         boundary_mass,
+        wall_pressure: case.physics.wall_pressure,
+        core_h: 0.45 * dx,
     };
     let (settle_time, settle_damping) = crate::schema::default_settling(case);
     let settings = Settings {
@@ -303,27 +349,56 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-    use airwater_core::physics::boundary_force::balance_gap;
+    use crate::parse;
+    use airwater_core::Vector;
 
     #[test]
-    fn gap_table_inverts_balance_ratio() {
-        let table = GapTable::new(1.6, 2.0);
-        for gap in [0.63, 1.0, 1.27, 1.5, 1.77, 1.95] {
-            let ratio = balance_ratio(gap, 1.6, 2.0);
+    fn a_box_wall_is_the_mirror_band_of_the_fluid_lattice() {
+        let text = r#"
+version = 1
+name = "box"
+[domain]
+min = [0.0, 0.0]
+max = [0.2, 0.2]
+[resolution]
+dx = 0.02
+[run]
+end_time = 0.1
+output_interval = 0.1
+settle_time = 0.0
+[[fluid]]
+name = "water"
+eos = "tait"
+rho0 = 1000.0
+sound_speed = 20.0
+[[region]]
+fluid = "water"
+rectangle = { min = [0.0, 0.0], max = [0.2, 0.2] }
+[[wall]]
+box = { min = [0.0, 0.0], max = [0.2, 0.2] }
+"#;
+        let sim = parse(text, "test", &[])
+            .unwrap()
+            .build()
+            .unwrap()
+            .simulation;
+        // 10 × 10 fluid particles, all kept (the first layer 0.5 dx from the wall line).
+        assert_eq!(sim.len(), 100);
+        // Three lattice layers all round, on the lattice, outside the box: 16² − 10² points less the
+        // four outermost corner points, 3.5 dx from the wall (and beyond any fluid particle's support).
+        let b = &sim.boundary;
+        assert_eq!(b.len(), 16 * 16 - 10 * 10 - 4);
+        for &p in &b.pos {
+            let q = (p / 0.02) - Vector::splat(0.5);
+            assert!((q - q.round()).length() < 1e-9, "{p:?} off the lattice");
+            let outside = p.x < 0.0 || p.y < 0.0 || p.x > 0.2 || p.y > 0.2;
             assert!(
-                (table.gap(ratio) - gap).abs() < 2e-3,
-                "gap {gap}: {}",
-                table.gap(ratio)
+                outside && p.x > -0.06 && p.y > -0.06 && p.x < 0.26 && p.y < 0.26,
+                "{p:?}"
             );
-            let exact = balance_gap(ratio, 1.6, 2.0, MIN_GAP, MAX_GAP);
-            assert!((table.gap(ratio) - exact).abs() < 2e-3);
         }
-        assert_eq!(table.gap(0.0), MAX_GAP);
-        assert_eq!(table.gap(-1.0), MAX_GAP);
-        assert_eq!(table.gap(Real::NAN), MAX_GAP);
-        assert_eq!(table.gap(Real::INFINITY), MAX_GAP);
-        assert_eq!(table.gap(1e-6), MIN_GAP);
-        assert_eq!(table.gap(1e9), MAX_GAP);
+        // Crossings are watched on the first layer only, away from the corners' diagonal.
+        let watched = b.watch.iter().filter(|&&w| w).count();
+        assert_eq!(watched, 4 * 10 + 4);
     }
 }

@@ -17,7 +17,7 @@ mod schema;
 pub mod shapes;
 mod validate;
 
-pub use build::{Built, MAX_GAP, MIN_GAP};
+pub use build::Built;
 pub use builtins::{Builtin, builtin, builtins};
 pub use error::CaseError;
 pub use schema::{
@@ -63,6 +63,7 @@ enum Derived {
     Gamma(usize),
     ReferencePressure(usize),
     WallStrength(usize),
+    WallCoreStrength(usize),
 }
 
 impl Derived {
@@ -87,6 +88,9 @@ impl Derived {
             if f.wall_strength.is_none() {
                 out.push(Derived::WallStrength(i));
             }
+            if f.wall_core_strength.is_none() {
+                out.push(Derived::WallCoreStrength(i));
+            }
         }
         out
     }
@@ -100,6 +104,7 @@ impl Derived {
             Derived::Gamma(i) => p(&["fluid", &i.to_string(), "gamma"]),
             Derived::ReferencePressure(i) => p(&["fluid", &i.to_string(), "reference_pressure"]),
             Derived::WallStrength(i) => p(&["fluid", &i.to_string(), "wall_strength"]),
+            Derived::WallCoreStrength(i) => p(&["fluid", &i.to_string(), "wall_core_strength"]),
         }
     }
 
@@ -122,6 +127,11 @@ impl Derived {
             Derived::WallStrength(i) => {
                 if let Some(f) = case.fluids.get_mut(i) {
                     f.wall_strength = None;
+                }
+            }
+            Derived::WallCoreStrength(i) => {
+                if let Some(f) = case.fluids.get_mut(i) {
+                    f.wall_core_strength = None;
                 }
             }
         }

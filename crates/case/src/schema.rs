@@ -157,6 +157,13 @@ pub struct Physics {
     /// Optional central force `−Ω² (r − center)` per unit mass.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub central_force: Option<CentralForce>,
+    /// Boundary particles also enter the pressure term (ours; see airwater-core's boundary_force).
+    #[serde(default = "default_true")]
+    pub wall_pressure: bool,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 impl Default for Physics {
@@ -168,6 +175,7 @@ impl Default for Physics {
             viscosity_pairs: ViscosityPairs::All,
             interface_epsilon: 0.0,
             central_force: None,
+            wall_pressure: true,
         }
     }
 }
@@ -224,6 +232,9 @@ pub struct FluidSpec {
     /// Boundary-force strength K [m²/s²] (default: [`Case::default_wall_strength`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wall_strength: Option<Real>,
+    /// Strength of the boundary force's hard core K_core [m²/s²] (default c0²).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_core_strength: Option<Real>,
 }
 
 /// `fluid[i].eos`.
@@ -346,7 +357,7 @@ fn default_gravity() -> [Real; 2] {
     [0.0, -airwater_core::math::G]
 }
 fn default_viscosity_alpha() -> Real {
-    0.02
+    0.05
 }
 
 /// The settling phase a case gets when it does not set `run.settle_time` / `run.settle_damping`:
@@ -390,11 +401,11 @@ impl FluidSpec {
             eos: self.core_eos(),
             p_bg,
             k_wall: 0.0,
+            k_core: 0.0,
         };
-        f.k_wall = self.wall_strength.unwrap_or_else(|| {
-            let c0 = f.c0();
-            c0 * c0
-        });
+        let c0 = f.c0();
+        f.k_wall = self.wall_strength.unwrap_or(c0 * c0);
+        f.k_core = self.wall_core_strength.unwrap_or(c0 * c0);
         f
     }
 }
@@ -414,12 +425,15 @@ impl Case {
 
     /// The default boundary-force strength K of a fluid [m²/s²] (physics.md §6; ours, measured).
     ///
-    /// K is chosen so that the wall holds the fluid's first layer exactly on the lattice, at 1.5 dx,
-    /// at the fluid's reference pressure `P_ref = P_bg + ρ0 |g| H` (H the height of its regions):
-    /// `K = ratio(1.5 dx) · (P_ref/ρ0) / (2 m_k/(m_a + m_k))`, `ratio` from
-    /// [`airwater_core::physics::boundary_force::balance_ratio`]. physics.md suggests `K = c²`; with
-    /// h = 1.6 dx that holds air at 1.63 dx, off the lattice, so the first air layer sat at 2.5 dx,
-    /// was accelerated at 3.3e6 m/s² toward the wall, and the still tank blew up (244 m/s within 5 ms).
+    /// Zero with the wall pressure model (`physics.wall_pressure`, default), which balances the fluid
+    /// beside a wall at any pressure by itself. Without it: walls are set half a dx behind the line that
+    /// bounds the fluid, so the first lattice layer lies 1.0 dx from the boundary particles, and K is
+    /// chosen so that the wall holds that layer there at the fluid's reference pressure `P_ref = P_bg + ρ0 |g| H` (H the height of its regions):
+    /// `K = ratio(1.0 dx) · (P_ref/ρ0) / (2 m_k/(m_a + m_k))`, `ratio` from
+    /// [`airwater_core::physics::boundary_force::balance_ratio`] (with the wall pressure term when it
+    /// is on). physics.md suggests `K = c²`; with h = 1.6 dx that holds air at 1.63 dx, off the lattice,
+    /// so the first air layer sat at 2.5 dx, was accelerated at 3.3e6 m/s² toward the wall, and the
+    /// still tank blew up (244 m/s within 5 ms). The hard core (`wall_core_strength`) keeps fluid out.
     /// Where `P_ref` is zero (no gravity, no background) K falls back to `c0²`.
     pub fn default_wall_strength(&self, f: &FluidSpec) -> Real {
         use airwater_core::physics::boundary_force::{balance_ratio, mass_factor};
@@ -438,7 +452,17 @@ impl Case {
             .fold(0.0, Real::max);
         let g = self.physics.gravity[0].hypot(self.physics.gravity[1]);
         let p_ref = self.background_pressure() + f.rho0 * g * height;
-        let k = balance_ratio(1.5, self.resolution.h_over_dx, beta) * (p_ref / f.rho0) / mf;
+        let ratio = balance_ratio(
+            1.0,
+            self.resolution.h_over_dx,
+            beta,
+            self.physics.wall_pressure,
+        );
+        if self.physics.wall_pressure {
+            // The wall pressure model balances the fluid by itself (ratio ≈ 0).
+            return 0.0;
+        }
+        let k = ratio * (p_ref / f.rho0) / mf;
         if k.is_finite() && k > 0.0 {
             k
         } else {
@@ -457,9 +481,13 @@ impl Case {
                 f.reference_pressure = Some(P_ATM);
             }
             // A Tait fluid without a sound speed is reported by validation; leave K open then.
-            if f.wall_strength.is_none() && (f.eos == EosKind::Adiabatic || f.sound_speed.is_some())
-            {
-                f.wall_strength = Some(self.default_wall_strength(f));
+            if f.eos == EosKind::Adiabatic || f.sound_speed.is_some() {
+                if f.wall_strength.is_none() {
+                    f.wall_strength = Some(self.default_wall_strength(f));
+                }
+                if f.wall_core_strength.is_none() {
+                    f.wall_core_strength = Some(f.to_fluid(0.0).k_core);
+                }
             }
         }
         let (time, damping) = default_settling(self);

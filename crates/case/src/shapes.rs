@@ -154,6 +154,7 @@ impl Shape {
 }
 
 /// Length of a polyline [m].
+/// Total length of a polyline [m].
 pub fn polyline_length(points: &[[Real; 2]]) -> Real {
     points
         .windows(2)
@@ -161,10 +162,10 @@ pub fn polyline_length(points: &[[Real; 2]]) -> Real {
         .sum()
 }
 
-/// Boundary particles `(position, normal)` of one polyline at spacing about `spacing` [m] (see the
+/// Boundary particles `(position, normal, watch)` of one polyline at spacing about `spacing` [m] (see the
 /// module doc). Repeated consecutive points are dropped; a polyline whose last point equals its
 /// first is closed.
-pub fn wall_particles(points: &[[Real; 2]], spacing: Real) -> Vec<(Vector, Vector)> {
+pub fn wall_particles(points: &[[Real; 2]], spacing: Real) -> Vec<(Vector, Vector, bool)> {
     let mut pts: Vec<Vector> = Vec::with_capacity(points.len());
     for &p in points {
         let p = v(p);
@@ -187,40 +188,40 @@ pub fn wall_particles(points: &[[Real; 2]], spacing: Real) -> Vec<(Vector, Vecto
         let d = dir(s);
         let normal = perp(d);
         let n = ((b - a).length() / spacing).round().max(1.0) as usize;
-        let start_normal = if s == 0 && !closed {
-            Vector::ZERO
+        let start = if s == 0 && !closed {
+            (normal, false)
         } else {
             let prev = if s == 0 { dir(nseg - 1) } else { dir(s - 1) };
             if corner(prev, d) {
-                Vector::ZERO
+                ((perp(prev) + normal).normalize_or(normal), false)
             } else {
-                normal
+                (normal, true)
             }
         };
-        out.push((a, start_normal));
+        out.push((a, start.0, start.1));
         for k in 1..n {
-            out.push((a + (b - a) * (k as Real / n as Real), normal));
+            out.push((a + (b - a) * (k as Real / n as Real), normal, true));
         }
     }
     if !closed {
-        out.push((pts[nseg], Vector::ZERO));
+        out.push((pts[nseg], perp(dir(nseg - 1)), false));
     }
     out
 }
 
 /// Adds particles to `acc`, dropping any within `tol` of one already there; where two coincide with
-/// different normals the kept one becomes a corner (zero normal).
+/// different normals the kept one becomes a corner (normal the bisector, crossings not watched).
 pub(crate) fn merge_particles(
-    acc: &mut Vec<(Vector, Vector)>,
-    new: Vec<(Vector, Vector)>,
+    acc: &mut Vec<(Vector, Vector, bool)>,
+    new: Vec<(Vector, Vector, bool)>,
     tol: Real,
 ) {
     let key = |p: Vector| ((p.x / tol).floor() as i64, (p.y / tol).floor() as i64);
     let mut bins: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
-    for (i, &(p, _)) in acc.iter().enumerate() {
+    for (i, &(p, _, _)) in acc.iter().enumerate() {
         bins.entry(key(p)).or_default().push(i);
     }
-    for (p, n) in new {
+    for (p, n, watch) in new {
         let (kx, ky) = key(p);
         let mut found = None;
         'search: for dx in -1..=1 {
@@ -235,13 +236,19 @@ pub(crate) fn merge_particles(
         }
         match found {
             Some(i) => {
-                if acc[i].1 != n {
-                    acc[i].1 = Vector::ZERO;
+                let m = acc[i].1;
+                // Normals are sign-free: the same line from two walls is no corner.
+                let n = if n.dot(m) < 0.0 { -n } else { n };
+                if (n - m).length() > 1e-9 {
+                    acc[i].1 = (m + n).normalize_or(m);
+                    acc[i].2 = false;
+                } else {
+                    acc[i].2 &= watch;
                 }
             }
             None => {
                 bins.entry((kx, ky)).or_default().push(acc.len());
-                acc.push((p, n));
+                acc.push((p, n, watch));
             }
         }
     }
@@ -318,7 +325,7 @@ mod tests {
         let parts = wall_particles(&pts, dx / beta);
         // 100 + 50 + 100 + 50 intervals, closed: one particle per interval.
         assert_eq!(parts.len(), 300);
-        for (i, &(p, n)) in parts.iter().enumerate() {
+        for (i, &(p, n, watch)) in parts.iter().enumerate() {
             let on_edge = [p.x.abs(), (p.x - 1.0).abs(), p.y.abs(), (p.y - 0.5).abs()];
             assert!(on_edge.iter().any(|&e| e < 1e-12), "{p:?} off the outline");
             let next = parts[(i + 1) % parts.len()].0;
@@ -329,9 +336,11 @@ mod tests {
             let corner = [[0.0, 0.0], [1.0, 0.0], [1.0, 0.5], [0.0, 0.5]]
                 .iter()
                 .any(|&c| (p - v(c)).length() < 1e-12);
-            assert_eq!(n == Vector::ZERO, corner, "normal {n:?} at {p:?}");
-            if !corner {
-                assert!((n.length() - 1.0).abs() < 1e-12);
+            assert_eq!(watch, !corner, "watch at {p:?}");
+            assert!((n.length() - 1.0).abs() < 1e-12, "normal {n:?} at {p:?}");
+            if corner {
+                // The bisector of the two sides.
+                assert!((n.x.abs() - n.y.abs()).abs() < 1e-12, "corner normal {n:?}");
             }
         }
         for i in 0..parts.len() {
@@ -346,11 +355,11 @@ mod tests {
     }
 
     #[test]
-    fn open_polyline_has_zero_normals_at_its_ends_and_none_at_a_straight_vertex() {
+    fn open_polyline_is_unwatched_at_its_ends_and_not_at_a_straight_vertex() {
         let parts = wall_particles(&[[0.0, 0.0], [0.5, 0.0], [0.5, 0.0], [1.0, 0.0]], 0.1);
         assert_eq!(parts.len(), 11);
-        assert_eq!(parts[0].1, Vector::ZERO);
-        assert_eq!(parts[10].1, Vector::ZERO);
+        assert!(!parts[0].2 && !parts[10].2);
+        assert!(parts[5].2);
         assert_eq!(parts[5].1, Vector::Y);
         assert!((parts[10].0 - Vector::X).length() < 1e-12);
     }

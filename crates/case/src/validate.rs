@@ -227,6 +227,9 @@ impl Case {
             if let Some(g) = f.gamma {
                 c.positive(&key("gamma"), g)?;
             }
+            if let Some(k) = f.wall_core_strength {
+                c.non_negative(&key("wall_core_strength"), k)?;
+            }
             if let Some(k) = f.wall_strength {
                 c.non_negative(&key("wall_strength"), k)?;
             }

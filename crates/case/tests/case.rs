@@ -89,14 +89,19 @@ fn defaults_are_filled_in() {
     assert_eq!(case.fluids[0].gamma, Some(7.0));
     assert_eq!(case.fluids[1].gamma, Some(1.4));
     assert_eq!(case.fluids[1].reference_pressure, Some(101_325.0));
-    // The default K holds each fluid's first layer at 1.5 dx at its reference pressure
-    // P_bg + ρ0 g H (H = 0.6 m of water, 0.4 m of air).
-    for (f, height) in [(&case.fluids[0], 0.6), (&case.fluids[1], 0.4)] {
+    // With the wall pressure model (the default) no long-range repulsion; the hard core is c0².
+    assert!(case.physics.wall_pressure);
+    assert_eq!(case.fluids[0].wall_strength, Some(0.0));
+    assert_eq!(case.fluids[0].wall_core_strength, Some(900.0));
+    // Without it, the default K holds each fluid's first layer at 1.0 dx from the wall's row at its
+    // reference pressure P_bg + ρ0 g H (H = 0.6 m of water, 0.4 m of air).
+    let plain = load("still-tank", &sets(&["physics.wall_pressure=false"])).unwrap();
+    for (f, height) in [(&plain.fluids[0], 0.6), (&plain.fluids[1], 0.4)] {
         let k = f.wall_strength.unwrap();
         let p_ref = 101_325.0 + f.rho0 * G * height;
         let mf = mass_factor(f.rho0 * 0.0004, 1000.0 * 0.0004 / 2.0);
-        let gap = balance_gap(k * mf / (p_ref / f.rho0), 1.6, 2.0, 0.5, 2.0);
-        assert!((gap - 1.5).abs() < 1e-3, "{}: K = {k}, gap {gap}", f.name);
+        let gap = balance_gap(k * mf / (p_ref / f.rho0), 1.6, 2.0, false, 0.5, 2.0);
+        assert!((gap - 1.0).abs() < 1e-3, "{}: K = {k}, gap {gap}", f.name);
     }
     let water = load("still-tank-water", &[]).unwrap();
     assert_eq!(water.physics.background_pressure, Some(0.0));
@@ -473,8 +478,8 @@ fn build(case: &Case) -> airwater_case::Built {
 }
 
 #[test]
-fn box_wall_particles_lie_on_the_outline() {
-    let case = load("still-tank", &[]).unwrap();
+fn box_wall_particles_lie_on_the_outline_without_the_wall_pressure_model() {
+    let case = load("still-tank", &sets(&["physics.wall_pressure=false"])).unwrap();
     let sim = build(&case).simulation;
     let b = &sim.boundary;
     // 4 sides of 1 m at dx/β = 0.01 m.
@@ -494,7 +499,7 @@ fn box_wall_particles_lie_on_the_outline() {
             .fold(f64::INFINITY, f64::min);
         assert!((nearest - 0.01).abs() < 1e-12, "spacing {nearest} at {p:?}");
     }
-    let corners = b.normal.iter().filter(|n| **n == Vector::ZERO).count();
+    let corners = b.watch.iter().filter(|w| !**w).count();
     assert_eq!(corners, 4);
 }
 
@@ -502,12 +507,9 @@ fn box_wall_particles_lie_on_the_outline() {
 fn still_tank_is_hydrostatic_and_set_back_from_the_walls() {
     let case = load("still-tank", &[]).unwrap();
     let sim = build(&case).simulation;
-    let lattice = 50 * 50;
+    // The fluid fills the box up to the wall line: every lattice point is kept.
     let n = sim.len();
-    assert!(
-        n < lattice && n > lattice * 3 / 4,
-        "{n} particles of {lattice} lattice points"
-    );
+    assert_eq!(n, 50 * 50);
     let fp = &sim.particles;
     let water: Vec<usize> = (0..n)
         .filter(|&i| sim.fluids[fp.fluid[i] as usize].name == "water")
@@ -524,11 +526,6 @@ fn still_tank_is_hydrostatic_and_set_back_from_the_walls() {
         (p / expected - 1.0).abs() < 0.03,
         "gauge {p} Pa at y = {y}, expected {expected}"
     );
-    // Against the pressure at the bottom ρ g H: within the setback (a gap under 2 dx) of it.
-    assert!(
-        p > 1000.0 * G * (0.6 - 2.5 * 0.02) && p < 1000.0 * G * 0.6,
-        "{p}"
-    );
     // Every particle's gauge pressure is hydrostatic.
     for &i in &water {
         let e = 1000.0 * G * (0.6 - fp.pos[i].y) + 1.2 * G * 0.4;
@@ -538,7 +535,6 @@ fn still_tank_is_hydrostatic_and_set_back_from_the_walls() {
             sim.gauge_pressure(i)
         );
     }
-    // The nearest water particle to a wall sits on the lattice layer nearest its balance gap.
     let segs = [
         (0.0, 0.0, 1.0, 0.0),
         (1.0, 0.0, 1.0, 1.0),
@@ -552,25 +548,17 @@ fn still_tank_is_hydrostatic_and_set_back_from_the_walls() {
             })
             .fold(f64::INFINITY, f64::min)
     };
-    let &near = water
-        .iter()
-        .min_by(|&&a, &&b| dist(fp.pos[a]).total_cmp(&dist(fp.pos[b])))
-        .unwrap();
-    let (dx, h_over_dx, beta) = (0.02, 1.6, 2.0);
-    let f = &sim.fluids[0];
-    let ratio = f.k_wall * mass_factor(fp.mass[near], sim.params.boundary_mass)
-        / (fp.p[near] / fp.rho[near]);
-    let gap = balance_gap(ratio, h_over_dx, beta, 0.5, 2.0);
-    let d = dist(fp.pos[near]) / dx;
-    assert!(gap > 1.0 && gap < 2.0, "gap {gap}");
-    assert!(
-        d >= (gap - 0.5) * (1.0 - 1e-6) && d < gap + 0.5,
-        "nearest water at {d} dx, balance gap {gap} dx"
-    );
-    // The air too, and no fluid particle closer than half a spacing.
+    // The first layer lies half a dx from the wall line, the wall's band behind it.
+    let dx = 0.02;
     for i in 0..n {
-        assert!(dist(fp.pos[i]) >= 0.5 * dx);
+        assert!((dist(fp.pos[i]) - 0.5 * dx) > -1e-9, "{:?}", fp.pos[i]);
     }
+    assert!(
+        sim.boundary
+            .pos
+            .iter()
+            .all(|&p| p.x < 0.0 || p.y < 0.0 || p.x > 1.0 || p.y > 1.0)
+    );
 }
 
 #[test]

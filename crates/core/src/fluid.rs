@@ -44,6 +44,9 @@ pub struct Fluid {
     pub p_bg: Real,
     /// Boundary-force strength K [m²/s²] of this fluid's particles (physics.md §6).
     pub k_wall: Real,
+    /// Strength of the short-range hard core of the boundary force [m²/s²] (see
+    /// [`crate::physics::boundary_force`]).
+    pub k_core: Real,
 }
 
 impl Fluid {
@@ -139,6 +142,7 @@ mod tests {
             },
             p_bg: P_ATM,
             k_wall: 3600.0,
+            k_core: 3600.0,
         }
     }
 
@@ -152,6 +156,7 @@ mod tests {
             },
             p_bg: P_ATM,
             k_wall: 0.0,
+            k_core: 0.0,
         }
     }
 

@@ -7,9 +7,12 @@
 
 use crate::math::{Real, Vector};
 
-/// A uniform grid of cells over the domain.
+/// A uniform grid of cells over the domain, one cell wider on every side so that boundary particles
+/// set just outside the domain are binned too.
 #[derive(Clone, Debug)]
 pub struct CellGrid {
+    /// The domain fluid particles must stay in [m].
+    domain: (Vector, Vector),
     /// Lower corner of the domain [m].
     pub min: Vector,
     /// Cell side [m].
@@ -42,7 +45,11 @@ pub struct OutOfGrid {
 
 impl CellGrid {
     /// A grid covering `[min, max]` with cells of side at least `support` [m].
-    pub fn new(min: Vector, max: Vector, support: Real) -> Self {
+    pub fn new(domain_min: Vector, domain_max: Vector, support: Real) -> Self {
+        let (min, max) = (
+            domain_min - Vector::splat(support),
+            domain_max + Vector::splat(support),
+        );
         let size = max - min;
         let cell = support;
         // One guard cell on each side, so the 3×3 stencil never leaves the grid; `floor + 1` interior
@@ -50,6 +57,7 @@ impl CellGrid {
         let nx = (size.x / cell).floor() as usize + 3;
         let ny = (size.y / cell).floor() as usize + 3;
         Self {
+            domain: (domain_min, domain_max),
             min: min - Vector::splat(cell),
             cell,
             inv_cell: 1.0 / cell,
@@ -80,7 +88,14 @@ impl CellGrid {
     fn counting_sort(&mut self, pos: &[Vector], which: Which) -> Result<(), OutOfGrid> {
         let ncell = self.nx * self.ny;
         self.cell_of.resize(pos.len(), 0);
+        let (lo, hi) = self.domain;
+        let fluid = matches!(which, Which::Fluid);
         for (i, &p) in pos.iter().enumerate() {
+            // Fluid must stay in the domain proper (NaN fails the comparisons).
+            let inside = p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y;
+            if fluid && !inside {
+                return Err(OutOfGrid { index: i, pos: p });
+            }
             let (cx, cy) = self.coords(p).ok_or(OutOfGrid { index: i, pos: p })?;
             self.cell_of[i] = (cy * self.nx + cx) as u32;
         }

@@ -66,8 +66,11 @@ pub struct BoundaryParticles {
     pub pos: Vec<Vector>,
     /// Velocity [m/s] (zero on walls).
     pub vel: Vec<Vector>,
-    /// Unit normal of the boundary line at the particle, or zero at a corner (used to detect crossings).
+    /// Unit normal of the boundary line at the particle (the bisector at a corner); its sign is free.
     pub normal: Vec<Vector>,
+    /// Whether crossings of the line through this particle are counted (not at corners, line ends or
+    /// the second row of a wall).
+    pub watch: Vec<bool>,
     /// [`WALL`] or the index of the owning body.
     pub owner: Vec<u32>,
     /// Position in the owner's body frame, relative to its centre of mass [m] (walls: the position).
@@ -86,10 +89,11 @@ impl BoundaryParticles {
     }
 
     /// Adds a wall particle.
-    pub fn push_wall(&mut self, pos: Vector, normal: Vector) {
+    pub fn push_wall(&mut self, pos: Vector, normal: Vector, watch: bool) {
         self.pos.push(pos);
         self.vel.push(Vector::ZERO);
         self.normal.push(normal);
+        self.watch.push(watch);
         self.owner.push(WALL);
         self.offset.push(pos);
     }

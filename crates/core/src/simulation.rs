@@ -156,6 +156,7 @@ impl Simulation {
                 eos: f.eos_constants(),
                 p_bg: f.p_bg,
                 k_over_beta: f.k_wall / params.beta,
+                k_core_over_beta: f.k_core / params.beta,
             })
             .collect();
         let n = particles.len();
@@ -181,14 +182,19 @@ impl Simulation {
             scratch_u32: Vec::with_capacity(n),
         };
         let (lo, hi) = (sim.settings.domain_min, sim.settings.domain_max);
-        let inside = |p: Vector| p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y;
-        if let Some(i) = sim.particles.pos.iter().position(|&p| !inside(p)) {
+        let inside = |p: Vector, m: Real| {
+            p.x >= lo.x - m && p.y >= lo.y - m && p.x <= hi.x + m && p.y <= hi.y + m
+        };
+        if let Some(i) = sim.particles.pos.iter().position(|&p| !inside(p, 0.0)) {
             return Err(SetupError::Outside(format!(
                 "fluid particle {i} at {:?}",
                 sim.particles.pos[i]
             )));
         }
-        if let Some(k) = sim.boundary.pos.iter().position(|&p| !inside(p)) {
+        // Boundary particles may sit up to a kernel support outside the domain: a wall on the domain's
+        // edge has its band of particles behind it.
+        let margin = sim.kernel.support();
+        if let Some(k) = sim.boundary.pos.iter().position(|&p| !inside(p, margin)) {
             return Err(SetupError::Outside(format!(
                 "boundary particle {k} at {:?}",
                 sim.boundary.pos[k]
@@ -335,7 +341,8 @@ impl Simulation {
         if was_settling {
             let damp = (-self.settings.settle_damping * dt).exp();
             self.particles.vel.iter_mut().for_each(|v| *v *= damp);
-            if self.time >= 0.0 {
+            // Within round-off of t = 0 the settling is over (a step of 1e-14 s would trip the floor).
+            if self.time >= -1e-6 * dt {
                 self.time = 0.0;
                 self.particles
                     .vel

@@ -20,6 +20,7 @@ fn cloud(viscosity_pairs: ViscosityPairs) -> Simulation {
             },
             p_bg: 0.0,
             k_wall: 400.0,
+            k_core: 400.0,
         },
         Fluid {
             name: "air".into(),
@@ -30,6 +31,7 @@ fn cloud(viscosity_pairs: ViscosityPairs) -> Simulation {
             },
             p_bg: 0.0,
             k_wall: 0.0,
+            k_core: 0.0,
         },
     ];
     let mut p = FluidParticles::default();
@@ -66,6 +68,8 @@ fn cloud(viscosity_pairs: ViscosityPairs) -> Simulation {
         beta: 2.0,
         boundary_volume: dx * dx / 2.0,
         boundary_mass: 1000.0 * dx * dx / 2.0,
+        wall_pressure: true,
+        core_h: 0.5 * dx,
     };
     let settings = Settings {
         dx,

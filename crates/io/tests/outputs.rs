@@ -34,6 +34,7 @@ fn tiny_sim() -> Simulation {
         },
         p_bg: P_ATM,
         k_wall: 400.0,
+        k_core: 400.0,
     };
     let air = Fluid {
         name: "air".into(),
@@ -44,6 +45,7 @@ fn tiny_sim() -> Simulation {
         },
         p_bg: P_ATM,
         k_wall: 0.0,
+        k_core: 0.0,
     };
     let mut fp = FluidParticles::default();
     for j in 0..5 {
@@ -61,12 +63,13 @@ fn tiny_sim() -> Simulation {
     fp.push(Vector::new(0.45, 0.85), Vector::ZERO, 1.2, 1.2 * dx * dx, 1);
     fp.push(Vector::new(0.55, 0.85), Vector::ZERO, 1.2, 1.2 * dx * dx, 1);
     let mut bp = BoundaryParticles::default();
-    bp.push_wall(Vector::new(0.05, 0.05), Vector::Y);
-    bp.push_wall(Vector::new(0.95, 0.05), Vector::Y);
+    bp.push_wall(Vector::new(0.05, 0.05), Vector::Y, true);
+    bp.push_wall(Vector::new(0.95, 0.05), Vector::Y, true);
     // A body particle (owner 0), as the body code will add them.
     bp.pos.push(Vector::new(0.9, 0.9));
     bp.vel.push(Vector::new(0.5, -0.25));
     bp.normal.push(Vector::ZERO);
+    bp.watch.push(false);
     bp.owner.push(0);
     bp.offset.push(Vector::ZERO);
     let beta = 2.0;
@@ -81,6 +84,8 @@ fn tiny_sim() -> Simulation {
         beta,
         boundary_volume: dx * dx / beta,
         boundary_mass: 1000.0 * dx * dx / beta,
+        wall_pressure: true,
+        core_h: 0.5 * dx,
     };
     let settings = Settings {
         dx,

@@ -8,11 +8,20 @@
 //! The reaction `−m_a f_ak` acts on k: equal, opposite and along the line of centres, so linear and
 //! angular momentum are conserved and a body receives the exact reaction.
 //!
-//! **A wall holds a given pressure at one gap only.** Beside a wall a particle's kernel support is cut,
-//! so the pressure term pushes it toward the wall with `(2P/ρ) |Σ_b V_b ∇W_ab|`; the wall force balances
-//! that at the gap `d` where `K · 2m_k/(m_a+m_k) / (P/ρ) = 2β |Σ_b V_b ∇W_ab| / Σ_k Φ(q_k) r_k⊥/r_k²`.
-//! [`balance_ratio`] evaluates the right-hand side on a half lattice and [`balance_gap`] inverts it, so
-//! the case builder sets fluid back from every boundary line by the gap its pressure needs (ours).
+//! **Wall pressure** (ours, `physics.wall_pressure`, default on): boundary particles also enter the
+//! pressure term as fluid particles of volume `V_k = dx²/β` carrying the pressure and density of the
+//! fluid particle they act on, `−Σ_k V_k (2 max(P_a, 0)/ρ_a) ∇_a W_ak` — the mirror of their role in the
+//! continuity equation — and walls get two rows of them, 1.0 and 2.0 dx behind the first fluid layer,
+//! so a fluid particle beside a wall sees a nearly complete kernel support. Measured on a half lattice
+//! under a uniform pressure P (h = 1.6 dx, β = 2): the push toward the wall left on the first two
+//! layers is −0.0012 and +0.0003 P/(ρ dx), for any P. With the repulsive force alone it is balanced on
+//! one layer at one pressure only, and the next layer keeps 0.18 P/(ρ dx); with a background pressure
+//! P_bg = P_atm that residual compressed the air beside the walls of the still tank to 1.6 ρ0.
+//!
+//! With the term on, the long-range repulsion is not needed (K = 0 by default). A **hard core** keeps
+//! fluid out of walls and bodies: the same profile with its own length `h_c = dx/2` (range 1.0 dx, so
+//! it is zero at the resting gap) and a stiff `K_core` (c0² by default):
+//! `f_core = (K_core/β)(r_ak/r²)Φ(r/h_c)·2m_k/(m_a+m_k)`.
 
 use crate::kernel::WendlandC2;
 use crate::math::{Real, Vector};
@@ -42,8 +51,10 @@ pub fn mass_factor(m_a: Real, m_k: Real) -> Real {
 }
 
 /// `K_eq · 2m_k/(m_a+m_k) / (P/ρ)` that holds the first fluid layer at `gap = d/dx` from a straight
-/// wall in a uniform pressure, for kernel `h/dx` and `β` boundary particles per fluid spacing.
-pub fn balance_ratio(gap: Real, h_over_dx: Real, beta: Real) -> Real {
+/// wall in a uniform pressure, for kernel `h/dx`, `β` boundary particles per fluid spacing, and with
+/// (two rows, wall pressure term) or without (one row, repulsion only) the wall pressure model.
+/// Negative where the pressure alone pushes the layer off the wall.
+pub fn balance_ratio(gap: Real, h_over_dx: Real, beta: Real, wall_pressure: bool) -> Real {
     let dx = 1.0;
     let k = WendlandC2::new(h_over_dx * dx);
     let reach = (2.0 * h_over_dx).ceil() as i32 + 1;
@@ -70,6 +81,10 @@ pub fn balance_ratio(gap: Real, h_over_dx: Real, beta: Real) -> Real {
         for n in -nb..=nb {
             let r_ak = a - Vector::new(n as Real * dx / beta, 0.0);
             wall_y += shape(r_ak, r_ak.length_squared(), 1.0 / k.h).y / beta;
+            if wall_pressure {
+                let second = r_ak + Vector::new(0.0, dx);
+                grad_y += dx * dx / beta * (k.grad_w(r_ak).y + k.grad_w(second).y);
+            }
         }
         ratio += 2.0 * grad_y / wall_y;
     }
@@ -78,21 +93,28 @@ pub fn balance_ratio(gap: Real, h_over_dx: Real, beta: Real) -> Real {
 
 /// The gap `d/dx` at which a wall of strength `ratio = K · 2m_k/(m_a+m_k) / (P/ρ)` holds the fluid,
 /// limited to `[min_gap, max_gap]` (a non-positive pressure gives `max_gap`).
-pub fn balance_gap(ratio: Real, h_over_dx: Real, beta: Real, min_gap: Real, max_gap: Real) -> Real {
+pub fn balance_gap(
+    ratio: Real,
+    h_over_dx: Real,
+    beta: Real,
+    wall_pressure: bool,
+    min_gap: Real,
+    max_gap: Real,
+) -> Real {
     if ratio.is_nan() || ratio <= 0.0 || ratio.is_infinite() {
         return max_gap;
     }
     // balance_ratio increases with the gap: bisect.
     let (mut lo, mut hi) = (min_gap, max_gap);
-    if balance_ratio(lo, h_over_dx, beta) >= ratio {
+    if balance_ratio(lo, h_over_dx, beta, wall_pressure) >= ratio {
         return min_gap;
     }
-    if balance_ratio(hi, h_over_dx, beta) <= ratio {
+    if balance_ratio(hi, h_over_dx, beta, wall_pressure) <= ratio {
         return max_gap;
     }
     for _ in 0..40 {
         let mid = 0.5 * (lo + hi);
-        if balance_ratio(mid, h_over_dx, beta) < ratio {
+        if balance_ratio(mid, h_over_dx, beta, wall_pressure) < ratio {
             lo = mid;
         } else {
             hi = mid;
@@ -116,13 +138,25 @@ mod tests {
     fn balance_matches_the_prototype_table() {
         // physics.md §12 (h = 1.5 dx, β = 2): 0.28 (0.5), 0.71 (1.0), 2.66 (1.5), 19.8 (2.0).
         for (gap, expected) in [(0.5, 0.28), (1.0, 0.71), (1.5, 2.66), (2.0, 19.8)] {
-            let r = balance_ratio(gap, 1.5, 2.0);
+            let r = balance_ratio(gap, 1.5, 2.0, false);
             assert!(
                 (r / expected - 1.0).abs() < 0.08,
                 "gap {gap}: {r} vs {expected}"
             );
         }
-        let d = balance_gap(balance_ratio(1.3, 1.5, 2.0), 1.5, 2.0, 0.5, 2.5);
+        let d = balance_gap(
+            balance_ratio(1.3, 1.5, 2.0, false),
+            1.5,
+            2.0,
+            false,
+            0.5,
+            2.5,
+        );
         assert!((d - 1.3).abs() < 1e-6);
+        // With the wall pressure model (two rows) the pressure alone nearly balances the first layer at
+        // 1.0 dx: the repulsion left to supply is under 1 % of what the repulsion alone needs (0.71).
+        let r = balance_ratio(1.0, 1.6, 2.0, true);
+        let alone = balance_ratio(1.0, 1.6, 2.0, false);
+        assert!(r.abs() < 0.01 * alone, "{r} vs {alone}");
     }
 }

@@ -6,6 +6,10 @@
 //! so a moving wall or body feeds its velocity into the divergence. Weighting by the neighbour's volume
 //! rather than its mass lets a water neighbour of an air particle count as the space it fills, which
 //! keeps the 1000:1 density jump sharp (summation density would smear it).
+//!
+//! With the wall pressure model (see [`super::boundary_force`]) a boundary particle counts twice: it
+//! stands for the mirror image of the fluid particle, moving at `2 v_k − v_a`, so `v_a − v_mirror =
+//! 2 (v_a − v_k)`; this makes the continuity and the wall pressure term an energy-conserving pair.
 
 use crate::math::{Real, Vector};
 

@@ -44,6 +44,10 @@ pub struct PhysicsParams {
     pub boundary_volume: Real,
     /// Mass of a boundary particle, `ρ_max dx²/β` [kg/m].
     pub boundary_mass: Real,
+    /// Boundary particles also enter the pressure term (see [`boundary_force`]).
+    pub wall_pressure: bool,
+    /// Smoothing length of the boundary force's hard core [m] (its range is twice this); 0 for none.
+    pub core_h: Real,
 }
 
 /// Per-fluid constants the passes need.
@@ -55,6 +59,8 @@ pub struct FluidConstants {
     pub p_bg: Real,
     /// K/β [m²/s²].
     pub k_over_beta: Real,
+    /// K_core/β [m²/s²].
+    pub k_core_over_beta: Real,
 }
 
 /// Everything a pass reads.
@@ -86,7 +92,11 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
         ..
     } = *input;
     let support2 = kernel.support() * kernel.support();
+    // With the wall pressure model a boundary particle stands for the mirror image of the fluid
+    // particle, moving at `2 v_k − v_a`: `v_a − v_mirror = 2 (v_a − v_k)`, the exact conjugate of the
+    // wall pressure term (2 P_a) for a static wall.
     let vol_k = params.boundary_volume;
+    let mirror_factor = if params.wall_pressure { 2.0 } else { 1.0 };
     let half = 0.5 * spacing;
     drho.par_iter_mut()
         .enumerate()
@@ -117,9 +127,10 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
                     let r2 = r_ak.length_squared();
                     if r2 < support2 {
                         let grad = r_ak * kernel.dw_dr_over_r(r2.sqrt());
-                        div += continuity::divergence_term(vol_k, v_a - bp.vel[k], grad);
+                        let v_ak = v_a - bp.vel[k];
+                        div += continuity::divergence_term(mirror_factor * vol_k, v_ak, grad);
                         let n = bp.normal[k];
-                        if n != Vector::ZERO {
+                        if bp.watch[k] {
                             // Crossed the line through k within half a spacing of k.
                             let old = (x_old - (bp.pos[k] - dt * bp.vel[k])).dot(n);
                             let new = r_ak.dot(n);
@@ -185,6 +196,16 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
     let eps = params.epsilon;
     let m_k = params.boundary_mass;
     let body_force = params.body_force;
+    let wall_pressure_factor = if params.wall_pressure {
+        2.0 * params.boundary_volume
+    } else {
+        0.0
+    };
+    let (core2, inv_core_h) = if params.core_h > 0.0 {
+        (4.0 * params.core_h * params.core_h, 1.0 / params.core_h)
+    } else {
+        (0.0, 0.0)
+    };
     acc.par_iter_mut().enumerate().for_each(|(a, acc_a)| {
         let x_a = fp.pos[a];
         let v_a = fp.vel[a];
@@ -225,17 +246,37 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
                 sum -= (fp.mass[b] * bracket * kernel.dw_dr_over_r(r2.sqrt())) * r_ab;
             }
         }
-        let wall = consts_a.k_over_beta * boundary_force::mass_factor(fp.mass[a], m_k);
+        let mass_factor = boundary_force::mass_factor(fp.mass[a], m_k);
         let mut wall_sum = Vector::ZERO;
+        let mut core_sum = Vector::ZERO;
+        let mut grad_sum = Vector::ZERO;
+        let mut hydro_sum = Vector::ZERO;
+        let g_a = body_force.at(x_a);
         for range in grid.boundary_ranges(x_a) {
             for &k in &grid.boundary_order[range] {
                 let r_ak = x_a - bp.pos[k as usize];
                 let r2 = r_ak.length_squared();
                 if r2 < support2 {
                     wall_sum += boundary_force::shape(r_ak, r2, inv_h);
+                    let grad = r_ak * kernel.dw_dr_over_r(r2.sqrt());
+                    grad_sum += grad;
+                    // Hydrostatic part of the mirror pressure, P_k − P_a = ρ_a g·(r_k − r_a).
+                    hydro_sum -= g_a.dot(r_ak) * grad;
+                    if r2 < core2 {
+                        core_sum += boundary_force::shape(r_ak, r2, inv_core_h);
+                    }
                 }
             }
         }
-        *acc_a = sum + wall * wall_sum + body_force.at(x_a);
+        // The wall pressure term: the boundary particle as a fluid particle with P_k = P_a, ρ_k = ρ_a.
+        // A wall pushes but never pulls: fluid in tension beside it (a free surface meeting a wall,
+        // P_bg = 0) would otherwise be drawn into it.
+        let wall_pressure = wall_pressure_factor * p_a.max(0.0) / rho_a;
+        *acc_a = sum
+            + mass_factor
+                * (consts_a.k_over_beta * wall_sum + consts_a.k_core_over_beta * core_sum)
+            - wall_pressure * grad_sum
+            - (0.5 * wall_pressure_factor) * hydro_sum
+            + g_a;
     });
 }

@@ -1,0 +1,108 @@
+//! The integrator on an acoustic standing wave (issue 2, item 2; physics.md §8): a closed square box
+//! of water, no gravity, atmospheric background, settled first, then given the fundamental mode
+//! `v_x = U sin(π x/L)`. Over 50 periods its amplitude must not grow and its period must be within
+//! 2 % of `λ/c = 2L/c`, with `c` the settled water's own sound speed and `L` the box (the fluid fills
+//! it up to the wall line).
+
+use airwater_core::{Real, Simulation};
+use std::f64::consts::PI;
+
+const L: Real = 0.4;
+
+fn settled_box() -> Simulation {
+    let toml = format!(
+        r#"
+version = 1
+name = "acoustic-box"
+description = "standing acoustic wave in a closed box"
+[domain]
+min = [0.0, 0.0]
+max = [{L}, {L}]
+[resolution]
+dx = 0.01
+[run]
+end_time = 1.0
+output_interval = 0.1
+settle_time = 0.1
+settle_damping = 100.0
+[physics]
+gravity = [0.0, 0.0]
+background_pressure = 101325.0
+[[fluid]]
+name = "water"
+eos = "tait"
+rho0 = 1000.0
+sound_speed = 20.0
+[[region]]
+fluid = "water"
+rectangle = {{ min = [0.0, 0.0], max = [{L}, {L}] }}
+[[wall]]
+box = {{ min = [0.0, 0.0], max = [{L}, {L}] }}
+"#
+    );
+    let case = airwater_case::parse(&toml, "acoustic test", &[]).unwrap();
+    let mut sim = case.build().unwrap().simulation;
+    while sim.settling() {
+        sim.step().unwrap();
+    }
+    sim
+}
+
+/// Projection of the velocity field on the mode: `Σ m v_x sin(π x/L) / Σ m`.
+fn amplitude(sim: &Simulation) -> Real {
+    let fp = &sim.particles;
+    let (mut num, mut den) = (0.0, 0.0);
+    for i in 0..fp.len() {
+        num += fp.mass[i] * fp.vel[i].x * (PI * fp.pos[i].x / L).sin();
+        den += fp.mass[i];
+    }
+    num / den
+}
+
+#[test]
+fn standing_wave_neither_grows_nor_drifts_in_period() {
+    let mut sim = settled_box();
+    let c = sim.sound_speeds();
+    let c_mean = c.iter().sum::<Real>() / c.len() as Real;
+    let u = 0.002 * c_mean;
+    for (x, v) in sim.particles.pos.iter().zip(sim.particles.vel.iter_mut()) {
+        v.x = u * (PI * x.x / L).sin();
+        v.y = 0.0;
+    }
+    let period = 2.0 * L / c_mean;
+    let periods = 50.0;
+    let (mut crossings, mut peaks) = (Vec::new(), Vec::new());
+    let (mut last, mut peak) = (amplitude(&sim), 0.0 as Real);
+    let t0 = sim.time;
+    while sim.time < t0 + periods * period {
+        sim.step().unwrap();
+        let a = amplitude(&sim);
+        peak = peak.max(a.abs());
+        if (a > 0.0) != (last > 0.0) {
+            crossings.push(sim.time - sim.dt * a / (a - last));
+            peaks.push(peak);
+            peak = 0.0;
+        }
+        last = a;
+    }
+    let n = crossings.len();
+    assert!(n > 80, "only {n} zero crossings in {periods} periods");
+    let measured = 2.0 * (crossings[n - 1] - crossings[0]) / (n - 1) as Real;
+    let err = measured / period - 1.0;
+    eprintln!(
+        "sound speed {c_mean:.4} m/s; period {measured:.6} s vs 2L/c = {period:.6} s ({:+.2} %)",
+        100.0 * err
+    );
+    let first: Real = peaks[1..11].iter().cloned().fold(0.0, Real::max);
+    let final_: Real = peaks[n - 10..].iter().cloned().fold(0.0, Real::max);
+    eprintln!(
+        "amplitude: first 5 periods {first:.4e}, last 5 {final_:.4e} (ratio {:.4})",
+        final_ / first
+    );
+    assert!(err.abs() < 0.02, "period {measured} vs {period}");
+    assert!(
+        final_ <= first * 1.01,
+        "amplitude grew from {first} to {final_}"
+    );
+    assert_eq!(sim.crossings, 0);
+}

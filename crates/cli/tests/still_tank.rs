@@ -3,10 +3,9 @@
 //! 3 % of `ρ g d`, maximum speed below 2 % of `√(gH)`, no boundary crossings, and with air a sharp
 //! interface.
 //!
-//! KNOWN FAILURE, kept as the target (run with `--ignored`): with the boundary force particles and
-//! the background pressure the near-wall layers do not reach a quiet equilibrium (see the README's
-//! "Status" section and the issue notes for the measured figures), so these tests are ignored in CI
-//! until the wall treatment is fixed. They are not weakened.
+//! The tank with air is a KNOWN FAILURE, kept as the target (run with `--ignored`): single air
+//! particles beside the interface are kicked now and then, and the water column keeps a start-up
+//! oscillation (see the README's "Status" section for the figures). It is ignored in CI, not weakened.
 
 use airwater_core::Diagnostics;
 
@@ -91,7 +90,6 @@ fn check(name: &str, o: &Outcome) {
 }
 
 #[test]
-#[ignore = "known failure: near-wall pressure error, see the module doc"]
 fn still_tank_water_is_hydrostatic_and_at_rest() {
     let o = run("still-tank-water", 0.025);
     check("still-tank-water", &o);

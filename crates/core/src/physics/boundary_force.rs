@@ -8,15 +8,16 @@
 //! The reaction `−m_a f_ak` acts on k: equal, opposite and along the line of centres, so linear and
 //! angular momentum are conserved and a body receives the exact reaction.
 //!
-//! **Wall pressure** (ours, `physics.wall_pressure`, default on): boundary particles also enter the
-//! pressure term as fluid particles of volume `V_k = dx²/β` carrying the pressure and density of the
-//! fluid particle they act on, `−Σ_k V_k (2 max(P_a, 0)/ρ_a) ∇_a W_ak` — the mirror of their role in the
-//! continuity equation — and walls get two rows of them, 1.0 and 2.0 dx behind the first fluid layer,
-//! so a fluid particle beside a wall sees a nearly complete kernel support. Measured on a half lattice
-//! under a uniform pressure P (h = 1.6 dx, β = 2): the push toward the wall left on the first two
-//! layers is −0.0012 and +0.0003 P/(ρ dx), for any P. With the repulsive force alone it is balanced on
-//! one layer at one pressure only, and the next layer keeps 0.18 P/(ρ dx); with a background pressure
-//! P_bg = P_atm that residual compressed the air beside the walls of the still tank to 1.6 ρ0.
+//! **Wall pressure** (ours, `physics.wall_pressure`, default on): a wall is a band of boundary
+//! particles on the fluid lattice, three layers deep behind the wall line — for a wall along the
+//! lattice, the mirror image of the fluid. They enter the pressure term as fluid particles of volume
+//! `V_k = dx²` carrying the pressure and density of the fluid particle they act on plus the hydrostatic
+//! part of the mirror, `−Σ_k V_k [2 max(P_a, 0) + ρ_a g·(r_k − r_a)]/ρ_a ∇_a W_ak`, and the continuity
+//! equation with the mirror's relative velocity (see [`super::continuity`]). A particle beside a
+//! straight wall then sees a complete, symmetric support and the pressure term balances it at any
+//! pressure. With the repulsive force alone the balance holds for one layer at one pressure only: on a
+//! half lattice (h = 1.6 dx, β = 2) the next layer keeps 0.18 P/(ρ dx) of push toward the wall, which
+//! under a background P_bg = P_atm compressed the air beside the walls of the still tank to 1.6 ρ0.
 //!
 //! With the term on, the long-range repulsion is not needed (K = 0 by default). A **hard core** keeps
 //! fluid out of walls and bodies: the same profile with its own length `h_c = dx/2` (range 1.0 dx, so
@@ -51,9 +52,10 @@ pub fn mass_factor(m_a: Real, m_k: Real) -> Real {
 }
 
 /// `K_eq · 2m_k/(m_a+m_k) / (P/ρ)` that holds the first fluid layer at `gap = d/dx` from a straight
-/// wall in a uniform pressure, for kernel `h/dx`, `β` boundary particles per fluid spacing, and with
-/// (two rows, wall pressure term) or without (one row, repulsion only) the wall pressure model.
-/// Negative where the pressure alone pushes the layer off the wall.
+/// wall row in a uniform pressure, for kernel `h/dx` and `β` boundary particles per fluid spacing;
+/// with the wall pressure model the band's three lattice rows lie at y = 0, −dx, −2dx (the fluid's
+/// exact mirror when `gap = 1`), without it the wall is the one repulsive row. Negative where the
+/// pressure alone pushes the layer off the wall.
 pub fn balance_ratio(gap: Real, h_over_dx: Real, beta: Real, wall_pressure: bool) -> Real {
     let dx = 1.0;
     let k = WendlandC2::new(h_over_dx * dx);
@@ -81,9 +83,14 @@ pub fn balance_ratio(gap: Real, h_over_dx: Real, beta: Real, wall_pressure: bool
         for n in -nb..=nb {
             let r_ak = a - Vector::new(n as Real * dx / beta, 0.0);
             wall_y += shape(r_ak, r_ak.length_squared(), 1.0 / k.h).y / beta;
-            if wall_pressure {
-                let second = r_ak + Vector::new(0.0, dx);
-                grad_y += dx * dx / beta * (k.grad_w(r_ak).y + k.grad_w(second).y);
+        }
+        if wall_pressure {
+            // The band: lattice rows at y = 0, −dx, −2dx under the wall's repulsive row, spacing dx.
+            for row in 0..3 {
+                for i in -reach..=reach {
+                    let r_ak = a - Vector::new(xa + i as Real * dx, -(row as Real) * dx);
+                    grad_y += dx * dx * k.grad_w(r_ak).y;
+                }
             }
         }
         ratio += 2.0 * grad_y / wall_y;
@@ -153,7 +160,7 @@ mod tests {
             2.5,
         );
         assert!((d - 1.3).abs() < 1e-6);
-        // With the wall pressure model (two rows) the pressure alone nearly balances the first layer at
+        // With the wall pressure model (the mirror band) the pressure alone balances the first layer at
         // 1.0 dx: the repulsion left to supply is under 1 % of what the repulsion alone needs (0.71).
         let r = balance_ratio(1.0, 1.6, 2.0, true);
         let alone = balance_ratio(1.0, 1.6, 2.0, false);

@@ -12,7 +12,7 @@
 //! particles on the fluid lattice, three layers deep behind the wall line — for a wall along the
 //! lattice, the mirror image of the fluid. They enter the pressure term as fluid particles of volume
 //! `V_k = dx²` carrying the pressure and density of the fluid particle they act on plus the hydrostatic
-//! part of the mirror, `−Σ_k V_k [2 max(P_a, 0) + ρ_a g·(r_k − r_a)]/ρ_a ∇_a W_ak`, and the continuity
+//! part of the mirror, `−Σ_k V_k (P_a + P_k)/ρ_a ∇_a W_ak` with `P_k = P_a + ρ_a g·(r_k − r_a)`, both clamped at zero, and the continuity
 //! equation with the mirror's relative velocity (see [`super::continuity`]). A particle beside a
 //! straight wall then sees a complete, symmetric support and the pressure term balances it at any
 //! pressure. With the repulsive force alone the balance holds for one layer at one pressure only: on a

@@ -196,8 +196,8 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
     let eps = params.epsilon;
     let m_k = params.boundary_mass;
     let body_force = params.body_force;
-    let wall_pressure_factor = if params.wall_pressure {
-        2.0 * params.boundary_volume
+    let mirror_volume = if params.wall_pressure {
+        params.boundary_volume
     } else {
         0.0
     };
@@ -249,34 +249,31 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         let mass_factor = boundary_force::mass_factor(fp.mass[a], m_k);
         let mut wall_sum = Vector::ZERO;
         let mut core_sum = Vector::ZERO;
-        let mut grad_sum = Vector::ZERO;
-        let mut hydro_sum = Vector::ZERO;
+        let mut mirror_sum = Vector::ZERO;
         let g_a = body_force.at(x_a);
+        // The wall pressure model: each boundary particle is the mirror of particle a, with a's
+        // pressure plus the hydrostatic difference, P_k = P_a + ρ_a g·(r_k − r_a). A wall pushes but
+        // never pulls: both are clamped at zero, or fluid in tension beside a wall (a free surface
+        // meeting it, P_bg = 0) would be drawn into it.
+        let p_a_pos = p_a.max(0.0);
         for range in grid.boundary_ranges(x_a) {
             for &k in &grid.boundary_order[range] {
                 let r_ak = x_a - bp.pos[k as usize];
                 let r2 = r_ak.length_squared();
                 if r2 < support2 {
                     wall_sum += boundary_force::shape(r_ak, r2, inv_h);
-                    let grad = r_ak * kernel.dw_dr_over_r(r2.sqrt());
-                    grad_sum += grad;
-                    // Hydrostatic part of the mirror pressure, P_k − P_a = ρ_a g·(r_k − r_a).
-                    hydro_sum -= g_a.dot(r_ak) * grad;
+                    let p_k = (p_a_pos - rho_a * g_a.dot(r_ak)).max(0.0);
+                    mirror_sum += ((p_a_pos + p_k) * kernel.dw_dr_over_r(r2.sqrt())) * r_ak;
                     if r2 < core2 {
                         core_sum += boundary_force::shape(r_ak, r2, inv_core_h);
                     }
                 }
             }
         }
-        // The wall pressure term: the boundary particle as a fluid particle with P_k = P_a, ρ_k = ρ_a.
-        // A wall pushes but never pulls: fluid in tension beside it (a free surface meeting a wall,
-        // P_bg = 0) would otherwise be drawn into it.
-        let wall_pressure = wall_pressure_factor * p_a.max(0.0) / rho_a;
         *acc_a = sum
             + mass_factor
                 * (consts_a.k_over_beta * wall_sum + consts_a.k_core_over_beta * core_sum)
-            - wall_pressure * grad_sum
-            - (0.5 * wall_pressure_factor) * hydro_sum
+            - (mirror_volume / rho_a) * mirror_sum
             + g_a;
     });
 }

@@ -5,6 +5,11 @@
 //! - Adiabatic ideal gas with physical stiffness: `P = P_bg + P_atm [(ρ/ρ0)^γ − 1]`,
 //!   `c² = γ P_atm/ρ0 · (ρ/ρ0)^(γ−1)` (about 344 m/s for air at ρ0 = 1.2 kg/m³, γ = 1.4).
 //!
+//! **No tension** (ours, measured): the absolute pressure is clamped at zero — a fluid cavitates rather
+//! than pull. Without the clamp the toe of the water-only dam break went into −300 kPa of tension
+//! within 10 ms and shot particles out at 18 m/s (0.04 s); with it, 1.2 m/s. Where air is present the
+//! absolute pressure stays near P_atm and the clamp never acts.
+//!
 //! The background pressure `P_bg` is added to every fluid of a case (`P_atm` where air is present, so
 //! the air carries its physical absolute pressure; zero for a water-only free surface). Outputs report
 //! gauge pressure `P − P_bg`.
@@ -72,10 +77,10 @@ impl Fluid {
         (self.gamma() * self.stiffness() / self.rho0).sqrt()
     }
 
-    /// Absolute pressure (including P_bg) at density ρ [Pa].
+    /// Absolute pressure (including P_bg) at density ρ [Pa], never below zero.
     #[inline]
     pub fn pressure(&self, rho: Real) -> Real {
-        self.p_bg + self.stiffness() * ((rho / self.rho0).powf(self.gamma()) - 1.0)
+        (self.p_bg + self.stiffness() * ((rho / self.rho0).powf(self.gamma()) - 1.0)).max(0.0)
     }
 
     /// Sound speed at density ρ [m/s].
@@ -122,7 +127,8 @@ impl EosConstants {
         let x = rho * self.inv_rho0;
         // γ = 7 and 1.4 are the common cases; powf is exact enough and branch-free.
         let xg1 = x.powf(self.gamma - 1.0);
-        let p = self.p_bg + self.b * (xg1 * x - 1.0);
+        // No tension: a fluid cavitates rather than hold a negative absolute pressure.
+        let p = (self.p_bg + self.b * (xg1 * x - 1.0)).max(0.0);
         (p, (self.c2_factor * xg1).sqrt())
     }
 }
@@ -168,6 +174,15 @@ mod tests {
                 assert!((f.pressure(rho) - f.p_bg - pg).abs() < 1e-6 * (1.0 + pg.abs()));
             }
         }
+    }
+
+    #[test]
+    fn no_tension() {
+        let mut w = water();
+        w.p_bg = 0.0;
+        assert_eq!(w.pressure(990.0), 0.0);
+        assert_eq!(w.eos_constants().pressure_and_sound_speed(990.0).0, 0.0);
+        assert!(w.pressure(1010.0) > 0.0);
     }
 
     #[test]

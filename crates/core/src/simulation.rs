@@ -149,7 +149,14 @@ impl Simulation {
             ));
         }
         let kernel = WendlandC2::new(settings.h_over_dx * settings.dx);
-        let grid = CellGrid::new(settings.domain_min, settings.domain_max, kernel.support());
+        // A fluid particle may run half a dx past the domain's edge: a wall there has its first row of
+        // particles that far behind the line, and a fast jet reaches the line itself.
+        let skin = Vector::splat(0.5 * settings.dx);
+        let grid = CellGrid::new(
+            settings.domain_min - skin,
+            settings.domain_max + skin,
+            kernel.support(),
+        );
         let consts = fluids
             .iter()
             .map(|f| FluidConstants {

@@ -232,7 +232,7 @@ pub struct FluidSpec {
     /// Boundary-force strength K [m²/s²] (default: [`Case::default_wall_strength`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wall_strength: Option<Real>,
-    /// Strength of the boundary force's hard core K_core [m²/s²] (default c0²).
+    /// Strength of the boundary force's hard core K_core [m²/s²] (default 10 c0²).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wall_core_strength: Option<Real>,
 }
@@ -405,7 +405,8 @@ impl FluidSpec {
         };
         let c0 = f.c0();
         f.k_wall = self.wall_strength.unwrap_or(c0 * c0);
-        f.k_core = self.wall_core_strength.unwrap_or(c0 * c0);
+        // Ten times c0²: at c0² a 20 m/s splash in the dam break went through a wall.
+        f.k_core = self.wall_core_strength.unwrap_or(10.0 * c0 * c0);
         f
     }
 }

@@ -89,10 +89,10 @@ fn defaults_are_filled_in() {
     assert_eq!(case.fluids[0].gamma, Some(7.0));
     assert_eq!(case.fluids[1].gamma, Some(1.4));
     assert_eq!(case.fluids[1].reference_pressure, Some(101_325.0));
-    // With the wall pressure model (the default) no long-range repulsion; the hard core is c0².
+    // With the wall pressure model (the default) no long-range repulsion; the hard core is 10 c0².
     assert!(case.physics.wall_pressure);
     assert_eq!(case.fluids[0].wall_strength, Some(0.0));
-    assert_eq!(case.fluids[0].wall_core_strength, Some(900.0));
+    assert_eq!(case.fluids[0].wall_core_strength, Some(9000.0));
     // Without it, the default K holds each fluid's first layer at 1.0 dx from the wall's row at its
     // reference pressure P_bg + ρ0 g H (H = 0.6 m of water, 0.4 m of air).
     let plain = load("still-tank", &sets(&["physics.wall_pressure=false"])).unwrap();

@@ -53,12 +53,23 @@ pub fn drift(pos: &mut [Vector], vel: &[Vector], dt: Real) {
         .for_each(|(x, v)| *x += dt * *v);
 }
 
-/// `ρ += dt · Dρ`, and reports whether every density stays finite and positive.
-pub fn advance_density(rho: &mut [Real], drho: &[Real], dt: Real) -> bool {
+/// `ρ += dt · Dρ`, held at or above the density of zero absolute pressure of each particle's fluid
+/// (`floor[fluid]`): with no tension, a fluid below it is broken up and its density means nothing,
+/// while letting it fall further inflates its volume and with it its neighbours' density rates (a
+/// splash in the dam break went to negative density at t = 1.47 s). Reports whether every density
+/// stays finite and positive.
+pub fn advance_density(
+    rho: &mut [Real],
+    drho: &[Real],
+    fluid: &[u16],
+    floor: &[Real],
+    dt: Real,
+) -> bool {
     rho.par_iter_mut()
         .zip(drho.par_iter())
-        .map(|(r, d)| {
-            *r += dt * *d;
+        .zip(fluid.par_iter())
+        .map(|((r, d), &f)| {
+            *r = (*r + dt * *d).max(floor[f as usize]);
             r.is_finite() && *r > 0.0
         })
         .reduce(|| true, |x, y| x && y)

@@ -123,6 +123,8 @@ pub struct Simulation {
     pub dt_floor: Real,
     grid: CellGrid,
     consts: Vec<FluidConstants>,
+    /// Density of zero absolute pressure of each fluid [kg/m³].
+    rho_floor: Vec<Real>,
     /// Sound speed of each particle at the last force evaluation [m/s].
     c: Vec<Real>,
     scratch_vec: Vec<Vector>,
@@ -166,6 +168,7 @@ impl Simulation {
                 k_core_over_beta: f.k_core / params.beta,
             })
             .collect();
+        let rho_floor = fluids.iter().map(|f| f.density_at_gauge(-f.p_bg)).collect();
         let n = particles.len();
         let mut sim = Self {
             fluids,
@@ -182,6 +185,7 @@ impl Simulation {
             dt_floor: 0.0,
             grid,
             consts,
+            rho_floor,
             c: vec![0.0; n],
             scratch_vec: Vec::with_capacity(n),
             scratch_real: Vec::with_capacity(n),
@@ -334,7 +338,7 @@ impl Simulation {
             physics::continuity_pass(&self.input(), &mut drho, dt, self.boundary_spacing());
         self.particles.drho = drho;
         let fp = &mut self.particles;
-        if !integrator::advance_density(&mut fp.rho, &fp.drho, dt) {
+        if !integrator::advance_density(&mut fp.rho, &fp.drho, &fp.fluid, &self.rho_floor, dt) {
             return Err(self.non_finite("a density became non-finite or non-positive"));
         }
         self.evaluate_forces();

@@ -20,8 +20,9 @@
 //! under a background P_bg = P_atm compressed the air beside the walls of the still tank to 1.6 ρ0.
 //!
 //! With the term on, the long-range repulsion is not needed (K = 0 by default). A **hard core** keeps
-//! fluid out of walls and bodies: the same profile with its own length `h_c = dx/2` (range 1.0 dx, so
-//! it is zero at the resting gap) and a stiff `K_core` (c0² by default):
+//! fluid out of walls and bodies: the same profile with its own length `h_c = 0.45 dx` (range 0.9 dx,
+//! so it is zero at rest, where the first fluid layer lies 1.0 dx from the band's first row) and a
+//! stiff `K_core` (10 c0² by default: at c0² a 20 m/s splash in the dam break went through a wall):
 //! `f_core = (K_core/β)(r_ak/r²)Φ(r/h_c)·2m_k/(m_a+m_k)`.
 
 use crate::kernel::WendlandC2;

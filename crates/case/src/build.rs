@@ -16,9 +16,11 @@
 //! - **Setback**: lattice points closer than 1.0 dx to a boundary-particle line are left out.
 
 use crate::error::CaseError;
-use crate::schema::Case;
+use crate::hulls::Outline;
+use crate::schema::{Case, DofMode, DofMotion};
 use crate::shapes::{SegmentIndex, Shape, merge_particles, wall_particles};
 use crate::validate::MAX_PARTICLES;
+use airwater_core::bodies::{Body, Motion, VelocityLaw};
 use airwater_core::math::{cross, distance_to_segment, perp};
 use airwater_core::particles::{BoundaryParticles, FluidParticles};
 use airwater_core::physics::PhysicsParams;
@@ -192,6 +194,7 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
     for &(p, n, watch) in &wall {
         boundary.push_wall(p, n, watch);
     }
+    let placed = place_bodies(case, &mut boundary);
 
     let (ulo, uhi) = bboxes
         .iter()
@@ -297,6 +300,9 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
         {
             continue;
         }
+        if placed.iter().any(|b| b.excludes(c.pos, dx)) {
+            continue;
+        }
         let region = &case.regions[c.region];
         let mut vel = v(region.velocity);
         if let Some(g) = region.velocity_gradient {
@@ -337,7 +343,9 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
         settle_damping: case.run.settle_damping.unwrap_or(settle_damping),
         dt_floor_fraction: case.run.dt_floor_fraction,
     };
+    let bodies = placed.into_iter().map(|p| p.body).collect();
     let simulation = Simulation::new(fluids, particles, boundary, params, settings)
+        .and_then(|s| s.with_bodies(bodies))
         .map_err(|e| CaseError::whole(origin, format!("cannot build the simulation: {e}")))?;
     let probes = case
         .probes
@@ -345,6 +353,92 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
         .map(|p| (p.name.clone(), v(p.position)))
         .collect();
     Ok(Built { simulation, probes })
+}
+
+/// A body with its outline placed in the world, for the fluid's setback.
+struct Placed {
+    body: Body,
+    outline: Outline,
+    origin: Vector,
+    angle: Real,
+}
+
+impl Placed {
+    /// A fluid lattice point inside the body or closer than [`BODY_SETBACK`] dx to its outline.
+    fn excludes(&self, p: Vector, dx: Real) -> bool {
+        let q = Vector::from_angle(-self.angle).rotate(p - self.origin);
+        self.outline.contains(q) || self.outline.distance(q) < BODY_SETBACK * dx * (1.0 - 1e-6)
+    }
+}
+
+/// Fluid lattice points closer than this to a body's outline are left out [dx]: a body lies at any
+/// angle and offset to the lattice, and a point nearer than 0.5 dx would sit within the hard core
+/// (0.9 dx) of the body's first layer, 0.5 dx inside the outline.
+const BODY_SETBACK: Real = 0.5;
+
+/// Appends each body's band to `boundary` (after the walls) and returns the bodies at their
+/// initial pose (physics.md §7; the band: [`crate::hulls`]).
+fn place_bodies(case: &Case, boundary: &mut BoundaryParticles) -> Vec<Placed> {
+    let dx = case.resolution.dx;
+    let mut placed = Vec::new();
+    for (i, spec) in case.bodies.iter().enumerate() {
+        let outline = Outline::of(spec);
+        let (area, centroid, polar) = outline.mass_properties();
+        let (mass, density) = match (spec.mass, spec.density) {
+            (Some(m), _) => (m, m / area),
+            (None, Some(d)) => (d * area, d),
+            (None, None) => (0.0, 0.0),
+        };
+        let com = spec.center_of_mass.map_or(centroid, v);
+        let inertia = spec
+            .inertia
+            .unwrap_or(density * polar + mass * (com - centroid).length_squared());
+        let angle = spec.angle_deg.to_radians();
+        let origin = v(spec.position);
+        let first = boundary.len();
+        let rot = Vector::from_angle(angle);
+        for (p, n, watch) in outline.band(dx) {
+            boundary.push_body(i as u32, origin + rot.rotate(p), p - com, n, watch);
+        }
+        let dof = |m: &DofMotion| match m {
+            DofMotion::Mode(DofMode::Free) => Motion::Free,
+            DofMotion::Mode(DofMode::Fixed) => Motion::Fixed,
+            DofMotion::Prescribed(p) => Motion::Prescribed(if let Some(v) = p.velocity {
+                VelocityLaw::Constant(v)
+            } else if let Some(s) = &p.sine {
+                VelocityLaw::Sine {
+                    amplitude: s.amplitude,
+                    omega: s.omega,
+                    phase: s.phase,
+                }
+            } else {
+                VelocityLaw::Table(p.table.iter().flatten().map(|r| (r[0], r[1])).collect())
+            }),
+        };
+        let body = Body::new(
+            spec.name.clone(),
+            mass,
+            inertia,
+            [
+                dof(&spec.motion.x),
+                dof(&spec.motion.y),
+                dof(&spec.motion.rotation),
+            ],
+            origin + Vector::from_angle(angle).rotate(com),
+            angle,
+            v(spec.velocity),
+            spec.angular_velocity,
+            first,
+            boundary.len(),
+        );
+        placed.push(Placed {
+            body,
+            outline,
+            origin,
+            angle,
+        });
+    }
+    placed
 }
 
 #[cfg(test)]

@@ -12,6 +12,7 @@
 mod build;
 mod builtins;
 mod error;
+pub mod hulls;
 mod overrides;
 mod schema;
 pub mod shapes;
@@ -216,13 +217,6 @@ pub fn parse(text: &str, origin: &str, overrides: &[String]) -> Result<Case, Cas
                 format!("unsupported version {v}; this airwater reads version = {VERSION}"),
             ));
         }
-    }
-    if table.contains_key("body") {
-        return Err(CaseError::at(
-            origin,
-            "body",
-            "rigid bodies are not supported yet by this version of airwater",
-        ));
     }
     let de = toml::Deserializer::parse(text)
         .map_err(|e| CaseError::whole(origin, e.message().to_owned()))?;

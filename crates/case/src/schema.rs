@@ -7,8 +7,8 @@
 //! `fluid[i].wall_strength` ([`Case::default_wall_strength`]) and `run.settle_time` / `run.settle_damping` ([`default_settling`]).
 //! A parsed [`Case`] always has them filled, so [`Case::to_toml`] writes every value the run used.
 //!
-//! Room for bodies: a future `[[body]]` table becomes one more `Vec` field here and one more step in
-//! `build.rs`; today a `body` key is refused with its own message.
+//! Bodies (`[[body]]`): a shape in the body frame (`polygon`, `circle`, `rectangle`, `wedge` or
+//! `catamaran`), its pose, mass properties and a motion per degree of freedom ([`BodySpec`]).
 
 use airwater_core::math::P_ATM;
 use airwater_core::physics::viscosity::ViscosityPairs as CorePairs;
@@ -50,6 +50,9 @@ pub struct Case {
     /// Walls of boundary force particles (`[[wall]]`).
     #[serde(rename = "wall", default, skip_serializing_if = "Vec::is_empty")]
     pub walls: Vec<Wall>,
+    /// Rigid bodies (`[[body]]`).
+    #[serde(rename = "body", default, skip_serializing_if = "Vec::is_empty")]
+    pub bodies: Vec<BodySpec>,
     /// Pressure probes (`[[probe]]`).
     #[serde(rename = "probe", default, skip_serializing_if = "Vec::is_empty")]
     pub probes: Vec<Probe>,
@@ -328,6 +331,224 @@ impl Wall {
             }
             (None, None) => Vec::new(),
         }
+    }
+}
+
+/// `[[body]]`: a rigid body of boundary particles moved by the fluids. Exactly one shape key; the
+/// shape is given in the body frame, whose origin (the reference point) is placed at `position` and
+/// turned by `angle_deg`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    /// Name, in `bodies.csv` and messages.
+    pub name: String,
+    /// A closed polygon, vertices in the body frame [m] (the last may repeat the first).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polygon: Option<Vec<[Real; 2]>>,
+    /// A circle centred on the reference point.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub circle: Option<BodyCircle>,
+    /// A rectangle centred on the reference point.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rectangle: Option<BodyRectangle>,
+    /// A symmetric wedge, keel on the reference point, pointing down.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wedge: Option<WedgeSpec>,
+    /// A catamaran section, the reference point midway between the keels at keel level.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub catamaran: Option<CatamaranSpec>,
+    /// Where the reference point starts [m].
+    pub position: [Real; 2],
+    /// Initial angle, counter-clockwise [degrees].
+    #[serde(default)]
+    pub angle_deg: Real,
+    /// Mass per metre [kg/m] (or give `density`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<Real>,
+    /// Density [kg/m³]: mass = density × area (or give `mass`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density: Option<Real>,
+    /// Centre of mass in the body frame [m] (default: the shape's centroid).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub center_of_mass: Option<[Real; 2]>,
+    /// Moment of inertia about the centre of mass [kg m²/m] (default: uniform density).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertia: Option<Real>,
+    /// Initial velocity of the centre of mass on free degrees of freedom [m/s].
+    #[serde(default)]
+    pub velocity: [Real; 2],
+    /// Initial angular velocity when the rotation is free [rad/s].
+    #[serde(default)]
+    pub angular_velocity: Real,
+    /// Motion of each degree of freedom.
+    #[serde(default)]
+    pub motion: MotionSpec,
+}
+
+/// `body.circle`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyCircle {
+    /// Radius [m].
+    pub radius: Real,
+}
+
+/// `body.rectangle`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyRectangle {
+    /// Width [m].
+    pub width: Real,
+    /// Height [m].
+    pub height: Real,
+}
+
+/// `body.wedge`: faces rising at the deadrise angle from the keel to the chines at `±breadth/2`,
+/// vertical sides above them up to `height`, a flat top.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WedgeSpec {
+    /// Deadrise angle β, the faces' angle to the horizontal [degrees].
+    pub deadrise_deg: Real,
+    /// Breadth between the chines [m].
+    pub breadth: Real,
+    /// Height from the keel to the top [m].
+    pub height: Real,
+}
+
+/// `body.catamaran`: two side hulls (V bottoms with a keel each) joined by a wet deck (flat, or a
+/// shallow V), a deck structure above it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CatamaranSpec {
+    /// Overall breadth [m].
+    pub beam: Real,
+    /// Depth of the side hulls below the wet deck: keel to wet deck [m].
+    pub hull_depth: Real,
+    /// Width of each side hull [m].
+    pub hull_width: Real,
+    /// Height of the structure above the wet deck [m].
+    pub deck_height: Real,
+    /// Deadrise of the side hulls' bottoms [degrees].
+    #[serde(default = "default_hull_deadrise")]
+    pub hull_deadrise_deg: Real,
+    /// Deadrise of the wet deck (0: flat; a shallow V peaks at the centre) [degrees].
+    #[serde(default)]
+    pub deck_deadrise_deg: Real,
+}
+
+fn default_hull_deadrise() -> Real {
+    30.0
+}
+
+/// `body.motion`: `"free"`, `"fixed"`, or a prescribed velocity table for each of `x`, `y` and
+/// `rotation`: `{ velocity = v }`, `{ sine = { amplitude, omega, phase } }` (`A sin(ωt + φ)`), or
+/// `{ table = [[t, v], ...] }` (linear in between, constant beyond); rad/s for the rotation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotionSpec {
+    /// Horizontal motion of the centre of mass.
+    #[serde(default)]
+    pub x: DofMotion,
+    /// Vertical motion of the centre of mass.
+    #[serde(default)]
+    pub y: DofMotion,
+    /// Rotation about the centre of mass.
+    #[serde(default)]
+    pub rotation: DofMotion,
+}
+
+impl Default for MotionSpec {
+    fn default() -> Self {
+        Self {
+            x: DofMotion::Mode(DofMode::Free),
+            y: DofMotion::Mode(DofMode::Free),
+            rotation: DofMotion::Mode(DofMode::Free),
+        }
+    }
+}
+
+/// One degree of freedom's motion.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum DofMotion {
+    /// `"free"` or `"fixed"`.
+    Mode(DofMode),
+    /// A prescribed velocity.
+    Prescribed(Prescribed),
+}
+
+impl Default for DofMotion {
+    fn default() -> Self {
+        Self::Mode(DofMode::Free)
+    }
+}
+
+/// `"free"` or `"fixed"`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DofMode {
+    /// Moved by the fluids and gravity.
+    Free,
+    /// Held.
+    Fixed,
+}
+
+/// A prescribed velocity: exactly one key.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Prescribed {
+    /// A constant velocity [m/s or rad/s].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<Real>,
+    /// `A sin(ωt + φ)`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sine: Option<Sine>,
+    /// `(t, v)` pairs [s, m/s or rad/s].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub table: Option<Vec<[Real; 2]>>,
+}
+
+/// `{ amplitude, omega, phase }`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sine {
+    /// Amplitude [m/s or rad/s].
+    pub amplitude: Real,
+    /// Angular frequency [rad/s].
+    pub omega: Real,
+    /// Phase [rad].
+    #[serde(default)]
+    pub phase: Real,
+}
+
+impl<'de> Deserialize<'de> for DofMotion {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = DofMotion;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(
+                    "\"free\", \"fixed\", or a prescribed velocity { velocity = v }, \
+                     { sine = { amplitude, omega, phase } } or { table = [[t, v], ...] }",
+                )
+            }
+            fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<DofMotion, E> {
+                match s {
+                    "free" => Ok(DofMotion::Mode(DofMode::Free)),
+                    "fixed" => Ok(DofMotion::Mode(DofMode::Fixed)),
+                    other => Err(E::invalid_value(serde::de::Unexpected::Str(other), &self)),
+                }
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<DofMotion, A::Error> {
+                Prescribed::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(DofMotion::Prescribed)
+            }
+        }
+        d.deserialize_any(V)
     }
 }
 

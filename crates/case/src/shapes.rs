@@ -209,6 +209,32 @@ pub fn wall_particles(points: &[[Real; 2]], spacing: Real) -> Vec<(Vector, Vecto
     out
 }
 
+/// Whether a closed polygon (last point may repeat the first) has two non-adjacent edges that
+/// touch or cross.
+pub fn polygon_self_intersects(points: &[[Real; 2]]) -> bool {
+    let mut p: Vec<Vector> = points.iter().map(|&q| v(q)).collect();
+    if p.len() > 1 && p[0] == p[p.len() - 1] {
+        p.pop();
+    }
+    let n = p.len();
+    let orient = |a: Vector, b: Vector, c: Vector| airwater_core::math::cross(b - a, c - a);
+    let crosses = |a: Vector, b: Vector, c: Vector, d: Vector| {
+        let (d1, d2) = (orient(c, d, a), orient(c, d, b));
+        let (d3, d4) = (orient(a, b, c), orient(a, b, d));
+        let boxes = a.min(b).cmple(c.max(d)).all() && c.min(d).cmple(a.max(b)).all();
+        boxes && (d1 * d2 <= 0.0) && (d3 * d4 <= 0.0)
+    };
+    for i in 0..n {
+        for j in i + 1..n {
+            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
+            if !adjacent && crosses(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]) {
+                return true;
+            }
+        }
+    }
+    false
+}
+
 /// Adds particles to `acc`, dropping any within `tol` of one already there; where two coincide with
 /// different normals the kept one becomes a corner (normal the bisector, crossings not watched).
 pub(crate) fn merge_particles(

@@ -4,7 +4,7 @@
 //! [`MAX_PARTICLES`] fluid and boundary particles, estimated from areas and lengths before allocating).
 
 use crate::error::CaseError;
-use crate::schema::{Case, EosKind, VERSION};
+use crate::schema::{Case, DofMotion, EosKind, VERSION};
 use crate::shapes::{self, Shape};
 use airwater_core::Real;
 
@@ -236,8 +236,11 @@ impl Case {
         }
 
         // Regions.
-        if self.regions.is_empty() {
-            return Err(c.err("region", "the case needs at least one [[region]] of fluid"));
+        if self.regions.is_empty() && self.bodies.is_empty() {
+            return Err(c.err(
+                "region",
+                "the case needs at least one [[region]] of fluid (or a [[body]] to move in vacuum)",
+            ));
         }
         let domain_area = lx * ly;
         let mut area = 0.0;
@@ -424,6 +427,8 @@ impl Case {
             ));
         }
 
+        self.validate_bodies(&c)?;
+
         // Probes.
         for (i, p) in self.probes.iter().enumerate() {
             c.name(&format!("probe[{i}].name"), &p.name)?;
@@ -444,6 +449,212 @@ impl Case {
                         fmt_point(hi)
                     ),
                 ));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Case {
+    fn validate_bodies(&self, c: &Check) -> Result<(), CaseError> {
+        let (lo, hi) = (self.domain.min, self.domain.max);
+        let dx = self.resolution.dx;
+        for (i, b) in self.bodies.iter().enumerate() {
+            let key = |k: &str| format!("body[{i}].{k}");
+            c.name(&key("name"), &b.name)?;
+            if let Some(j) = self.bodies[..i].iter().position(|o| o.name == b.name) {
+                return Err(c.err(
+                    key("name"),
+                    format!("duplicate body name `{}` (also body[{j}])", b.name),
+                ));
+            }
+            let shapes = [
+                b.polygon.is_some(),
+                b.circle.is_some(),
+                b.rectangle.is_some(),
+                b.wedge.is_some(),
+                b.catamaran.is_some(),
+            ];
+            if shapes.iter().filter(|&&s| s).count() != 1 {
+                return Err(c.err(
+                    format!("body[{i}]"),
+                    "give exactly one shape: `polygon`, `circle`, `rectangle`, `wedge` or `catamaran`",
+                ));
+            }
+            if let Some(p) = &b.polygon {
+                let mut n = p.len();
+                if n > 1 && p[0] == p[n - 1] {
+                    n -= 1;
+                }
+                if n < 3 {
+                    return Err(c.err(
+                        key("polygon"),
+                        format!("needs at least 3 vertices, got {n}"),
+                    ));
+                }
+                for (k, q) in p.iter().enumerate() {
+                    c.point(&key(&format!("polygon[{k}]")), *q)?;
+                }
+                if crate::shapes::polygon_self_intersects(p) {
+                    return Err(c.err(key("polygon"), "the polygon intersects itself"));
+                }
+            }
+            if let Some(r) = &b.circle {
+                c.positive(&key("circle.radius"), r.radius)?;
+            }
+            if let Some(r) = &b.rectangle {
+                c.positive(&key("rectangle.width"), r.width)?;
+                c.positive(&key("rectangle.height"), r.height)?;
+            }
+            if let Some(w) = &b.wedge {
+                c.range(
+                    &key("wedge.deadrise_deg"),
+                    w.deadrise_deg,
+                    0.5,
+                    80.0,
+                    "between 0.5 and 80 degrees",
+                )?;
+                c.positive(&key("wedge.breadth"), w.breadth)?;
+                c.positive(&key("wedge.height"), w.height)?;
+                let chine = 0.5 * w.breadth * w.deadrise_deg.to_radians().tan();
+                if w.height < chine {
+                    return Err(c.err(
+                        key("wedge.height"),
+                        format!(
+                            "must reach the chines, at least breadth/2 · tan(deadrise) = {chine:.4} m, got {}",
+                            w.height
+                        ),
+                    ));
+                }
+            }
+            if let Some(k) = &b.catamaran {
+                c.positive(&key("catamaran.beam"), k.beam)?;
+                c.positive(&key("catamaran.hull_depth"), k.hull_depth)?;
+                c.positive(&key("catamaran.hull_width"), k.hull_width)?;
+                c.positive(&key("catamaran.deck_height"), k.deck_height)?;
+                c.range(
+                    &key("catamaran.hull_deadrise_deg"),
+                    k.hull_deadrise_deg,
+                    0.0,
+                    80.0,
+                    "between 0 and 80 degrees",
+                )?;
+                c.range(
+                    &key("catamaran.deck_deadrise_deg"),
+                    k.deck_deadrise_deg,
+                    0.0,
+                    45.0,
+                    "between 0 and 45 degrees",
+                )?;
+                if 2.0 * k.hull_width >= k.beam {
+                    return Err(c.err(
+                        key("catamaran.hull_width"),
+                        format!(
+                            "two side hulls must fit in the beam {}, got {} each",
+                            k.beam, k.hull_width
+                        ),
+                    ));
+                }
+                let rise = 0.5 * k.hull_width * k.hull_deadrise_deg.to_radians().tan();
+                if rise >= k.hull_depth {
+                    return Err(c.err(
+                        key("catamaran.hull_depth"),
+                        format!(
+                            "must exceed the rise of the side hulls' bottoms, {rise:.4} m, got {}",
+                            k.hull_depth
+                        ),
+                    ));
+                }
+            }
+            c.point(&key("position"), b.position)?;
+            c.finite(&key("angle_deg"), b.angle_deg)?;
+            c.point(&key("velocity"), b.velocity)?;
+            c.finite(&key("angular_velocity"), b.angular_velocity)?;
+            match (b.mass, b.density) {
+                (Some(m), None) => c.positive(&key("mass"), m)?,
+                (None, Some(d)) => c.positive(&key("density"), d)?,
+                _ => {
+                    return Err(c.err(
+                        format!("body[{i}]"),
+                        "give exactly one of `mass` [kg/m] or `density` [kg/m³]",
+                    ));
+                }
+            }
+            if let Some(p) = b.center_of_mass {
+                c.point(&key("center_of_mass"), p)?;
+            }
+            if let Some(inertia) = b.inertia {
+                c.positive(&key("inertia"), inertia)?;
+            }
+            for (name, m) in [
+                ("x", &b.motion.x),
+                ("y", &b.motion.y),
+                ("rotation", &b.motion.rotation),
+            ] {
+                let k = key(&format!("motion.{name}"));
+                if let DofMotion::Prescribed(p) = m {
+                    let count = [p.velocity.is_some(), p.sine.is_some(), p.table.is_some()]
+                        .iter()
+                        .filter(|&&s| s)
+                        .count();
+                    if count != 1 {
+                        return Err(c.err(
+                            k,
+                            "a prescribed motion gives exactly one of `velocity`, `sine` or `table`",
+                        ));
+                    }
+                    if let Some(v) = p.velocity {
+                        c.finite(&format!("{k}.velocity"), v)?;
+                    }
+                    if let Some(s) = &p.sine {
+                        c.finite(&format!("{k}.sine.amplitude"), s.amplitude)?;
+                        c.finite(&format!("{k}.sine.omega"), s.omega)?;
+                        c.finite(&format!("{k}.sine.phase"), s.phase)?;
+                    }
+                    if let Some(t) = &p.table {
+                        if t.is_empty() {
+                            return Err(
+                                c.err(format!("{k}.table"), "needs at least one [t, v] pair")
+                            );
+                        }
+                        for (j, row) in t.iter().enumerate() {
+                            c.point(&format!("{k}.table[{j}]"), *row)?;
+                            if j > 0 && row[0] <= t[j - 1][0] {
+                                return Err(c.err(
+                                    format!("{k}.table[{j}]"),
+                                    "times must increase strictly",
+                                ));
+                            }
+                        }
+                    }
+                }
+            }
+            // The body must lie inside the domain, at least a dx from its edge.
+            let outline = crate::hulls::Outline::of(b);
+            let (area, _, _) = outline.mass_properties();
+            if area.is_nan() || area <= 0.0 {
+                return Err(c.err(format!("body[{i}]"), "the shape has zero area"));
+            }
+            let rot = airwater_core::Vector::from_angle(b.angle_deg.to_radians());
+            let origin = airwater_core::Vector::new(b.position[0], b.position[1]);
+            for (a, _) in outline.segments(dx) {
+                let w = origin + rot.rotate(a);
+                if !(w.x >= lo[0] + dx
+                    && w.y >= lo[1] + dx
+                    && w.x <= hi[0] - dx
+                    && w.y <= hi[1] - dx)
+                {
+                    return Err(c.err(
+                        key("position"),
+                        format!(
+                            "the body reaches ({:.4}, {:.4}) m, outside the domain {}–{} less one dx",
+                            w.x,
+                            w.y,
+                            fmt_point(lo),
+                            fmt_point(hi)
+                        ),
+                    ));
+                }
             }
         }
         Ok(())

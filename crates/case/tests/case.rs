@@ -247,8 +247,40 @@ fn bad_inputs_name_the_key() {
     );
     assert_error(
         &format!("{}\n[[body]]\nname = \"b\"\n", base()),
-        "body",
-        &["not supported"],
+        "body[0].position",
+        &["missing"],
+    );
+    assert_error(
+        &format!(
+            "{}\n[[body]]\nname = \"b\"\nposition = [0.5, 0.8]\nmass = 1.0\n",
+            base()
+        ),
+        "body[0]",
+        &["exactly one shape"],
+    );
+    assert_error(
+        &format!(
+            "{}\n[[body]]\nname = \"b\"\nposition = [0.5, 0.8]\ncircle = {{ radius = 0.1 }}\nmass = 1.0\nmotion = {{ y = \"floating\" }}\n",
+            base()
+        ),
+        "body[0].motion.y",
+        &["free", "fixed", "velocity"],
+    );
+    assert_error(
+        &format!(
+            "{}\n[[body]]\nname = \"b\"\nposition = [0.95, 0.8]\ncircle = {{ radius = 0.1 }}\ndensity = 500.0\n",
+            base()
+        ),
+        "body[0].position",
+        &["outside the domain"],
+    );
+    assert_error(
+        &format!(
+            "{}\n[[body]]\nname = \"b\"\nposition = [0.5, 0.8]\npolygon = [[0.0, 0.0], [0.1, 0.1], [0.1, 0.0], [0.0, 0.1]]\ndensity = 500.0\n",
+            base()
+        ),
+        "body[0].polygon",
+        &["intersects itself"],
     );
     assert_error(
         &edited(

@@ -6,7 +6,7 @@ use crate::progress::Progress;
 use crate::{EXIT_BAD_INPUT, EXIT_FAILED};
 use airwater_core::{Diagnostics, Simulation};
 use airwater_io::{
-    DiagnosticsWriter, ProbesWriter, SnapshotFormat, SnapshotWriter, Status, Summary,
+    BodiesWriter, DiagnosticsWriter, ProbesWriter, SnapshotFormat, SnapshotWriter, Status, Summary,
 };
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
@@ -94,6 +94,9 @@ struct Outputs {
     probes: Option<ProbesWriter>,
     snapshots: SnapshotWriter,
     probe_points: Vec<(String, airwater_core::Vector)>,
+    bodies: Option<BodiesWriter>,
+    /// Largest |fy| written per body [N/m], and when.
+    peak_fy: Vec<(f64, f64)>,
 }
 
 impl Outputs {
@@ -108,6 +111,18 @@ impl Outputs {
             p.row(sim.time, &values)?;
         }
         self.snapshots.write(sim)?;
+        Ok(())
+    }
+
+    fn write_bodies(&mut self, sim: &Simulation) -> Result<()> {
+        if let Some(w) = &mut self.bodies {
+            for (i, b) in sim.bodies.iter().enumerate() {
+                w.row(sim.time, &b.name, &b.row())?;
+                if b.force.y.abs() > self.peak_fy[i].0.abs() {
+                    self.peak_fy[i] = (b.force.y, sim.time);
+                }
+            }
+        }
         Ok(())
     }
 }
@@ -147,7 +162,19 @@ pub fn execute(
         },
         snapshots: SnapshotWriter::new(dir, snapshot_format(case.output.snapshots))?,
         probe_points: built.probes,
+        bodies: if sim.bodies.is_empty() {
+            None
+        } else {
+            Some(BodiesWriter::new(dir)?)
+        },
+        peak_fy: vec![(0.0, 0.0); sim.bodies.len()],
     };
+    let body_interval = case
+        .output
+        .body_interval
+        .unwrap_or(case.run.output_interval);
+    let mut next_body_output = 0.0;
+    let mut body_index: u64 = 0;
     let end = case.run.end_time;
     let interval = case.run.output_interval;
     let mut progress = Progress::new(end, sim.len(), quiet);
@@ -179,6 +206,11 @@ pub fn execute(
             output_index += 1;
             next_output = output_index as f64 * interval;
         }
+        if !sim.settling() && sim.time >= next_body_output - 1e-12 {
+            out.write_bodies(&sim)?;
+            body_index += 1;
+            next_body_output = body_index as f64 * body_interval;
+        }
         if sim.time >= end - 1e-12 {
             break;
         }
@@ -186,6 +218,7 @@ pub fn execute(
             failure = Some(e.to_string());
             // Keep what the run reached: one last row and snapshot at the failure.
             out.write(&sim).ok();
+            out.write_bodies(&sim).ok();
             break;
         }
         progress.update(sim.time, sim.step_count, sim.settling());
@@ -207,6 +240,15 @@ pub fn execute(
         if let Some(p) = sim.probe_gauge_pressure(*x) {
             results.insert(format!("probe_{name}"), p.into());
         }
+    }
+    for (b, &(fy, t)) in sim.bodies.iter().zip(&out.peak_fy) {
+        let n = &b.name;
+        results.insert(format!("body_{n}_x"), b.pos.x.into());
+        results.insert(format!("body_{n}_y"), b.pos.y.into());
+        results.insert(format!("body_{n}_theta"), b.theta.into());
+        results.insert(format!("body_{n}_vy"), b.vel.y.into());
+        results.insert(format!("body_{n}_peak_fy"), fy.into());
+        results.insert(format!("body_{n}_peak_fy_time"), t.into());
     }
     let summary = Summary {
         case: case.name.clone(),

@@ -26,15 +26,15 @@ pub struct Diagnostics {
     pub step: u64,
     /// Last time step [s].
     pub dt: Real,
-    /// `½ Σ m v²` of the fluids [J/m].
+    /// `½ Σ m v²` of the fluids, plus `½ M V² + ½ I Ω²` of the bodies [J/m].
     pub kinetic_energy: Real,
-    /// `Σ m u(x)` of the fluids in the body-force potential [J/m].
+    /// `Σ m u(x)` of the fluids in the body-force potential, plus `−M g·R` of the bodies [J/m].
     pub potential_energy: Real,
     /// Elastic energy of the fluids `Σ m ∫ (P − P_bg)/ρ² dρ` [J/m].
     pub internal_energy: Real,
-    /// `Σ m v` [kg/s].
+    /// `Σ m v` of the fluids plus `Σ M V` of the bodies [kg/s].
     pub momentum: Vector,
-    /// `Σ m r × v` about the origin [kg m/s].
+    /// `Σ m r × v` about the origin, plus `M R × V + I Ω` of the bodies [kg m/s].
     pub angular_momentum: Real,
     /// Largest fluid speed [m/s].
     pub max_speed: Real,
@@ -76,6 +76,12 @@ impl Diagnostics {
             d.rho_min = d.rho_min.min(rho);
             d.rho_max = d.rho_max.max(rho);
             d.count += 1;
+        }
+        for b in &sim.bodies {
+            ke += 0.5 * (b.mass * b.vel.length_squared() + b.inertia * b.omega * b.omega);
+            pe -= b.mass * sim.params.body_force.gravity.dot(b.pos);
+            mom += b.mass * b.vel;
+            ang += b.mass * cross(b.pos, b.vel) + b.inertia * b.omega;
         }
         Self {
             time: sim.time,

@@ -75,6 +75,8 @@ pub struct BoundaryParticles {
     pub owner: Vec<u32>,
     /// Position in the owner's body frame, relative to its centre of mass [m] (walls: the position).
     pub offset: Vec<Vector>,
+    /// Normal in the owner's body frame (walls: the normal).
+    pub local_normal: Vec<Vector>,
 }
 
 impl BoundaryParticles {
@@ -96,5 +98,25 @@ impl BoundaryParticles {
         self.watch.push(watch);
         self.owner.push(WALL);
         self.offset.push(pos);
+        self.local_normal.push(normal);
+    }
+
+    /// Adds a particle of body `owner` at `pos`, body-frame offset `offset` from the centre of mass,
+    /// body-frame `normal`; its position and velocity are set again whenever the body is placed.
+    pub fn push_body(
+        &mut self,
+        owner: u32,
+        pos: Vector,
+        offset: Vector,
+        normal: Vector,
+        watch: bool,
+    ) {
+        self.pos.push(pos);
+        self.vel.push(Vector::ZERO);
+        self.normal.push(normal);
+        self.watch.push(watch);
+        self.owner.push(owner);
+        self.offset.push(offset);
+        self.local_normal.push(normal);
     }
 }

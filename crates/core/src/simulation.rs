@@ -6,6 +6,7 @@
 //! settling step lands on `t = 0` exactly, and there all velocities are set to zero. Outputs start at
 //! `t = 0`.
 
+use crate::bodies::Body;
 use crate::fluid::Fluid;
 use crate::integrator;
 use crate::kernel::WendlandC2;
@@ -78,6 +79,33 @@ pub enum StepError {
         /// The particle that limits it.
         why: String,
     },
+    /// A body overlaps a wall or another body.
+    #[error("at t = {time:.6} s (step {step}) {what} at ({x:.4}, {y:.4}) m")]
+    BodyOverlap {
+        /// Time [s].
+        time: Real,
+        /// Step.
+        step: u64,
+        /// Which body and what it hit.
+        what: String,
+        /// Where [m].
+        x: Real,
+        /// Where [m].
+        y: Real,
+    },
+}
+
+impl StepError {
+    /// A body came too close to a wall or another body.
+    fn overlap(time: Real, step: u64, what: String, at: Vector) -> Self {
+        Self::BodyOverlap {
+            time,
+            step,
+            what,
+            x: at.x,
+            y: at.y,
+        }
+    }
 }
 
 /// Why a simulation could not be built.
@@ -121,6 +149,11 @@ pub struct Simulation {
     pub crossings: u64,
     /// Time-step floor [s].
     pub dt_floor: Real,
+    /// Rigid bodies; their boundary particles are `boundary[first..last]`, after the walls'.
+    pub bodies: Vec<Body>,
+    /// Reaction of the fluid on each boundary particle of a body (indexed from the first body
+    /// particle) [N/m].
+    body_loads: Vec<Vector>,
     grid: CellGrid,
     consts: Vec<FluidConstants>,
     /// Density of zero absolute pressure of each fluid [kg/m³].
@@ -142,7 +175,7 @@ impl Simulation {
         params: PhysicsParams,
         settings: Settings,
     ) -> Result<Self, SetupError> {
-        if particles.is_empty() {
+        if particles.is_empty() && boundary.owner.iter().all(|&o| o == crate::particles::WALL) {
             return Err(SetupError::NoParticles);
         }
         if !(settings.dx > 0.0 && settings.h_over_dx > 0.0 && settings.cfl > 0.0) {
@@ -183,6 +216,8 @@ impl Simulation {
             dt: 0.0,
             crossings: 0,
             dt_floor: 0.0,
+            bodies: Vec::new(),
+            body_loads: Vec::new(),
             grid,
             consts,
             rho_floor,
@@ -213,7 +248,7 @@ impl Simulation {
         }
         sim.sort()
             .map_err(|e| SetupError::Outside(format!("{e}")))?;
-        sim.evaluate_forces();
+        sim.evaluate_forces(sim.time);
         sim.dt = sim.stable_dt();
         sim.dt_floor = sim.dt * sim.settings.dt_floor_fraction;
         Ok(sim)
@@ -248,14 +283,32 @@ impl Simulation {
         self.time < 0.0
     }
 
+    /// The fluid's stable step, also limited by the bodies' speeds and accelerations; with nothing
+    /// moving and no force, `cfl · h / (1 m/s)`.
     fn stable_dt(&self) -> Real {
-        integrator::stable_dt(
-            self.kernel.h,
+        let h = self.kernel.h;
+        let mut dt = integrator::stable_dt(
+            h,
             self.settings.cfl,
             &self.c,
             &self.particles.vel,
             &self.particles.acc,
-        )
+        );
+        for b in &self.bodies {
+            let speed = b.vel.length();
+            if speed > 0.0 {
+                dt = dt.min(self.settings.cfl * h / speed);
+            }
+            let a = b.acc.length();
+            if a > 0.0 {
+                dt = dt.min(0.25 * (h / a).sqrt());
+            }
+        }
+        if dt.is_finite() {
+            dt
+        } else {
+            self.settings.cfl * h
+        }
     }
 
     fn input(&self) -> PassInput<'_> {
@@ -294,7 +347,10 @@ impl Simulation {
             return Err(StepError::LeftDomain {
                 time: self.time,
                 step: self.step_count,
-                what: format!("boundary particle {}", e.index),
+                what: match self.bodies.get(self.boundary.owner[e.index] as usize) {
+                    Some(b) => format!("body \"{}\" (its boundary particle {})", b.name, e.index),
+                    None => format!("boundary particle {}", e.index),
+                },
                 x: e.pos.x,
                 y: e.pos.y,
             });
@@ -302,13 +358,114 @@ impl Simulation {
         Ok(())
     }
 
-    /// Pressure, sound speed and acceleration at the current state.
-    fn evaluate_forces(&mut self) {
+    /// Pressure, sound speed and acceleration at the current state; the loads on the bodies and
+    /// their accelerations at time `t`.
+    fn evaluate_forces(&mut self, t: Real) {
         physics::equation_of_state(&self.consts, &mut self.particles, &mut self.c);
         let mut acc = std::mem::take(&mut self.particles.acc);
         physics::momentum_pass(&self.input(), &self.c, &mut acc);
         self.particles.acc = acc;
         self.force_evaluations += self.len() as u64;
+        if let (Some(first), Some(last)) = (self.bodies.first(), self.bodies.last()) {
+            let (first, last) = (first.first, last.last);
+            let mut loads = std::mem::take(&mut self.body_loads);
+            loads.resize(last - first, Vector::ZERO);
+            physics::body_reaction_pass(&self.input(), first, &mut loads);
+            let gravity = self.params.body_force.gravity;
+            let held = t < 0.0;
+            for body in &mut self.bodies {
+                body.sum_loads(&self.boundary.pos, &loads, first);
+                body.update_acceleration(gravity, t, held);
+            }
+            self.body_loads = loads;
+        }
+    }
+
+    /// Adds rigid bodies whose boundary particles are already in `boundary` (their `first..last`),
+    /// places them at their initial pose and evaluates the initial forces again.
+    pub fn with_bodies(mut self, bodies: Vec<Body>) -> Result<Self, SetupError> {
+        let mut next = bodies.first().map_or(0, |b| b.first);
+        for (i, b) in bodies.iter().enumerate() {
+            let owned = (b.first..b.last).all(|k| self.boundary.owner[k] == i as u32);
+            if b.first != next || b.last > self.boundary.len() || !owned {
+                return Err(SetupError::Invalid(format!(
+                    "body {} ({}): its boundary particles must follow the previous body's",
+                    i, b.name
+                )));
+            }
+            if !(b.mass > 0.0 && b.mass.is_finite() && b.inertia >= 0.0) {
+                return Err(SetupError::Invalid(format!(
+                    "body {} ({}): mass {} and inertia {} must be positive",
+                    i, b.name, b.mass, b.inertia
+                )));
+            }
+            next = b.last;
+        }
+        if !bodies.is_empty() && next != self.boundary.len() {
+            return Err(SetupError::Invalid(
+                "the bodies' boundary particles must come last".into(),
+            ));
+        }
+        self.bodies = bodies;
+        if self.time >= 0.0 {
+            self.bodies.iter_mut().for_each(Body::start);
+        }
+        for i in 0..self.bodies.len() {
+            let (v, w) = (self.bodies[i].vel, self.bodies[i].omega);
+            self.place_body(i, v, w);
+        }
+        self.sort()
+            .map_err(|e| SetupError::Outside(format!("{e}")))?;
+        self.check_bodies()
+            .map_err(|e| SetupError::Outside(format!("{e}")))?;
+        self.evaluate_forces(self.time);
+        self.dt = self.stable_dt();
+        self.dt_floor = self.dt * self.settings.dt_floor_fraction;
+        Ok(self)
+    }
+
+    /// Places body `i`'s boundary particles from its pose, moving with `vel` and `omega`.
+    fn place_body(&mut self, i: usize, vel: Vector, omega: Real) {
+        let body = &self.bodies[i];
+        let bp = &mut self.boundary;
+        let rot = Vector::from_angle(body.theta);
+        for k in body.first..body.last {
+            let r = body.place(bp.offset[k]);
+            bp.pos[k] = r;
+            bp.vel[k] = body.point_velocity(r, vel, omega);
+            bp.normal[k] = rot.rotate(bp.local_normal[k]);
+        }
+    }
+
+    /// A body closer than 0.75 dx to a wall or another body: its band has entered theirs (a body
+    /// touching a wall line has its first row 1.0 dx from the wall's).
+    fn check_bodies(&self) -> Result<(), StepError> {
+        let limit2 = (0.75 * self.settings.dx).powi(2);
+        let bp = &self.boundary;
+        for (i, body) in self.bodies.iter().enumerate() {
+            for k in (body.first..body.last).filter(|&k| bp.watch[k]) {
+                let x = bp.pos[k];
+                for range in self.grid.boundary_ranges(x) {
+                    for &j in &self.grid.boundary_order[range] {
+                        let j = j as usize;
+                        let owner = bp.owner[j];
+                        if owner != i as u32 && (bp.pos[j] - x).length_squared() < limit2 {
+                            let other = match self.bodies.get(owner as usize) {
+                                Some(b) => format!("body \"{}\"", b.name),
+                                None => "a wall".to_string(),
+                            };
+                            return Err(StepError::overlap(
+                                self.time,
+                                self.step_count,
+                                format!("body \"{}\" overlaps {other}", body.name),
+                                x,
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Advances by one time step.
@@ -327,12 +484,24 @@ impl Simulation {
             });
         }
         self.dt = dt;
+        let moving = self.time >= 0.0;
         let fp = &mut self.particles;
         if !integrator::kick(&mut fp.vel, &fp.acc, 0.5 * dt) {
             return Err(self.non_finite("a velocity became non-finite in the first half kick"));
         }
         integrator::drift(&mut fp.pos, &fp.vel, dt);
+        if moving {
+            for i in 0..self.bodies.len() {
+                let body = &mut self.bodies[i];
+                body.kick(0.5 * dt);
+                let (v, w) = body.drift(self.time, dt);
+                self.place_body(i, v, w);
+            }
+        }
         self.sort()?;
+        if moving && !self.bodies.is_empty() {
+            self.check_bodies()?;
+        }
         let mut drho = std::mem::take(&mut self.particles.drho);
         self.crossings +=
             physics::continuity_pass(&self.input(), &mut drho, dt, self.boundary_spacing());
@@ -341,13 +510,20 @@ impl Simulation {
         if !integrator::advance_density(&mut fp.rho, &fp.drho, &fp.fluid, &self.rho_floor, dt) {
             return Err(self.non_finite("a density became non-finite or non-positive"));
         }
-        self.evaluate_forces();
+        let t_new = self.time + dt;
+        self.evaluate_forces(t_new);
         let fp = &mut self.particles;
         if !integrator::kick(&mut fp.vel, &fp.acc, 0.5 * dt) {
             return Err(self.non_finite("a velocity became non-finite in the second half kick"));
         }
+        if moving {
+            for body in &mut self.bodies {
+                body.kick(0.5 * dt);
+                body.prescribe_velocity(t_new);
+            }
+        }
         let was_settling = self.time < 0.0;
-        self.time += dt;
+        self.time = t_new;
         self.step_count += 1;
         if was_settling {
             let damp = (-self.settings.settle_damping * dt).exp();
@@ -359,15 +535,25 @@ impl Simulation {
                     .vel
                     .iter_mut()
                     .for_each(|v| *v = Vector::ZERO);
-                self.evaluate_forces();
+                for i in 0..self.bodies.len() {
+                    self.bodies[i].start();
+                    let (v, w) = (self.bodies[i].vel, self.bodies[i].omega);
+                    self.place_body(i, v, w);
+                }
+                self.evaluate_forces(0.0);
             }
         }
         Ok(())
     }
 
-    /// Boundary-particle spacing `dx/β` [m].
+    /// Spacing of the boundary particles along a line [m]: `dx` in the wall band of the wall
+    /// pressure model, `dx/β` for a row of boundary force particles.
     pub fn boundary_spacing(&self) -> Real {
-        self.settings.dx / self.params.beta
+        if self.params.wall_pressure {
+            self.settings.dx
+        } else {
+            self.settings.dx / self.params.beta
+        }
     }
 
     fn non_finite(&self, what: &str) -> StepError {
@@ -396,6 +582,9 @@ impl Simulation {
 
     fn describe_fastest(&self) -> String {
         let fp = &self.particles;
+        if fp.is_empty() {
+            return "no fluid particles".into();
+        }
         let i = (0..fp.len())
             .max_by(|&a, &b| {
                 fp.acc[a]

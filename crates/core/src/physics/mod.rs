@@ -277,3 +277,62 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
             + g_a;
     });
 }
+
+/// Reaction of the fluid on boundary particles `first..first + out.len()` (body particles) [N/m]:
+/// `F_k = −Σ_a m_a f_ak`, `f_ak` the acceleration the boundary terms of [`momentum_pass`] give fluid
+/// particle `a` from `k` — the boundary force exactly, and the wall pressure term with gauge
+/// pressures `P − P_bg` in place of absolute ones. A uniform background pressure on a closed outline
+/// sums to zero in the continuum but not on the discrete band (its residue would be a spurious load
+/// of a few 0.1 % of `P_bg`), and a face with no fluid beside it (the top of a piston in the open)
+/// must feel the atmosphere's `−P_bg` from outside: gauge pressures do both. With `P_bg = 0` the
+/// reaction is exact, so fluid and bodies conserve momentum to round-off.
+pub fn body_reaction_pass(input: &PassInput, first: usize, out: &mut [Vector]) {
+    let PassInput {
+        kernel,
+        grid,
+        particles: fp,
+        boundary: bp,
+        params,
+        fluids,
+    } = *input;
+    let inv_h = 1.0 / kernel.h;
+    let support2 = kernel.support() * kernel.support();
+    let m_k = params.boundary_mass;
+    let body_force = params.body_force;
+    let mirror_volume = if params.wall_pressure {
+        params.boundary_volume
+    } else {
+        0.0
+    };
+    let (core2, inv_core_h) = if params.core_h > 0.0 {
+        (4.0 * params.core_h * params.core_h, 1.0 / params.core_h)
+    } else {
+        (0.0, 0.0)
+    };
+    out.par_iter_mut().enumerate().for_each(|(i, f_k)| {
+        let x_k = bp.pos[first + i];
+        let mut sum = Vector::ZERO;
+        for range in grid.fluid_ranges(x_k) {
+            for a in range {
+                let r_ak = fp.pos[a] - x_k;
+                let r2 = r_ak.length_squared();
+                if r2 >= support2 {
+                    continue;
+                }
+                let consts_a = &fluids[fp.fluid[a] as usize];
+                let (m_a, rho_a) = (fp.mass[a], fp.rho[a]);
+                let mut repulsion = consts_a.k_over_beta * boundary_force::shape(r_ak, r2, inv_h);
+                if r2 < core2 {
+                    repulsion +=
+                        consts_a.k_core_over_beta * boundary_force::shape(r_ak, r2, inv_core_h);
+                }
+                let p_a_pos = fp.p[a].max(0.0);
+                let p_k = (p_a_pos - rho_a * body_force.at(fp.pos[a]).dot(r_ak)).max(0.0);
+                let gauge = p_a_pos + p_k - 2.0 * consts_a.p_bg;
+                let mirror = (mirror_volume / rho_a) * gauge * kernel.dw_dr_over_r(r2.sqrt());
+                sum -= m_a * (boundary_force::mass_factor(m_a, m_k) * repulsion - mirror * r_ak);
+            }
+        }
+        *f_k = sum;
+    });
+}

@@ -1,0 +1,400 @@
+//! Body shapes in the body frame (polygon, circle, rectangle, wedge, catamaran), their mass
+//! properties, and their boundary particles.
+//!
+//! **The band** (ours, as for walls; see `airwater_core::physics::boundary_force`): a body is a band
+//! of boundary particles `WALL_DEPTH` = 3 dx deep inside its outline, in layers parallel to each
+//! edge at depths `(j + ½) dx`, `j = 0, 1, 2`, spaced `L/round(L/dx)` along an edge of length `L`:
+//! the mirror image of a fluid lattice lying against the edge, whatever the edge's slope. Points
+//! outside the outline or nearer to it than the first layer are left out (the layers of two edges
+//! overlap at a convex corner, those of a thin part of a hull from both sides); at a reflex vertex (a concave corner of the fluid side, where a catamaran's side hull meets its
+//! wet deck) the gap between the two edges' layers is filled by arcs of radius `(j + ½) dx` around the
+//! vertex. A circle has circular layers. The first layer (`j = 0`) is watched for crossings. Made
+//! layer by layer, a point closer than 0.4 dx to one made before it is dropped (no doubles where
+//! layers overlap; the first layer wins).
+
+use crate::build::WALL_DEPTH;
+use crate::schema::BodySpec;
+use airwater_core::math::{cross, distance_to_segment, perp};
+use airwater_core::{Real, Vector};
+use std::f64::consts::PI;
+
+/// A body's outline in its body frame (origin at the reference point) [m].
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outline {
+    /// A closed polygon, counter-clockwise, without the repeated first point.
+    Polygon(Vec<Vector>),
+    /// A circle of this radius about the origin.
+    Circle(Real),
+}
+
+fn v(p: [Real; 2]) -> Vector {
+    Vector::new(p[0], p[1])
+}
+
+impl Outline {
+    /// The outline of a body (counter-clockwise). Assumes a validated spec.
+    pub fn of(spec: &BodySpec) -> Self {
+        let poly = |pts: Vec<Vector>| {
+            let mut pts = pts;
+            if pts.len() > 1 && pts.first() == pts.last() {
+                pts.pop();
+            }
+            if signed_area(&pts) < 0.0 {
+                pts.reverse();
+            }
+            Outline::Polygon(pts)
+        };
+        if let Some(c) = &spec.circle {
+            Outline::Circle(c.radius)
+        } else if let Some(r) = &spec.rectangle {
+            let (w, h) = (0.5 * r.width, 0.5 * r.height);
+            poly(vec![
+                Vector::new(-w, -h),
+                Vector::new(w, -h),
+                Vector::new(w, h),
+                Vector::new(-w, h),
+            ])
+        } else if let Some(w) = &spec.wedge {
+            let half = 0.5 * w.breadth;
+            let chine = half * w.deadrise_deg.to_radians().tan();
+            let mut pts = vec![Vector::ZERO, Vector::new(half, chine)];
+            if w.height > chine {
+                pts.push(Vector::new(half, w.height));
+                pts.push(Vector::new(-half, w.height));
+            }
+            pts.push(Vector::new(-half, chine));
+            poly(pts)
+        } else if let Some(c) = &spec.catamaran {
+            let half = 0.5 * c.beam;
+            let wh = c.hull_width;
+            let rise = 0.5 * wh * c.hull_deadrise_deg.to_radians().tan();
+            let deck = c.hull_depth;
+            let top = c.hull_depth + c.deck_height;
+            let inner = half - wh;
+            let keel = half - 0.5 * wh;
+            let apex = deck + inner * c.deck_deadrise_deg.to_radians().tan();
+            let mut pts = vec![
+                Vector::new(-keel, 0.0),
+                Vector::new(-inner, rise),
+                Vector::new(-inner, deck),
+            ];
+            if apex > deck {
+                pts.push(Vector::new(0.0, apex));
+            }
+            pts.extend([
+                Vector::new(inner, deck),
+                Vector::new(inner, rise),
+                Vector::new(keel, 0.0),
+                Vector::new(half, rise),
+                Vector::new(half, top),
+                Vector::new(-half, top),
+                Vector::new(-half, rise),
+            ]);
+            poly(pts)
+        } else {
+            poly(spec.polygon.iter().flatten().map(|&p| v(p)).collect())
+        }
+    }
+
+    /// Area [m²], centroid [m] and polar moment of area about the centroid [m⁴].
+    pub fn mass_properties(&self) -> (Real, Vector, Real) {
+        match self {
+            Outline::Circle(r) => {
+                let a = PI * r * r;
+                (a, Vector::ZERO, 0.5 * a * r * r)
+            }
+            Outline::Polygon(p) => airwater_core::bodies::polygon_mass_properties(p),
+        }
+    }
+
+    /// Whether a body-frame point is inside.
+    pub fn contains(&self, p: Vector) -> bool {
+        match self {
+            Outline::Circle(r) => p.length_squared() <= r * r,
+            Outline::Polygon(pts) => {
+                let mut inside = false;
+                let n = pts.len();
+                for i in 0..n {
+                    let (a, b) = (pts[i], pts[(i + 1) % n]);
+                    if (a.y > p.y) != (b.y > p.y) {
+                        let x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
+                        if p.x < x {
+                            inside = !inside;
+                        }
+                    }
+                }
+                inside
+            }
+        }
+    }
+
+    /// Distance from a body-frame point to the outline [m].
+    pub fn distance(&self, p: Vector) -> Real {
+        match self {
+            Outline::Circle(r) => (p.length() - r).abs(),
+            Outline::Polygon(pts) => (0..pts.len())
+                .map(|i| distance_to_segment(p, pts[i], pts[(i + 1) % pts.len()]))
+                .fold(Real::INFINITY, Real::min),
+        }
+    }
+
+    /// The outline's segments (a circle as a polygon of segments about `dx/4` long) [m].
+    pub fn segments(&self, dx: Real) -> Vec<(Vector, Vector)> {
+        let pts = match self {
+            Outline::Polygon(p) => p.clone(),
+            Outline::Circle(r) => {
+                let n = ((2.0 * PI * r / (0.25 * dx)).ceil() as usize).max(16);
+                (0..n)
+                    .map(|i| Vector::from_angle(2.0 * PI * i as Real / n as Real) * *r)
+                    .collect()
+            }
+        };
+        (0..pts.len())
+            .map(|i| (pts[i], pts[(i + 1) % pts.len()]))
+            .collect()
+    }
+
+    /// The band of boundary particles `(offset, outward normal, watch)` in the body frame (see the
+    /// module doc).
+    pub fn band(&self, dx: Real) -> Vec<(Vector, Vector, bool)> {
+        let layers = WALL_DEPTH.round() as usize;
+        let mut out = Vec::new();
+        match self {
+            Outline::Circle(r) => {
+                for j in 0..layers {
+                    let rj = r - (j as Real + 0.5) * dx;
+                    if rj <= 0.0 {
+                        if rj > -0.5 * dx {
+                            out.push((Vector::ZERO, Vector::X, j == 0));
+                        }
+                        break;
+                    }
+                    let n = ((2.0 * PI * rj / dx).round() as usize).max(1);
+                    for i in 0..n {
+                        let u = Vector::from_angle(2.0 * PI * (i as Real + 0.5) / n as Real);
+                        out.push((u * rj, u, j == 0));
+                    }
+                }
+            }
+            Outline::Polygon(pts) => {
+                let n = pts.len();
+                let edge = |i: usize| (pts[i], pts[(i + 1) % n]);
+                // Layer by layer, so that the first layer's particles win over deeper ones.
+                for j in 0..layers {
+                    let depth = (j as Real + 0.5) * dx;
+                    for i in 0..n {
+                        let (a, b) = edge(i);
+                        let len = (b - a).length();
+                        if len == 0.0 {
+                            continue;
+                        }
+                        let d = (b - a) / len;
+                        let inward = perp(d);
+                        let m = (len / dx).round().max(1.0) as usize;
+                        let ds = len / m as Real;
+                        for s in 0..m {
+                            let p = a + d * ((s as Real + 0.5) * ds) + inward * depth;
+                            if self.contains(p) && self.distance(p) > 0.5 * dx * (1.0 - 1e-9) {
+                                out.push((p, -inward, j == 0));
+                            }
+                        }
+                    }
+                    // Reflex vertices: an arc between the inward normals of the two edges.
+                    for i in 0..n {
+                        let (prev, next) = (edge((i + n - 1) % n), edge(i));
+                        let (d0, d1) = (
+                            (prev.1 - prev.0).normalize_or_zero(),
+                            (next.1 - next.0).normalize_or_zero(),
+                        );
+                        if cross(d0, d1) >= 0.0 {
+                            continue;
+                        }
+                        let (n0, n1) = (perp(d0), perp(d1));
+                        // From n0 clockwise to n1.
+                        let gap = cross(n1, n0).atan2(n0.dot(n1)).abs();
+                        let k = (depth * gap / dx).round() as usize;
+                        for s in 0..k {
+                            let angle = -gap * (s as Real + 0.5) / k as Real;
+                            let u = Vector::from_angle(angle).rotate(n0);
+                            let p = next.0 + u * depth;
+                            if self.contains(p) && (self.distance(p) - depth).abs() < 1e-9 * dx {
+                                out.push((p, -u, j == 0));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        drop_crowded(out, 0.4 * dx)
+    }
+}
+
+/// Keeps the particles in order; one closer than `min` to a particle kept before it is merged with
+/// it: the kept one moves to their midpoint (at a convex corner the two layers' last particles then
+/// become one on the bisector, not a doubled pair nor a hole).
+fn drop_crowded(points: Vec<(Vector, Vector, bool)>, min: Real) -> Vec<(Vector, Vector, bool)> {
+    let key = |p: Vector| ((p.x / min).floor() as i64, (p.y / min).floor() as i64);
+    let mut bins: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+    let mut kept: Vec<(Vector, Vector, bool)> = Vec::with_capacity(points.len());
+    let mut merged = vec![false; points.len()];
+    for q in points {
+        let (kx, ky) = key(q.0);
+        let mut near = None;
+        'search: for i in -2..=2 {
+            for j in -2..=2 {
+                if let Some(l) = bins.get(&(kx + i, ky + j))
+                    && let Some(&k) = l.iter().find(|&&k| (kept[k].0 - q.0).length() < min)
+                {
+                    near = Some(k);
+                    break 'search;
+                }
+            }
+        }
+        match near {
+            Some(k) if !merged[k] => {
+                let p = &mut kept[k];
+                p.0 = 0.5 * (p.0 + q.0);
+                p.1 = (p.1 + q.1).normalize_or(p.1);
+                p.2 &= q.2;
+                merged[k] = true;
+            }
+            Some(_) => {}
+            None => {
+                bins.entry((kx, ky)).or_default().push(kept.len());
+                kept.push(q);
+            }
+        }
+    }
+    kept
+}
+
+fn signed_area(pts: &[Vector]) -> Real {
+    let n = pts.len();
+    (0..n)
+        .map(|i| cross(pts[i], pts[(i + 1) % n]))
+        .sum::<Real>()
+        * 0.5
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::schema::{CatamaranSpec, MotionSpec, WedgeSpec};
+
+    pub(super) fn spec() -> BodySpec {
+        BodySpec {
+            name: "b".into(),
+            polygon: None,
+            circle: None,
+            rectangle: None,
+            wedge: None,
+            catamaran: None,
+            position: [0.0, 0.0],
+            angle_deg: 0.0,
+            mass: Some(1.0),
+            density: None,
+            center_of_mass: None,
+            inertia: None,
+            velocity: [0.0, 0.0],
+            angular_velocity: 0.0,
+            motion: MotionSpec::default(),
+        }
+    }
+
+    /// No two band particles closer than `min` dx; every point between the first and the last layer
+    /// within `max` dx of a particle (on a square lattice the worst point, a cell's centre, is
+    /// 0.71 dx from the nearest).
+    fn check_band(o: &Outline, dx: Real, min: Real, max: Real) {
+        let band = o.band(dx);
+        assert!(!band.is_empty());
+        for (i, a) in band.iter().enumerate() {
+            assert!(o.contains(a.0), "particle {i} at {:?} outside", a.0);
+            assert!(o.distance(a.0) < WALL_DEPTH * dx);
+            for b in &band[i + 1..] {
+                assert!((a.0 - b.0).length() > min * dx, "{:?} and {:?}", a.0, b.0);
+            }
+        }
+        // Sample the band region on a fine grid.
+        let (lo, hi) = band.iter().fold(
+            (
+                Vector::splat(Real::INFINITY),
+                Vector::splat(-Real::INFINITY),
+            ),
+            |(lo, hi), p| (lo.min(p.0), hi.max(p.0)),
+        );
+        let step = 0.1 * dx;
+        let (nx, ny) = (
+            ((hi.x - lo.x) / step) as usize,
+            ((hi.y - lo.y) / step) as usize,
+        );
+        for ix in 0..=nx {
+            for iy in 0..=ny {
+                let p = lo + Vector::new(ix as Real, iy as Real) * step;
+                if o.contains(p) && (0.5 * dx..(WALL_DEPTH - 0.5) * dx).contains(&o.distance(p)) {
+                    let d = band
+                        .iter()
+                        .map(|b| (b.0 - p).length())
+                        .fold(Real::INFINITY, Real::min);
+                    assert!(d < max * dx, "hole at {p:?}: nearest particle {d}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn wedge_band_is_layered_without_holes_or_doubles() {
+        let mut s = spec();
+        s.wedge = Some(WedgeSpec {
+            deadrise_deg: 30.0,
+            breadth: 0.5,
+            height: 0.29,
+        });
+        let o = Outline::of(&s);
+        let Outline::Polygon(p) = &o else { panic!() };
+        assert_eq!(p.len(), 5);
+        let (a, _, _) = o.mass_properties();
+        // Rectangle 0.5 × (0.29 − 0.1443) plus the triangle 0.5 × 0.1443 / 2.
+        let chine = 0.25 * (30.0_f64).to_radians().tan();
+        assert!((a - (0.5 * (0.29 - chine) + 0.25 * chine)).abs() < 1e-12);
+        check_band(&o, 0.01, 0.39, 0.8);
+        // The first layer lies half a dx inside the outline (a merged corner particle a little deeper).
+        let band = o.band(0.01);
+        let first: Vec<Real> = band
+            .iter()
+            .filter(|b| b.2)
+            .map(|b| o.distance(b.0))
+            .collect();
+        let exact = first.iter().filter(|&&d| (d - 0.005).abs() < 1e-9).count();
+        assert!(exact + 4 >= first.len(), "{exact} of {}", first.len());
+        assert!(
+            first.iter().all(|&d| (0.005 - 1e-12..0.0065).contains(&d)),
+            "{first:?}"
+        );
+    }
+
+    #[test]
+    fn catamaran_band_fills_the_reflex_corners() {
+        let mut s = spec();
+        s.catamaran = Some(CatamaranSpec {
+            beam: 0.6,
+            hull_depth: 0.1,
+            hull_width: 0.1,
+            deck_height: 0.08,
+            hull_deadrise_deg: 30.0,
+            deck_deadrise_deg: 0.0,
+        });
+        let o = Outline::of(&s);
+        check_band(&o, 0.01, 0.39, 0.8);
+    }
+
+    #[test]
+    fn circle_band_and_mass_properties() {
+        let mut s = spec();
+        s.circle = Some(crate::schema::BodyCircle { radius: 0.1 });
+        let o = Outline::of(&s);
+        check_band(&o, 0.01, 0.5, 0.8);
+        let (a, c, j) = o.mass_properties();
+        assert!((a - PI * 0.01).abs() < 1e-15 && c == Vector::ZERO);
+        assert!((j - 0.5 * a * 0.01).abs() < 1e-15);
+    }
+}

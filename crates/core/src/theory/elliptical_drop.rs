@@ -1,4 +1,10 @@
-//! Analytic and semi-analytic results the simulations are compared with (physics.md §9–10).
+//! The elliptical drop (Monaghan & Rafiee 2013, appendix; physics.md §10), a check of the core that needs
+//! no second fluid.
+//!
+//! A drop of radius R, no gravity, a central force `−Ω² r` per unit mass, started with
+//! `v = σ0 (x, −y)` and pressure `Q (1 − r²/R²)`, `Q = ρ R² (σ0² + Ω²)/2`, stays an ellipse whose
+//! semi-axes obey `ȧ = σ a`, `ḃ = −σ b`, `σ̇ = (σ² + Ω²)(b² − a²)/(a² + b²)`, with `a = b = R` and
+//! `σ = σ0` at t = 0. With R = σ0 = Ω = 1 the first maximum is `a ≈ 1.93` at `t ≈ 1.21`.
 
 use crate::math::Real;
 

@@ -4,6 +4,7 @@
 //! The core knows nothing of files or terminals: `airwater-case` builds a [`Simulation`], the outputs
 //! observe it, and the command-line tool wires them together.
 
+pub mod analysis;
 pub mod diagnostics;
 pub mod fluid;
 pub mod integrator;

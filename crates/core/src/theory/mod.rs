@@ -12,6 +12,7 @@
 
 pub mod elliptical_drop;
 pub mod piston;
+pub mod wedge;
 
 pub use elliptical_drop::elliptical_drop;
 

@@ -10,8 +10,10 @@
 //! Everything is per metre of span (2D), in SI units. The tools that process measured series (fits,
 //! periods, derivatives) live in [`crate::analysis`].
 
+pub mod bubble;
 pub mod elliptical_drop;
 pub mod piston;
+pub mod pocket;
 pub mod wedge;
 
 pub use elliptical_drop::elliptical_drop;

@@ -436,6 +436,39 @@ mod tests {
     }
 
     #[test]
+    fn free_fall_of_the_zhao_faltinsen_aarsnes_wedge() {
+        // With gravity, from a separate Python script (Newton on the cubic, the peak by brute force on
+        // 100 001 samples): von Kármán chines wet at 26.113 ms, V = 4.5519 m/s, peak 22 480 N/m at
+        // 18.41 ms; Wagner chines wet at 16.746 ms, V = 4.4866 m/s, peak 34 369 N/m at 11.52 ms.
+        for (model, t_chine, v_chine, f_peak, t_peak) in [
+            (
+                EntryModel::VonKarman,
+                0.026_112_6,
+                4.551_89,
+                22_480.1,
+                0.018_41,
+            ),
+            (
+                EntryModel::Wagner,
+                0.016_746_3,
+                4.486_60,
+                34_368.7,
+                0.011_52,
+            ),
+        ] {
+            let fall = FreeFall::zhao_faltinsen_aarsnes(model);
+            assert!(
+                (fall.chine_wetting_time() - t_chine).abs() < 1e-7,
+                "{model:?}"
+            );
+            assert!((fall.state(t_chine).v - v_chine).abs() < 1e-4, "{model:?}");
+            let peak = fall.peak_force();
+            assert!((peak.force - f_peak).abs() < 0.1, "{model:?}: {peak:?}");
+            assert!((peak.t - t_peak).abs() < 1e-5, "{model:?}: {peak:?}");
+        }
+    }
+
+    #[test]
     fn free_fall_of_a_heavy_wedge_is_constant_speed() {
         // M → ∞: V stays V0 and F → π ρ k² V0³ t, the constant-speed result.
         for model in EntryModel::ALL {

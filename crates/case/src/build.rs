@@ -273,6 +273,7 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
             });
         }
         for c in &mut candidates[start..] {
+            c.gauge += case.regions[c.region].pressure;
             if let Some(pp) = &case.regions[c.region].pressure_paraboloid {
                 let r2 = (c.pos - v(pp.center)).length_squared();
                 c.gauge = pp.peak * (1.0 - r2 / (pp.radius * pp.radius));
@@ -300,7 +301,8 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
         {
             continue;
         }
-        if placed.iter().any(|b| b.excludes(c.pos, dx)) {
+        let mut pos = c.pos;
+        if placed.iter().any(|b| b.setback(&mut pos, dx)) {
             continue;
         }
         let region = &case.regions[c.region];
@@ -311,7 +313,7 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
                 g[1][0] * c.pos.x + g[1][1] * c.pos.y,
             );
         }
-        particles.push(c.pos, vel, rho, mass, c.fluid);
+        particles.push(pos, vel, rho, mass, c.fluid);
     }
 
     let params = PhysicsParams {
@@ -364,18 +366,38 @@ struct Placed {
 }
 
 impl Placed {
-    /// A fluid lattice point inside the body or closer than [`BODY_SETBACK`] dx to its outline.
-    fn excludes(&self, p: Vector, dx: Real) -> bool {
-        let q = Vector::from_angle(-self.angle).rotate(p - self.origin);
-        self.outline.contains(q) || self.outline.distance(q) < BODY_SETBACK * dx * (1.0 - 1e-6)
+    /// For a fluid lattice point: `true` when it lies inside the body; one outside but nearer than
+    /// [`BODY_SETBACK`] dx to the outline is moved out to that distance (along the direction from
+    /// the outline's nearest point), keeping its mass. So the fluid fills the geometry up to the
+    /// outline whatever the body's angle and offset to the lattice: leaving such points out would
+    /// leave a void up to a dx thick that the body carries as extra displaced volume (a block held at
+    /// mid-depth, 5 dx high, felt +17 % buoyancy with its faces a quarter of a dx off the lattice).
+    fn setback(&self, p: &mut Vector, dx: Real) -> bool {
+        let rot = Vector::from_angle(self.angle);
+        let q = Vector::from_angle(-self.angle).rotate(*p - self.origin);
+        if self.outline.contains(q) {
+            return true;
+        }
+        let near = self.outline.closest_point(q);
+        let d = (q - near).length();
+        let min = BODY_SETBACK * dx;
+        if d < min {
+            let dir = if d > 1e-12 * dx {
+                (q - near) / d
+            } else {
+                // On the outline: outward from the body's reference point.
+                q.normalize_or(Vector::Y)
+            };
+            *p = self.origin + rot.rotate(near + dir * min);
+        }
+        false
     }
 }
 
-/// Fluid lattice points closer than this to a body's outline are left out [dx]: a body lies at any
-/// angle and offset to the lattice, and a point nearer than 0.5 dx would sit within the hard core
-/// (0.9 dx) of the body's first layer, 0.5 dx inside the outline.
+/// Fluid lattice points outside a body but nearer than this to its outline are moved out to it [dx]:
+/// the mirror distance of the body's first band layer, 0.5 dx inside the outline (and outside the
+/// 0.9 dx reach of its hard core).
 const BODY_SETBACK: Real = 0.5;
-
 /// Appends each body's band to `boundary` (after the walls) and returns the bodies at their
 /// initial pose (physics.md §7; the band: [`crate::hulls`]).
 fn place_bodies(case: &Case, boundary: &mut BoundaryParticles) -> Vec<Placed> {

@@ -138,6 +138,32 @@ impl Outline {
         }
     }
 
+    /// The point of the outline nearest to a body-frame point [m].
+    pub fn closest_point(&self, p: Vector) -> Vector {
+        match self {
+            Outline::Circle(r) => p.normalize_or(Vector::X) * *r,
+            Outline::Polygon(pts) => {
+                let n = pts.len();
+                let mut best = (Real::INFINITY, p);
+                for i in 0..n {
+                    let (a, b) = (pts[i], pts[(i + 1) % n]);
+                    let ab = b - a;
+                    let t = if ab.length_squared() > 0.0 {
+                        ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
+                    let q = a + ab * t;
+                    let d = (p - q).length_squared();
+                    if d < best.0 {
+                        best = (d, q);
+                    }
+                }
+                best.1
+            }
+        }
+    }
+
     /// The outline's segments (a circle as a polygon of segments about `dx/4` long) [m].
     pub fn segments(&self, dx: Real) -> Vec<(Vector, Vector)> {
         let pts = match self {

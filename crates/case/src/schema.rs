@@ -271,6 +271,9 @@ pub struct Region {
     /// Velocity gradient G [1/s]: `v = velocity + G·x`, rows `[dvx/dx, dvx/dy]`, `[dvy/dx, dvy/dy]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub velocity_gradient: Option<[[Real; 2]; 2]>,
+    /// Gauge pressure added to the region's hydrostatic start [Pa] (a pressurised pocket).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub pressure: Real,
     /// Initial gauge pressure `peak (1 − r²/R²)` instead of the hydrostatic one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pressure_paraboloid: Option<Paraboloid>,
@@ -562,6 +565,9 @@ pub struct Probe {
     pub position: [Real; 2],
 }
 
+fn is_zero(v: &Real) -> bool {
+    *v == 0.0
+}
 fn default_h_over_dx() -> Real {
     1.6
 }

@@ -246,6 +246,7 @@ impl Case {
         let mut area = 0.0;
         for (i, reg) in self.regions.iter().enumerate() {
             let key = |k: &str| format!("region[{i}].{k}");
+            c.finite(&key("pressure"), reg.pressure)?;
             if !self.fluids.iter().any(|f| f.name == reg.fluid) {
                 let names: Vec<_> = self.fluids.iter().map(|f| f.name.as_str()).collect();
                 return Err(c.err(

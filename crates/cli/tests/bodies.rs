@@ -1,0 +1,229 @@
+//! Rigid bodies (issue 3; physics.md §7): motion laws in vacuum, loads in still water and air, and
+//! the conservation of momentum between fluid and body.
+
+use airwater_core::{Diagnostics, Simulation, Vector};
+
+const G: f64 = 9.81;
+
+fn build(text: &str, overrides: &[&str]) -> Simulation {
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    let case = airwater_case::parse(text, "test", &overrides).unwrap();
+    case.build().unwrap().simulation
+}
+
+fn body<'a>(sim: &'a Simulation, name: &str) -> &'a airwater_core::bodies::Body {
+    sim.bodies.iter().find(|b| b.name == name).unwrap()
+}
+
+const VACUUM: &str = r#"
+version = 1
+name = "vacuum"
+[domain]
+min = [0.0, 0.0]
+max = [1.0, 3.0]
+[resolution]
+dx = 0.02
+[run]
+end_time = 0.6
+output_interval = 0.1
+settle_time = 0.0
+[[fluid]]
+name = "water"
+eos = "tait"
+rho0 = 1000.0
+sound_speed = 20.0
+[[body]]
+name = "falling"
+rectangle = { width = 0.2, height = 0.1 }
+position = [0.3, 2.8]
+angle_deg = 10.0
+density = 500.0
+velocity = [0.0, 0.5]
+angular_velocity = 1.5
+[[body]]
+name = "driven"
+circle = { radius = 0.1 }
+position = [0.7, 1.5]
+mass = 3.0
+motion = { x = { sine = { amplitude = 0.3, omega = 6.0, phase = 0.2 } }, y = { table = [[0.0, 0.0], [0.2, -1.0], [0.4, 0.5]] }, rotation = { velocity = 2.0 } }
+[[body]]
+name = "held"
+polygon = [[0.0, 0.0], [0.2, 0.0], [0.1, 0.15]]
+position = [0.4, 0.5]
+density = 800.0
+motion = { x = "fixed", y = "fixed", rotation = "fixed" }
+"#;
+
+/// A free body falls with `y = y0 + v0 t − g t²/2` and turns at its initial rate; a prescribed one
+/// follows the exact integral of its law; a fixed one does not move. The boundary particles keep
+/// their body-frame offsets exactly (rigid).
+#[test]
+fn bodies_in_vacuum_follow_their_laws() {
+    let mut sim = build(VACUUM, &[]);
+    let first = |sim: &Simulation, name: &str| {
+        let b = body(sim, name);
+        (b.pos, b.theta)
+    };
+    let (f0, t0) = first(&sim, "falling");
+    let (d0, _) = first(&sim, "driven");
+    let held0 = sim.boundary.pos[body(&sim, "held").first..body(&sim, "held").last].to_vec();
+    while sim.time < 0.6 {
+        sim.step().unwrap();
+    }
+    let t = sim.time;
+    let f = body(&sim, "falling");
+    let y = f0.y + 0.5 * t - 0.5 * G * t * t;
+    assert!((f.pos.y - y).abs() < 1e-12, "y {} vs {y}", f.pos.y);
+    assert!((f.vel.y - (0.5 - G * t)).abs() < 1e-12);
+    assert!((f.pos.x - f0.x).abs() < 1e-15);
+    assert!((f.theta - (t0 + 1.5 * t)).abs() < 1e-12);
+    // Rigid: every particle at its offset from the centre of mass, turned by θ.
+    let rot = Vector::from_angle(f.theta);
+    for k in f.first..f.last {
+        let expected = f.pos + rot.rotate(sim.boundary.offset[k]);
+        assert!((sim.boundary.pos[k] - expected).length() < 1e-14);
+    }
+
+    let d = body(&sim, "driven");
+    let x = d0.x - 0.3 / 6.0 * ((6.0 * t + 0.2).cos() - 0.2f64.cos());
+    // ∫ of the table to t ≥ 0.4: the two trapezoids, then 0.5 m/s beyond the last point.
+    let y = d0.y + 0.5 * 0.2 * -1.0 + 0.5 * 0.2 * (-1.0 + 0.5) + 0.5 * (t - 0.4);
+    assert!((d.pos.x - x).abs() < 1e-14, "x {} vs {x}", d.pos.x);
+    assert!((d.pos.y - y).abs() < 1e-14, "y {} vs {y}", d.pos.y);
+    assert!((d.theta - 2.0 * t).abs() < 1e-13);
+    assert!((d.vel.x - 0.3 * (6.0 * t + 0.2).sin()).abs() < 1e-14);
+    assert_eq!(d.vel.y, 0.5);
+
+    let h = body(&sim, "held");
+    assert_eq!(&sim.boundary.pos[h.first..h.last], &held0[..]);
+    assert_eq!(h.vel, Vector::ZERO);
+}
+
+const TANK: &str = r#"
+version = 1
+name = "tank"
+[domain]
+min = [0.0, 0.0]
+max = [1.0, 0.8]
+[resolution]
+dx = 0.02
+[run]
+end_time = 0.5
+output_interval = 0.01
+[[fluid]]
+name = "water"
+eos = "tait"
+rho0 = 1000.0
+sound_speed = 30.0
+[[region]]
+fluid = "water"
+rectangle = { min = [0.0, 0.0], max = [1.0, 0.6] }
+[[wall]]
+box = { min = [0.0, 0.0], max = [1.0, 0.8] }
+[[body]]
+name = "block"
+rectangle = { width = 0.2, height = 0.1 }
+position = [0.5, 0.31]
+density = 500.0
+motion = { x = "fixed", y = "fixed", rotation = "fixed" }
+"#;
+
+/// Mean fluid force on the body over `[from, to]` (after settling), sampled every step.
+fn mean_force(sim: &mut Simulation, name: &str, from: f64, to: f64) -> (Vector, f64) {
+    while sim.time < from {
+        sim.step().unwrap();
+    }
+    let (mut sum, mut torque, mut n) = (Vector::ZERO, 0.0, 0.0);
+    while sim.time < to {
+        sim.step().unwrap();
+        let b = body(sim, name);
+        sum += b.force;
+        torque += b.torque;
+        n += 1.0;
+    }
+    (sum / n, torque / n)
+}
+
+/// A body held in still water feels the buoyancy `ρ g A` (physics.md §7): the gauge-pressure
+/// reaction on its band. The block's faces lie on lattice lines (half a dx from the nearest fluid
+/// row), so the fluid fills the tank up to them; with its faces a quarter of a dx off the lattice
+/// (centre at y = 0.3) the fluid moved out of the block's way leaves a disordered layer, and the
+/// mean buoyancy over 0.3–1 s is 2.5 % low with ±10 % swings.
+#[test]
+fn held_body_in_still_water_feels_the_buoyancy() {
+    let mut sim = build(TANK, &[]);
+    let (f, torque) = mean_force(&mut sim, "block", 0.1, 0.4);
+    let buoyancy = 1000.0 * G * 0.2 * 0.1;
+    eprintln!(
+        "buoyancy at dx = 0.02: {:.3} N/m against {buoyancy:.3} ({:+.2} %), fx {:.2e}, torque {:.2e}",
+        f.y,
+        100.0 * (f.y / buoyancy - 1.0),
+        f.x,
+        torque
+    );
+    assert!((f.y / buoyancy - 1.0).abs() < 0.03);
+    assert!(f.x.abs() < 0.01 * buoyancy);
+    assert_eq!(sim.crossings, 0);
+}
+
+/// Water and a free body with no walls near and no gravity: the body's reaction is exact, so the
+/// total momentum (fluid and body) is conserved to round-off.
+#[test]
+fn fluid_and_body_conserve_momentum() {
+    let text = r#"
+version = 1
+name = "blob"
+[domain]
+min = [-1.0, -1.0]
+max = [1.0, 1.0]
+[resolution]
+dx = 0.02
+[run]
+end_time = 0.05
+output_interval = 0.01
+settle_time = 0.0
+[physics]
+gravity = [0.0, 0.0]
+[[fluid]]
+name = "water"
+eos = "tait"
+rho0 = 1000.0
+sound_speed = 20.0
+[[region]]
+fluid = "water"
+circle = { center = [0.0, 0.0], radius = 0.3 }
+velocity = [0.2, 0.0]
+[[body]]
+name = "stone"
+rectangle = { width = 0.16, height = 0.08 }
+position = [0.05, 0.02]
+angle_deg = 20.0
+density = 2000.0
+velocity = [-0.5, 1.0]
+angular_velocity = 3.0
+"#;
+    let mut sim = build(text, &[]);
+    let d0 = Diagnostics::of(&sim);
+    let fluid_only = |sim: &Simulation| {
+        let fp = &sim.particles;
+        (0..fp.len())
+            .map(|i| fp.mass[i] * fp.vel[i])
+            .sum::<Vector>()
+    };
+    let p0_fluid = fluid_only(&sim);
+    while sim.time < 0.05 {
+        sim.step().unwrap();
+    }
+    let d1 = Diagnostics::of(&sim);
+    let b = body(&sim, "stone");
+    let scale = b.mass * 1.2;
+    let exchanged = (fluid_only(&sim) - p0_fluid).length();
+    eprintln!(
+        "momentum: drift {:.3e} kg m/s of {scale:.3e} exchanged {exchanged:.3e}; angular drift {:.3e}",
+        (d1.momentum - d0.momentum).length(),
+        (d1.angular_momentum - d0.angular_momentum).abs()
+    );
+    // The body really pushed the fluid.
+    assert!(exchanged > 1e-3 * scale);
+    assert!((d1.momentum - d0.momentum).length() < 1e-10 * scale);
+}

@@ -87,7 +87,7 @@ fn bodies_in_vacuum_follow_their_laws() {
     let d = body(&sim, "driven");
     let x = d0.x - 0.3 / 6.0 * ((6.0 * t + 0.2).cos() - 0.2f64.cos());
     // ∫ of the table to t ≥ 0.4: the two trapezoids, then 0.5 m/s beyond the last point.
-    let y = d0.y + 0.5 * 0.2 * -1.0 + 0.5 * 0.2 * (-1.0 + 0.5) + 0.5 * (t - 0.4);
+    let y = d0.y - 0.5 * 0.2 * 1.0 + 0.5 * 0.2 * (-1.0 + 0.5) + 0.5 * (t - 0.4);
     assert!((d.pos.x - x).abs() < 1e-14, "x {} vs {x}", d.pos.x);
     assert!((d.pos.y - y).abs() < 1e-14, "y {} vs {y}", d.pos.y);
     assert!((d.theta - 2.0 * t).abs() < 1e-13);

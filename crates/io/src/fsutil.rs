@@ -41,6 +41,28 @@ pub(crate) fn write_atomically(
     })
 }
 
+/// Like [`write_atomically`] for a `fill` with its own error type (which must hold an [`IoError`]).
+pub(crate) fn write_atomically_with<E: From<IoError>>(
+    path: &Path,
+    fill: impl FnOnce(&mut BufWriter<File>) -> Result<(), E>,
+) -> Result<(), E> {
+    let tmp = temporary(path);
+    let file = File::create(&tmp).map_err(|e| IoError::new("write", path, e))?;
+    let mut w = BufWriter::with_capacity(BUFFER, file);
+    let filled = fill(&mut w);
+    let flushed = w.flush();
+    drop(w);
+    let result = filled.and_then(|()| flushed.map_err(|e| IoError::new("write", path, e).into()));
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+        return result;
+    }
+    fs::rename(&tmp, path).map_err(|e| {
+        let _ = fs::remove_file(&tmp);
+        IoError::new(format_args!("rename {} to", tmp.display()), path, e).into()
+    })
+}
+
 /// Creates (truncates) `path` for writing.
 pub(crate) fn create(path: &Path) -> Result<BufWriter<File>, IoError> {
     let file = File::create(path).map_err(|e| IoError::new("create", path, e))?;

@@ -7,22 +7,43 @@
 //! - [`snapshots`]: numbered snapshots in `DIR/particles/` with `times.csv` and `particles.pvd`;
 //! - [`series`]: `diagnostics.csv`, `probes.csv`, `bodies.csv`, flushed row by row;
 //! - [`summary`]: `summary.json` at the end of a run;
-//! - [`error`]: [`IoError`], which names the operation and the path.
+//! - [`error`]: [`IoError`], which names the operation and the path, and [`PictureError`].
+//!
+//! Pictures and plots of a finished (or running) run, read back from its directory:
+//!
+//! - [`run_dir`]: `DIR/case.toml` (dx, domain, fluids, bodies) and `DIR/particles/times.csv`;
+//! - [`snapshot_read`]: a `.vtu` or `.csv` snapshot read back into reused buffers;
+//! - [`render`]: particle pictures (PNG) coloured by fluid or by a field;
+//! - [`animation`]: an animated GIF of the run;
+//! - [`plot`]: line plots with title, axis labels, legend, solid and dashed series (the library
+//!   for `plot` and `validate`); [`run_plots`]: the plots of `bodies.csv`, `probes.csv` and
+//!   `diagnostics.csv`;
+//! - [`colour`]: every colour and colour map; [`image`]: the RGB buffer and PNG encoding; [`text`]:
+//!   the embedded font.
 //!
 //! Whole files (snapshots, the collection, the summary) are written to a temporary sibling and
 //! renamed into place, so none is ever seen half-written.
 
+pub mod animation;
+pub mod colour;
 pub mod csv_snapshot;
 pub mod error;
 mod fsutil;
+pub mod image;
+pub mod plot;
 pub mod pvd;
+pub mod render;
+pub mod run_dir;
+pub mod run_plots;
 pub mod series;
+pub mod snapshot_read;
 pub mod snapshots;
 pub mod summary;
+pub mod text;
 pub mod vtu;
 
 pub use csv_snapshot::{CSV_SNAPSHOT_HEADER, write_csv_snapshot, write_csv_snapshot_to};
-pub use error::IoError;
+pub use error::{IoError, PictureError};
 pub use pvd::{write_pvd, write_pvd_to};
 pub use series::{
     BODIES_HEADER, BodiesWriter, DIAGNOSTICS_COLUMNS, DiagnosticsWriter, ProbesWriter,

@@ -521,3 +521,50 @@ fn errors_name_the_path() {
     );
     fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Issue 7: the pictures' reader reads what the writers write — both fluids, the wall and the
+/// body particle, velocities, densities, pressures and the time — from VTU and from CSV.
+#[test]
+fn snapshots_read_back_for_pictures() {
+    use airwater_io::snapshot_read::{Kind, Snapshot, SnapshotReader};
+    let dir = scratch("read-back");
+    let sim = tiny_sim();
+    let vtu = dir.join("snap.vtu");
+    let csv = dir.join("snap.csv");
+    write_vtu(&vtu, &sim).unwrap();
+    write_csv_snapshot(&csv, &sim).unwrap();
+    let mut reader = SnapshotReader::new();
+    let mut snap = Snapshot::default();
+    reader.read(&vtu, f64::NAN, &mut snap).unwrap();
+    assert_eq!(snap.len(), NF + NB);
+    assert_eq!(snap.time, sim.time);
+    assert_eq!(snap.fluid_names, vec!["water", "air"]);
+    let kinds = |s: &Snapshot, k: Kind| s.kind.iter().filter(|&&x| x == k).count();
+    assert_eq!(
+        (
+            kinds(&snap, Kind::Fluid),
+            kinds(&snap, Kind::Wall),
+            kinds(&snap, Kind::Body)
+        ),
+        (NF, 2, 1)
+    );
+    let body = snap.kind.iter().position(|&k| k == Kind::Body).unwrap();
+    assert_eq!(snap.body[body], 0);
+    assert_eq!(snap.vel[body], Vector::new(0.5, -0.25));
+    for (n, &i) in sim.id_order().iter().enumerate() {
+        let i = i as usize;
+        assert_eq!(snap.pos[n], sim.particles.pos[i]);
+        assert_eq!(snap.vel[n], sim.particles.vel[i]);
+        assert_eq!(snap.rho[n], sim.particles.rho[i]);
+        assert_eq!(snap.p[n], sim.gauge_pressure(i));
+        assert_eq!(snap.fluid[n], i32::from(sim.particles.fluid[i]));
+    }
+    // The same reader, reused, on the CSV snapshot: fluid particles only, the time given.
+    reader.read(&csv, 0.125, &mut snap).unwrap();
+    assert_eq!(snap.len(), NF);
+    assert_eq!(snap.time, 0.125);
+    assert_eq!(kinds(&snap, Kind::Fluid), NF);
+    let order = sim.id_order();
+    assert_eq!(snap.pos[3], sim.particles.pos[order[3] as usize]);
+    let _ = fs::remove_dir_all(&dir);
+}

@@ -1,9 +1,12 @@
 //! `airwater`: two-phase SPH for bodies hitting water with the air around them.
 //!
-//! Commands: `run` a case, list the built-in `cases`. Exit codes: 0 completed, 1 the run failed
+//! Commands: `run` a case, list the built-in `cases`, `render` pictures and animations of a run,
+//! `plot` its time series. Exit codes: 0 completed, 1 the run failed
 //! (outputs kept, `summary.json` says why), 2 bad input (case file, `--set`, arguments).
 
+mod plot;
 mod progress;
+mod render;
 mod run;
 
 use clap::{Parser, Subcommand};
@@ -30,6 +33,10 @@ enum Command {
         #[arg(long, value_name = "NAME")]
         show: Option<String>,
     },
+    /// Pictures (PNG) of a run's snapshots, or an animated GIF of the whole run.
+    Render(render::RenderArgs),
+    /// Plots (PNG) of a run's bodies.csv, probes.csv and diagnostics.csv.
+    Plot(plot::PlotArgs),
 }
 
 /// Exit code of a run that failed after it started.
@@ -42,6 +49,8 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Run(args) => run::main(args),
         Command::Cases { show } => cases(show),
+        Command::Render(args) => render::main(args),
+        Command::Plot(args) => plot::main(args),
     }
 }
 

@@ -31,6 +31,9 @@ pub struct RunArgs {
     /// Print nothing but errors.
     #[arg(long)]
     pub quiet: bool,
+    /// Make no picture of the last snapshot and no plots at the end.
+    #[arg(long)]
+    pub no_pictures: bool,
 }
 
 /// Runs `airwater run`.
@@ -66,7 +69,11 @@ pub fn main(args: RunArgs) -> ExitCode {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&case.name));
-    match execute(&case, built, &dir, args.quiet) {
+    let outcome = execute(&case, built, &dir, args.quiet);
+    if outcome.is_ok() && !args.no_pictures {
+        crate::render::after_run(&dir, args.quiet);
+    }
+    match outcome {
         Ok(Outcome::Completed) => ExitCode::SUCCESS,
         Ok(Outcome::Failed(reason)) => {
             eprintln!("error: the run failed: {reason}");

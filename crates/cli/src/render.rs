@@ -1,0 +1,197 @@
+//! `airwater render DIR`: PNG pictures of a run's snapshots (by default four spread over the run,
+//! into `DIR/pictures/`), or with `--animate` an animated GIF of the whole run; and the pictures
+//! `run` makes at its end ([`after_run`]).
+
+use crate::{EXIT_BAD_INPUT, EXIT_FAILED};
+use airwater_io::PictureError;
+use airwater_io::animation::{AnimationOptions, write_animation};
+use airwater_io::render::{Field, PictureOptions, Size, select_frames, write_pictures};
+use airwater_io::run_dir::RunDir;
+use airwater_io::run_plots::write_run_plots;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Arguments of `airwater render`.
+#[derive(clap::Args, Debug)]
+pub struct RenderArgs {
+    /// The output directory of a run (holding `particles/times.csv`).
+    pub dir: PathBuf,
+    /// What colours the particles: fluid, pressure (gauge), speed or density.
+    #[arg(long, default_value = "fluid", value_parser = parse_field)]
+    pub field: Field,
+    /// Draw the snapshots nearest to these times [s] (comma separated) instead of spreading them.
+    #[arg(long, value_delimiter = ',', value_name = "T,...")]
+    pub times: Vec<f64>,
+    /// Number of pictures spread over the run, first and last included (without --times).
+    #[arg(long, default_value_t = 4, value_name = "N")]
+    pub frames: usize,
+    /// Picture size in pixels, e.g. 1280x720 (default: 1200 wide, 640 for --animate, the height
+    /// following the domain).
+    #[arg(long, value_name = "WxH", value_parser = Size::parse)]
+    pub size: Option<Size>,
+    /// Write an animated GIF of the whole run (DIR/pictures/FIELD.gif) instead of pictures.
+    #[arg(long)]
+    pub animate: bool,
+    /// Frames per second of the animation.
+    #[arg(long, default_value_t = 10.0, value_name = "N")]
+    pub fps: f64,
+    /// At most this many frames in the animation (snapshots are skipped evenly beyond).
+    #[arg(long, default_value_t = 150, value_name = "N")]
+    pub max_frames: usize,
+    /// Fixed colour range LO,HI of the field in SI units (Pa, m/s, kg/m³).
+    #[arg(long, value_name = "LO,HI", value_parser = parse_range, allow_hyphen_values = true)]
+    pub range: Option<(f64, f64)>,
+    /// Where the pictures go (default DIR/pictures).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print nothing but errors.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+fn parse_field(s: &str) -> Result<Field, String> {
+    s.parse()
+}
+
+fn parse_range(s: &str) -> Result<(f64, f64), String> {
+    let bad = || format!("bad range {s:?} (expected LO,HI, e.g. -5000,20000)");
+    let (lo, hi) = s.split_once(',').ok_or_else(bad)?;
+    let lo: f64 = lo.trim().parse().map_err(|_| bad())?;
+    let hi: f64 = hi.trim().parse().map_err(|_| bad())?;
+    if !(lo.is_finite() && hi.is_finite() && hi > lo) {
+        return Err(format!("bad range {s:?}: HI must exceed LO"));
+    }
+    Ok((lo, hi))
+}
+
+/// The exit code of a picture error: 2 for bad input, 1 otherwise.
+pub fn exit_code(e: &PictureError) -> ExitCode {
+    ExitCode::from(if e.is_bad_input() {
+        EXIT_BAD_INPUT
+    } else {
+        EXIT_FAILED
+    })
+}
+
+/// Runs `airwater render`.
+pub fn main(args: RenderArgs) -> ExitCode {
+    if !(args.fps > 0.0 && args.fps <= 100.0) {
+        eprintln!("error: --fps must be above 0 and at most 100");
+        return ExitCode::from(EXIT_BAD_INPUT);
+    }
+    if let Some(t) = args.times.iter().find(|t| !t.is_finite()) {
+        eprintln!("error: --times: {t} is not a time");
+        return ExitCode::from(EXIT_BAD_INPUT);
+    }
+    match render(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            exit_code(&e)
+        }
+    }
+}
+
+fn render(args: &RenderArgs) -> Result<(), PictureError> {
+    let started = Instant::now();
+    let run = RunDir::open(&args.dir)?;
+    if run.snapshots.is_empty() {
+        return Err(PictureError::missing(
+            &run.times_path(),
+            "no snapshots to draw (is this a run's output directory? a run with \
+             output.snapshots = \"none\" has none)",
+        ));
+    }
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| args.dir.join("pictures"));
+    let width = if args.animate { 640 } else { 1200 };
+    let picture = PictureOptions {
+        field: args.field,
+        size: args.size.unwrap_or(Size::Width(width)),
+        range: args.range,
+    };
+    if args.animate {
+        std::fs::create_dir_all(&out)
+            .map_err(|e| airwater_io::IoError::new("create directory", &out, e))?;
+        let path = out.join(format!("{}.gif", args.field));
+        let report = write_animation(
+            &run,
+            &AnimationOptions {
+                picture,
+                fps: args.fps,
+                max_frames: args.max_frames.max(1),
+            },
+            &path,
+        )?;
+        if !args.quiet {
+            eprintln!(
+                "airwater: wrote {} ({} frames of {}x{}, {:.2} s apart, {:.1} MB) in {:.1} s",
+                path.display(),
+                report.frames,
+                report.width,
+                report.height,
+                report.frame_delay,
+                report.bytes as f64 / 1e6,
+                started.elapsed().as_secs_f64()
+            );
+        }
+        return Ok(());
+    }
+    let frames = select_frames(&run.snapshots, &args.times, args.frames.max(1));
+    let written = write_pictures(&run, &picture, &frames, &out)?;
+    if !args.quiet {
+        eprintln!(
+            "airwater: wrote {} picture(s) in {:.1} s to {}:",
+            written.len(),
+            started.elapsed().as_secs_f64(),
+            out.display()
+        );
+        for p in &written {
+            eprintln!("  {}", p.display());
+        }
+    }
+    Ok(())
+}
+
+/// At the end of `run`: the picture of the last snapshot (`DIR/pictures/fluid_NNNNNN.png`) and the
+/// plots of the series (`DIR/plots/`). A failure is a warning: the run's outcome stands.
+pub fn after_run(dir: &Path, quiet: bool) {
+    let started = Instant::now();
+    let mut made = Vec::new();
+    let result = (|| -> Result<(), PictureError> {
+        let run = RunDir::open(dir)?;
+        if let Some(last) = run.snapshots.len().checked_sub(1) {
+            made.extend(write_pictures(
+                &run,
+                &PictureOptions::default(),
+                &[last],
+                &dir.join("pictures"),
+            )?);
+        }
+        made.extend(write_run_plots(dir, &dir.join("plots"))?);
+        Ok(())
+    })();
+    if let Err(e) = result {
+        eprintln!("warning: pictures and plots not all made: {e}");
+    }
+    if !quiet && !made.is_empty() {
+        let names: Vec<String> = made
+            .iter()
+            .map(|p| {
+                p.strip_prefix(dir)
+                    .unwrap_or(p)
+                    .to_string_lossy()
+                    .into_owned()
+            })
+            .collect();
+        eprintln!(
+            "airwater: pictures and plots in {:.1} s: {} (in {}; `airwater render`/`plot` for more)",
+            started.elapsed().as_secs_f64(),
+            names.join(", "),
+            dir.display()
+        );
+    }
+}

@@ -37,6 +37,46 @@ const BUILTINS: &[Builtin] = &[
         description: "Collapse of a 1 m × 2 m water column in a 4 m × 3 m tank filled with air",
         toml: include_str!("../../../cases/dam-break-air.toml"),
     },
+    Builtin {
+        name: "bubble",
+        description: "A circular air bubble (R = 0.1 m) rising from rest in a closed 1 m water tank",
+        toml: include_str!("../../../cases/bubble.toml"),
+    },
+    Builtin {
+        name: "piston",
+        description: "A 10 kg/m piston thrown down at 2 m/s onto 0.5 m of air in a 0.1 m tube: period 117 ms",
+        toml: include_str!("../../../cases/piston.toml"),
+    },
+    Builtin {
+        name: "wedge",
+        description: "Zhao, Faltinsen & Aarsnes (1997) 30° wedge, 241 kg/m, dropped into water at 6.15 m/s, with air",
+        toml: include_str!("../../../cases/wedge.toml"),
+    },
+    Builtin {
+        name: "wedge-no-air",
+        description: "The `wedge` drop without air: 30° wedge, 241 kg/m, into water at 6.15 m/s",
+        toml: include_str!("../../../cases/wedge-no-air.toml"),
+    },
+    Builtin {
+        name: "wedge-constant-speed",
+        description: "The `wedge` at a prescribed 6.15 m/s, with air: F/(ρV³t) against von Kármán (9.42) and Wagner (23.25)",
+        toml: include_str!("../../../cases/wedge-constant-speed.toml"),
+    },
+    Builtin {
+        name: "wedge-constant-speed-no-air",
+        description: "The `wedge` at a prescribed 6.15 m/s, without air",
+        toml: include_str!("../../../cases/wedge-constant-speed-no-air.toml"),
+    },
+    Builtin {
+        name: "catamaran",
+        description: "A catamaran section (beam 0.6 m, 100 kg/m) dropped at 4 m/s into water, trapping air under its wet deck",
+        toml: include_str!("../../../cases/catamaran.toml"),
+    },
+    Builtin {
+        name: "catamaran-no-air",
+        description: "The `catamaran` drop without air: the wet deck slams the water directly",
+        toml: include_str!("../../../cases/catamaran-no-air.toml"),
+    },
 ];
 
 /// Every built-in case.

@@ -630,7 +630,7 @@ impl Case {
                     }
                 }
             }
-            // The body must lie inside the domain, at least a dx from its edge.
+            // The body must lie inside the domain.
             let outline = crate::hulls::Outline::of(b);
             let (area, _, _) = outline.mass_properties();
             if area.is_nan() || area <= 0.0 {
@@ -640,15 +640,15 @@ impl Case {
             let origin = airwater_core::Vector::new(b.position[0], b.position[1]);
             for (a, _) in outline.segments(dx) {
                 let w = origin + rot.rotate(a);
-                if !(w.x >= lo[0] + dx
-                    && w.y >= lo[1] + dx
-                    && w.x <= hi[0] - dx
-                    && w.y <= hi[1] - dx)
+                if !(w.x >= lo[0]
+                    && w.y >= lo[1]
+                    && w.x <= hi[0]
+                    && w.y <= hi[1])
                 {
                     return Err(c.err(
                         key("position"),
                         format!(
-                            "the body reaches ({:.4}, {:.4}) m, outside the domain {}–{} less one dx",
+                            "the body reaches ({:.4}, {:.4}) m, outside the domain {}–{}",
                             w.x,
                             w.y,
                             fmt_point(lo),

@@ -8,6 +8,7 @@ mod plot;
 mod progress;
 mod render;
 mod run;
+mod validate;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -37,6 +38,8 @@ enum Command {
     Render(render::RenderArgs),
     /// Plots (PNG) of a run's bodies.csv, probes.csv and diagnostics.csv.
     Plot(plot::PlotArgs),
+    /// Run the paper's cases and compare them with theory (report.md, plots).
+    Validate(validate::ValidateArgs),
 }
 
 /// Exit code of a run that failed after it started.
@@ -51,6 +54,7 @@ fn main() -> ExitCode {
         Command::Cases { show } => cases(show),
         Command::Render(args) => render::main(args),
         Command::Plot(args) => plot::main(args),
+        Command::Validate(args) => validate::main(args),
     }
 }
 

@@ -35,6 +35,14 @@ fn every_builtin_case_runs_a_few_steps_and_writes_the_contract() {
         "elliptical-drop",
         "dam-break",
         "dam-break-air",
+        "bubble",
+        "piston",
+        "wedge",
+        "wedge-no-air",
+        "wedge-constant-speed",
+        "wedge-constant-speed-no-air",
+        "catamaran",
+        "catamaran-no-air",
     ] {
         assert!(
             names.iter().any(|n| n == required),
@@ -69,6 +77,12 @@ fn every_builtin_case_runs_a_few_steps_and_writes_the_contract() {
             "particles/times.csv",
         ] {
             assert!(dir.join(f).exists(), "{name}: no {f}");
+        }
+        let case = std::fs::read_to_string(dir.join("case.toml")).unwrap();
+        if case.contains("[[body]]") {
+            let bodies = std::fs::read_to_string(dir.join("bodies.csv")).unwrap();
+            assert!(bodies.starts_with("time,body,x,y,theta,vx,vy,omega,ax,ay,fx,fy,torque\n"));
+            assert!(bodies.lines().count() >= 2, "{name}: no body rows");
         }
         let summary: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())

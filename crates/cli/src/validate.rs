@@ -1,0 +1,721 @@
+//! `airwater validate [--quick] [--out DIR] [CASE...]`: runs the paper's cases (Yan, Monaghan,
+//! Valizadeh & Xu 2015; physics.md §9), compares each with its theory from
+//! `airwater_core::theory`, and writes `DIR/report.md` with a table (quantity, measured, theory,
+//! tolerance, pass/fail), the resolution and run time of each case, and PNG plots of measured
+//! against theory. Prints the table; exits 1 if any comparison fails.
+//!
+//! `--quick` runs coarse resolutions (stated in the report) with the same tolerances: at coarse
+//! resolution a failure says "not resolved here", not "wrong"; the default resolutions are the case
+//! files'.
+
+use crate::EXIT_FAILED;
+use crate::run::{Outcome, execute};
+use airwater_core::analysis;
+use airwater_core::theory::{bubble, piston::Piston, wedge};
+use airwater_io::plot::{LinePlot, Series};
+use airwater_io::snapshot_read::{Kind, Snapshot, SnapshotReader};
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Arguments of `airwater validate`.
+#[derive(Args, Debug)]
+pub struct ValidateArgs {
+    /// Cases to validate (default: all of the paper's cases).
+    pub cases: Vec<String>,
+    /// Coarse resolutions: the whole suite in minutes.
+    #[arg(long)]
+    pub quick: bool,
+    /// Output directory (default `out/validate`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print only the table.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+const ALL: &[&str] = &[
+    "wedge-constant-speed-no-air",
+    "wedge-constant-speed",
+    "wedge-no-air",
+    "wedge",
+    "piston",
+    "bubble",
+    "catamaran-no-air",
+    "catamaran",
+];
+
+/// The `--quick` resolution of a case [m].
+fn quick_dx(case: &str) -> f64 {
+    match case {
+        "piston" => 0.01,
+        "bubble" | "catamaran" | "catamaran-no-air" => 0.02,
+        _ => 0.01,
+    }
+}
+
+/// One comparison.
+struct Check {
+    case: String,
+    quantity: String,
+    measured: String,
+    theory: String,
+    tolerance: String,
+    pass: bool,
+}
+
+/// What a case run left for the comparisons.
+struct CaseRun {
+    name: String,
+    dir: PathBuf,
+    dx: f64,
+    seconds: f64,
+    particles: usize,
+    status: String,
+    case: airwater_case::Case,
+}
+
+/// Runs `airwater validate`.
+pub fn main(args: ValidateArgs) -> ExitCode {
+    match validate(&args) {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::from(EXIT_FAILED),
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(crate::EXIT_BAD_INPUT)
+        }
+    }
+}
+
+fn validate(args: &ValidateArgs) -> Result<bool> {
+    let names: Vec<String> = if args.cases.is_empty() {
+        ALL.iter().map(|s| s.to_string()).collect()
+    } else {
+        args.cases.clone()
+    };
+    for n in &names {
+        if !ALL.contains(&n.as_str()) {
+            bail!(
+                "`{n}` is not one of the validated cases: {}",
+                ALL.join(", ")
+            );
+        }
+    }
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out/validate"));
+    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    let mut runs: Vec<CaseRun> = Vec::new();
+    for name in &names {
+        let mut overrides = Vec::new();
+        if args.quick {
+            overrides.push(format!("resolution.dx={}", quick_dx(name)));
+        }
+        overrides.push("output.snapshots=vtu".to_string());
+        let case = airwater_case::load(name, &overrides)?;
+        let built = case.build()?;
+        let particles = built.simulation.len();
+        let dir = out.join(name);
+        if !args.quiet {
+            eprintln!(
+                "validate: {name} at dx = {} m ({particles} fluid particles)",
+                case.resolution.dx
+            );
+        }
+        let started = Instant::now();
+        let outcome = execute(&case, built, &dir, true)?;
+        let status = match outcome {
+            Outcome::Completed => "completed".to_string(),
+            Outcome::Failed(r) => format!("failed: {r}"),
+        };
+        runs.push(CaseRun {
+            name: name.clone(),
+            dx: case.resolution.dx,
+            dir,
+            seconds: started.elapsed().as_secs_f64(),
+            particles,
+            status,
+            case,
+        });
+    }
+    let mut checks = Vec::new();
+    let mut plots: Vec<(String, String)> = Vec::new();
+    for run in &runs {
+        let result = match run.name.as_str() {
+            "wedge-constant-speed" | "wedge-constant-speed-no-air" => constant_speed(run),
+            "wedge" | "wedge-no-air" => free_fall(run),
+            "piston" => piston(run),
+            "bubble" => bubble_rise(run),
+            _ => catamaran(run),
+        };
+        match result {
+            Ok((c, p)) => {
+                checks.extend(c);
+                plots.extend(p);
+            }
+            Err(e) => checks.push(Check {
+                case: run.name.clone(),
+                quantity: "analysis".into(),
+                measured: format!("{e:#}"),
+                theory: "—".into(),
+                tolerance: "—".into(),
+                pass: false,
+            }),
+        }
+    }
+    checks.extend(pairs(&runs));
+    let report = report(&runs, &checks, &plots, args.quick);
+    let path = out.join("report.md");
+    std::fs::write(&path, &report).with_context(|| format!("cannot write {}", path.display()))?;
+    println!("{}", table(&checks));
+    println!("report: {}", path.display());
+    Ok(checks.iter().all(|c| c.pass))
+}
+
+/// `bodies.csv` of a run as columns of its first body.
+struct BodySeries {
+    t: Vec<f64>,
+    y: Vec<f64>,
+    vy: Vec<f64>,
+    fy: Vec<f64>,
+}
+
+fn body_series(run: &CaseRun) -> Result<BodySeries> {
+    let path = run.dir.join("bodies.csv");
+    let mut r =
+        csv::Reader::from_path(&path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut s = BodySeries {
+        t: vec![],
+        y: vec![],
+        vy: vec![],
+        fy: vec![],
+    };
+    for row in r.records() {
+        let row = row?;
+        let num = |i: usize| -> Result<f64> {
+            Ok(row
+                .get(i)
+                .context("short row in bodies.csv")?
+                .parse::<f64>()?)
+        };
+        s.t.push(num(0)?);
+        s.y.push(num(3)?);
+        s.vy.push(num(6)?);
+        s.fy.push(num(11)?);
+    }
+    if s.t.len() < 3 {
+        bail!("bodies.csv of {} has {} rows", run.name, s.t.len());
+    }
+    Ok(s)
+}
+
+/// Centred moving average over `width` [s].
+fn smooth(t: &[f64], y: &[f64], width: f64) -> Vec<f64> {
+    (0..t.len())
+        .map(|i| {
+            let (mut s, mut n) = (0.0, 0.0);
+            for j in 0..t.len() {
+                if (t[j] - t[i]).abs() <= 0.5 * width {
+                    s += y[j];
+                    n += 1.0;
+                }
+            }
+            s / n
+        })
+        .collect()
+}
+
+/// The water's still surface (top of the first region) and the keel's start height [m].
+fn contact_time(run: &CaseRun, speed: f64) -> f64 {
+    let surface = run.case.regions[0]
+        .rectangle
+        .as_ref()
+        .map_or(1.0, |r| r.max[1]);
+    (run.case.bodies[0].position[1] - surface) / speed
+}
+
+fn plot(run: &CaseRun, file: &str, p: LinePlot) -> Result<(String, String)> {
+    let path = run.dir.join(file);
+    p.write_png(&path, 900, 560)
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    Ok((run.name.clone(), format!("{}/{}", run.name, file)))
+}
+
+type Analysis = Result<(Vec<Check>, Vec<(String, String)>)>;
+
+fn check(run: &CaseRun, q: &str, m: String, th: String, tol: &str, pass: bool) -> Check {
+    Check {
+        case: run.name.clone(),
+        quantity: q.into(),
+        measured: m,
+        theory: th,
+        tolerance: tol.into(),
+        pass,
+    }
+}
+
+fn constant_speed(run: &CaseRun) -> Analysis {
+    let s = body_series(run)?;
+    let (v, rho, beta) = (6.15, 1000.0, 30f64.to_radians());
+    let t0 = contact_time(run, v);
+    let vk = wedge::EntryModel::VonKarman.force_coefficient(beta);
+    let wg = wedge::EntryModel::Wagner.force_coefficient(beta);
+    let t_chine = wedge::EntryModel::Wagner.chine_wetting_time(v, 0.5, beta);
+    let f = smooth(&s.t, &s.fy, 1e-3);
+    let mut coeff = Vec::new();
+    for i in 0..s.t.len() {
+        let t = s.t[i] - t0;
+        if t > 0.0 {
+            coeff.push((t * 1e3, f[i] / (rho * v.powi(3) * t)));
+        }
+    }
+    let window: Vec<f64> = coeff
+        .iter()
+        .filter(|(t, _)| *t >= 0.2e3 * t_chine && *t <= 0.9e3 * t_chine)
+        .map(|p| p.1)
+        .collect();
+    if window.is_empty() {
+        bail!("no force samples between 20 % and 90 % of the chine wetting");
+    }
+    let lo = window.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = window.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let mean = window.iter().sum::<f64>() / window.len() as f64;
+    let checks = vec![check(
+        run,
+        "F/(ρV³t), 20–90 % of chine wetting (1 ms mean)",
+        format!("{lo:.2} … {hi:.2} (mean {mean:.2})"),
+        format!("{vk:.2} (von Kármán) … {wg:.2} (Wagner)"),
+        "within",
+        lo >= vk && hi <= wg,
+    )];
+    let tmax = coeff.last().map_or(30.0, |c| c.0);
+    let p = LinePlot::new(
+        format!("{}: force coefficient", run.name),
+        "time since the keel touched [ms]",
+        "F/(ρ V³ t)",
+    )
+    .with(Series::line("airwater (1 ms mean)", coeff))
+    .with(Series::dashed("von Kármán", vec![(0.0, vk), (tmax, vk)]))
+    .with(Series::dashed("Wagner", vec![(0.0, wg), (tmax, wg)]))
+    .with(Series::dashed(
+        "Wagner chine wetting",
+        vec![(t_chine * 1e3, 0.0), (t_chine * 1e3, 1.5 * wg)],
+    ));
+    Ok((checks, vec![plot(run, "force_coefficient.png", p)?]))
+}
+
+fn free_fall(run: &CaseRun) -> Analysis {
+    let s = body_series(run)?;
+    let t0 = contact_time(run, 6.15);
+    // Speed (downward) at contact: the entry speed plus gravity's gain before it.
+    let v_contact = -analysis::interpolate(&s.t, &s.vy, t0).unwrap_or(-6.15);
+    let model = |m| wedge::FreeFall {
+        v0: v_contact,
+        ..wedge::FreeFall::zhao_faltinsen_aarsnes(m)
+    };
+    let (vk, wg) = (
+        model(wedge::EntryModel::VonKarman),
+        model(wedge::EntryModel::Wagner),
+    );
+    let t_chine = wg.chine_wetting_time();
+    let (mut inside, mut n, mut worst) = (0, 0, 0.0f64);
+    let (mut meas_v, mut th_vk, mut th_wg, mut meas_f, mut f_vk, mut f_wg) =
+        (vec![], vec![], vec![], vec![], vec![], vec![]);
+    let f = smooth(&s.t, &s.fy, 0.5e-3);
+    let mut peak = 0.0f64;
+    for i in 0..s.t.len() {
+        let t = s.t[i] - t0;
+        if t < 0.0 {
+            continue;
+        }
+        let (a, b) = (vk.state(t), wg.state(t));
+        let v = -s.vy[i];
+        if t <= t_chine {
+            n += 1;
+            let (lo, hi) = (b.v * 0.98, a.v * 1.02);
+            if v >= lo && v <= hi {
+                inside += 1;
+            } else {
+                worst = worst.max(((v - lo).min(0.0)).abs().max((v - hi).max(0.0)));
+            }
+            peak = peak.max(f[i]);
+        }
+        let tm = t * 1e3;
+        meas_v.push((tm, v));
+        th_vk.push((tm, a.v));
+        th_wg.push((tm, b.v));
+        meas_f.push((tm, f[i] / 1e3));
+        f_vk.push((tm, a.force / 1e3));
+        f_wg.push((tm, b.force / 1e3));
+    }
+    let pk = |m: &wedge::FreeFall| {
+        let times: Vec<f64> = (0..400)
+            .map(|i| i as f64 * m.chine_wetting_time() / 399.0)
+            .collect();
+        m.series(&times).iter().map(|s| s.force).fold(0.0, f64::max)
+    };
+    let (pk_vk, pk_wg) = (pk(&vk), pk(&wg));
+    let checks = vec![
+        check(
+            run,
+            "velocity up to the chine wetting",
+            format!("{inside} of {n} samples inside (worst {worst:.3} m/s out)"),
+            "Wagner … von Kármán".into(),
+            "±2 %",
+            n > 0 && inside == n,
+        ),
+        check(
+            run,
+            "peak vertical force up to the chine wetting",
+            format!("{:.1} kN/m", peak / 1e3),
+            format!("{:.1} … {:.1} kN/m", pk_vk / 1e3, pk_wg / 1e3),
+            "±10 %",
+            peak >= 0.9 * pk_vk && peak <= 1.1 * pk_wg,
+        ),
+    ];
+    let pv = LinePlot::new(
+        format!("{}: velocity", run.name),
+        "time since the keel touched [ms]",
+        "downward speed [m/s]",
+    )
+    .with(Series::line("airwater", meas_v))
+    .with(Series::dashed("von Kármán momentum model", th_vk))
+    .with(Series::dashed("Wagner momentum model", th_wg));
+    let pf = LinePlot::new(
+        format!("{}: vertical force", run.name),
+        "time since the keel touched [ms]",
+        "force [kN/m]",
+    )
+    .with(Series::line("airwater (0.5 ms mean)", meas_f))
+    .with(Series::dashed("von Kármán", f_vk))
+    .with(Series::dashed("Wagner", f_wg));
+    Ok((
+        checks,
+        vec![plot(run, "velocity.png", pv)?, plot(run, "force.png", pf)?],
+    ))
+}
+
+fn piston(run: &CaseRun) -> Analysis {
+    let s = body_series(run)?;
+    let spec = &run.case.bodies[0];
+    let half = spec.rectangle.as_ref().map_or(0.025, |r| 0.5 * r.height);
+    let x: Vec<f64> = s.y.iter().map(|y| y - half).collect();
+    let theory = Piston::new(
+        spec.mass.unwrap_or(10.0),
+        run.case.domain.max[0] - run.case.domain.min[0],
+        x[0],
+        spec.velocity[1],
+    );
+    let period = theory.period();
+    let mut checks = Vec::new();
+    let osc = analysis::oscillation(
+        &s.t,
+        &x,
+        0.1 * (x[0] - theory.equilibrium()).abs().max(1e-4),
+    );
+    match &osc {
+        Some(o) if o.cycles() >= 1 => {
+            checks.push(check(
+                run,
+                "period",
+                format!("{:.2} ms", o.period * 1e3),
+                format!("{:.2} ms", period * 1e3),
+                "±2 %",
+                (o.period / period - 1.0).abs() < 0.02,
+            ));
+            let mean = analysis::time_mean(&s.t, &x).unwrap_or(f64::NAN);
+            let xe = theory.equilibrium();
+            checks.push(check(
+                run,
+                "mean column length",
+                format!("{mean:.4} m"),
+                format!("{xe:.4} m (equilibrium)"),
+                "±1 %",
+                (mean / xe - 1.0).abs() < 0.01,
+            ));
+            let decay = o.decay_ratio(o.amplitudes.len().min(3).saturating_sub(1));
+            checks.push(check(
+                run,
+                "amplitude kept over the cycles run (up to 3)",
+                decay.map_or("—".into(), |d| format!("{:.1} %", 100.0 * d)),
+                "100 %".into(),
+                "loss < 10 %",
+                decay.is_some_and(|d| d > 0.9),
+            ));
+        }
+        _ => checks.push(check(
+            run,
+            "period",
+            "no full oscillation".into(),
+            format!("{:.2} ms", period * 1e3),
+            "±2 %",
+            false,
+        )),
+    }
+    let th = theory.trajectory(&s.t);
+    let p = LinePlot::new(
+        "piston: air column length",
+        "time [s]",
+        "column length X [m]",
+    )
+    .with(Series::line(
+        "airwater",
+        s.t.iter().zip(&x).map(|(&t, &x)| (t, x)).collect(),
+    ))
+    .with(Series::dashed(
+        "adiabatic energy integral",
+        th.iter().map(|p| (p.t, p.x)).collect(),
+    ));
+    Ok((checks, vec![plot(run, "column.png", p)?]))
+}
+
+fn bubble_rise(run: &CaseRun) -> Analysis {
+    let rd = airwater_io::run_dir::RunDir::open(&run.dir).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let air = rd
+        .fluids
+        .iter()
+        .position(|f| f.name == "air")
+        .context("no air in the bubble case")? as i32;
+    let radius = run.case.regions[1]
+        .circle
+        .as_ref()
+        .map_or(0.1, |c| c.radius);
+    let (mut reader, mut snap) = (SnapshotReader::new(), Snapshot::default());
+    let (mut t, mut yc, mut nose_r) = (vec![], vec![], vec![]);
+    let mut left_behind = 0usize;
+    for e in &rd.snapshots {
+        reader
+            .read(&e.path, e.time, &mut snap)
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+        let pts: Vec<_> = (0..snap.len())
+            .filter(|&i| snap.kind[i] == Kind::Fluid && snap.fluid[i] == air)
+            .map(|i| snap.pos[i])
+            .collect();
+        if pts.is_empty() {
+            continue;
+        }
+        let c = pts.iter().copied().sum::<airwater_core::Vector>() / pts.len() as f64;
+        t.push(snap.time);
+        yc.push(c.y);
+        left_behind = pts
+            .iter()
+            .filter(|p| (**p - c).length() > 2.0 * radius)
+            .count();
+        // The nose: the topmost air particle of each column within half a radius of the axis.
+        let dx = run.dx;
+        let mut tops: std::collections::BTreeMap<i64, airwater_core::Vector> = Default::default();
+        for p in &pts {
+            if (p.x - c.x).abs() < 0.5 * radius {
+                let k = (p.x / dx).round() as i64;
+                let e = tops.entry(k).or_insert(*p);
+                if p.y > e.y {
+                    *e = *p;
+                }
+            }
+        }
+        let tops: Vec<_> = tops.into_values().collect();
+        nose_r.push(analysis::fit_circle(&tops).map_or(f64::NAN, |c| c.radius));
+    }
+    let g = 9.81;
+    let a0 = bubble::initial_acceleration(1000.0, 1.2, g);
+    let window = bubble::fit_window(radius, g);
+    let fit = analysis::fit_polynomial_in_window(&t, &yc, 0.0, window, 2);
+    let mut checks = vec![check(
+        run,
+        "initial centroid acceleration",
+        fit.as_ref()
+            .map_or("—".into(), |f| format!("{:.2} m/s²", f.acceleration())),
+        format!("{a0:.2} m/s²"),
+        "±10 %",
+        fit.as_ref()
+            .is_some_and(|f| (f.acceleration() / a0 - 1.0).abs() < 0.1),
+    )];
+    // Rise speed over the last quarter of the run against the cap speed of the nose's radius.
+    let n = t.len();
+    if n >= 8 {
+        let from = 3 * n / 4;
+        let v = (yc[n - 1] - yc[from]) / (t[n - 1] - t[from]);
+        let rc: Vec<f64> = nose_r[from..]
+            .iter()
+            .copied()
+            .filter(|r| r.is_finite())
+            .collect();
+        let rc = rc.iter().sum::<f64>() / rc.len().max(1) as f64;
+        let u = bubble::cap_rise_speed(rc, g);
+        checks.push(check(
+            run,
+            "late rise speed (last quarter)",
+            format!("{v:.3} m/s (nose radius {rc:.3} m)"),
+            format!("{u:.3} m/s"),
+            "±20 %",
+            (v / u - 1.0).abs() < 0.2,
+        ));
+    }
+    checks.push(check(
+        run,
+        "air particles left behind (> 2 R from the centroid) at the end",
+        format!("{left_behind}"),
+        "—".into(),
+        "reported",
+        true,
+    ));
+    let y0 = yc.first().copied().unwrap_or(0.0);
+    let p = LinePlot::new("bubble: centroid height", "time [s]", "centroid height [m]")
+        .with(Series::line(
+            "airwater",
+            t.iter().zip(&yc).map(|(&t, &y)| (t, y)).collect(),
+        ))
+        .with(Series::dashed(
+            "y0 + a0 t²/2 (added mass)",
+            t.iter()
+                .map(|&t| (t, bubble::early_height(y0, a0, t)))
+                .collect(),
+        ));
+    Ok((checks, vec![plot(run, "centroid.png", p)?]))
+}
+
+fn catamaran(run: &CaseRun) -> Analysis {
+    let s = body_series(run)?;
+    let p = LinePlot::new(
+        format!("{}: vertical force", run.name),
+        "time [s]",
+        "force [kN/m]",
+    )
+    .with(Series::line(
+        "airwater",
+        s.t.iter().zip(&s.fy).map(|(&t, &f)| (t, f / 1e3)).collect(),
+    ));
+    Ok((vec![], vec![plot(run, "force.png", p)?]))
+}
+
+/// Comparisons between a case with air and its twin without.
+fn pairs(runs: &[CaseRun]) -> Vec<Check> {
+    let find = |n: &str| runs.iter().find(|r| r.name == n);
+    let mut out = Vec::new();
+    if let (Some(a), Some(w)) = (find("wedge"), find("wedge-no-air"))
+        && let (Ok(sa), Ok(sw)) = (body_series(a), body_series(w))
+    {
+        let peak = |s: &BodySeries| smooth(&s.t, &s.fy, 0.5e-3).into_iter().fold(0.0, f64::max);
+        let (pa, pw) = (peak(&sa), peak(&sw));
+        out.push(check(
+            a,
+            "peak force with air / without",
+            format!("{:.3}", pa / pw),
+            "1".into(),
+            "±10 %",
+            (pa / pw - 1.0).abs() < 0.1,
+        ));
+        let at = 0.025 + contact_time(a, 6.15);
+        let (va, vw) = (
+            analysis::interpolate(&sa.t, &sa.vy, at),
+            analysis::interpolate(&sw.t, &sw.vy, at),
+        );
+        if let (Some(va), Some(vw)) = (va, vw) {
+            out.push(check(
+                a,
+                "velocity 25 ms after contact, with air / without",
+                format!("{:.4}", va / vw),
+                "1".into(),
+                "±2 %",
+                (va / vw - 1.0).abs() < 0.02,
+            ));
+        }
+    }
+    if let (Some(a), Some(w)) = (find("catamaran"), find("catamaran-no-air"))
+        && let (Ok(sa), Ok(sw)) = (body_series(a), body_series(w))
+    {
+        let (pa, pw) = (
+            sa.fy.iter().copied().fold(0.0, f64::max),
+            sw.fy.iter().copied().fold(0.0, f64::max),
+        );
+        let onset = |s: &BodySeries, level: f64| {
+            s.t.iter()
+                .zip(&s.fy)
+                .find(|(_, f)| **f > level)
+                .map(|(t, _)| *t)
+        };
+        let level = 0.1 * pw;
+        out.push(check(
+            a,
+            "peak deceleration with air / without",
+            format!("{:.3}", pa / pw),
+            "< 1 (the air cushions)".into(),
+            "< 1",
+            pa < pw,
+        ));
+        let (ta, tw) = (onset(&sa, level), onset(&sw, level));
+        out.push(check(
+            a,
+            "force onset (10 % of the no-air peak)",
+            format!(
+                "{} with air, {} without",
+                ta.map_or("—".into(), |t| format!("{:.1} ms", t * 1e3)),
+                tw.map_or("—".into(), |t| format!("{:.1} ms", t * 1e3))
+            ),
+            "earlier with air".into(),
+            "earlier",
+            matches!((ta, tw), (Some(a), Some(w)) if a < w),
+        ));
+        out.push(check(
+            a,
+            "pocket p V^1.4 while sealed",
+            "not measured (the pocket's volume is not tracked yet)".into(),
+            "const".into(),
+            "±5 %",
+            false,
+        ));
+    }
+    out
+}
+
+fn table(checks: &[Check]) -> String {
+    let mut s = String::from(
+        "| case | quantity | measured | theory | tolerance | result |\n|---|---|---|---|---|---|\n",
+    );
+    for c in checks {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} |",
+            c.case,
+            c.quantity,
+            c.measured,
+            c.theory,
+            c.tolerance,
+            if c.pass { "pass" } else { "FAIL" }
+        );
+    }
+    s
+}
+
+fn report(runs: &[CaseRun], checks: &[Check], plots: &[(String, String)], quick: bool) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# airwater validate{}\n\nThe paper's tests (Yan, Monaghan, Valizadeh & Xu 2015; physics.md §9) against their theory.{}\n",
+        if quick { " --quick" } else { "" },
+        if quick {
+            " Quick: coarse resolutions, the default tolerances; a failure here means \"not resolved at this dx\"."
+        } else {
+            ""
+        }
+    );
+    s.push_str("## Runs\n\n| case | dx [m] | fluid particles | wall time [s] | status |\n|---|---|---|---|---|\n");
+    for r in runs {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {:.0} | {} |",
+            r.name, r.dx, r.particles, r.seconds, r.status
+        );
+    }
+    s.push_str("\n## Comparisons\n\n");
+    s.push_str(&table(checks));
+    s.push_str("\n## Plots\n\n");
+    for (case, file) in plots {
+        let _ = writeln!(s, "![{case}]({file})\n");
+    }
+    s
+}

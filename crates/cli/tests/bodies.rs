@@ -227,3 +227,88 @@ angular_velocity = 3.0
     assert!(exchanged > 1e-3 * scale);
     assert!((d1.momentum - d0.momentum).length() < 1e-10 * scale);
 }
+
+/// The same case with 1 and 2 threads: bit-identical `bodies.csv` (gather-only passes, body sums in
+/// a fixed order).
+#[test]
+fn bodies_csv_does_not_depend_on_the_thread_count() {
+    let dir = std::env::temp_dir().join(format!("airwater-bodies-threads-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let case = dir.join("case.toml");
+    let text = TANK
+        .replace(
+            "motion = { x = \"fixed\", y = \"fixed\", rotation = \"fixed\" }",
+            "",
+        )
+        .replace(
+            "position = [0.5, 0.31]",
+            "position = [0.5, 0.55]\nangle_deg = 5.0",
+        );
+    std::fs::write(&case, text).unwrap();
+    let run = |threads: &str| {
+        let out = dir.join(format!("t{threads}"));
+        let status = std::process::Command::new(env!("CARGO_BIN_EXE_airwater"))
+            .arg("run")
+            .arg(&case)
+            .args(["--quiet", "--no-pictures", "--threads", threads, "--out"])
+            .arg(&out)
+            .args([
+                "--set",
+                "run.end_time=0.05",
+                "--set",
+                "run.settle_time=0.01",
+                "--set",
+                "output.snapshots=none",
+            ])
+            .status()
+            .unwrap();
+        assert!(status.success());
+        std::fs::read(out.join("bodies.csv")).unwrap()
+    };
+    let (one, two) = (run("1"), run("2"));
+    assert!(one.len() > 200);
+    assert_eq!(one, two);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A block of density 500 kg/m³ released with its bottom on the still surface floats at the
+/// Archimedes draft (half its height) within 3 %: mean position over the last 2 s of 3 s, the water
+/// level raised by the displaced area.
+///
+/// KNOWN FAILURE (run with `--ignored`): the block floats about 3 mm high — draft −5.9 % at
+/// dx = 0.02, −4.3 to −6 % at dx = 0.01 (mean over 0.8–2.4 s of a heave that the tank's second
+/// sloshing mode keeps alive, so the mean is itself uncertain by about a millimetre). The held
+/// block's buoyancy is right (+0.4 %), so the error is in the floating state: the free surface
+/// meeting the block's sides, or the dynamic mean. Kept as the target, not weakened.
+#[test]
+#[ignore]
+fn floating_block_settles_at_the_archimedes_draft() {
+    let text = TANK
+        .replace("max = [1.0, 0.6] }", "max = [1.0, 0.4] }")
+        .replace(
+            "motion = { x = \"fixed\", y = \"fixed\", rotation = \"fixed\" }",
+            "motion = { x = \"fixed\", rotation = \"fixed\" }",
+        )
+        .replace("position = [0.5, 0.31]", "position = [0.5, 0.45]");
+    let mut sim = build(&text, &["run.end_time=3.0"]);
+    while sim.time < 1.0 {
+        sim.step().unwrap();
+    }
+    let (mut sum, mut n) = (0.0, 0.0);
+    while sim.time < 3.0 {
+        sim.step().unwrap();
+        sum += body(&sim, "block").pos.y;
+        n += 1.0;
+    }
+    let y = sum / n;
+    let (width, height, tank) = (0.2, 0.1, 1.0);
+    let draft0 = 0.5 * height;
+    let level = 0.4 + width * draft0 / tank;
+    let draft = level - (y - 0.5 * height);
+    eprintln!(
+        "floating block at dx = 0.02: mean centre {y:.4} m, draft {draft:.4} m against {draft0:.4} ({:+.1} %)",
+        100.0 * (draft / draft0 - 1.0)
+    );
+    assert!((draft / draft0 - 1.0).abs() < 0.03);
+    assert_eq!(sim.crossings, 0);
+}

@@ -4,6 +4,7 @@
 //! The core knows nothing of files or terminals: `airwater-case` builds a [`Simulation`], the outputs
 //! observe it, and the command-line tool wires them together.
 
+pub mod checkpoint;
 pub mod diagnostics;
 pub mod fluid;
 pub mod integrator;
@@ -15,6 +16,7 @@ pub mod physics;
 pub mod simulation;
 pub mod theory;
 
+pub use checkpoint::{ParticleState, RestoreError, SimState};
 pub use diagnostics::Diagnostics;
 pub use fluid::{Eos, Fluid};
 pub use math::{Real, Vector};

@@ -78,6 +78,42 @@ pub enum StepError {
         /// The particle that limits it.
         why: String,
     },
+    /// A fluid particle crossed a boundary line while [`Simulation::stop_on_crossing`] is set (the
+    /// step is complete: the state is consistent).
+    #[error(
+        "at t = {time:.6} s (step {step}) {what} crossed a boundary line at ({x:.4}, {y:.4}) m (the line through {boundary}; {crossings} crossing(s) in this step; set run.stop_on_crossing = false to count them only)"
+    )]
+    Crossed {
+        /// Time [s] (after the step).
+        time: Real,
+        /// Step (after the step).
+        step: u64,
+        /// Which particle ("fluid particle 12 (water)").
+        what: String,
+        /// Which boundary particle's line ("boundary particle 345 at (1.2000, 0.5000) m").
+        boundary: String,
+        /// Where the fluid particle is [m].
+        x: Real,
+        /// Where [m].
+        y: Real,
+        /// Crossings counted in the step.
+        crossings: u64,
+    },
+    /// Hook for rigid bodies (not constructed yet): a body overlaps a wall or another body. The
+    /// bodies' step should return it, with the body's name and the contact point.
+    #[error("at t = {time:.6} s (step {step}) {what} at ({x:.4}, {y:.4}) m")]
+    BodyOverlap {
+        /// Time [s].
+        time: Real,
+        /// Step.
+        step: u64,
+        /// Which body and what it overlaps.
+        what: String,
+        /// Where [m].
+        x: Real,
+        /// Where [m].
+        y: Real,
+    },
 }
 
 /// Why a simulation could not be built.
@@ -121,12 +157,15 @@ pub struct Simulation {
     pub crossings: u64,
     /// Time-step floor [s].
     pub dt_floor: Real,
-    grid: CellGrid,
+    /// A step in which a fluid particle crosses a boundary line ends with [`StepError::Crossed`]
+    /// (default false; the case's `run.stop_on_crossing` sets it).
+    pub stop_on_crossing: bool,
+    pub(crate) grid: CellGrid,
     consts: Vec<FluidConstants>,
     /// Density of zero absolute pressure of each fluid [kg/m³].
     rho_floor: Vec<Real>,
     /// Sound speed of each particle at the last force evaluation [m/s].
-    c: Vec<Real>,
+    pub(crate) c: Vec<Real>,
     scratch_vec: Vec<Vector>,
     scratch_real: Vec<Real>,
     scratch_u16: Vec<u16>,
@@ -175,7 +214,8 @@ impl Simulation {
             particles,
             boundary,
             params,
-            time: -settings.settle_time.max(0.0),
+            // `0 − t`, not `−t`: no settling starts the clock at +0, not −0 (printed "-0").
+            time: 0.0 - settings.settle_time.max(0.0),
             settings,
             kernel,
             step_count: 0,
@@ -183,6 +223,7 @@ impl Simulation {
             dt: 0.0,
             crossings: 0,
             dt_floor: 0.0,
+            stop_on_crossing: false,
             grid,
             consts,
             rho_floor,
@@ -270,7 +311,7 @@ impl Simulation {
     }
 
     /// Sorts the fluid particles by cell (reordering every field) and bins the boundary particles.
-    fn sort(&mut self) -> Result<(), StepError> {
+    pub(crate) fn sort(&mut self) -> Result<(), StepError> {
         if let Err(e) = self.grid.sort_fluid(&self.particles.pos) {
             let fp = &self.particles;
             let fluid = &self.fluids[fp.fluid[e.index] as usize].name;
@@ -317,7 +358,8 @@ impl Simulation {
         if self.time < 0.0 {
             dt = dt.min(-self.time);
         }
-        if dt.is_nan() || dt < self.dt_floor {
+        // NaN, or a zero step with a zero floor, would never advance the clock.
+        if dt.is_nan() || dt <= 0.0 || dt < self.dt_floor {
             return Err(StepError::TimeStepTooSmall {
                 time: self.time,
                 step: self.step_count,
@@ -334,9 +376,13 @@ impl Simulation {
         integrator::drift(&mut fp.pos, &fp.vel, dt);
         self.sort()?;
         let mut drho = std::mem::take(&mut self.particles.drho);
-        self.crossings +=
+        let crossed =
             physics::continuity_pass(&self.input(), &mut drho, dt, self.boundary_spacing());
+        self.crossings += crossed;
         self.particles.drho = drho;
+        // Found now, at the positions of the drift; reported once the step is complete.
+        let crossing = (crossed > 0 && self.stop_on_crossing)
+            .then(|| physics::first_crossing(&self.input(), dt, self.boundary_spacing()));
         let fp = &mut self.particles;
         if !integrator::advance_density(&mut fp.rho, &fp.drho, &fp.fluid, &self.rho_floor, dt) {
             return Err(self.non_finite("a density became non-finite or non-positive"));
@@ -362,7 +408,41 @@ impl Simulation {
                 self.evaluate_forces();
             }
         }
+        if let Some(found) = crossing {
+            return Err(self.crossed(found, crossed));
+        }
         Ok(())
+    }
+
+    fn crossed(&self, found: Option<(usize, usize)>, crossings: u64) -> StepError {
+        let fp = &self.particles;
+        let (what, boundary, x) = match found {
+            Some((a, k)) => (
+                format!(
+                    "fluid particle {} ({})",
+                    fp.id[a], self.fluids[fp.fluid[a] as usize].name
+                ),
+                format!(
+                    "boundary particle {k} at ({:.4}, {:.4}) m",
+                    self.boundary.pos[k].x, self.boundary.pos[k].y
+                ),
+                fp.pos[a],
+            ),
+            None => (
+                "a fluid particle".to_owned(),
+                "a boundary particle".to_owned(),
+                Vector::NAN,
+            ),
+        };
+        StepError::Crossed {
+            time: self.time,
+            step: self.step_count,
+            what,
+            boundary,
+            x: x.x,
+            y: x.y,
+            crossings,
+        }
     }
 
     /// Boundary-particle spacing `dx/β` [m].

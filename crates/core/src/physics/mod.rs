@@ -129,16 +129,8 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
                         let grad = r_ak * kernel.dw_dr_over_r(r2.sqrt());
                         let v_ak = v_a - bp.vel[k];
                         div += continuity::divergence_term(mirror_factor * vol_k, v_ak, grad);
-                        let n = bp.normal[k];
-                        if bp.watch[k] {
-                            // Crossed the line through k within half a spacing of k.
-                            let old = (x_old - (bp.pos[k] - dt * bp.vel[k])).dot(n);
-                            let new = r_ak.dot(n);
-                            if (old > 0.0) != (new > 0.0)
-                                && crate::math::cross(n, r_ak).abs() <= half
-                            {
-                                crossings += 1;
-                            }
+                        if bp.watch[k] && crosses(bp, k, x_old, r_ak, dt, half) {
+                            crossings += 1;
                         }
                     }
                 }
@@ -147,6 +139,52 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
             crossings
         })
         .sum()
+}
+
+/// Whether a fluid particle now at `bp.pos[k] + r_ak`, at `x_old` before the last drift of length
+/// `dt`, crossed the line through boundary particle `k` within half a spacing (`half`) of it.
+#[inline]
+fn crosses(
+    bp: &BoundaryParticles,
+    k: usize,
+    x_old: Vector,
+    r_ak: Vector,
+    dt: Real,
+    half: Real,
+) -> bool {
+    let n = bp.normal[k];
+    let old = (x_old - (bp.pos[k] - dt * bp.vel[k])).dot(n);
+    let new = r_ak.dot(n);
+    (old > 0.0) != (new > 0.0) && crate::math::cross(n, r_ak).abs() <= half
+}
+
+/// The first (fluid particle, boundary particle) pair, in particle order, that the crossing count of
+/// [`continuity_pass`] counted over the last drift of length `dt`: the same test, serially. Only
+/// called to explain a failure.
+pub fn first_crossing(input: &PassInput, dt: Real, spacing: Real) -> Option<(usize, usize)> {
+    let PassInput {
+        kernel,
+        grid,
+        particles: fp,
+        boundary: bp,
+        ..
+    } = *input;
+    let support2 = kernel.support() * kernel.support();
+    let half = 0.5 * spacing;
+    (0..fp.len()).find_map(|a| {
+        let x_a = fp.pos[a];
+        let x_old = x_a - dt * fp.vel[a];
+        grid.boundary_ranges(x_a).into_iter().find_map(|range| {
+            grid.boundary_order[range].iter().find_map(|&k| {
+                let k = k as usize;
+                let r_ak = x_a - bp.pos[k];
+                (r_ak.length_squared() < support2
+                    && bp.watch[k]
+                    && crosses(bp, k, x_old, r_ak, dt, half))
+                .then_some((a, k))
+            })
+        })
+    })
 }
 
 /// Updates the absolute pressure `p` and writes the sound speed `c` of every particle.

@@ -1,0 +1,309 @@
+//! The dynamic state of a [`Simulation`], to stop a run and continue it later bit for bit.
+//!
+//! A simulation is its case (fluids, geometry, parameters: rebuilt from the case by the case crate)
+//! plus the state here: the clock, the counters and every per-particle field the next step reads —
+//! including the rates and derived fields of the last force evaluation (`acc`, `p`, `drho`, the
+//! sound speed `c`), which the next step uses before it evaluates them again. So
+//! `rebuilt.restore(sim.state())` continues exactly as `sim` would: the particles keep their order
+//! (the cell sort of a sorted set is the identity, so the neighbour sums add in the same order) and
+//! every `f64` is stored as its bits.
+//!
+//! The struct is plain data (serde, no enums) so that any serde format stores it; the file format
+//! (`checkpoint.bin`: header, case, this state and the run loop's state) lives in airwater-io.
+//!
+//! **Rigid bodies** (not there yet): add `pub bodies: Vec<BodyState>` to [`SimState`] (pose,
+//! velocity, angular velocity, force, torque, … of each body, `#[serde(default)]`), fill it in
+//! [`Simulation::state`], and in [`Simulation::restore`] check the count against `self.bodies`, set
+//! each body and place its boundary particles (or keep restoring `boundary_pos` / `boundary_vel`,
+//! which already hold them). Bump `FORMAT_VERSION` in airwater-io's checkpoint module then.
+
+use crate::math::{Real, Vector};
+use crate::simulation::Simulation;
+use serde::{Deserialize, Serialize};
+
+/// Every field of the fluid particles, in their current (cell-sorted) order.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ParticleState {
+    /// Position [m].
+    pub pos: Vec<Vector>,
+    /// Velocity [m/s].
+    pub vel: Vec<Vector>,
+    /// Density [kg/m³].
+    pub rho: Vec<Real>,
+    /// Mass [kg/m].
+    pub mass: Vec<Real>,
+    /// Fluid index.
+    pub fluid: Vec<u16>,
+    /// Particle id.
+    pub id: Vec<u32>,
+    /// Acceleration of the last force evaluation [m/s²].
+    pub acc: Vec<Vector>,
+    /// Absolute pressure of the last force evaluation [Pa].
+    pub p: Vec<Real>,
+    /// Density rate of the last continuity pass [kg/m³/s].
+    pub drho: Vec<Real>,
+    /// Sound speed of the last force evaluation [m/s].
+    pub c: Vec<Real>,
+}
+
+/// The dynamic state of a simulation (see the module doc).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SimState {
+    /// Simulated time [s].
+    pub time: Real,
+    /// Steps taken.
+    pub step_count: u64,
+    /// Force evaluations since the start.
+    pub force_evaluations: u64,
+    /// Last time step [s].
+    pub dt: Real,
+    /// Boundary-line crossings since the start.
+    pub crossings: u64,
+    /// Time-step floor [s] (from the first step of the original start).
+    pub dt_floor: Real,
+    /// Number of fluids (a check against the rebuilt simulation).
+    pub fluids: u32,
+    /// The fluid particles.
+    pub particles: ParticleState,
+    /// Boundary particle positions [m].
+    pub boundary_pos: Vec<Vector>,
+    /// Boundary particle velocities [m/s].
+    pub boundary_vel: Vec<Vector>,
+}
+
+/// Why a state does not fit a simulation.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("the checkpoint does not fit the case: {0}")]
+pub struct RestoreError(pub String);
+
+impl Simulation {
+    /// The dynamic state, to continue from with [`Simulation::restore`].
+    pub fn state(&self) -> SimState {
+        let fp = &self.particles;
+        SimState {
+            time: self.time,
+            step_count: self.step_count,
+            force_evaluations: self.force_evaluations,
+            dt: self.dt,
+            crossings: self.crossings,
+            dt_floor: self.dt_floor,
+            fluids: self.fluids.len() as u32,
+            particles: ParticleState {
+                pos: fp.pos.clone(),
+                vel: fp.vel.clone(),
+                rho: fp.rho.clone(),
+                mass: fp.mass.clone(),
+                fluid: fp.fluid.clone(),
+                id: fp.id.clone(),
+                acc: fp.acc.clone(),
+                p: fp.p.clone(),
+                drho: fp.drho.clone(),
+                c: self.c.clone(),
+            },
+            boundary_pos: self.boundary.pos.clone(),
+            boundary_vel: self.boundary.vel.clone(),
+        }
+    }
+
+    /// Replaces the dynamic state by `state`, taken from a simulation built from the same case.
+    /// Checks that it fits (counts, lengths, fluid indices, ids a permutation, positions inside the
+    /// domain) and leaves `self` unchanged when it does not.
+    pub fn restore(&mut self, state: SimState) -> Result<(), RestoreError> {
+        let err = |m: String| Err(RestoreError(m));
+        let n = self.len();
+        let ps = &state.particles;
+        if state.fluids as usize != self.fluids.len() {
+            return err(format!(
+                "{} fluids, the case has {}",
+                state.fluids,
+                self.fluids.len()
+            ));
+        }
+        if ps.pos.len() != n {
+            return err(format!(
+                "{} fluid particles, the case has {n}",
+                ps.pos.len()
+            ));
+        }
+        let lengths = [
+            ("vel", ps.vel.len()),
+            ("rho", ps.rho.len()),
+            ("mass", ps.mass.len()),
+            ("fluid", ps.fluid.len()),
+            ("id", ps.id.len()),
+            ("acc", ps.acc.len()),
+            ("p", ps.p.len()),
+            ("drho", ps.drho.len()),
+            ("c", ps.c.len()),
+        ];
+        if let Some((name, len)) = lengths.iter().find(|(_, len)| *len != n) {
+            return err(format!("{len} values of `{name}` for {n} particles"));
+        }
+        if let Some(f) = ps.fluid.iter().find(|&&f| f as usize >= self.fluids.len()) {
+            return err(format!("fluid index {f} of {} fluids", self.fluids.len()));
+        }
+        let mut seen = vec![false; n];
+        for &id in &ps.id {
+            match seen.get_mut(id as usize) {
+                Some(s) if !*s => *s = true,
+                _ => return err(format!("particle id {id} repeated or out of range")),
+            }
+        }
+        let nb = self.boundary.len();
+        if state.boundary_pos.len() != nb || state.boundary_vel.len() != nb {
+            return err(format!(
+                "{} boundary particles, the case has {nb}",
+                state.boundary_pos.len()
+            ));
+        }
+
+        let before = (
+            std::mem::take(&mut self.particles),
+            std::mem::take(&mut self.c),
+            std::mem::take(&mut self.boundary.pos),
+            std::mem::take(&mut self.boundary.vel),
+        );
+        let ps = state.particles;
+        let fp = &mut self.particles;
+        fp.pos = ps.pos;
+        fp.vel = ps.vel;
+        fp.rho = ps.rho;
+        fp.mass = ps.mass;
+        fp.fluid = ps.fluid;
+        fp.id = ps.id;
+        fp.acc = ps.acc;
+        fp.p = ps.p;
+        fp.drho = ps.drho;
+        self.c = ps.c;
+        self.boundary.pos = state.boundary_pos;
+        self.boundary.vel = state.boundary_vel;
+        if let Err(e) = self.sort() {
+            (self.particles, self.c, self.boundary.pos, self.boundary.vel) = before;
+            // Bin the old state again so the simulation stays usable.
+            let _ = self.sort();
+            return err(format!("{e}"));
+        }
+        // The stored order was sorted, so the sort is the identity and moved nothing. Were it not,
+        // the fields the sort does not move follow the same permutation.
+        let perm = &self.grid.perm;
+        if perm.iter().enumerate().any(|(i, &j)| i != j as usize) {
+            let perm = perm.clone();
+            let reorder = |v: &mut Vec<Real>| *v = perm.iter().map(|&j| v[j as usize]).collect();
+            reorder(&mut self.particles.p);
+            reorder(&mut self.particles.drho);
+            reorder(&mut self.c);
+            let acc = &self.particles.acc;
+            self.particles.acc = perm.iter().map(|&j| acc[j as usize]).collect();
+        }
+        self.time = state.time;
+        self.step_count = state.step_count;
+        self.force_evaluations = state.force_evaluations;
+        self.dt = state.dt;
+        self.crossings = state.crossings;
+        self.dt_floor = state.dt_floor;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fluid::{Eos, Fluid};
+    use crate::particles::{BoundaryParticles, FluidParticles};
+    use crate::physics::PhysicsParams;
+    use crate::physics::body_force::BodyForce;
+    use crate::physics::viscosity::ViscosityPairs;
+    use crate::simulation::Settings;
+
+    fn sim() -> Simulation {
+        let dx = 0.1;
+        let water = Fluid {
+            name: "water".into(),
+            rho0: 1000.0,
+            eos: Eos::Tait {
+                c0: 20.0,
+                gamma: 7.0,
+            },
+            p_bg: 0.0,
+            k_wall: 400.0,
+            k_core: 4000.0,
+        };
+        let mut fp = FluidParticles::default();
+        for i in 0..8 {
+            for j in 0..6 {
+                let x = Vector::new((i as Real + 0.5) * dx, (j as Real + 0.5) * dx);
+                // A swirl, so that particles change cells.
+                let v = Vector::new(-(x.y - 0.3), x.x - 0.4) * 5.0;
+                fp.push(x, v, 1000.0, 1000.0 * dx * dx, 0);
+            }
+        }
+        let mut bp = BoundaryParticles::default();
+        for i in 0..20 {
+            bp.push_wall(Vector::new(i as Real * 0.05, -0.05), Vector::Y, true);
+        }
+        let params = PhysicsParams {
+            alpha: 0.05,
+            viscosity_pairs: ViscosityPairs::All,
+            epsilon: 0.0,
+            body_force: BodyForce {
+                gravity: Vector::new(0.0, -9.81),
+                central: None,
+            },
+            beta: 2.0,
+            boundary_volume: dx * dx,
+            boundary_mass: 1000.0 * dx * dx,
+            wall_pressure: true,
+            core_h: 0.45 * dx,
+        };
+        let settings = Settings {
+            dx,
+            h_over_dx: 1.6,
+            cfl: 0.25,
+            domain_min: Vector::new(-1.0, -1.0),
+            domain_max: Vector::new(2.0, 2.0),
+            settle_time: 0.0,
+            settle_damping: 0.0,
+            dt_floor_fraction: 0.0,
+        };
+        Simulation::new(vec![water], fp, bp, params, settings).unwrap()
+    }
+
+    #[test]
+    fn a_restored_simulation_continues_bit_for_bit() {
+        let mut a = sim();
+        for _ in 0..20 {
+            a.step().unwrap();
+        }
+        let saved = a.state();
+        for _ in 0..30 {
+            a.step().unwrap();
+        }
+        let mut b = sim();
+        b.restore(saved).unwrap();
+        for _ in 0..30 {
+            b.step().unwrap();
+        }
+        assert_eq!(a.state(), b.state());
+        assert_eq!(a.time.to_bits(), b.time.to_bits());
+    }
+
+    #[test]
+    fn a_state_that_does_not_fit_is_refused_and_changes_nothing() {
+        let mut a = sim();
+        let before = a.state();
+        let mut s = before.clone();
+        s.particles.id[3] = s.particles.id[4];
+        assert!(a.restore(s).unwrap_err().0.contains("repeated"));
+        let mut s = before.clone();
+        s.particles.c.pop();
+        assert!(a.restore(s).unwrap_err().0.contains("`c`"));
+        let mut s = before.clone();
+        s.particles.pos[0] = Vector::new(5.0, 0.5);
+        assert!(a.restore(s).unwrap_err().0.contains("left the domain"));
+        let mut s = before.clone();
+        s.fluids = 2;
+        assert!(a.restore(s).is_err());
+        assert_eq!(a.state(), before);
+        a.step().unwrap();
+    }
+}

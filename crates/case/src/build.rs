@@ -59,10 +59,19 @@ fn v(p: [Real; 2]) -> Vector {
 impl Case {
     /// Builds the simulation: lattice, hydrostatic start, walls, setback, and the core's initial
     /// force evaluation. Validates first, so any case value is safe here.
+    /// Refuses a case that would need more memory than is available
+    /// ([`crate::memory::available_memory`]) before allocating anything.
     pub fn build(&self) -> Result<Built, CaseError> {
+        self.build_within(crate::memory::available_memory())
+    }
+
+    /// [`Case::build`] within `memory` bytes: refuses the case, naming its estimate, when its
+    /// [`Case::estimate`] exceeds them.
+    pub fn build_within(&self, memory: u64) -> Result<Built, CaseError> {
         let origin = format!("case \"{}\"", self.name);
         let case = self.resolved();
         case.validate(&origin)?;
+        case.check_memory(memory, &origin)?;
         build_resolved(&case, &origin)
     }
 }
@@ -337,8 +346,28 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
         settle_damping: case.run.settle_damping.unwrap_or(settle_damping),
         dt_floor_fraction: case.run.dt_floor_fraction,
     };
-    let simulation = Simulation::new(fluids, particles, boundary, params, settings)
+    // Finite inputs can still overflow: a hydrostatic column under a huge gravity, a paraboloid's
+    // peak beyond what the EOS inverts, a velocity gradient over a large domain.
+    if let Some(i) = (0..particles.len()).find(|&i| {
+        let (rho, m, vel) = (particles.rho[i], particles.mass[i], particles.vel[i]);
+        !(rho.is_finite() && rho > 0.0 && m.is_finite() && m > 0.0 && vel.is_finite())
+    }) {
+        return Err(CaseError::whole(
+            origin,
+            format!(
+                "the initial state of the fluid particle at ({}, {}) m is not finite: density {} kg/m³, mass {} kg/m, velocity ({}, {}) m/s (check the gravity, the pressure paraboloids, the velocities and the EOS)",
+                particles.pos[i].x,
+                particles.pos[i].y,
+                particles.rho[i],
+                particles.mass[i],
+                particles.vel[i].x,
+                particles.vel[i].y
+            ),
+        ));
+    }
+    let mut simulation = Simulation::new(fluids, particles, boundary, params, settings)
         .map_err(|e| CaseError::whole(origin, format!("cannot build the simulation: {e}")))?;
+    simulation.stop_on_crossing = case.run.stop_on_crossing;
     let probes = case
         .probes
         .iter()

@@ -12,6 +12,7 @@
 mod build;
 mod builtins;
 mod error;
+pub mod memory;
 mod overrides;
 mod schema;
 pub mod shapes;
@@ -20,11 +21,12 @@ mod validate;
 pub use build::Built;
 pub use builtins::{Builtin, builtin, builtins};
 pub use error::CaseError;
+pub use memory::{Estimate, available_memory};
 pub use schema::{
     Case, CentralForce, Circle, Domain, EosKind, FluidSpec, Output, Paraboloid, Physics, Probe,
     Rect, Region, Resolution, Run, Snapshots, VERSION, ViscosityPairs, Wall, default_settling,
 };
-pub use validate::{MAX_CELLS, MAX_PARTICLES, MAX_SPAN};
+pub use validate::{MAX_CELLS, MAX_PARTICLES, MAX_SPAN, MAX_STEPS};
 
 use error::line_column;
 use std::path::Path;

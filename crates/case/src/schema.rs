@@ -99,6 +99,14 @@ pub struct Run {
     /// A time step below this fraction of the first one stops the run.
     #[serde(default = "default_dt_floor_fraction")]
     pub dt_floor_fraction: Real,
+    /// Simulated time between checkpoints (`DIR/checkpoint.bin`) [s]; 0 (the default): one at
+    /// every output time. There is always one at the end, on an interrupt and on a failure.
+    #[serde(default)]
+    pub checkpoint_interval: Real,
+    /// A fluid particle crossing a boundary line stops the run (status `failed`); `false` only
+    /// counts the crossings (`diagnostics.csv`).
+    #[serde(default = "default_true")]
+    pub stop_on_crossing: bool,
 }
 
 /// `[output]`.
@@ -453,16 +461,19 @@ impl Case {
             .fold(0.0, Real::max);
         let g = self.physics.gravity[0].hypot(self.physics.gravity[1]);
         let p_ref = self.background_pressure() + f.rho0 * g * height;
-        let ratio = balance_ratio(
-            1.0,
-            self.resolution.h_over_dx,
-            beta,
-            self.physics.wall_pressure,
-        );
         if self.physics.wall_pressure {
             // The wall pressure model balances the fluid by itself (ratio ≈ 0).
             return 0.0;
         }
+        let h_over_dx = self.resolution.h_over_dx;
+        // This runs before validation: outside the ranges validation allows, the lattice sums of
+        // `balance_ratio` would run for ages (h/dx = 1e308 hung the fuzzer); validation then
+        // reports the key itself.
+        if !(h_over_dx > 0.0 && h_over_dx <= 10.0 && (1.0..=10.0).contains(&beta)) {
+            let c0 = f.to_fluid(0.0).c0();
+            return c0 * c0;
+        }
+        let ratio = balance_ratio(1.0, h_over_dx, beta, false);
         let k = ratio * (p_ref / f.rho0) / mf;
         if k.is_finite() && k > 0.0 {
             k

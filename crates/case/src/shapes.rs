@@ -118,6 +118,19 @@ impl Shape {
         }
     }
 
+    /// An upper bound of the area the lattice may fill [m²]: the area of a rectangle or circle, the
+    /// bounding box of a polygon (whose even-odd fill a self-intersecting outline's shoelace area
+    /// does not bound: a bow tie's is zero).
+    pub fn area_bound(&self) -> Real {
+        match self {
+            Shape::Polygon(_) => {
+                let (lo, hi) = self.bbox();
+                (hi.x - lo.x) * (hi.y - lo.y)
+            }
+            _ => self.area(),
+        }
+    }
+
     /// Intervals `[y0, y1]` of the vertical line at `x` that may lie in the shape (a superset up to
     /// round-off at the edges; [`Shape::contains`] decides).
     pub fn column_intervals(&self, x: Real, out: &mut Vec<(Real, Real)>) {

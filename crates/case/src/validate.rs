@@ -12,6 +12,8 @@ use airwater_core::Real;
 pub const MAX_PARTICLES: usize = 20_000_000;
 /// The most neighbour-search cells the domain may span at the case's resolution.
 pub const MAX_CELLS: usize = 20_000_000;
+/// The most time steps a run may need (estimated from the largest sound speed).
+pub const MAX_STEPS: Real = 1e9;
 /// The most lattice spacings the domain may span along either axis.
 pub const MAX_SPAN: Real = 1e6;
 
@@ -28,7 +30,7 @@ impl Check<'_> {
         if v.is_finite() {
             Ok(())
         } else {
-            Err(self.err(key, format!("must be a finite number, got {v}")))
+            Err(self.err(key, format!("must be a finite number, got {}", num(v))))
         }
     }
 
@@ -36,7 +38,10 @@ impl Check<'_> {
         if v > 0.0 && v.is_finite() {
             Ok(())
         } else {
-            Err(self.err(key, format!("must be positive (and finite), got {v}")))
+            Err(self.err(
+                key,
+                format!("must be positive (and finite), got {}", num(v)),
+            ))
         }
     }
 
@@ -46,7 +51,7 @@ impl Check<'_> {
         } else {
             Err(self.err(
                 key,
-                format!("must be zero or positive (and finite), got {v}"),
+                format!("must be zero or positive (and finite), got {}", num(v)),
             ))
         }
     }
@@ -55,7 +60,7 @@ impl Check<'_> {
         if v >= lo && v <= hi {
             Ok(())
         } else {
-            Err(self.err(key, format!("must be {what}, got {v}")))
+            Err(self.err(key, format!("must be {what}, got {}", num(v))))
         }
     }
 
@@ -89,8 +94,19 @@ impl Check<'_> {
     }
 }
 
+/// A number as written in a message: Rust's shortest round-trip form, or scientific notation where
+/// that would run to more than a dozen characters (`1e-300`, not three hundred zeros).
+pub(crate) fn num(v: Real) -> String {
+    let plain = format!("{v}");
+    if plain.len() > 12 {
+        format!("{v:e}")
+    } else {
+        plain
+    }
+}
+
 fn fmt_point(p: [Real; 2]) -> String {
-    format!("[{}, {}]", p[0], p[1])
+    format!("[{}, {}]", num(p[0]), num(p[1]))
 }
 
 impl Case {
@@ -154,9 +170,10 @@ impl Case {
         if !(run.dt_floor_fraction >= 0.0 && run.dt_floor_fraction < 1.0) {
             return Err(c.err(
                 "run.dt_floor_fraction",
-                format!("must be in [0, 1), got {}", run.dt_floor_fraction),
+                format!("must be in [0, 1), got {}", num(run.dt_floor_fraction)),
             ));
         }
+        c.non_negative("run.checkpoint_interval", run.checkpoint_interval)?;
         if let Some(b) = self.output.body_interval {
             c.positive("output.body_interval", b)?;
         }
@@ -310,23 +327,21 @@ impl Case {
                 return Err(c.err(
                     format!("region[{i}]"),
                     format!(
-                        "its bounding box [{}, {}]–[{}, {}] is not inside the domain {}–{}",
-                        bmin.x,
-                        bmin.y,
-                        bmax.x,
-                        bmax.y,
+                        "its bounding box {}–{} is not inside the domain {}–{}",
+                        fmt_point([bmin.x, bmin.y]),
+                        fmt_point([bmax.x, bmax.y]),
                         fmt_point(lo),
                         fmt_point(hi)
                     ),
                 ));
             }
-            area += shape.area();
+            area += shape.area_bound();
         }
         let estimate = area.min(domain_area) / (r.dx * r.dx);
         if estimate.is_nan() || estimate > MAX_PARTICLES as Real {
             return Err(c.err(
                 "resolution.dx",
-                format!("the regions would hold about {estimate:.3e} particles at dx = {}; at most {MAX_PARTICLES}", r.dx),
+                format!("the regions would hold about {estimate:.3e} particles at dx = {}; at most {MAX_PARTICLES}", num(r.dx)),
             ));
         }
 
@@ -334,7 +349,7 @@ impl Case {
         if span.is_nan() || span > MAX_SPAN {
             return Err(c.err(
                 "domain",
-                format!("spans {span:.3e} lattice spacings along one axis at dx = {}; at most {MAX_SPAN:e}", r.dx),
+                format!("spans {span:.3e} lattice spacings along one axis at dx = {}; at most {MAX_SPAN:e}", num(r.dx)),
             ));
         }
         // As CellGrid::new lays them out: floor(L / 2h) + 3 cells per axis.
@@ -445,6 +460,25 @@ impl Case {
                     ),
                 ));
             }
+        }
+        // The number of steps, from the sound-speed limit alone (accelerations only add to it): a
+        // case that would never finish is refused rather than run for ages.
+        let c_max = self
+            .fluids
+            .iter()
+            .map(|f| f.to_fluid(0.0).c0())
+            .fold(0.0, Real::max);
+        let steps = (run.end_time + run.settle_time.unwrap_or(0.0)) * c_max
+            / (run.cfl * r.h_over_dx * r.dx);
+        if steps.is_nan() || steps > MAX_STEPS {
+            return Err(c.err(
+                "run.end_time",
+                format!(
+                    "the run would take more than {steps:.3e} time steps (sound speed up to {c_max:.3e} m/s at dx = {} m, cfl = {}); at most {MAX_STEPS:e}",
+                    num(r.dx),
+                    num(run.cfl)
+                ),
+            ));
         }
         Ok(())
     }

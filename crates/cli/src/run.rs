@@ -216,6 +216,7 @@ pub fn execute(
             Status::Completed
         },
         reason: failure.clone(),
+        failure: None,
         particles: sim.len(),
         boundary_particles: sim.boundary.len(),
         steps: sim.step_count,

@@ -41,6 +41,35 @@ pub(crate) fn write_atomically(
     })
 }
 
+/// Writes `bytes` to `path` as a whole (temporary sibling, then rename).
+pub fn write_file_atomically(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
+    write_atomically(path, |w| w.write_all(bytes))
+}
+
+/// Removes the temporary files [`write_atomically`] leaves in `dir` when the process dies mid-write
+/// (`.NAME.PID.tmp`); returns how many.
+pub fn remove_stale_temporaries(dir: &Path) -> usize {
+    let Ok(list) = fs::read_dir(dir) else {
+        return 0;
+    };
+    let mut removed = 0;
+    for e in list.flatten() {
+        let name = e.file_name();
+        let Some(name) = name.to_str() else { continue };
+        let stale = name
+            .strip_prefix('.')
+            .and_then(|n| n.strip_suffix(".tmp"))
+            .and_then(|n| n.rsplit_once('.'))
+            .is_some_and(|(file, pid)| {
+                !file.is_empty() && !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit())
+            });
+        if stale && e.file_type().is_ok_and(|t| t.is_file()) && fs::remove_file(e.path()).is_ok() {
+            removed += 1;
+        }
+    }
+    removed
+}
+
 /// Creates (truncates) `path` for writing.
 pub(crate) fn create(path: &Path) -> Result<BufWriter<File>, IoError> {
     let file = File::create(path).map_err(|e| IoError::new("create", path, e))?;

@@ -6,13 +6,17 @@
 //! - [`BodiesWriter`]: `DIR/bodies.csv`, the state of rigid bodies.
 //!
 //! Numbers use Rust's shortest round-trip form of `f64` (`{}`), so they parse back exactly.
+//!
+//! A resumed run reopens each file with `resume(…, len)`: the file is cut back to the `len` bytes
+//! it had at the checkpoint (rows written after it are dropped, to be written again identically)
+//! and appended to; `len()` is the length to record in a checkpoint.
 
 use crate::error::IoError;
-use crate::fsutil::{create, csv_field};
+use crate::fsutil::{BUFFER, create, csv_field};
 use airwater_core::Diagnostics;
 use std::fmt::Write as _;
-use std::fs::File;
-use std::io::{self, BufWriter, Write};
+use std::fs::{File, OpenOptions};
+use std::io::{self, BufRead, BufReader, BufWriter, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 /// The fixed leading columns of `diagnostics.csv`.
@@ -27,6 +31,8 @@ struct Series {
     w: BufWriter<File>,
     path: PathBuf,
     line: String,
+    /// Bytes in the file (all flushed).
+    len: u64,
 }
 
 impl Series {
@@ -36,10 +42,57 @@ impl Series {
             w,
             path,
             line: String::with_capacity(256),
+            len: 0,
         };
         s.line.push_str(header);
         s.emit()?;
         Ok(s)
+    }
+
+    /// Reopens `path` to append after its first `len` bytes, which must start with `header` and a
+    /// newline; anything after them is cut off.
+    fn resume(path: PathBuf, header: &str, len: u64) -> Result<Self, IoError> {
+        let invalid = |what: String| {
+            IoError::new(
+                "resume",
+                &path,
+                io::Error::new(io::ErrorKind::InvalidData, what),
+            )
+        };
+        let file = OpenOptions::new()
+            .read(true)
+            .write(true)
+            .open(&path)
+            .map_err(|e| IoError::new("open", &path, e))?;
+        let have = file
+            .metadata()
+            .map_err(|e| IoError::new("open", &path, e))?
+            .len();
+        if have < len {
+            return Err(invalid(format!(
+                "it has {have} bytes, fewer than the {len} it had at the checkpoint (changed or lost since)"
+            )));
+        }
+        let mut first = String::new();
+        BufReader::new((&file).take(header.len() as u64 + 1))
+            .read_line(&mut first)
+            .map_err(|e| IoError::new("read", &path, e))?;
+        if first.strip_suffix('\n') != Some(header) || (first.len() as u64) > len {
+            return Err(invalid(format!(
+                "its first line is not the header this run writes ({header})"
+            )));
+        }
+        file.set_len(len)
+            .map_err(|e| IoError::new("truncate", &path, e))?;
+        let mut w = BufWriter::with_capacity(BUFFER, file);
+        w.seek(SeekFrom::Start(len))
+            .map_err(|e| IoError::new("seek in", &path, e))?;
+        Ok(Self {
+            w,
+            path,
+            line: String::with_capacity(256),
+            len,
+        })
     }
 
     /// Writes `self.line` plus a newline, flushes, and empties the line.
@@ -49,6 +102,9 @@ impl Series {
             .w
             .write_all(self.line.as_bytes())
             .and_then(|()| self.w.flush());
+        if r.is_ok() {
+            self.len += self.line.len() as u64;
+        }
         self.line.clear();
         r.map_err(|e| IoError::new("write", &self.path, e))
     }
@@ -81,6 +137,21 @@ impl DiagnosticsWriter {
         I: IntoIterator<Item = S>,
         S: AsRef<str>,
     {
+        let (header, fluids) = Self::header(fluid_names);
+        Ok(Self {
+            series: Series::create(dir.join(Self::FILE), &header)?,
+            fluids,
+        })
+    }
+
+    /// The file name in the output directory.
+    pub const FILE: &str = "diagnostics.csv";
+
+    fn header<I, S>(fluid_names: I) -> (String, usize)
+    where
+        I: IntoIterator<Item = S>,
+        S: AsRef<str>,
+    {
         let mut header = String::from(DIAGNOSTICS_COLUMNS);
         let mut fluids = 0;
         for name in fluid_names {
@@ -91,8 +162,18 @@ impl DiagnosticsWriter {
             }
             fluids += 1;
         }
+        (header, fluids)
+    }
+
+    /// Reopens `dir/diagnostics.csv` of a resumed run, cut back to its first `len` bytes.
+    pub fn resume<I, S>(dir: &Path, fluid_names: I, len: u64) -> Result<Self, IoError>
+    where
+        I: IntoIterator<Item = S>,
+        S: AsRef<str>,
+    {
+        let (header, fluids) = Self::header(fluid_names);
         Ok(Self {
-            series: Series::create(dir.join("diagnostics.csv"), &header)?,
+            series: Series::resume(dir.join(Self::FILE), &header, len)?,
             fluids,
         })
     }
@@ -100,6 +181,16 @@ impl DiagnosticsWriter {
     /// The file's path.
     pub fn path(&self) -> &Path {
         &self.series.path
+    }
+
+    /// The file's length so far [bytes].
+    pub fn len(&self) -> u64 {
+        self.series.len
+    }
+
+    /// True before the header is written (never, for a writer that was created).
+    pub fn is_empty(&self) -> bool {
+        self.series.len == 0
     }
 
     /// Appends one row and flushes it. Fails (naming the file) when `d` has another number of fluids
@@ -151,6 +242,21 @@ impl ProbesWriter {
         I: IntoIterator<Item = S>,
         S: AsRef<str>,
     {
+        let (header, probes) = Self::header(probe_names);
+        Ok(Self {
+            series: Series::create(dir.join(Self::FILE), &header)?,
+            probes,
+        })
+    }
+
+    /// The file name in the output directory.
+    pub const FILE: &str = "probes.csv";
+
+    fn header<I, S>(probe_names: I) -> (String, usize)
+    where
+        I: IntoIterator<Item = S>,
+        S: AsRef<str>,
+    {
         let mut header = String::from("time");
         let mut probes = 0;
         for name in probe_names {
@@ -158,8 +264,18 @@ impl ProbesWriter {
             header.push_str(&csv_field(name.as_ref()));
             probes += 1;
         }
+        (header, probes)
+    }
+
+    /// Reopens `dir/probes.csv` of a resumed run, cut back to its first `len` bytes.
+    pub fn resume<I, S>(dir: &Path, probe_names: I, len: u64) -> Result<Self, IoError>
+    where
+        I: IntoIterator<Item = S>,
+        S: AsRef<str>,
+    {
+        let (header, probes) = Self::header(probe_names);
         Ok(Self {
-            series: Series::create(dir.join("probes.csv"), &header)?,
+            series: Series::resume(dir.join(Self::FILE), &header, len)?,
             probes,
         })
     }
@@ -167,6 +283,16 @@ impl ProbesWriter {
     /// The file's path.
     pub fn path(&self) -> &Path {
         &self.series.path
+    }
+
+    /// The file's length so far [bytes].
+    pub fn len(&self) -> u64 {
+        self.series.len
+    }
+
+    /// True before the header is written (never, for a writer that was created).
+    pub fn is_empty(&self) -> bool {
+        self.series.len == 0
     }
 
     /// Appends the values at `time` \[s\] (one per probe, in header order) and flushes.
@@ -203,13 +329,33 @@ impl BodiesWriter {
     /// Creates (truncates) `dir/bodies.csv` with its header.
     pub fn new(dir: &Path) -> Result<Self, IoError> {
         Ok(Self {
-            series: Series::create(dir.join("bodies.csv"), BODIES_HEADER)?,
+            series: Series::create(dir.join(Self::FILE), BODIES_HEADER)?,
+        })
+    }
+
+    /// The file name in the output directory.
+    pub const FILE: &str = "bodies.csv";
+
+    /// Reopens `dir/bodies.csv` of a resumed run, cut back to its first `len` bytes.
+    pub fn resume(dir: &Path, len: u64) -> Result<Self, IoError> {
+        Ok(Self {
+            series: Series::resume(dir.join(Self::FILE), BODIES_HEADER, len)?,
         })
     }
 
     /// The file's path.
     pub fn path(&self) -> &Path {
         &self.series.path
+    }
+
+    /// The file's length so far [bytes].
+    pub fn len(&self) -> u64 {
+        self.series.len
+    }
+
+    /// True before the header is written (never, for a writer that was created).
+    pub fn is_empty(&self) -> bool {
+        self.series.len == 0
     }
 
     /// Appends the state of body `name` at `time` \[s\]: `values` are `x, y, theta, vx, vy, omega,

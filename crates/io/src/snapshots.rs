@@ -7,6 +7,10 @@
 //!   each one (its paths relative to `DIR`).
 //!
 //! With [`SnapshotFormat::None`] nothing is created or written.
+//!
+//! [`SnapshotWriter::resume`] continues the numbering of a resumed run: `times.csv` is cut back to
+//! its length at the checkpoint, snapshot files numbered past the checkpoint's are removed (they are
+//! written again), and the collection is rewritten from the checkpoint's list.
 
 use crate::csv_snapshot::write_csv_snapshot;
 use crate::error::IoError;
@@ -15,8 +19,8 @@ use crate::pvd::write_pvd;
 use crate::vtu::write_vtu;
 use airwater_core::Simulation;
 use std::fmt;
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::fs::{File, OpenOptions};
+use std::io::{self, BufRead, BufReader, BufWriter, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
@@ -71,6 +75,11 @@ impl FromStr for SnapshotFormat {
     }
 }
 
+/// The header of `particles/times.csv`.
+pub const TIMES_HEADER: &str = "index,time,file";
+/// `times.csv`, in `DIR/particles/`.
+pub const TIMES_FILE: &str = "times.csv";
+
 /// Writes numbered particle snapshots into `DIR/particles/`.
 #[derive(Debug)]
 pub struct SnapshotWriter {
@@ -78,6 +87,8 @@ pub struct SnapshotWriter {
     format: SnapshotFormat,
     /// `times.csv` and its path, open while the format is not `None`.
     times: Option<(BufWriter<File>, PathBuf)>,
+    /// Bytes in `times.csv`.
+    times_len: u64,
     /// (time \[s\], path relative to `dir`) of every snapshot written.
     entries: Vec<(f64, String)>,
 }
@@ -93,7 +104,7 @@ impl SnapshotWriter {
             create_dir(&particles)?;
             let path = particles.join("times.csv");
             let mut w = create(&path)?;
-            writeln!(w, "index,time,file")
+            writeln!(w, "{TIMES_HEADER}")
                 .and_then(|()| w.flush())
                 .map_err(|e| IoError::new("write", &path, e))?;
             times = Some((w, path));
@@ -102,8 +113,106 @@ impl SnapshotWriter {
             dir: dir.to_path_buf(),
             format,
             times,
+            times_len: TIMES_HEADER.len() as u64 + 1,
             entries: Vec::new(),
         })
+    }
+
+    /// Continues the snapshots of a resumed run: `entries` are the snapshots the checkpoint lists
+    /// (time \[s\], path relative to `dir`), `times_len` the length `times.csv` had then. Cuts
+    /// `times.csv` back to it, removes snapshot files numbered from `entries.len()` on and rewrites
+    /// `particles.pvd` (VTU).
+    pub fn resume(
+        dir: &Path,
+        format: SnapshotFormat,
+        entries: Vec<(f64, String)>,
+        times_len: u64,
+    ) -> Result<Self, IoError> {
+        let Some(ext) = format.extension() else {
+            return Ok(Self {
+                dir: dir.to_path_buf(),
+                format,
+                times: None,
+                times_len: 0,
+                entries,
+            });
+        };
+        let particles = dir.join("particles");
+        let path = particles.join(TIMES_FILE);
+        let invalid = |what: String| {
+            IoError::new(
+                "resume",
+                &path,
+                io::Error::new(io::ErrorKind::InvalidData, what),
+            )
+        };
+        let file = OpenOptions::new()
+            .read(true)
+            .write(true)
+            .open(&path)
+            .map_err(|e| IoError::new("open", &path, e))?;
+        let have = file
+            .metadata()
+            .map_err(|e| IoError::new("open", &path, e))?
+            .len();
+        if have < times_len {
+            return Err(invalid(format!(
+                "it has {have} bytes, fewer than the {times_len} it had at the checkpoint"
+            )));
+        }
+        let rows = BufReader::new((&file).take(times_len))
+            .lines()
+            .count()
+            .saturating_sub(1);
+        if rows != entries.len() {
+            return Err(invalid(format!(
+                "{rows} snapshots listed up to the checkpoint, the checkpoint has {}",
+                entries.len()
+            )));
+        }
+        file.set_len(times_len)
+            .map_err(|e| IoError::new("truncate", &path, e))?;
+        let mut w = BufWriter::with_capacity(fsutil::BUFFER, file);
+        w.seek(SeekFrom::Start(times_len))
+            .map_err(|e| IoError::new("seek in", &path, e))?;
+        // Snapshots written after the checkpoint are written again; drop them so none is stale.
+        if let Ok(list) = std::fs::read_dir(&particles) {
+            for e in list.flatten() {
+                let name = e.file_name();
+                let Some(index) = name
+                    .to_str()
+                    .and_then(|n| n.strip_prefix("particles_"))
+                    .and_then(|n| n.strip_suffix(&format!(".{ext}")))
+                    .and_then(|n| n.parse::<usize>().ok())
+                else {
+                    continue;
+                };
+                if index >= entries.len() {
+                    std::fs::remove_file(e.path())
+                        .map_err(|err| IoError::new("remove", &e.path(), err))?;
+                }
+            }
+        }
+        if format == SnapshotFormat::Vtu {
+            write_pvd(&dir.join("particles.pvd"), &entries)?;
+        }
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            format,
+            times: Some((w, path)),
+            times_len,
+            entries,
+        })
+    }
+
+    /// The snapshots written so far: (time \[s\], path relative to the output directory).
+    pub fn entries(&self) -> &[(f64, String)] {
+        &self.entries
+    }
+
+    /// Length of `particles/times.csv` so far [bytes] (0 without snapshots).
+    pub fn times_len(&self) -> u64 {
+        self.times_len
     }
 
     /// The format.
@@ -140,9 +249,12 @@ impl SnapshotWriter {
         if self.format == SnapshotFormat::Vtu {
             write_pvd(&self.dir.join("particles.pvd"), &self.entries)?;
         }
-        writeln!(times, "{index},{},{}", sim.time, fsutil::csv_field(&name))
+        let row = format!("{index},{},{}\n", sim.time, fsutil::csv_field(&name));
+        times
+            .write_all(row.as_bytes())
             .and_then(|()| times.flush())
             .map_err(|e| IoError::new("write", times_path, e))?;
+        self.times_len += row.len() as u64;
         Ok(Some(path))
     }
 }

@@ -1,5 +1,6 @@
-//! `summary.json`: how a run ended and its key figures, written once at the end (pretty-printed,
-//! atomically).
+//! `summary.json`: how a run ended and its key figures, written at the end (pretty-printed,
+//! atomically): `status` `completed`, `failed` (with `reason` and `failure`) or `interrupted` (a
+//! signal; `reason` names it, and the run continues with `airwater run --resume DIR`).
 
 use crate::error::IoError;
 use crate::fsutil::write_atomically;
@@ -20,6 +21,24 @@ pub enum Status {
     Interrupted,
 }
 
+/// Where and why a run stopped early, for scripts (`reason` says the same in words).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Failure {
+    /// `non_finite`, `left_domain`, `time_step`, `crossing`, `body_overlap`, `output` (a file could
+    /// not be written) or `signal` (interrupted).
+    pub kind: String,
+    /// Simulated time [s].
+    pub time: f64,
+    /// Step.
+    pub step: u64,
+    /// The particle concerned ("fluid particle 12 (water)"), when there is one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub particle: Option<String>,
+    /// Its position [m], when known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position: Option<[f64; 2]>,
+}
+
 /// The summary of a run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
@@ -30,6 +49,9 @@ pub struct Summary {
     /// Why it failed or was interrupted.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
+    /// The same, structured.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure: Option<Failure>,
     /// Number of fluid particles.
     pub particles: usize,
     /// Number of boundary (wall and body) particles.

@@ -428,6 +428,7 @@ fn summary_json() {
         case: "dam-break".into(),
         status: Status::Completed,
         reason: None,
+        failure: None,
         particles: 27,
         boundary_particles: 3,
         steps: 100,
@@ -507,6 +508,7 @@ fn errors_name_the_path() {
         case: "c".into(),
         status: Status::Interrupted,
         reason: None,
+        failure: None,
         particles: 0,
         boundary_particles: 0,
         steps: 0,
@@ -518,6 +520,118 @@ fn errors_name_the_path() {
     assert_names(
         &s.write(&blocker).unwrap_err(),
         &blocker.join("summary.json"),
+    );
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A resumed run (issue 6) cuts each series back to its length at the checkpoint and appends: the
+/// file ends up byte for byte as if the run had never stopped.
+#[test]
+fn series_and_snapshots_resume_at_a_byte_length() {
+    let dir = scratch("resume");
+    let mut sim = tiny_sim();
+    let mut d = DiagnosticsWriter::new(&dir, ["water", "air"]).unwrap();
+    let mut p = ProbesWriter::new(&dir, ["a"]).unwrap();
+    let mut s = SnapshotWriter::new(&dir, SnapshotFormat::Vtu).unwrap();
+    let rows = |d: &mut DiagnosticsWriter,
+                p: &mut ProbesWriter,
+                s: &mut SnapshotWriter,
+                sim: &Simulation| {
+        d.row(&Diagnostics::of(sim)).unwrap();
+        p.row(sim.time, &[Some(sim.time * 2.0)]).unwrap();
+        s.write(sim).unwrap();
+    };
+    rows(&mut d, &mut p, &mut s, &sim);
+    let marks = (d.len(), p.len(), s.times_len(), s.entries().to_vec());
+    assert_eq!(d.len(), fs::metadata(d.path()).unwrap().len());
+    assert_eq!(
+        s.times_len(),
+        fs::metadata(dir.join("particles/times.csv")).unwrap().len()
+    );
+    // The uninterrupted run goes on for two more outputs ...
+    let mut later = sim.clone();
+    for _ in 0..2 {
+        later.step().unwrap();
+        rows(&mut d, &mut p, &mut s, &later);
+    }
+    drop((d, p, s));
+    let whole: Vec<Vec<u8>> = [
+        "diagnostics.csv",
+        "probes.csv",
+        "particles/times.csv",
+        "particles.pvd",
+    ]
+    .iter()
+    .map(|f| fs::read(dir.join(f)).unwrap())
+    .collect();
+    // ... and a resumed one, from the first mark, does the same.
+    let mut d = DiagnosticsWriter::resume(&dir, ["water", "air"], marks.0).unwrap();
+    let mut p = ProbesWriter::resume(&dir, ["a"], marks.1).unwrap();
+    let mut s =
+        SnapshotWriter::resume(&dir, SnapshotFormat::Vtu, marks.3.clone(), marks.2).unwrap();
+    assert!(
+        !dir.join("particles/particles_000001.vtu").exists(),
+        "a later snapshot is left"
+    );
+    assert_eq!(s.count(), 1);
+    for _ in 0..2 {
+        sim.step().unwrap();
+        rows(&mut d, &mut p, &mut s, &sim);
+    }
+    drop((d, p, s));
+    for (f, want) in [
+        "diagnostics.csv",
+        "probes.csv",
+        "particles/times.csv",
+        "particles.pvd",
+    ]
+    .iter()
+    .zip(&whole)
+    {
+        assert!(&fs::read(dir.join(f)).unwrap() == want, "{f} differs");
+    }
+    // What cannot be continued exactly is refused, naming the file.
+    let e = DiagnosticsWriter::resume(&dir, ["water"], marks.0).unwrap_err();
+    assert!(e.to_string().contains("header"), "{e}");
+    let e = ProbesWriter::resume(&dir, ["a"], 1 << 20).unwrap_err();
+    assert!(
+        e.to_string().contains("probes.csv") && e.to_string().contains("fewer"),
+        "{e}"
+    );
+    let e = BodiesWriter::resume(&dir, 10).unwrap_err();
+    assert_names(&e, &dir.join("bodies.csv"));
+    let e = SnapshotWriter::resume(&dir, SnapshotFormat::Vtu, Vec::new(), marks.2).unwrap_err();
+    assert!(e.to_string().contains("times.csv"), "{e}");
+    // A temporary file a killed process left behind goes; others stay.
+    fs::write(dir.join(".summary.json.4242.tmp"), "half").unwrap();
+    fs::write(dir.join(".keep.tmp"), "mine").unwrap();
+    assert_eq!(remove_stale_temporaries(&dir), 1);
+    assert!(dir.join(".keep.tmp").exists());
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The checkpoint file round-trips through the directory and names itself when it is missing.
+#[test]
+fn checkpoint_file_round_trips() {
+    let dir = scratch("checkpoint");
+    let sim = tiny_sim();
+    let c = Checkpoint {
+        writer: "test".into(),
+        case_toml: "version = 1\n".into(),
+        sim: sim.state(),
+        run: RunState {
+            output_index: 2,
+            ..Default::default()
+        },
+    };
+    let e = read_checkpoint(&dir).unwrap_err();
+    assert_names(&e, &dir.join(CHECKPOINT_FILE));
+    write_checkpoint(&dir, &c).unwrap();
+    assert_eq!(read_checkpoint(&dir).unwrap(), c);
+    assert_eq!(
+        fs::read_dir(&dir).unwrap().count(),
+        1,
+        "a temporary file is left"
     );
     fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,10 +1,14 @@
 //! `airwater`: two-phase SPH for bodies hitting water with the air around them.
 //!
-//! Commands: `run` a case, list the built-in `cases`. Exit codes: 0 completed, 1 the run failed
-//! (outputs kept, `summary.json` says why), 2 bad input (case file, `--set`, arguments).
+//! Commands: `run` a case (or `--resume` one), list the built-in `cases`. Exit codes: 0 completed,
+//! 1 the run failed (outputs kept, `summary.json` says why), 2 bad input (case file, `--set`,
+//! arguments, a checkpoint that does not fit), 3 an output could not be written (unwritable
+//! directory, full disk), 130 / 143 interrupted by SIGINT / SIGTERM (checkpoint written; resume
+//! with `airwater run --resume DIR`).
 
 mod progress;
 mod run;
+mod signals;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -36,6 +40,8 @@ enum Command {
 pub const EXIT_FAILED: u8 = 1;
 /// Exit code of bad input.
 pub const EXIT_BAD_INPUT: u8 = 2;
+/// Exit code of an output that could not be written.
+pub const EXIT_OUTPUT: u8 = 3;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();

@@ -9,7 +9,7 @@
 //! files'.
 
 use crate::EXIT_FAILED;
-use crate::run::{Outcome, execute};
+use crate::run::{Start, execute};
 use airwater_core::analysis;
 use airwater_core::theory::{bubble, piston::Piston, wedge};
 use airwater_io::plot::{LinePlot, Series};
@@ -127,10 +127,16 @@ fn validate(args: &ValidateArgs) -> Result<bool> {
             );
         }
         let started = Instant::now();
-        let outcome = execute(&case, built, &dir, true)?;
-        let status = match outcome {
-            Outcome::Completed => "completed".to_string(),
-            Outcome::Failed(r) => format!("failed: {r}"),
+        let _ = execute(Start::fresh(case.clone(), built, dir.clone()), true);
+        let summary: serde_json::Value = std::fs::read_to_string(dir.join("summary.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+            .unwrap_or_default();
+        let status = match (summary["status"].as_str(), summary["reason"].as_str()) {
+            (Some("completed"), _) => "completed".to_string(),
+            (Some(s), Some(r)) => format!("{s}: {r}"),
+            (Some(s), None) => s.to_string(),
+            _ => "no summary.json".to_string(),
         };
         runs.push(CaseRun {
             name: name.clone(),

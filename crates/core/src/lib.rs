@@ -6,6 +6,7 @@
 
 pub mod analysis;
 pub mod bodies;
+pub mod checkpoint;
 pub mod diagnostics;
 pub mod fluid;
 pub mod integrator;
@@ -17,6 +18,7 @@ pub mod physics;
 pub mod simulation;
 pub mod theory;
 
+pub use checkpoint::{ParticleState, RestoreError, SimState};
 pub use diagnostics::Diagnostics;
 pub use fluid::{Eos, Fluid};
 pub use math::{Real, Vector};

@@ -79,6 +79,27 @@ pub enum StepError {
         /// The particle that limits it.
         why: String,
     },
+    /// A fluid particle crossed a boundary line while [`Simulation::stop_on_crossing`] is set (the
+    /// step is complete: the state is consistent).
+    #[error(
+        "at t = {time:.6} s (step {step}) {what} crossed a boundary line at ({x:.4}, {y:.4}) m (the line through {boundary}; {crossings} crossing(s) in this step; set run.stop_on_crossing = false to count them only)"
+    )]
+    Crossed {
+        /// Time [s] (after the step).
+        time: Real,
+        /// Step (after the step).
+        step: u64,
+        /// Which particle ("fluid particle 12 (water)").
+        what: String,
+        /// Which boundary particle's line ("boundary particle 345 at (1.2000, 0.5000) m").
+        boundary: String,
+        /// Where the fluid particle is [m].
+        x: Real,
+        /// Where [m].
+        y: Real,
+        /// Crossings counted in the step.
+        crossings: u64,
+    },
     /// A body overlaps a wall or another body.
     #[error("at t = {time:.6} s (step {step}) {what} at ({x:.4}, {y:.4}) m")]
     BodyOverlap {
@@ -154,12 +175,15 @@ pub struct Simulation {
     /// Reaction of the fluid on each boundary particle of a body (indexed from the first body
     /// particle) [N/m].
     body_loads: Vec<Vector>,
-    grid: CellGrid,
+    /// A step in which a fluid particle crosses a boundary line ends with [`StepError::Crossed`]
+    /// (default false; the case's `run.stop_on_crossing` sets it).
+    pub stop_on_crossing: bool,
+    pub(crate) grid: CellGrid,
     consts: Vec<FluidConstants>,
     /// Density of zero absolute pressure of each fluid [kg/m³].
     rho_floor: Vec<Real>,
     /// Sound speed of each particle at the last force evaluation [m/s].
-    c: Vec<Real>,
+    pub(crate) c: Vec<Real>,
     scratch_vec: Vec<Vector>,
     scratch_real: Vec<Real>,
     scratch_u16: Vec<u16>,
@@ -208,7 +232,8 @@ impl Simulation {
             particles,
             boundary,
             params,
-            time: -settings.settle_time.max(0.0),
+            // `0 − t`, not `−t`: no settling starts the clock at +0, not −0 (printed "-0").
+            time: 0.0 - settings.settle_time.max(0.0),
             settings,
             kernel,
             step_count: 0,
@@ -218,6 +243,7 @@ impl Simulation {
             dt_floor: 0.0,
             bodies: Vec::new(),
             body_loads: Vec::new(),
+            stop_on_crossing: false,
             grid,
             consts,
             rho_floor,
@@ -323,7 +349,7 @@ impl Simulation {
     }
 
     /// Sorts the fluid particles by cell (reordering every field) and bins the boundary particles.
-    fn sort(&mut self) -> Result<(), StepError> {
+    pub(crate) fn sort(&mut self) -> Result<(), StepError> {
         if let Err(e) = self.grid.sort_fluid(&self.particles.pos) {
             let fp = &self.particles;
             let fluid = &self.fluids[fp.fluid[e.index] as usize].name;
@@ -474,7 +500,8 @@ impl Simulation {
         if self.time < 0.0 {
             dt = dt.min(-self.time);
         }
-        if dt.is_nan() || dt < self.dt_floor {
+        // NaN, or a zero step with a zero floor, would never advance the clock.
+        if dt.is_nan() || dt <= 0.0 || dt < self.dt_floor {
             return Err(StepError::TimeStepTooSmall {
                 time: self.time,
                 step: self.step_count,
@@ -503,9 +530,13 @@ impl Simulation {
             self.check_bodies()?;
         }
         let mut drho = std::mem::take(&mut self.particles.drho);
-        self.crossings +=
+        let crossed =
             physics::continuity_pass(&self.input(), &mut drho, dt, self.boundary_spacing());
+        self.crossings += crossed;
         self.particles.drho = drho;
+        // Found now, at the positions of the drift; reported once the step is complete.
+        let crossing = (crossed > 0 && self.stop_on_crossing)
+            .then(|| physics::first_crossing(&self.input(), dt, self.boundary_spacing()));
         let fp = &mut self.particles;
         if !integrator::advance_density(&mut fp.rho, &fp.drho, &fp.fluid, &self.rho_floor, dt) {
             return Err(self.non_finite("a density became non-finite or non-positive"));
@@ -543,7 +574,41 @@ impl Simulation {
                 self.evaluate_forces(0.0);
             }
         }
+        if let Some(found) = crossing {
+            return Err(self.crossed(found, crossed));
+        }
         Ok(())
+    }
+
+    fn crossed(&self, found: Option<(usize, usize)>, crossings: u64) -> StepError {
+        let fp = &self.particles;
+        let (what, boundary, x) = match found {
+            Some((a, k)) => (
+                format!(
+                    "fluid particle {} ({})",
+                    fp.id[a], self.fluids[fp.fluid[a] as usize].name
+                ),
+                format!(
+                    "boundary particle {k} at ({:.4}, {:.4}) m",
+                    self.boundary.pos[k].x, self.boundary.pos[k].y
+                ),
+                fp.pos[a],
+            ),
+            None => (
+                "a fluid particle".to_owned(),
+                "a boundary particle".to_owned(),
+                Vector::NAN,
+            ),
+        };
+        StepError::Crossed {
+            time: self.time,
+            step: self.step_count,
+            what,
+            boundary,
+            x: x.x,
+            y: x.y,
+            crossings,
+        }
     }
 
     /// Spacing of the boundary particles along a line [m]: `dx` in the wall band of the wall

@@ -7,6 +7,7 @@
 //! - [`snapshots`]: numbered snapshots in `DIR/particles/` with `times.csv` and `particles.pvd`;
 //! - [`series`]: `diagnostics.csv`, `probes.csv`, `bodies.csv`, flushed row by row;
 //! - [`summary`]: `summary.json` at the end of a run;
+//! - [`checkpoint`]: `checkpoint.bin`, the state to resume a run from;
 //! - [`error`]: [`IoError`], which names the operation and the path, and [`PictureError`].
 //!
 //! Pictures and plots of a finished (or running) run, read back from its directory:
@@ -25,6 +26,7 @@
 //! renamed into place, so none is ever seen half-written.
 
 pub mod animation;
+pub mod checkpoint;
 pub mod colour;
 pub mod csv_snapshot;
 pub mod error;
@@ -42,12 +44,16 @@ pub mod summary;
 pub mod text;
 pub mod vtu;
 
+pub use checkpoint::{
+    CHECKPOINT_FILE, Checkpoint, RunState, SeriesMark, read_checkpoint, write_checkpoint,
+};
 pub use csv_snapshot::{CSV_SNAPSHOT_HEADER, write_csv_snapshot, write_csv_snapshot_to};
 pub use error::{IoError, PictureError};
+pub use fsutil::{remove_stale_temporaries, write_file_atomically};
 pub use pvd::{write_pvd, write_pvd_to};
 pub use series::{
     BODIES_HEADER, BodiesWriter, DIAGNOSTICS_COLUMNS, DiagnosticsWriter, ProbesWriter,
 };
 pub use snapshots::{SnapshotFormat, SnapshotWriter};
-pub use summary::{Status, Summary};
+pub use summary::{Failure, Status, Summary};
 pub use vtu::{write_vtu, write_vtu_to};

@@ -312,3 +312,69 @@ fn floating_block_settles_at_the_archimedes_draft() {
     assert!((draft / draft0 - 1.0).abs() < 0.03);
     assert_eq!(sim.crossings, 0);
 }
+
+/// A body that falls onto the floor (issue 6: a body overlapping a wall) stops the run: exit 1,
+/// `summary.json` failed with the body, the wall and the place, the series intact.
+#[test]
+fn a_body_hitting_a_wall_stops_the_run() {
+    let dir = std::env::temp_dir().join(format!("airwater-bodies-overlap-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let case = dir.join("case.toml");
+    let text = r#"
+version = 1
+name = "drop"
+[domain]
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+[resolution]
+dx = 0.02
+[run]
+end_time = 1.0
+output_interval = 0.05
+settle_time = 0.0
+[output]
+snapshots = "csv"
+[[fluid]]
+name = "water"
+eos = "tait"
+rho0 = 1000.0
+sound_speed = 20.0
+[[wall]]
+box = { min = [0.0, 0.0], max = [1.0, 1.0] }
+[[body]]
+name = "stone"
+rectangle = { width = 0.2, height = 0.1 }
+position = [0.5, 0.3]
+density = 2000.0
+motion = { x = "fixed", rotation = "fixed" }
+"#;
+    std::fs::write(&case, text).unwrap();
+    let out = dir.join("out");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_airwater"))
+        .arg("run")
+        .arg(&case)
+        .args(["--quiet", "--no-pictures", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains("body \"stone\" overlaps a wall"),
+        "{stderr}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "failed");
+    let reason = summary["reason"].as_str().unwrap();
+    assert!(reason.contains("overlaps a wall"), "{reason}");
+    // It fell 0.25 − 0.75 dx ≈ 0.235 m: about 0.22 s.
+    let t = summary["simulated_time"].as_f64().unwrap();
+    assert!(t > 0.15 && t < 0.3, "{t}");
+    let rows = std::fs::read_to_string(out.join("bodies.csv")).unwrap();
+    assert!(rows.lines().count() >= 4);
+    for line in rows.lines().skip(1) {
+        assert_eq!(line.split(',').count(), 13);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

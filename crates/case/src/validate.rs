@@ -640,11 +640,7 @@ impl Case {
             let origin = airwater_core::Vector::new(b.position[0], b.position[1]);
             for (a, _) in outline.segments(dx) {
                 let w = origin + rot.rotate(a);
-                if !(w.x >= lo[0]
-                    && w.y >= lo[1]
-                    && w.x <= hi[0]
-                    && w.y <= hi[1])
-                {
+                if !(w.x >= lo[0] && w.y >= lo[1] && w.x <= hi[0] && w.y <= hi[1]) {
                     return Err(c.err(
                         key("position"),
                         format!(

@@ -163,6 +163,10 @@ pub struct Physics {
     /// Boundary particles also enter the pressure term (ours; see airwater-core's boundary_force).
     #[serde(default = "default_true")]
     pub wall_pressure: bool,
+    /// The pressure term uses gauge pressures `P − P_bg` (ours; only with `wall_pressure`; see
+    /// airwater-core's `physics::momentum`).
+    #[serde(default = "default_true")]
+    pub gauge_pressure: bool,
 }
 
 fn default_true() -> bool {
@@ -179,6 +183,7 @@ impl Default for Physics {
             interface_epsilon: 0.0,
             central_force: None,
             wall_pressure: true,
+            gauge_pressure: true,
         }
     }
 }

@@ -48,6 +48,9 @@ pub struct PhysicsParams {
     pub wall_pressure: bool,
     /// Smoothing length of the boundary force's hard core [m] (its range is twice this); 0 for none.
     pub core_h: Real,
+    /// The pressure term (fluid pairs and the wall band) uses gauge pressures `P − P_bg` (see
+    /// [`momentum`]); only with `wall_pressure`, which holds fluid in tension beside a wall.
+    pub gauge_pressure: bool,
 }
 
 /// Per-fluid constants the passes need.
@@ -57,6 +60,9 @@ pub struct FluidConstants {
     pub eos: EosConstants,
     /// Background pressure [Pa].
     pub p_bg: Real,
+    /// Subtracted from the absolute pressure in the pressure term [Pa]: `p_bg` with
+    /// [`PhysicsParams::gauge_pressure`], else 0.
+    pub p_force_offset: Real,
     /// K/β [m²/s²].
     pub k_over_beta: Real,
     /// K_core/β [m²/s²].
@@ -215,6 +221,8 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         let f_a = fp.fluid[a];
         let consts_a = &fluids[f_a as usize];
         let pg_a = p_a - consts_a.p_bg;
+        // The pressure the pressure term sees: gauge with `gauge_pressure` (the default), else absolute.
+        let pf_a = p_a - consts_a.p_force_offset;
         let mut sum = Vector::ZERO;
         for range in grid.fluid_ranges(x_a) {
             for b in range {
@@ -226,8 +234,9 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
                 let rho_b = fp.rho[b];
                 let inv_rho_ab = 1.0 / (rho_a * rho_b);
                 let p_b = fp.p[b];
-                let mut bracket = momentum::pressure_term(p_a, p_b, inv_rho_ab);
                 let f_b = fp.fluid[b];
+                let pf_b = p_b - fluids[f_b as usize].p_force_offset;
+                let mut bracket = momentum::pressure_term(pf_a, pf_b, inv_rho_ab);
                 if INTERFACE && f_a != f_b {
                     let pg_b = p_b - fluids[f_b as usize].p_bg;
                     bracket += momentum::interface_term(eps, pg_a, pg_b, inv_rho_ab);
@@ -253,9 +262,11 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         let g_a = body_force.at(x_a);
         // The wall pressure model: each boundary particle is the mirror of particle a, with a's
         // pressure plus the hydrostatic difference, P_k = P_a + ρ_a g·(r_k − r_a). A wall pushes but
-        // never pulls: both are clamped at zero, or fluid in tension beside a wall (a free surface
-        // meeting it, P_bg = 0) would be drawn into it.
+        // never pulls in absolute terms: both absolute pressures are clamped at zero, or fluid in
+        // tension beside a wall (a free surface meeting it, P_bg = 0) would be drawn into it; with
+        // `gauge_pressure` the term then takes the gauge pressures `P − P_bg` of these (≥ −P_bg).
         let p_a_pos = p_a.max(0.0);
+        let offset2 = 2.0 * consts_a.p_force_offset;
         for range in grid.boundary_ranges(x_a) {
             for &k in &grid.boundary_order[range] {
                 let r_ak = x_a - bp.pos[k as usize];
@@ -263,7 +274,8 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
                 if r2 < support2 {
                     wall_sum += boundary_force::shape(r_ak, r2, inv_h);
                     let p_k = (p_a_pos - rho_a * g_a.dot(r_ak)).max(0.0);
-                    mirror_sum += ((p_a_pos + p_k) * kernel.dw_dr_over_r(r2.sqrt())) * r_ak;
+                    mirror_sum +=
+                        ((p_a_pos + p_k - offset2) * kernel.dw_dr_over_r(r2.sqrt())) * r_ak;
                     if r2 < core2 {
                         core_sum += boundary_force::shape(r_ak, r2, inv_core_h);
                     }
@@ -281,7 +293,9 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
 /// Reaction of the fluid on boundary particles `first..first + out.len()` (body particles) [N/m]:
 /// `F_k = −Σ_a m_a f_ak`, `f_ak` the acceleration the boundary terms of [`momentum_pass`] give fluid
 /// particle `a` from `k` — the boundary force exactly, and the wall pressure term with gauge
-/// pressures `P − P_bg` in place of absolute ones. A uniform background pressure on a closed outline
+/// pressures `P − P_bg` (with `gauge_pressure`, the default, exactly the term the fluid feels, so
+/// fluid and bodies conserve momentum to round-off at any `P_bg`; without it in place of the
+/// absolute ones the fluid feels). A uniform background pressure on a closed outline
 /// sums to zero in the continuum but not on the discrete band (its residue would be a spurious load
 /// of a few 0.1 % of `P_bg`), and a face with no fluid beside it (the top of a piston in the open)
 /// must feel the atmosphere's `−P_bg` from outside: gauge pressures do both. With `P_bg = 0` the

@@ -238,7 +238,8 @@ impl Outline {
                         let (n0, n1) = (perp(d0), perp(d1));
                         // From n0 clockwise to n1.
                         let gap = cross(n1, n0).atan2(n0.dot(n1)).abs();
-                        let k = (depth * gap / dx).round() as usize;
+                        // (j + ½) gap, not depth · gap / dx: at a huge dx the depth overflows to infinity.
+                        let k = ((j as Real + 0.5) * gap).round() as usize;
                         for s in 0..k {
                             let angle = -gap * (s as Real + 0.5) / k as Real;
                             let u = Vector::from_angle(angle).rotate(n0);

@@ -1085,7 +1085,13 @@ mod tests {
 
     /// A renderer prepared from an in-memory snapshot (what `prepare` does, without a file).
     fn renderer_for(run: &RunDir, snap: &Snapshot, options: &PictureOptions) -> Renderer {
-        let dir = std::env::temp_dir().join(format!("airwater-render-unit-{}", std::process::id()));
+        // One directory per call: the tests run in parallel and each removes its own.
+        static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let dir = std::env::temp_dir().join(format!(
+            "airwater-render-unit-{}-{call}",
+            std::process::id()
+        ));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join(format!("{}.csv", options.field));
         let mut csv = String::from("x,y,vx,vy,rho,p,fluid\n");

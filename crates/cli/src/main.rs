@@ -1,8 +1,9 @@
 //! `airwater`: two-phase SPH for bodies hitting water with the air around them.
 //!
-//! Commands: `run` a case, list the built-in `cases`. Exit codes: 0 completed, 1 the run failed
+//! Commands: `run` a case, list the built-in `cases`, `bench` the time loop. Exit codes: 0 completed, 1 the run failed
 //! (outputs kept, `summary.json` says why), 2 bad input (case file, `--set`, arguments).
 
+mod bench;
 mod progress;
 mod run;
 
@@ -24,6 +25,8 @@ struct Cli {
 enum Command {
     /// Run a case (a built-in name or a TOML file; default: the built-in `dam-break`).
     Run(run::RunArgs),
+    /// Time the time loop of a case (default: `dam-break-air` at about 100,000 particles).
+    Bench(bench::BenchArgs),
     /// List the built-in cases, or print one to copy and edit.
     Cases {
         /// Print the TOML of this built-in case.
@@ -41,6 +44,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Run(args) => run::main(args),
+        Command::Bench(args) => bench::main(args),
         Command::Cases { show } => cases(show),
     }
 }

@@ -14,8 +14,10 @@ pub mod particles;
 pub mod physics;
 pub mod simulation;
 pub mod theory;
+pub mod timing;
 
 pub use diagnostics::Diagnostics;
 pub use fluid::{Eos, Fluid};
 pub use math::{Real, Vector};
 pub use simulation::{Settings, SetupError, Simulation, StepError};
+pub use timing::PhaseTimes;

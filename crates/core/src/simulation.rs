@@ -13,6 +13,7 @@ use crate::math::{Real, Vector};
 use crate::neighbours::{CellGrid, permute};
 use crate::particles::{BoundaryParticles, FluidParticles};
 use crate::physics::{self, FluidConstants, PassInput, PhysicsParams};
+use crate::timing::{Lap, PhaseTimes};
 
 /// Numerical settings of a simulation.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -121,6 +122,8 @@ pub struct Simulation {
     pub crossings: u64,
     /// Time-step floor [s].
     pub dt_floor: Real,
+    /// Wall-clock time per phase of [`Simulation::step`], accumulated when `Some` (off by default).
+    pub phase_times: Option<PhaseTimes>,
     grid: CellGrid,
     consts: Vec<FluidConstants>,
     /// Density of zero absolute pressure of each fluid [kg/m³].
@@ -183,6 +186,7 @@ impl Simulation {
             dt: 0.0,
             crossings: 0,
             dt_floor: 0.0,
+            phase_times: None,
             grid,
             consts,
             rho_floor,
@@ -313,6 +317,7 @@ impl Simulation {
 
     /// Advances by one time step.
     pub fn step(&mut self) -> Result<(), StepError> {
+        let mut lap = Lap::new(self.phase_times.is_some());
         let mut dt = self.stable_dt();
         if self.time < 0.0 {
             dt = dt.min(-self.time);
@@ -332,16 +337,21 @@ impl Simulation {
             return Err(self.non_finite("a velocity became non-finite in the first half kick"));
         }
         integrator::drift(&mut fp.pos, &fp.vel, dt);
+        let t_integration = lap.lap();
         self.sort()?;
+        let t_neighbours = lap.lap();
         let mut drho = std::mem::take(&mut self.particles.drho);
         self.crossings +=
             physics::continuity_pass(&self.input(), &mut drho, dt, self.boundary_spacing());
         self.particles.drho = drho;
+        let t_continuity = lap.lap();
         let fp = &mut self.particles;
         if !integrator::advance_density(&mut fp.rho, &fp.drho, &fp.fluid, &self.rho_floor, dt) {
             return Err(self.non_finite("a density became non-finite or non-positive"));
         }
+        let mut t_integration = t_integration + lap.lap();
         self.evaluate_forces();
+        let mut t_momentum = lap.lap();
         let fp = &mut self.particles;
         if !integrator::kick(&mut fp.vel, &fp.acc, 0.5 * dt) {
             return Err(self.non_finite("a velocity became non-finite in the second half kick"));
@@ -359,8 +369,17 @@ impl Simulation {
                     .vel
                     .iter_mut()
                     .for_each(|v| *v = Vector::ZERO);
+                t_integration += lap.lap();
                 self.evaluate_forces();
+                t_momentum += lap.lap();
             }
+        }
+        t_integration += lap.lap();
+        if let Some(t) = &mut self.phase_times {
+            t.integration += t_integration;
+            t.neighbours += t_neighbours;
+            t.continuity += t_continuity;
+            t.momentum += t_momentum;
         }
         Ok(())
     }
@@ -430,6 +449,30 @@ impl Simulation {
             }
         }
         (den > 0.0).then(|| num / den)
+    }
+
+    /// Mean number of fluid and of boundary neighbours per fluid particle within the kernel support
+    /// (the particle itself excluded), at the current positions. Counted on demand, off the step.
+    pub fn mean_neighbours(&self) -> (Real, Real) {
+        let fp = &self.particles;
+        let bp = &self.boundary;
+        let support2 = self.kernel.support() * self.kernel.support();
+        let (mut fluid, mut boundary) = (0usize, 0usize);
+        for (a, &x_a) in fp.pos.iter().enumerate() {
+            for range in self.grid.fluid_ranges(x_a) {
+                fluid += range
+                    .filter(|&b| b != a && (x_a - fp.pos[b]).length_squared() < support2)
+                    .count();
+            }
+            for range in self.grid.boundary_ranges(x_a) {
+                boundary += self.grid.boundary_order[range]
+                    .iter()
+                    .filter(|&&k| (x_a - bp.pos[k as usize]).length_squared() < support2)
+                    .count();
+            }
+        }
+        let n = fp.len().max(1) as Real;
+        (fluid as Real / n, boundary as Real / n)
     }
 
     /// Gauge pressure of particle `i` [Pa].

@@ -103,6 +103,7 @@ impl Fluid {
         EosConstants {
             inv_rho0: 1.0 / self.rho0,
             gamma: g,
+            int_power: integer_power(g - 1.0),
             b,
             p_bg: self.p_bg,
             c2_factor: g * b / self.rho0,
@@ -110,11 +111,19 @@ impl Fluid {
     }
 }
 
+/// `γ − 1` as a small positive integer, when it is one (Tait water: γ = 7).
+fn integer_power(g1: Real) -> Option<u32> {
+    (g1 >= 1.0 && g1 <= 8.0 && g1.fract() == 0.0).then_some(g1 as u32)
+}
+
 /// The numbers the pair loop needs per fluid, resolved once.
 #[derive(Clone, Copy, Debug)]
 pub struct EosConstants {
     inv_rho0: Real,
     gamma: Real,
+    /// `γ − 1` when it is a small integer: `x^(γ−1)` by multiplication instead of `powf` (five times
+    /// cheaper; within an ulp or two of it).
+    int_power: Option<u32>,
     b: Real,
     p_bg: Real,
     c2_factor: Real,
@@ -125,8 +134,15 @@ impl EosConstants {
     #[inline]
     pub fn pressure_and_sound_speed(&self, rho: Real) -> (Real, Real) {
         let x = rho * self.inv_rho0;
-        // γ = 7 and 1.4 are the common cases; powf is exact enough and branch-free.
-        let xg1 = x.powf(self.gamma - 1.0);
+        let xg1 = match self.int_power {
+            // γ = 7: x⁶ = (x³)².
+            Some(6) => {
+                let x3 = x * x * x;
+                x3 * x3
+            }
+            Some(n) => x.powi(n as i32),
+            None => x.powf(self.gamma - 1.0),
+        };
         // No tension: a fluid cavitates rather than hold a negative absolute pressure.
         let p = (self.p_bg + self.b * (xg1 * x - 1.0)).max(0.0);
         (p, (self.c2_factor * xg1).sqrt())
@@ -198,5 +214,24 @@ mod tests {
         let (p, c) = w.eos_constants().pressure_and_sound_speed(1010.0);
         assert!((p - w.pressure(1010.0)).abs() < 1e-7 * p);
         assert!((c - w.sound_speed(1010.0)).abs() < 1e-9 * c);
+        // The integer power (γ = 7) and powf agree to round-off over the range the fluid visits.
+        for gamma in [7.0, 5.0, 2.0] {
+            let f = Fluid {
+                eos: Eos::Tait { c0: 60.0, gamma },
+                ..water()
+            };
+            let e = f.eos_constants();
+            for rho in [900.0, 999.0, 1000.0, 1003.7, 1100.0] {
+                let (p, c) = e.pressure_and_sound_speed(rho);
+                assert!(
+                    (p - f.pressure(rho)).abs() <= 1e-12 * p,
+                    "γ {gamma}, ρ {rho}"
+                );
+                assert!(
+                    (c - f.sound_speed(rho)).abs() <= 1e-14 * c,
+                    "γ {gamma}, ρ {rho}"
+                );
+            }
+        }
     }
 }

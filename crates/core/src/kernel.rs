@@ -56,6 +56,21 @@ impl WendlandC2 {
         -self.norm * 5.0 * self.inv_h * self.inv_h * s * s * s
     }
 
+    /// The constant factor of `(1/r) dW/dr = grad_scale · grad_shape(r)`: `−35/(4π h⁴)` [1/m⁴]. A pair
+    /// loop sums `grad_shape` terms and multiplies by this once per particle.
+    #[inline]
+    pub fn grad_scale(&self) -> Real {
+        -self.norm * 5.0 * self.inv_h * self.inv_h
+    }
+
+    /// The shape of `(1/r) dW/dr`: `(1 − q/2)³`, for `r` inside the support (the caller has checked
+    /// `r < 2h`; no second test here).
+    #[inline(always)]
+    pub fn grad_shape(&self, r: Real) -> Real {
+        let s = 1.0 - 0.5 * self.inv_h * r;
+        s * s * s
+    }
+
     /// `dW/dr` [1/m³].
     #[inline]
     pub fn dw_dr(&self, r: Real) -> Real {
@@ -131,6 +146,10 @@ mod tests {
             let e = 1e-8;
             let fd = (k.w(r + e) - k.w(r - e)) / (2.0 * e);
             assert!((fd - k.dw_dr(r)).abs() < 1e-5 * k.dw_dr(r).abs().max(1.0));
+        }
+        for r in [0.0, 0.001, 0.015, 0.029] {
+            let split = k.grad_scale() * k.grad_shape(r);
+            assert!((split - k.dw_dr_over_r(r)).abs() <= 1e-14 * k.dw_dr_over_r(r).abs());
         }
         assert_eq!(k.w(0.031), 0.0);
         assert_eq!(k.dw_dr(0.031), 0.0);

@@ -14,6 +14,7 @@ use crate::neighbours::{CellGrid, permute};
 use crate::particles::{BoundaryParticles, FluidParticles};
 use crate::physics::{self, FluidConstants, PassInput, PhysicsParams};
 use crate::timing::{Lap, PhaseTimes};
+use rayon::prelude::*;
 
 /// Numerical settings of a simulation.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -130,6 +131,8 @@ pub struct Simulation {
     rho_floor: Vec<Real>,
     /// Sound speed of each particle at the last force evaluation [m/s].
     c: Vec<Real>,
+    /// Volume `m/ρ` of each particle at its current density [m²].
+    volume: Vec<Real>,
     scratch_vec: Vec<Vector>,
     scratch_real: Vec<Real>,
     scratch_u16: Vec<u16>,
@@ -191,6 +194,7 @@ impl Simulation {
             consts,
             rho_floor,
             c: vec![0.0; n],
+            volume: vec![0.0; n],
             scratch_vec: Vec::with_capacity(n),
             scratch_real: Vec::with_capacity(n),
             scratch_u16: Vec::with_capacity(n),
@@ -269,6 +273,7 @@ impl Simulation {
             fluids: &self.consts,
             grid: &self.grid,
             particles: &self.particles,
+            volume: &self.volume,
             boundary: &self.boundary,
         }
     }
@@ -294,6 +299,11 @@ impl Simulation {
         permute(&mut fp.mass, perm, &mut self.scratch_real);
         permute(&mut fp.fluid, perm, &mut self.scratch_u16);
         permute(&mut fp.id, perm, &mut self.scratch_u32);
+        let (mass, rho) = (&fp.mass, &fp.rho);
+        self.volume
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, v)| *v = mass[i] / rho[i]);
         if let Err(e) = self.grid.bin_boundary(&self.boundary.pos) {
             return Err(StepError::LeftDomain {
                 time: self.time,
@@ -308,7 +318,12 @@ impl Simulation {
 
     /// Pressure, sound speed and acceleration at the current state.
     fn evaluate_forces(&mut self) {
-        physics::equation_of_state(&self.consts, &mut self.particles, &mut self.c);
+        physics::equation_of_state(
+            &self.consts,
+            &mut self.particles,
+            &mut self.c,
+            &mut self.volume,
+        );
         let mut acc = std::mem::take(&mut self.particles.acc);
         physics::momentum_pass(&self.input(), &self.c, &mut acc);
         self.particles.acc = acc;

@@ -11,6 +11,13 @@
 //! loops: each particle sums over its neighbours in the fixed cell order and writes only its own entry,
 //! so the result does not depend on the number of threads. Options are resolved by a `match` into
 //! const-generic instances before the loop, never per pair.
+//!
+//! Cost per pair (ours, measured with `airwater bench`): the volume `V_b = m_b/ρ_b` is computed once
+//! per particle (`PassInput::volume`), the momentum bracket is summed as `ρ_a m_b ×` itself and divided
+//! by `ρ_a` once per particle, and the kernel's constant factor (`WendlandC2::grad_scale`) is applied
+//! once per particle to the sum of `grad_shape` terms; so a fluid pair costs one square root and (in
+//! the momentum pass) one division. A particle's own entry in the sums is exactly zero (`r_aa = 0`), so
+//! the loops do not test `b != a`.
 
 pub mod body_force;
 pub mod boundary_force;
@@ -75,6 +82,8 @@ pub struct PassInput<'a> {
     pub grid: &'a CellGrid,
     /// Fluid particles (sorted by cell).
     pub particles: &'a FluidParticles,
+    /// Volume `m/ρ` of every fluid particle at its current density [m²].
+    pub volume: &'a [Real],
     /// Boundary particles.
     pub boundary: &'a BoundaryParticles,
 }
@@ -98,6 +107,8 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
     let vol_k = params.boundary_volume;
     let mirror_factor = if params.wall_pressure { 2.0 } else { 1.0 };
     let half = 0.5 * spacing;
+    let grad_scale = kernel.grad_scale();
+    let volume = input.volume;
     drho.par_iter_mut()
         .enumerate()
         .map(|(a, drho_a)| {
@@ -105,19 +116,19 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
             let v_a = fp.vel[a];
             let mut div = 0.0;
             for range in grid.fluid_ranges(x_a) {
-                for b in range {
-                    let r_ab = x_a - fp.pos[b];
+                let pos = &fp.pos[range.clone()];
+                let vel = &fp.vel[range.clone()][..pos.len()];
+                let vol = &volume[range][..pos.len()];
+                for j in 0..pos.len() {
+                    let r_ab = x_a - pos[j];
                     let r2 = r_ab.length_squared();
-                    if r2 < support2 && b != a {
-                        let grad = r_ab * kernel.dw_dr_over_r(r2.sqrt());
-                        div += continuity::divergence_term(
-                            fp.mass[b] / fp.rho[b],
-                            v_a - fp.vel[b],
-                            grad,
-                        );
+                    if r2 < support2 {
+                        let grad = r_ab * kernel.grad_shape(r2.sqrt());
+                        div += continuity::divergence_term(vol[j], v_a - vel[j], grad);
                     }
                 }
             }
+            div *= grad_scale;
             let mut crossings = 0;
             let x_old = x_a - dt * v_a;
             for range in grid.boundary_ranges(x_a) {
@@ -149,16 +160,24 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
         .sum()
 }
 
-/// Updates the absolute pressure `p` and writes the sound speed `c` of every particle.
-pub fn equation_of_state(fluids: &[FluidConstants], fp: &mut FluidParticles, c: &mut [Real]) {
-    let (rho, fluid) = (&fp.rho, &fp.fluid);
+/// Updates the absolute pressure `p` and writes the sound speed `c` and the volume `m/ρ` of every
+/// particle.
+pub fn equation_of_state(
+    fluids: &[FluidConstants],
+    fp: &mut FluidParticles,
+    c: &mut [Real],
+    volume: &mut [Real],
+) {
+    let (rho, mass, fluid) = (&fp.rho, &fp.mass, &fp.fluid);
     fp.p.par_iter_mut()
         .zip(c.par_iter_mut())
+        .zip(volume.par_iter_mut())
         .enumerate()
-        .for_each(|(a, (p, c))| {
+        .for_each(|(a, ((p, c), vol))| {
             (*p, *c) = fluids[fluid[a] as usize]
                 .eos
                 .pressure_and_sound_speed(rho[a]);
+            *vol = mass[a] / rho[a];
         });
 }
 
@@ -184,6 +203,7 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         kernel,
         grid,
         particles: fp,
+        volume,
         boundary: bp,
         params,
         fluids,
@@ -191,6 +211,7 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
     let h = kernel.h;
     let inv_h = 1.0 / h;
     let support2 = kernel.support() * kernel.support();
+    let grad_scale = kernel.grad_scale();
     let alpha_h = params.alpha * h;
     let eta2 = 0.01 * h * h;
     let eps = params.epsilon;
@@ -215,37 +236,49 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         let f_a = fp.fluid[a];
         let consts_a = &fluids[f_a as usize];
         let pg_a = p_a - consts_a.p_bg;
-        let mut sum = Vector::ZERO;
+        // Σ ρ_a m_b [(P_a + P_b)/(ρ_a ρ_b) + R_ab] ∇W/grad_scale, and Σ m_b Π_ab ∇W/grad_scale.
+        let mut sum_p = Vector::ZERO;
+        let mut sum_v = Vector::ZERO;
         for range in grid.fluid_ranges(x_a) {
-            for b in range {
-                let r_ab = x_a - fp.pos[b];
+            let pos = &fp.pos[range.clone()];
+            let n = pos.len();
+            let vel = &fp.vel[range.clone()][..n];
+            let rho = &fp.rho[range.clone()][..n];
+            let p = &fp.p[range.clone()][..n];
+            let mass = &fp.mass[range.clone()][..n];
+            let fluid = &fp.fluid[range.clone()][..n];
+            let vol = &volume[range.clone()][..n];
+            let c = &c[range][..n];
+            for j in 0..n {
+                let r_ab = x_a - pos[j];
                 let r2 = r_ab.length_squared();
-                if r2 >= support2 || b == a {
+                if r2 >= support2 {
                     continue;
                 }
-                let rho_b = fp.rho[b];
-                let inv_rho_ab = 1.0 / (rho_a * rho_b);
-                let p_b = fp.p[b];
-                let mut bracket = momentum::pressure_term(p_a, p_b, inv_rho_ab);
-                let f_b = fp.fluid[b];
+                let w = kernel.grad_shape(r2.sqrt());
+                let p_b = p[j];
+                let mut bracket = momentum::pressure_term(p_a, p_b, vol[j]);
+                let f_b = fluid[j];
                 if INTERFACE && f_a != f_b {
                     let pg_b = p_b - fluids[f_b as usize].p_bg;
-                    bracket += momentum::interface_term(eps, pg_a, pg_b, inv_rho_ab);
+                    bracket += momentum::interface_term(eps, pg_a, pg_b, vol[j]);
                 }
+                sum_p += (bracket * w) * r_ab;
                 if !SAME_FLUID_VISC || f_a == f_b {
-                    let vr = (v_a - fp.vel[b]).dot(r_ab);
-                    bracket += viscosity::pi_ab(
+                    let vr = (v_a - vel[j]).dot(r_ab);
+                    let pi = viscosity::pi_ab(
                         alpha_h,
                         vr,
                         r2,
                         eta2,
-                        0.5 * (c_a + c[b]),
-                        0.5 * (rho_a + rho_b),
+                        0.5 * (c_a + c[j]),
+                        0.5 * (rho_a + rho[j]),
                     );
+                    sum_v += (mass[j] * pi * w) * r_ab;
                 }
-                sum -= (fp.mass[b] * bracket * kernel.dw_dr_over_r(r2.sqrt())) * r_ab;
             }
         }
+        let sum = -grad_scale * (sum_p / rho_a + sum_v);
         let mass_factor = boundary_force::mass_factor(fp.mass[a], m_k);
         let mut wall_sum = Vector::ZERO;
         let mut core_sum = Vector::ZERO;

@@ -13,14 +13,17 @@
 
 use crate::math::Real;
 
-/// `(P_a + P_b)/(ρ_a ρ_b)` [m²/s²/(kg/m³)·...]: the pressure part of the bracket, with `inv_rho_ab = 1/(ρ_a ρ_b)`.
+/// `(P_a + P_b) · f`: the pressure part of the bracket, `(P_a + P_b)/(ρ_a ρ_b)` for `f = 1/(ρ_a ρ_b)`.
+/// The pass uses `f = V_b = m_b/ρ_b` (the bracket times `m_b ρ_a`) and divides the sum by `ρ_a` once,
+/// so there is no division per pair.
 #[inline(always)]
-pub fn pressure_term(p_a: Real, p_b: Real, inv_rho_ab: Real) -> Real {
-    (p_a + p_b) * inv_rho_ab
+pub fn pressure_term(p_a: Real, p_b: Real, f: Real) -> Real {
+    (p_a + p_b) * f
 }
 
-/// `R_ab` for a pair of different fluids, from gauge pressures `pg_a = P_a − P_bg`, `pg_b`.
+/// `R_ab` for a pair of different fluids, from gauge pressures `pg_a = P_a − P_bg`, `pg_b`, with the
+/// same factor `f` as [`pressure_term`] (`R_ab` itself for `f = 1/(ρ_a ρ_b)`).
 #[inline(always)]
-pub fn interface_term(epsilon: Real, pg_a: Real, pg_b: Real, inv_rho_ab: Real) -> Real {
-    epsilon * (pg_a.abs() + pg_b.abs()) * inv_rho_ab
+pub fn interface_term(epsilon: Real, pg_a: Real, pg_b: Real, f: Real) -> Real {
+    epsilon * (pg_a.abs() + pg_b.abs()) * f
 }

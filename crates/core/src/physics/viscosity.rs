@@ -18,11 +18,21 @@ pub enum ViscosityPairs {
 }
 
 /// `Π_ab` [m²/s²/(kg/m³)]; `vr = v_ab·r_ab`, `r2 = |r_ab|²`, `alpha_h = α h`, `eta2 = 0.01 h²`.
+/// Branch-free (`min(vr, 0)`): in a pair loop the sign of `vr` is a coin toss the branch predictor
+/// loses half the time, which costs more than the division.
 #[inline(always)]
 pub fn pi_ab(alpha_h: Real, vr: Real, r2: Real, eta2: Real, c_mean: Real, rho_mean: Real) -> Real {
-    if vr < 0.0 {
-        -alpha_h * c_mean * vr / (rho_mean * (r2 + eta2))
-    } else {
-        0.0
+    -alpha_h * c_mean * vr.min(0.0) / (rho_mean * (r2 + eta2))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_approaching_pairs_are_damped() {
+        assert_eq!(pi_ab(0.1, 1.0, 1.0, 0.01, 10.0, 1000.0), 0.0);
+        let pi = pi_ab(0.1, -1.0, 1.0, 0.01, 10.0, 1000.0);
+        assert!((pi - 0.1 * 10.0 / (1000.0 * 1.01)).abs() < 1e-18);
     }
 }

@@ -10,8 +10,10 @@ use airwater_core::Real;
 
 /// The most fluid particles (and, separately, boundary particles) a case may ask for.
 pub const MAX_PARTICLES: usize = 20_000_000;
-/// The most neighbour-search cells the domain may span at the case's resolution.
-pub const MAX_CELLS: usize = 20_000_000;
+/// The most neighbour-search cells the domain may span at the case's resolution (8 bytes each; cells
+/// of side h since the neighbour search went to half-support cells, four times the 20 million of side 2h
+/// allowed before, so the same cases are accepted).
+pub const MAX_CELLS: usize = 80_000_000;
 /// The most lattice spacings the domain may span along either axis.
 pub const MAX_SPAN: Real = 1e6;
 
@@ -337,14 +339,22 @@ impl Case {
                 format!("spans {span:.3e} lattice spacings along one axis at dx = {}; at most {MAX_SPAN:e}", r.dx),
             ));
         }
-        // As CellGrid::new lays them out: floor(L / 2h) + 3 cells per axis.
-        let cell = 2.0 * r.h_over_dx * r.dx;
-        let cells = ((lx / cell).floor() + 3.0) * ((ly / cell).floor() + 3.0);
+        // As CellGrid::new lays them out.
+        let support = 2.0 * r.h_over_dx * r.dx;
+        let cell = support / airwater_core::neighbours::REACH as Real;
+        let along = |l: Real| {
+            if l / cell < MAX_CELLS as Real {
+                airwater_core::neighbours::cells_along(l, support) as Real
+            } else {
+                Real::INFINITY
+            }
+        };
+        let cells = along(lx) * along(ly);
         if cells.is_nan() || cells > MAX_CELLS as Real {
             return Err(c.err(
                 "domain",
                 format!(
-                    "spans {cells:.3e} neighbour cells of side 2h = {cell} m; at most {MAX_CELLS}: shrink the domain or coarsen `resolution.dx`"
+                    "spans {cells:.3e} neighbour cells of side {cell:.3e} m; at most {MAX_CELLS}: shrink the domain or coarsen `resolution.dx`"
                 ),
             ));
         }

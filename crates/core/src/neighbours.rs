@@ -1,33 +1,55 @@
 //! Cell-linked list by counting sort (Green 2010; the layout of DualSPHysics and SPHinXsys).
 //!
-//! The domain is cut into square cells of side at least the kernel support `2h`, so a particle's
-//! neighbours lie in its own cell and the eight around it. Fluid particles are sorted by cell and all
-//! their fields reordered, so the three cells of a row are one contiguous range in memory. Boundary
-//! particles keep their order (a body's particles stay together); the grid holds a sorted index list.
+//! The domain is cut into square cells of side `2h / REACH` (a little more, for round-off), so a
+//! particle's neighbours lie within `REACH` cells of its own: the `(2 REACH + 1)²` block around it.
+//! Fluid particles are sorted by cell and all their fields reordered, so the `2 REACH + 1` cells of a
+//! row are one contiguous range in memory. Boundary particles keep their order (a body's particles
+//! stay together); the grid holds a sorted index list.
+//!
+//! Cell size (ours, measured with `airwater bench`): with cells of half the support (`REACH = 2`) the
+//! 5 × 5 block of side 5h holds 25 h² of candidates for the 4π h² ≈ 12.6 h² of the support, 2.0
+//! candidates per neighbour; cells of the whole support (3 × 3, side 6h) hold 2.9.
+//!
+//! The sort also keeps each sorted fluid particle's cell ([`CellGrid::fluid_cell`]), so a pass finds
+//! the rows around a particle without converting its position again, and can tell from two loads
+//! whether any boundary particle is near ([`CellGrid::boundary_near`]). Binning the boundary is
+//! cheap when nothing moved: it compares each boundary particle's cell with the last binning's and
+//! rebuilds only when one changed (walls never; bodies when they cross a cell edge).
 
 use crate::math::{Real, Vector};
+use std::ops::Range;
 
-/// A uniform grid of cells over the domain, one cell wider on every side so that boundary particles
-/// set just outside the domain are binned too.
+/// Cells per kernel support along each axis.
+pub const REACH: usize = 2;
+/// Rows (and cells per row) of the block around a particle's cell.
+pub const ROWS: usize = 2 * REACH + 1;
+
+/// A uniform grid of cells over the domain, `REACH` guard cells wider on every side, so that the
+/// block around any interior cell stays in the grid, and a support wider still, so that boundary
+/// particles set just outside the domain are binned too.
 #[derive(Clone, Debug)]
 pub struct CellGrid {
     /// The domain fluid particles must stay in [m].
     domain: (Vector, Vector),
-    /// Lower corner of the domain [m].
+    /// Lower corner of the grid, guard cells included [m].
     pub min: Vector,
     /// Cell side [m].
     pub cell: Real,
     inv_cell: Real,
-    /// Number of cells along x and y (including one guard cell on each side).
+    /// Number of cells along x (including `REACH` guard cells on each side).
     pub nx: usize,
     /// Number of cells along y.
     pub ny: usize,
     /// For each cell, the start of its range of sorted fluid particles; `nx·ny + 1` entries.
     pub fluid_start: Vec<u32>,
+    /// The cell of each sorted fluid particle.
+    pub fluid_cell: Vec<u32>,
     /// For each cell, the start of its range in `boundary_order`.
     pub boundary_start: Vec<u32>,
     /// Boundary particle indices sorted by cell.
     pub boundary_order: Vec<u32>,
+    /// The cell of each boundary particle (in storage order) at the last binning.
+    boundary_cell: Vec<u32>,
     /// Scratch: cell of each particle.
     cell_of: Vec<u32>,
     /// Scratch: the permutation of the last fluid sort (new position i holds old particle `perm[i]`).
@@ -43,29 +65,43 @@ pub struct OutOfGrid {
     pub pos: Vector,
 }
 
+/// Number of cells along an axis of length `length` [m] for a kernel support `support` [m]: what
+/// [`CellGrid::new`] allocates (case validation uses it to bound the memory).
+pub fn cells_along(length: Real, support: Real) -> usize {
+    let (cell, _) = cell_side(support);
+    ((length + 2.0 * support) / cell).floor() as usize + 1 + 2 * REACH
+}
+
+/// The cell side and its inverse: `support / REACH`, a hair wider so that a pair closer than the
+/// support is never more than `REACH` cells apart after rounding.
+fn cell_side(support: Real) -> (Real, Real) {
+    let cell = support / REACH as Real * (1.0 + 1e-12);
+    (cell, 1.0 / cell)
+}
+
 impl CellGrid {
-    /// A grid covering `[min, max]` with cells of side at least `support` [m].
+    /// A grid covering `[min, max]` for a kernel of support `support` [m].
     pub fn new(domain_min: Vector, domain_max: Vector, support: Real) -> Self {
         let (min, max) = (
             domain_min - Vector::splat(support),
             domain_max + Vector::splat(support),
         );
+        let (cell, inv_cell) = cell_side(support);
         let size = max - min;
-        let cell = support;
-        // One guard cell on each side, so the 3×3 stencil never leaves the grid; `floor + 1` interior
-        // cells so that a particle exactly on `max` is still inside.
-        let nx = (size.x / cell).floor() as usize + 3;
-        let ny = (size.y / cell).floor() as usize + 3;
+        let nx = cells_along(size.x - 2.0 * support, support);
+        let ny = cells_along(size.y - 2.0 * support, support);
         Self {
             domain: (domain_min, domain_max),
-            min: min - Vector::splat(cell),
+            min: min - Vector::splat(REACH as Real * cell),
             cell,
-            inv_cell: 1.0 / cell,
+            inv_cell,
             nx,
             ny,
             fluid_start: vec![0; nx * ny + 1],
+            fluid_cell: Vec::new(),
             boundary_start: vec![0; nx * ny + 1],
             boundary_order: Vec::new(),
+            boundary_cell: Vec::new(),
             cell_of: Vec::new(),
             perm: Vec::new(),
         }
@@ -75,23 +111,25 @@ impl CellGrid {
     #[inline]
     pub fn coords(&self, p: Vector) -> Option<(usize, usize)> {
         let s = (p - self.min) * self.inv_cell;
+        let (lo, hx, hy) = (
+            REACH as Real,
+            (self.nx - REACH) as Real,
+            (self.ny - REACH) as Real,
+        );
         // NaN fails both comparisons.
-        if s.x >= 1.0 && s.y >= 1.0 && s.x < (self.nx - 1) as Real && s.y < (self.ny - 1) as Real {
+        if s.x >= lo && s.y >= lo && s.x < hx && s.y < hy {
             Some((s.x as usize, s.y as usize))
         } else {
             None
         }
     }
 
-    /// Counting sort of positions into cells: fills `starts` and `order` (indices sorted by cell,
-    /// stable, so equal cells keep their previous order).
-    fn counting_sort(&mut self, pos: &[Vector], which: Which) -> Result<(), OutOfGrid> {
-        let ncell = self.nx * self.ny;
+    /// Cells of `pos` into `cell_of`; fluid must also stay in the domain proper.
+    fn bin(&mut self, pos: &[Vector], fluid: bool) -> Result<(), OutOfGrid> {
         self.cell_of.resize(pos.len(), 0);
         let (lo, hi) = self.domain;
-        let fluid = matches!(which, Which::Fluid);
         for (i, &p) in pos.iter().enumerate() {
-            // Fluid must stay in the domain proper (NaN fails the comparisons).
+            // NaN fails the comparisons.
             let inside = p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y;
             if fluid && !inside {
                 return Err(OutOfGrid { index: i, pos: p });
@@ -99,6 +137,13 @@ impl CellGrid {
             let (cx, cy) = self.coords(p).ok_or(OutOfGrid { index: i, pos: p })?;
             self.cell_of[i] = (cy * self.nx + cx) as u32;
         }
+        Ok(())
+    }
+
+    /// Counting sort of `cell_of` into cells: fills `starts` and `order` (indices sorted by cell,
+    /// stable, so equal cells keep their previous order) and, for the fluid, the sorted cells.
+    fn counting_sort(&mut self, which: Which) {
+        let ncell = self.nx * self.ny;
         let (starts, order) = match which {
             Which::Fluid => (&mut self.fluid_start, &mut self.perm),
             Which::Boundary => (&mut self.boundary_start, &mut self.boundary_order),
@@ -110,7 +155,7 @@ impl CellGrid {
         for c in 0..ncell {
             starts[c + 1] += starts[c];
         }
-        order.resize(pos.len(), 0);
+        order.resize(self.cell_of.len(), 0);
         // Use `starts[c]` as a running cursor, then shift back.
         for (i, &c) in self.cell_of.iter().enumerate() {
             let slot = &mut starts[c as usize];
@@ -121,40 +166,80 @@ impl CellGrid {
             starts[c] = starts[c - 1];
         }
         starts[0] = 0;
-        Ok(())
+        if let Which::Fluid = which {
+            let cell_of = &self.cell_of;
+            self.fluid_cell.clear();
+            self.fluid_cell
+                .extend(self.perm.iter().map(|&i| cell_of[i as usize]));
+        }
     }
 
     /// Sorts fluid positions by cell; afterwards `perm` holds the permutation to apply to every field.
     pub fn sort_fluid(&mut self, pos: &[Vector]) -> Result<(), OutOfGrid> {
-        self.counting_sort(pos, Which::Fluid)
+        self.bin(pos, true)?;
+        self.counting_sort(Which::Fluid);
+        Ok(())
     }
 
-    /// Bins boundary particles by cell (their storage order is kept).
+    /// Bins boundary particles by cell (their storage order is kept). Cheap when no boundary particle
+    /// changed cell since the last call: the sort is redone only then.
     pub fn bin_boundary(&mut self, pos: &[Vector]) -> Result<(), OutOfGrid> {
-        self.counting_sort(pos, Which::Boundary)
+        self.bin(pos, false)?;
+        if self.cell_of == self.boundary_cell {
+            return Ok(());
+        }
+        self.counting_sort(Which::Boundary);
+        std::mem::swap(&mut self.boundary_cell, &mut self.cell_of);
+        Ok(())
     }
 
-    /// The contiguous fluid ranges of the three rows of cells around `p` (which must be inside).
+    /// The contiguous fluid ranges of the rows of cells around `p` (which must be inside).
     #[inline]
-    pub fn fluid_ranges(&self, p: Vector) -> [std::ops::Range<usize>; 3] {
-        self.ranges(p, &self.fluid_start)
+    pub fn fluid_ranges(&self, p: Vector) -> [Range<usize>; ROWS] {
+        self.rows(self.cell_at(p), &self.fluid_start)
     }
 
-    /// The ranges into `boundary_order` of the three rows of cells around `p`.
+    /// The ranges into `boundary_order` of the rows of cells around `p`.
     #[inline]
-    pub fn boundary_ranges(&self, p: Vector) -> [std::ops::Range<usize>; 3] {
-        self.ranges(p, &self.boundary_start)
+    pub fn boundary_ranges(&self, p: Vector) -> [Range<usize>; ROWS] {
+        self.rows(self.cell_at(p), &self.boundary_start)
+    }
+
+    /// The contiguous ranges of sorted fluid particles in the rows of cells around cell `c`.
+    #[inline]
+    pub fn fluid_rows(&self, c: u32) -> [Range<usize>; ROWS] {
+        self.rows(c as usize, &self.fluid_start)
+    }
+
+    /// The ranges into `boundary_order` of the rows of cells around cell `c`.
+    #[inline]
+    pub fn boundary_rows(&self, c: u32) -> [Range<usize>; ROWS] {
+        self.rows(c as usize, &self.boundary_start)
+    }
+
+    /// False when no boundary particle lies in the block around cell `c` (two loads: the block lies
+    /// between its first and its last cell in cell order).
+    #[inline]
+    pub fn boundary_near(&self, c: u32) -> bool {
+        let (first, last) = (
+            c as usize - REACH * self.nx - REACH,
+            c as usize + REACH * self.nx + REACH + 1,
+        );
+        self.boundary_start[first] != self.boundary_start[last]
     }
 
     #[inline]
-    fn ranges(&self, p: Vector, starts: &[u32]) -> [std::ops::Range<usize>; 3] {
+    fn cell_at(&self, p: Vector) -> usize {
         let s = (p - self.min) * self.inv_cell;
-        let (cx, cy) = (s.x as usize, s.y as usize);
-        let row = |y: usize| {
-            let c = y * self.nx + cx;
-            starts[c - 1] as usize..starts[c + 2] as usize
-        };
-        [row(cy - 1), row(cy), row(cy + 1)]
+        s.y as usize * self.nx + s.x as usize
+    }
+
+    #[inline]
+    fn rows(&self, c: usize, starts: &[u32]) -> [Range<usize>; ROWS] {
+        std::array::from_fn(|k| {
+            let first = c + k * self.nx - REACH * self.nx - REACH;
+            starts[first] as usize..starts[first + ROWS] as usize
+        })
     }
 }
 
@@ -181,7 +266,7 @@ mod tests {
         let max = Vector::new(1.0, 0.7);
         let support = 0.09;
         let mut grid = CellGrid::new(min, max, support);
-        assert!(grid.cell >= support);
+        assert!(grid.cell * REACH as Real >= support);
         // A pseudo-random cloud.
         let mut s = 12345u64;
         let mut rnd = || {
@@ -193,6 +278,9 @@ mod tests {
         let pos: Vec<Vector> = (0..2000).map(|_| Vector::new(rnd(), 0.7 * rnd())).collect();
         grid.sort_fluid(&pos).unwrap();
         let sorted: Vec<Vector> = grid.perm.iter().map(|&j| pos[j as usize]).collect();
+        for (a, &pa) in sorted.iter().enumerate() {
+            assert_eq!(grid.fluid_rows(grid.fluid_cell[a]), grid.fluid_ranges(pa));
+        }
         for (a, &pa) in sorted.iter().enumerate().step_by(37) {
             let mut found: Vec<usize> = grid
                 .fluid_ranges(pa)
@@ -207,6 +295,35 @@ mod tests {
             brute.sort();
             assert_eq!(found, brute, "particle {a}");
         }
+        // Boundary binning: a second call with the same positions keeps the bins; a moved particle
+        // is rebinned.
+        let wall: Vec<Vector> = (0..50)
+            .map(|i| Vector::new(0.02 * i as Real, -0.01))
+            .collect();
+        grid.bin_boundary(&wall).unwrap();
+        let near = |grid: &CellGrid, p: Vector| {
+            let (cx, cy) = grid.coords(p).unwrap();
+            grid.boundary_near((cy * grid.nx + cx) as u32)
+        };
+        assert!(near(&grid, Vector::new(0.5, 0.05)));
+        assert!(!near(&grid, Vector::new(0.5, 0.5)));
+        let count = |grid: &CellGrid, p: Vector| -> usize {
+            grid.boundary_ranges(p)
+                .into_iter()
+                .flat_map(|r| grid.boundary_order[r].to_vec())
+                .filter(|&k| (wall[k as usize] - p).length() < support)
+                .count()
+        };
+        assert_eq!(count(&grid, Vector::new(0.5, 0.05)), 7);
+        grid.bin_boundary(&wall).unwrap();
+        assert_eq!(count(&grid, Vector::new(0.5, 0.05)), 7);
+        let mut moved = wall.clone();
+        for p in &mut moved {
+            p.y += 0.5;
+        }
+        grid.bin_boundary(&moved).unwrap();
+        assert!(near(&grid, Vector::new(0.5, 0.5)));
+        assert!(!near(&grid, Vector::new(0.5, 0.05)));
         assert!(grid.coords(Vector::new(-0.2, 0.1)).is_none());
         assert!(grid.coords(Vector::new(Real::NAN, 0.1)).is_none());
         let err = grid

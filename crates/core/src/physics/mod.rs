@@ -114,8 +114,9 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
         .map(|(a, drho_a)| {
             let x_a = fp.pos[a];
             let v_a = fp.vel[a];
+            let cell = grid.fluid_cell[a];
             let mut div = 0.0;
-            for range in grid.fluid_ranges(x_a) {
+            for range in grid.fluid_rows(cell) {
                 let pos = &fp.pos[range.clone()];
                 let vel = &fp.vel[range.clone()][..pos.len()];
                 let vol = &volume[range][..pos.len()];
@@ -131,7 +132,8 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
             div *= grad_scale;
             let mut crossings = 0;
             let x_old = x_a - dt * v_a;
-            for range in grid.boundary_ranges(x_a) {
+            let near = grid.boundary_near(cell);
+            for range in grid.boundary_rows(cell).into_iter().filter(|_| near) {
                 for &k in &grid.boundary_order[range] {
                     let k = k as usize;
                     let r_ak = x_a - bp.pos[k];
@@ -239,7 +241,8 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         // Σ ρ_a m_b [(P_a + P_b)/(ρ_a ρ_b) + R_ab] ∇W/grad_scale, and Σ m_b Π_ab ∇W/grad_scale.
         let mut sum_p = Vector::ZERO;
         let mut sum_v = Vector::ZERO;
-        for range in grid.fluid_ranges(x_a) {
+        let cell = grid.fluid_cell[a];
+        for range in grid.fluid_rows(cell) {
             let pos = &fp.pos[range.clone()];
             let n = pos.len();
             let vel = &fp.vel[range.clone()][..n];
@@ -289,7 +292,8 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         // never pulls: both are clamped at zero, or fluid in tension beside a wall (a free surface
         // meeting it, P_bg = 0) would be drawn into it.
         let p_a_pos = p_a.max(0.0);
-        for range in grid.boundary_ranges(x_a) {
+        let near = grid.boundary_near(cell);
+        for range in grid.boundary_rows(cell).into_iter().filter(|_| near) {
             for &k in &grid.boundary_order[range] {
                 let r_ak = x_a - bp.pos[k as usize];
                 let r2 = r_ak.length_squared();

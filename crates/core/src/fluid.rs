@@ -113,7 +113,7 @@ impl Fluid {
 
 /// `γ − 1` as a small positive integer, when it is one (Tait water: γ = 7).
 fn integer_power(g1: Real) -> Option<u32> {
-    (g1 >= 1.0 && g1 <= 8.0 && g1.fract() == 0.0).then_some(g1 as u32)
+    ((1.0..=8.0).contains(&g1) && g1.fract() == 0.0).then_some(g1 as u32)
 }
 
 /// The numbers the pair loop needs per fluid, resolved once.

@@ -10,6 +10,14 @@
 //! 5 × 5 block of side 5h holds 25 h² of candidates for the 4π h² ≈ 12.6 h² of the support, 2.0
 //! candidates per neighbour; cells of the whole support (3 × 3, side 6h) hold 2.9.
 //!
+//! **Neighbour lists** ([`NeighbourLists`], ours): the fluid neighbours of each fluid particle within
+//! the support are listed once per step, after the sort, and both passes of the step (continuity and
+//! momentum, at the same positions) read the list instead of scanning the block twice. Building it
+//! is branch-free: every candidate's index is written and the write cursor advances only when the
+//! candidate is inside the support (a coin toss that a branch predictor loses a third of the time).
+//! The lists are kept per chunk of [`CHUNK`] particles, each chunk built by one thread into buffers
+//! reused from step to step; the passes run over the same chunks. About 4 bytes per neighbour.
+//!
 //! The sort also keeps each sorted fluid particle's cell ([`CellGrid::fluid_cell`]), so a pass finds
 //! the rows around a particle without converting its position again, and can tell from two loads
 //! whether any boundary particle is near ([`CellGrid::boundary_near`]). Binning the boundary is
@@ -17,6 +25,7 @@
 //! rebuilds only when one changed (walls never; bodies when they cross a cell edge).
 
 use crate::math::{Real, Vector};
+use rayon::prelude::*;
 use std::ops::Range;
 
 /// Cells per kernel support along each axis.
@@ -243,6 +252,118 @@ impl CellGrid {
     }
 }
 
+/// Particles per chunk of the neighbour lists, and per task of the passes that read them.
+pub const CHUNK: usize = 256;
+
+/// The fluid neighbours within the support of every sorted fluid particle, the particle itself
+/// included (its terms in the sums are exactly zero), in cell order.
+#[derive(Clone, Debug, Default)]
+pub struct NeighbourLists {
+    chunks: Vec<ChunkNeighbours>,
+    len: usize,
+}
+
+/// The neighbour lists of one chunk of [`CHUNK`] particles.
+#[derive(Clone, Debug, Default)]
+pub struct ChunkNeighbours {
+    /// Start of each particle's list in `index`; `CHUNK + 1` entries (fewer in the last chunk).
+    start: Vec<u32>,
+    /// Neighbour indices; longer than the lists (the tail is scratch for the branch-free build).
+    index: Vec<u32>,
+}
+
+impl ChunkNeighbours {
+    /// The neighbours of the chunk's `k`-th particle.
+    #[inline]
+    pub fn of(&self, k: usize) -> &[u32] {
+        &self.index[self.start[k] as usize..self.start[k + 1] as usize]
+    }
+
+    /// Lists the neighbours of particles `range`.
+    #[inline(never)]
+    fn build(
+        &mut self,
+        grid: &CellGrid,
+        pos: &[Vector],
+        cells: &[u32],
+        range: Range<usize>,
+        support2: Real,
+    ) {
+        self.start.clear();
+        self.start.push(0);
+        let mut len = 0;
+        for a in range {
+            let x_a = pos[a];
+            let rows = grid.fluid_rows(cells[a]);
+            let need = len + rows.iter().map(Range::len).sum::<usize>();
+            if self.index.len() < need {
+                // Rare after the first steps: a little room to grow (the lists take most of the memory
+                // a particle needs, so no doubling).
+                self.index.resize(need + need / 32 + 64, 0);
+            }
+            let out = &mut self.index[len..need];
+            let mut w = 0;
+            for row in rows {
+                let offset = row.start as u32;
+                for (k, &x_b) in pos[row].iter().enumerate() {
+                    out[w] = offset + k as u32;
+                    w += ((x_a - x_b).length_squared() < support2) as usize;
+                }
+            }
+            len += w;
+            self.start.push(len as u32);
+        }
+    }
+
+    /// Number of neighbours listed in the chunk.
+    pub fn pairs(&self) -> usize {
+        self.start.last().map_or(0, |&s| s as usize)
+    }
+}
+
+impl NeighbourLists {
+    /// Lists the neighbours closer than `support` [m] of every particle of `pos`, sorted by `grid`.
+    pub fn build(&mut self, grid: &CellGrid, pos: &[Vector], support: Real) {
+        let n = pos.len();
+        self.len = n;
+        self.chunks.resize_with(n.div_ceil(CHUNK), Default::default);
+        let support2 = support * support;
+        let cells = &grid.fluid_cell[..n];
+        self.chunks
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(ci, chunk)| {
+                let (first, last) = (ci * CHUNK, ((ci + 1) * CHUNK).min(n));
+                chunk.build(grid, pos, cells, first..last, support2);
+            });
+    }
+
+    /// The lists by chunk of [`CHUNK`] particles (chunk `i` holds particles `i·CHUNK..`).
+    pub fn chunks(&self) -> &[ChunkNeighbours] {
+        &self.chunks
+    }
+
+    /// The neighbours of particle `a`.
+    pub fn of(&self, a: usize) -> &[u32] {
+        self.chunks[a / CHUNK].of(a % CHUNK)
+    }
+
+    /// Number of particles listed.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// True when no particle is listed.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Number of (particle, neighbour) entries, each particle's own included.
+    pub fn pairs(&self) -> usize {
+        self.chunks.iter().map(ChunkNeighbours::pairs).sum()
+    }
+}
+
 #[derive(Clone, Copy)]
 enum Which {
     Fluid,
@@ -281,7 +402,12 @@ mod tests {
         for (a, &pa) in sorted.iter().enumerate() {
             assert_eq!(grid.fluid_rows(grid.fluid_cell[a]), grid.fluid_ranges(pa));
         }
+        let mut lists = NeighbourLists::default();
+        lists.build(&grid, &sorted, support);
+        assert_eq!(lists.len(), sorted.len());
         for (a, &pa) in sorted.iter().enumerate().step_by(37) {
+            let mut listed: Vec<usize> = lists.of(a).iter().map(|&b| b as usize).collect();
+            listed.sort();
             let mut found: Vec<usize> = grid
                 .fluid_ranges(pa)
                 .into_iter()
@@ -294,6 +420,7 @@ mod tests {
             found.sort();
             brute.sort();
             assert_eq!(found, brute, "particle {a}");
+            assert_eq!(listed, brute, "list of particle {a}");
         }
         // Boundary binning: a second call with the same positions keeps the bins; a moved particle
         // is rebinned.

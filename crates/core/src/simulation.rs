@@ -10,7 +10,7 @@ use crate::fluid::Fluid;
 use crate::integrator;
 use crate::kernel::WendlandC2;
 use crate::math::{Real, Vector};
-use crate::neighbours::{CellGrid, permute};
+use crate::neighbours::{CellGrid, NeighbourLists, permute};
 use crate::particles::{BoundaryParticles, FluidParticles};
 use crate::physics::{self, FluidConstants, PassInput, PhysicsParams};
 use crate::timing::{Lap, PhaseTimes};
@@ -126,6 +126,7 @@ pub struct Simulation {
     /// Wall-clock time per phase of [`Simulation::step`], accumulated when `Some` (off by default).
     pub phase_times: Option<PhaseTimes>,
     grid: CellGrid,
+    neighbours: NeighbourLists,
     consts: Vec<FluidConstants>,
     /// Density of zero absolute pressure of each fluid [kg/m³].
     rho_floor: Vec<Real>,
@@ -191,6 +192,7 @@ impl Simulation {
             dt_floor: 0.0,
             phase_times: None,
             grid,
+            neighbours: NeighbourLists::default(),
             consts,
             rho_floor,
             c: vec![0.0; n],
@@ -274,6 +276,7 @@ impl Simulation {
             grid: &self.grid,
             particles: &self.particles,
             volume: &self.volume,
+            neighbours: &self.neighbours,
             boundary: &self.boundary,
         }
     }
@@ -304,6 +307,8 @@ impl Simulation {
             .par_iter_mut()
             .enumerate()
             .for_each(|(i, v)| *v = mass[i] / rho[i]);
+        self.neighbours
+            .build(&self.grid, &self.particles.pos, self.kernel.support());
         if let Err(e) = self.grid.bin_boundary(&self.boundary.pos) {
             return Err(StepError::LeftDomain {
                 time: self.time,

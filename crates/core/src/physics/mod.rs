@@ -28,7 +28,7 @@ pub mod viscosity;
 use crate::fluid::EosConstants;
 use crate::kernel::WendlandC2;
 use crate::math::{Real, Vector};
-use crate::neighbours::CellGrid;
+use crate::neighbours::{CHUNK, CellGrid, NeighbourLists};
 use crate::particles::{BoundaryParticles, FluidParticles};
 use body_force::BodyForce;
 use rayon::prelude::*;
@@ -84,6 +84,8 @@ pub struct PassInput<'a> {
     pub particles: &'a FluidParticles,
     /// Volume `m/ρ` of every fluid particle at its current density [m²].
     pub volume: &'a [Real],
+    /// The fluid neighbours of every fluid particle, listed for the current positions.
+    pub neighbours: &'a NeighbourLists,
     /// Boundary particles.
     pub boundary: &'a BoundaryParticles,
 }
@@ -108,58 +110,174 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
     let mirror_factor = if params.wall_pressure { 2.0 } else { 1.0 };
     let half = 0.5 * spacing;
     let grad_scale = kernel.grad_scale();
-    let volume = input.volume;
-    drho.par_iter_mut()
+    let n = fp.len();
+    let (pos, vel, vol) = (&fp.pos[..n], &fp.vel[..n], &input.volume[..n]);
+    drho.par_chunks_mut(CHUNK)
+        .zip(input.neighbours.chunks().par_iter())
         .enumerate()
-        .map(|(a, drho_a)| {
-            let x_a = fp.pos[a];
-            let v_a = fp.vel[a];
-            let cell = grid.fluid_cell[a];
-            let mut div = 0.0;
-            for range in grid.fluid_rows(cell) {
-                let pos = &fp.pos[range.clone()];
-                let vel = &fp.vel[range.clone()][..pos.len()];
-                let vol = &volume[range][..pos.len()];
-                for j in 0..pos.len() {
-                    let r_ab = x_a - pos[j];
-                    let r2 = r_ab.length_squared();
-                    if r2 < support2 {
-                        let grad = r_ab * kernel.grad_shape(r2.sqrt());
-                        div += continuity::divergence_term(vol[j], v_a - vel[j], grad);
-                    }
-                }
-            }
-            div *= grad_scale;
-            let mut crossings = 0;
-            let x_old = x_a - dt * v_a;
-            let near = grid.boundary_near(cell);
-            for range in grid.boundary_rows(cell).into_iter().filter(|_| near) {
-                for &k in &grid.boundary_order[range] {
-                    let k = k as usize;
-                    let r_ak = x_a - bp.pos[k];
-                    let r2 = r_ak.length_squared();
-                    if r2 < support2 {
-                        let grad = r_ak * kernel.dw_dr_over_r(r2.sqrt());
-                        let v_ak = v_a - bp.vel[k];
-                        div += continuity::divergence_term(mirror_factor * vol_k, v_ak, grad);
-                        let n = bp.normal[k];
-                        if bp.watch[k] {
-                            // Crossed the line through k within half a spacing of k.
-                            let old = (x_old - (bp.pos[k] - dt * bp.vel[k])).dot(n);
-                            let new = r_ak.dot(n);
-                            if (old > 0.0) != (new > 0.0)
-                                && crate::math::cross(n, r_ak).abs() <= half
-                            {
-                                crossings += 1;
+        .map(|(ci, (drho_chunk, list))| {
+            let mut chunk_crossings = 0;
+            for (i, drho_a) in drho_chunk.iter_mut().enumerate() {
+                let a = ci * CHUNK + i;
+                let x_a = pos[a];
+                let v_a = vel[a];
+                let cell = grid.fluid_cell[a];
+                let mut div =
+                    grad_scale * fluid_divergence(kernel, x_a, v_a, list.of(i), pos, vel, vol);
+                let mut crossings = 0;
+                let x_old = x_a - dt * v_a;
+                let near = grid.boundary_near(cell);
+                for range in grid.boundary_rows(cell).into_iter().filter(|_| near) {
+                    for &k in &grid.boundary_order[range] {
+                        let k = k as usize;
+                        let r_ak = x_a - bp.pos[k];
+                        let r2 = r_ak.length_squared();
+                        if r2 < support2 {
+                            let grad = r_ak * kernel.dw_dr_over_r(r2.sqrt());
+                            let v_ak = v_a - bp.vel[k];
+                            div += continuity::divergence_term(mirror_factor * vol_k, v_ak, grad);
+                            let n = bp.normal[k];
+                            if bp.watch[k] {
+                                // Crossed the line through k within half a spacing of k.
+                                let old = (x_old - (bp.pos[k] - dt * bp.vel[k])).dot(n);
+                                let new = r_ak.dot(n);
+                                if (old > 0.0) != (new > 0.0)
+                                    && crate::math::cross(n, r_ak).abs() <= half
+                                {
+                                    crossings += 1;
+                                }
                             }
                         }
                     }
                 }
+                *drho_a = fp.rho[a] * div;
+                chunk_crossings += crossings;
             }
-            *drho_a = fp.rho[a] * div;
-            crossings
+            chunk_crossings
         })
         .sum()
+}
+
+/// `Σ_b V_b (v_a − v_b)·r_ab grad_shape(r_ab)` over the fluid neighbours `list` of a particle at
+/// `x_a` moving at `v_a`: its `dρ/dt / ρ_a` from the fluid, over `grad_scale`. Not inlined, like
+/// [`fluid_momentum`].
+#[inline(never)]
+fn fluid_divergence(
+    kernel: WendlandC2,
+    x_a: Vector,
+    v_a: Vector,
+    list: &[u32],
+    pos: &[Vector],
+    vel: &[Vector],
+    vol: &[Real],
+) -> Real {
+    let n = pos.len();
+    let (vel, vol) = (&vel[..n], &vol[..n]);
+    let mut div = 0.0;
+    for &b in list {
+        let b = b as usize;
+        let r_ab = x_a - pos[b];
+        let grad = r_ab * kernel.grad_shape(r_ab.length());
+        div += continuity::divergence_term(vol[b], v_a - vel[b], grad);
+    }
+    div
+}
+
+/// The fluid particles' fields a pair loop reads, all of the same length.
+struct FluidView<'a> {
+    pos: &'a [Vector],
+    vel: &'a [Vector],
+    rho: &'a [Real],
+    p: &'a [Real],
+    mass: &'a [Real],
+    fluid: &'a [u16],
+    vol: &'a [Real],
+    c: &'a [Real],
+}
+
+impl<'a> FluidView<'a> {
+    fn new(fp: &'a FluidParticles, volume: &'a [Real], c: &'a [Real]) -> Self {
+        let n = fp.len();
+        Self {
+            pos: &fp.pos[..n],
+            vel: &fp.vel[..n],
+            rho: &fp.rho[..n],
+            p: &fp.p[..n],
+            mass: &fp.mass[..n],
+            fluid: &fp.fluid[..n],
+            vol: &volume[..n],
+            c: &c[..n],
+        }
+    }
+}
+
+/// The constants of the fluid–fluid momentum terms.
+struct PairConstants<'a> {
+    kernel: WendlandC2,
+    /// α h [m].
+    alpha_h: Real,
+    /// 0.01 h² [m²].
+    eta2: Real,
+    /// Interface coefficient ε.
+    eps: Real,
+    fluids: &'a [FluidConstants],
+}
+
+/// The fluid–fluid loop of the momentum equation for particle `a` over its neighbours `list`:
+/// `(Σ_b ρ_a m_b [(P_a + P_b)/(ρ_a ρ_b) + R_ab] r_ab grad_shape, Σ_b m_b Π_ab r_ab grad_shape)`;
+/// times `−grad_scale`, the first over `ρ_a`, they make the fluid part of `dv_a/dt`.
+///
+/// Not inlined on purpose: inlined into the pass's closure, the loop spilled registers and cost 2,990
+/// instructions per particle against 2,096 as a function of its own (dam-break, callgrind).
+#[inline(never)]
+fn fluid_momentum<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
+    f: &FluidView,
+    k: &PairConstants,
+    a: usize,
+    list: &[u32],
+) -> (Vector, Vector) {
+    let n = f.pos.len();
+    let (pos, vel, rho, p, mass, fluid, vol, c) = (
+        f.pos,
+        &f.vel[..n],
+        &f.rho[..n],
+        &f.p[..n],
+        &f.mass[..n],
+        &f.fluid[..n],
+        &f.vol[..n],
+        &f.c[..n],
+    );
+    let (x_a, v_a, rho_a, p_a, c_a, f_a) = (pos[a], vel[a], rho[a], p[a], c[a], fluid[a]);
+    let pg_a = p_a - k.fluids[f_a as usize].p_bg;
+    let mut sum_p = Vector::ZERO;
+    let mut sum_v = Vector::ZERO;
+    for &b in list {
+        let b = b as usize;
+        let r_ab = x_a - pos[b];
+        let r2 = r_ab.length_squared();
+        let w = k.kernel.grad_shape(r2.sqrt());
+        let p_b = p[b];
+        let mut bracket = momentum::pressure_term(p_a, p_b, vol[b]);
+        let f_b = fluid[b];
+        if INTERFACE && f_a != f_b {
+            let pg_b = p_b - k.fluids[f_b as usize].p_bg;
+            bracket += momentum::interface_term(k.eps, pg_a, pg_b, vol[b]);
+        }
+        sum_p += (bracket * w) * r_ab;
+        if !SAME_FLUID_VISC || f_a == f_b {
+            let vr = (v_a - vel[b]).dot(r_ab);
+            let pi = viscosity::pi_ab(
+                k.alpha_h,
+                vr,
+                r2,
+                k.eta2,
+                0.5 * (c_a + c[b]),
+                0.5 * (rho_a + rho[b]),
+            );
+            sum_v += (mass[b] * pi * w) * r_ab;
+        }
+    }
+    (sum_p, sum_v)
 }
 
 /// Updates the absolute pressure `p` and writes the sound speed `c` and the volume `m/ρ` of every
@@ -206,6 +324,7 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         grid,
         particles: fp,
         volume,
+        neighbours,
         boundary: bp,
         params,
         fluids,
@@ -229,88 +348,59 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
     } else {
         (0.0, 0.0)
     };
-    acc.par_iter_mut().enumerate().for_each(|(a, acc_a)| {
-        let x_a = fp.pos[a];
-        let v_a = fp.vel[a];
-        let rho_a = fp.rho[a];
-        let p_a = fp.p[a];
-        let c_a = c[a];
-        let f_a = fp.fluid[a];
-        let consts_a = &fluids[f_a as usize];
-        let pg_a = p_a - consts_a.p_bg;
-        // Σ ρ_a m_b [(P_a + P_b)/(ρ_a ρ_b) + R_ab] ∇W/grad_scale, and Σ m_b Π_ab ∇W/grad_scale.
-        let mut sum_p = Vector::ZERO;
-        let mut sum_v = Vector::ZERO;
-        let cell = grid.fluid_cell[a];
-        for range in grid.fluid_rows(cell) {
-            let pos = &fp.pos[range.clone()];
-            let n = pos.len();
-            let vel = &fp.vel[range.clone()][..n];
-            let rho = &fp.rho[range.clone()][..n];
-            let p = &fp.p[range.clone()][..n];
-            let mass = &fp.mass[range.clone()][..n];
-            let fluid = &fp.fluid[range.clone()][..n];
-            let vol = &volume[range.clone()][..n];
-            let c = &c[range][..n];
-            for j in 0..n {
-                let r_ab = x_a - pos[j];
-                let r2 = r_ab.length_squared();
-                if r2 >= support2 {
-                    continue;
-                }
-                let w = kernel.grad_shape(r2.sqrt());
-                let p_b = p[j];
-                let mut bracket = momentum::pressure_term(p_a, p_b, vol[j]);
-                let f_b = fluid[j];
-                if INTERFACE && f_a != f_b {
-                    let pg_b = p_b - fluids[f_b as usize].p_bg;
-                    bracket += momentum::interface_term(eps, pg_a, pg_b, vol[j]);
-                }
-                sum_p += (bracket * w) * r_ab;
-                if !SAME_FLUID_VISC || f_a == f_b {
-                    let vr = (v_a - vel[j]).dot(r_ab);
-                    let pi = viscosity::pi_ab(
-                        alpha_h,
-                        vr,
-                        r2,
-                        eta2,
-                        0.5 * (c_a + c[j]),
-                        0.5 * (rho_a + rho[j]),
-                    );
-                    sum_v += (mass[j] * pi * w) * r_ab;
-                }
-            }
-        }
-        let sum = -grad_scale * (sum_p / rho_a + sum_v);
-        let mass_factor = boundary_force::mass_factor(fp.mass[a], m_k);
-        let mut wall_sum = Vector::ZERO;
-        let mut core_sum = Vector::ZERO;
-        let mut mirror_sum = Vector::ZERO;
-        let g_a = body_force.at(x_a);
-        // The wall pressure model: each boundary particle is the mirror of particle a, with a's
-        // pressure plus the hydrostatic difference, P_k = P_a + ρ_a g·(r_k − r_a). A wall pushes but
-        // never pulls: both are clamped at zero, or fluid in tension beside a wall (a free surface
-        // meeting it, P_bg = 0) would be drawn into it.
-        let p_a_pos = p_a.max(0.0);
-        let near = grid.boundary_near(cell);
-        for range in grid.boundary_rows(cell).into_iter().filter(|_| near) {
-            for &k in &grid.boundary_order[range] {
-                let r_ak = x_a - bp.pos[k as usize];
-                let r2 = r_ak.length_squared();
-                if r2 < support2 {
-                    wall_sum += boundary_force::shape(r_ak, r2, inv_h);
-                    let p_k = (p_a_pos - rho_a * g_a.dot(r_ak)).max(0.0);
-                    mirror_sum += ((p_a_pos + p_k) * kernel.dw_dr_over_r(r2.sqrt())) * r_ak;
-                    if r2 < core2 {
-                        core_sum += boundary_force::shape(r_ak, r2, inv_core_h);
+    let view = FluidView::new(fp, volume, c);
+    let (pos, rho, p, mass, fluid) = (view.pos, view.rho, view.p, view.mass, view.fluid);
+    let pair = PairConstants {
+        kernel,
+        alpha_h,
+        eta2,
+        eps,
+        fluids,
+    };
+    acc.par_chunks_mut(CHUNK)
+        .zip(neighbours.chunks().par_iter())
+        .enumerate()
+        .for_each(|(ci, (acc_chunk, list))| {
+            for (i, acc_a) in acc_chunk.iter_mut().enumerate() {
+                let a = ci * CHUNK + i;
+                let x_a = pos[a];
+                let rho_a = rho[a];
+                let p_a = p[a];
+                let consts_a = &fluids[fluid[a] as usize];
+                let cell = grid.fluid_cell[a];
+                let (sum_p, sum_v) =
+                    fluid_momentum::<SAME_FLUID_VISC, INTERFACE>(&view, &pair, a, list.of(i));
+                let sum = -grad_scale * (sum_p / rho_a + sum_v);
+                let mass_factor = boundary_force::mass_factor(mass[a], m_k);
+                let mut wall_sum = Vector::ZERO;
+                let mut core_sum = Vector::ZERO;
+                let mut mirror_sum = Vector::ZERO;
+                let g_a = body_force.at(x_a);
+                // The wall pressure model: each boundary particle is the mirror of particle a, with a's
+                // pressure plus the hydrostatic difference, P_k = P_a + ρ_a g·(r_k − r_a). A wall pushes but
+                // never pulls: both are clamped at zero, or fluid in tension beside a wall (a free surface
+                // meeting it, P_bg = 0) would be drawn into it.
+                let p_a_pos = p_a.max(0.0);
+                let near = grid.boundary_near(cell);
+                for range in grid.boundary_rows(cell).into_iter().filter(|_| near) {
+                    for &k in &grid.boundary_order[range] {
+                        let r_ak = x_a - bp.pos[k as usize];
+                        let r2 = r_ak.length_squared();
+                        if r2 < support2 {
+                            wall_sum += boundary_force::shape(r_ak, r2, inv_h);
+                            let p_k = (p_a_pos - rho_a * g_a.dot(r_ak)).max(0.0);
+                            mirror_sum += ((p_a_pos + p_k) * kernel.dw_dr_over_r(r2.sqrt())) * r_ak;
+                            if r2 < core2 {
+                                core_sum += boundary_force::shape(r_ak, r2, inv_core_h);
+                            }
+                        }
                     }
                 }
+                *acc_a = sum
+                    + mass_factor
+                        * (consts_a.k_over_beta * wall_sum + consts_a.k_core_over_beta * core_sum)
+                    - (mirror_volume / rho_a) * mirror_sum
+                    + g_a;
             }
-        }
-        *acc_a = sum
-            + mass_factor
-                * (consts_a.k_over_beta * wall_sum + consts_a.k_core_over_beta * core_sum)
-            - (mirror_volume / rho_a) * mirror_sum
-            + g_a;
-    });
+        });
 }

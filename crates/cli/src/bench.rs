@@ -96,6 +96,7 @@ struct Report {
     steps: u64,
     threads: usize,
     seconds: f64,
+    cpu_seconds: Option<f64>,
     setup_seconds: f64,
     particle_steps: u64,
     neighbours: (f64, f64),
@@ -146,6 +147,7 @@ fn bench(args: &BenchArgs, threads: usize) -> Result<Report> {
     sim.phase_times = Some(PhaseTimes::default());
     let evaluations = sim.force_evaluations;
     let t0 = sim.time;
+    let cpu0 = cpu_seconds();
     let start = Instant::now();
     for s in 0..steps {
         if let Err(e) = sim.step() {
@@ -163,6 +165,7 @@ fn bench(args: &BenchArgs, threads: usize) -> Result<Report> {
         }
     }
     let seconds = start.elapsed().as_secs_f64();
+    let cpu = cpu0.zip(cpu_seconds()).map(|(a, b)| b - a);
     let loop_peak = peak_rss();
     let phases = sim.phase_times.take().unwrap_or_default();
     Ok(Report {
@@ -173,6 +176,7 @@ fn bench(args: &BenchArgs, threads: usize) -> Result<Report> {
         steps,
         threads,
         seconds,
+        cpu_seconds: cpu,
         setup_seconds,
         particle_steps: sim.force_evaluations - evaluations,
         neighbours: sim.mean_neighbours(),
@@ -184,6 +188,18 @@ fn bench(args: &BenchArgs, threads: usize) -> Result<Report> {
         loop_peak_rss: if reset { loop_peak } else { None },
         simulated_time: sim.time - t0,
     })
+}
+
+/// CPU time of all the threads of this process so far [s] (the run time in `/proc/self/task/*/schedstat`,
+/// nanoseconds), where /proc is there. On a machine shared with other work the time loop's CPU time
+/// moves far less than its wall-clock time.
+fn cpu_seconds() -> Option<f64> {
+    let mut ns = 0u64;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let stat = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
+        ns += stat.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(ns as f64 * 1e-9)
 }
 
 /// `VmHWM` (peak resident set) of this process [bytes], where /proc is there.
@@ -258,6 +274,15 @@ impl Report {
             self.rate() / 1e6,
             self.ns()
         );
+        if let Some(cpu) = self.cpu_seconds {
+            let _ = writeln!(
+                s,
+                "  CPU time {cpu:.3} s over {} thread{}: {:.3} M particle-steps per CPU-second",
+                self.threads,
+                if self.threads == 1 { "" } else { "s" },
+                self.particle_steps as f64 / cpu / 1e6
+            );
+        }
         let _ = writeln!(
             s,
             "  neighbours per particle: {:.1} fluid + {:.2} boundary",
@@ -305,6 +330,8 @@ impl Report {
             "steps": self.steps,
             "threads": self.threads,
             "seconds": self.seconds,
+            "cpu_seconds": self.cpu_seconds,
+            "particle_steps_per_cpu_second": self.cpu_seconds.map(|c| self.particle_steps as f64 / c),
             "setup_seconds": self.setup_seconds,
             "particle_steps": self.particle_steps,
             "particle_steps_per_second": self.rate(),

@@ -173,14 +173,32 @@ fn fluid_divergence(
 ) -> Real {
     let n = pos.len();
     let (vel, vol) = (&vel[..n], &vol[..n]);
-    let mut div = 0.0;
-    for &b in list {
+    // Two neighbours per step, in two lanes, so that the arithmetic (and the square root) runs on
+    // both halves of an SSE2 register.
+    let mut div = [0.0; 2];
+    let pairs = list.chunks_exact(2);
+    let rest = pairs.remainder();
+    for two in pairs {
+        let (b0, b1) = (two[0] as usize, two[1] as usize);
+        let (x0, x1) = (pos[b0], pos[b1]);
+        let (v0, v1) = (vel[b0], vel[b1]);
+        let rx = [x_a.x - x0.x, x_a.x - x1.x];
+        let ry = [x_a.y - x0.y, x_a.y - x1.y];
+        let vx = [v_a.x - v0.x, v_a.x - v1.x];
+        let vy = [v_a.y - v0.y, v_a.y - v1.y];
+        let m = [vol[b0], vol[b1]];
+        for k in 0..2 {
+            let w = kernel.grad_shape((rx[k] * rx[k] + ry[k] * ry[k]).sqrt());
+            div[k] += m[k] * w * (vx[k] * rx[k] + vy[k] * ry[k]);
+        }
+    }
+    for &b in rest {
         let b = b as usize;
         let r_ab = x_a - pos[b];
         let grad = r_ab * kernel.grad_shape(r_ab.length());
-        div += continuity::divergence_term(vol[b], v_a - vel[b], grad);
+        div[0] += continuity::divergence_term(vol[b], v_a - vel[b], grad);
     }
-    div
+    div[0] + div[1]
 }
 
 /// The fluid particles' fields a pair loop reads, all of the same length.

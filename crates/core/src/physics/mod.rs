@@ -11,6 +11,13 @@
 //! loops: each particle sums over its neighbours in the fixed cell order and writes only its own entry,
 //! so the result does not depend on the number of threads. Options are resolved by a `match` into
 //! const-generic instances before the loop, never per pair.
+//!
+//! Cost per pair (ours, measured with `airwater bench`): the volume `V_b = m_b/ρ_b` is computed once
+//! per particle (`PassInput::volume`), the momentum bracket is summed as `ρ_a m_b ×` itself and divided
+//! by `ρ_a` once per particle, and the kernel's constant factor (`WendlandC2::grad_scale`) is applied
+//! once per particle to the sum of `grad_shape` terms; so a fluid pair costs one square root and (in
+//! the momentum pass) one division. A particle's own entry in the sums is exactly zero (`r_aa = 0`), so
+//! the loops do not test `b != a`.
 
 pub mod body_force;
 pub mod boundary_force;
@@ -21,7 +28,7 @@ pub mod viscosity;
 use crate::fluid::EosConstants;
 use crate::kernel::WendlandC2;
 use crate::math::{Real, Vector};
-use crate::neighbours::CellGrid;
+use crate::neighbours::{CHUNK, CellGrid, NeighbourLists};
 use crate::particles::{BoundaryParticles, FluidParticles};
 use body_force::BodyForce;
 use rayon::prelude::*;
@@ -75,6 +82,10 @@ pub struct PassInput<'a> {
     pub grid: &'a CellGrid,
     /// Fluid particles (sorted by cell).
     pub particles: &'a FluidParticles,
+    /// Volume `m/ρ` of every fluid particle at its current density [m²].
+    pub volume: &'a [Real],
+    /// The fluid neighbours of every fluid particle, listed for the current positions.
+    pub neighbours: &'a NeighbourLists,
     /// Boundary particles.
     pub boundary: &'a BoundaryParticles,
 }
@@ -98,45 +109,43 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
     let vol_k = params.boundary_volume;
     let mirror_factor = if params.wall_pressure { 2.0 } else { 1.0 };
     let half = 0.5 * spacing;
-    drho.par_iter_mut()
+    let grad_scale = kernel.grad_scale();
+    let n = fp.len();
+    let (pos, vel, vol) = (&fp.pos[..n], &fp.vel[..n], &input.volume[..n]);
+    drho.par_chunks_mut(CHUNK)
+        .zip(input.neighbours.chunks().par_iter())
         .enumerate()
-        .map(|(a, drho_a)| {
-            let x_a = fp.pos[a];
-            let v_a = fp.vel[a];
-            let mut div = 0.0;
-            for range in grid.fluid_ranges(x_a) {
-                for b in range {
-                    let r_ab = x_a - fp.pos[b];
-                    let r2 = r_ab.length_squared();
-                    if r2 < support2 && b != a {
-                        let grad = r_ab * kernel.dw_dr_over_r(r2.sqrt());
-                        div += continuity::divergence_term(
-                            fp.mass[b] / fp.rho[b],
-                            v_a - fp.vel[b],
-                            grad,
-                        );
-                    }
-                }
-            }
-            let mut crossings = 0;
-            let x_old = x_a - dt * v_a;
-            for range in grid.boundary_ranges(x_a) {
-                for &k in &grid.boundary_order[range] {
-                    let k = k as usize;
-                    let r_ak = x_a - bp.pos[k];
-                    let r2 = r_ak.length_squared();
-                    if r2 < support2 {
-                        let grad = r_ak * kernel.dw_dr_over_r(r2.sqrt());
-                        let v_ak = v_a - bp.vel[k];
-                        div += continuity::divergence_term(mirror_factor * vol_k, v_ak, grad);
-                        if bp.watch[k] && crosses(bp, k, x_old, r_ak, dt, half) {
-                            crossings += 1;
+        .map(|(ci, (drho_chunk, list))| {
+            let mut chunk_crossings = 0;
+            for (i, drho_a) in drho_chunk.iter_mut().enumerate() {
+                let a = ci * CHUNK + i;
+                let x_a = pos[a];
+                let v_a = vel[a];
+                let cell = grid.fluid_cell[a];
+                let mut div =
+                    grad_scale * fluid_divergence(kernel, x_a, v_a, list.of(i), pos, vel, vol);
+                let mut crossings = 0;
+                let x_old = x_a - dt * v_a;
+                let near = grid.boundary_near(cell);
+                for range in grid.boundary_rows(cell).into_iter().filter(|_| near) {
+                    for &k in &grid.boundary_order[range] {
+                        let k = k as usize;
+                        let r_ak = x_a - bp.pos[k];
+                        let r2 = r_ak.length_squared();
+                        if r2 < support2 {
+                            let grad = r_ak * kernel.dw_dr_over_r(r2.sqrt());
+                            let v_ak = v_a - bp.vel[k];
+                            div += continuity::divergence_term(mirror_factor * vol_k, v_ak, grad);
+                            if bp.watch[k] && crosses(bp, k, x_old, r_ak, dt, half) {
+                                crossings += 1;
+                            }
                         }
                     }
                 }
+                *drho_a = fp.rho[a] * div;
+                chunk_crossings += crossings;
             }
-            *drho_a = fp.rho[a] * div;
-            crossings
+            chunk_crossings
         })
         .sum()
 }
@@ -174,7 +183,9 @@ pub fn first_crossing(input: &PassInput, dt: Real, spacing: Real) -> Option<(usi
     (0..fp.len()).find_map(|a| {
         let x_a = fp.pos[a];
         let x_old = x_a - dt * fp.vel[a];
-        grid.boundary_ranges(x_a).into_iter().find_map(|range| {
+        // The rows of the particle's cell, as the pass takes them.
+        let cell = grid.fluid_cell[a];
+        grid.boundary_rows(cell).into_iter().find_map(|range| {
             grid.boundary_order[range].iter().find_map(|&k| {
                 let k = k as usize;
                 let r_ak = x_a - bp.pos[k];
@@ -187,16 +198,164 @@ pub fn first_crossing(input: &PassInput, dt: Real, spacing: Real) -> Option<(usi
     })
 }
 
-/// Updates the absolute pressure `p` and writes the sound speed `c` of every particle.
-pub fn equation_of_state(fluids: &[FluidConstants], fp: &mut FluidParticles, c: &mut [Real]) {
-    let (rho, fluid) = (&fp.rho, &fp.fluid);
+/// `Σ_b V_b (v_a − v_b)·r_ab grad_shape(r_ab)` over the fluid neighbours `list` of a particle at
+/// `x_a` moving at `v_a`: its `dρ/dt / ρ_a` from the fluid, over `grad_scale`. Not inlined, like
+/// [`fluid_momentum`].
+#[inline(never)]
+fn fluid_divergence(
+    kernel: WendlandC2,
+    x_a: Vector,
+    v_a: Vector,
+    list: &[u32],
+    pos: &[Vector],
+    vel: &[Vector],
+    vol: &[Real],
+) -> Real {
+    let n = pos.len();
+    let (vel, vol) = (&vel[..n], &vol[..n]);
+    // Two neighbours per step, in two lanes, so that the arithmetic (and the square root) runs on
+    // both halves of an SSE2 register.
+    let mut div = [0.0; 2];
+    let pairs = list.chunks_exact(2);
+    let rest = pairs.remainder();
+    for two in pairs {
+        let (b0, b1) = (two[0] as usize, two[1] as usize);
+        let (x0, x1) = (pos[b0], pos[b1]);
+        let (v0, v1) = (vel[b0], vel[b1]);
+        let rx = [x_a.x - x0.x, x_a.x - x1.x];
+        let ry = [x_a.y - x0.y, x_a.y - x1.y];
+        let vx = [v_a.x - v0.x, v_a.x - v1.x];
+        let vy = [v_a.y - v0.y, v_a.y - v1.y];
+        let m = [vol[b0], vol[b1]];
+        for k in 0..2 {
+            let w = kernel.grad_shape((rx[k] * rx[k] + ry[k] * ry[k]).sqrt());
+            div[k] += m[k] * w * (vx[k] * rx[k] + vy[k] * ry[k]);
+        }
+    }
+    for &b in rest {
+        let b = b as usize;
+        let r_ab = x_a - pos[b];
+        let grad = r_ab * kernel.grad_shape(r_ab.length());
+        div[0] += continuity::divergence_term(vol[b], v_a - vel[b], grad);
+    }
+    div[0] + div[1]
+}
+
+/// The fluid particles' fields a pair loop reads, all of the same length.
+struct FluidView<'a> {
+    pos: &'a [Vector],
+    vel: &'a [Vector],
+    rho: &'a [Real],
+    p: &'a [Real],
+    mass: &'a [Real],
+    fluid: &'a [u16],
+    vol: &'a [Real],
+    c: &'a [Real],
+}
+
+impl<'a> FluidView<'a> {
+    fn new(fp: &'a FluidParticles, volume: &'a [Real], c: &'a [Real]) -> Self {
+        let n = fp.len();
+        Self {
+            pos: &fp.pos[..n],
+            vel: &fp.vel[..n],
+            rho: &fp.rho[..n],
+            p: &fp.p[..n],
+            mass: &fp.mass[..n],
+            fluid: &fp.fluid[..n],
+            vol: &volume[..n],
+            c: &c[..n],
+        }
+    }
+}
+
+/// The constants of the fluid–fluid momentum terms.
+struct PairConstants<'a> {
+    kernel: WendlandC2,
+    /// α h [m].
+    alpha_h: Real,
+    /// 0.01 h² [m²].
+    eta2: Real,
+    /// Interface coefficient ε.
+    eps: Real,
+    fluids: &'a [FluidConstants],
+}
+
+/// The fluid–fluid loop of the momentum equation for particle `a` over its neighbours `list`:
+/// `(Σ_b ρ_a m_b [(P_a + P_b)/(ρ_a ρ_b) + R_ab] r_ab grad_shape, Σ_b m_b Π_ab r_ab grad_shape)`;
+/// times `−grad_scale`, the first over `ρ_a`, they make the fluid part of `dv_a/dt`.
+///
+/// Not inlined on purpose: inlined into the pass's closure, the loop spilled registers and cost 2,990
+/// instructions per particle against 2,096 as a function of its own (dam-break, callgrind).
+#[inline(never)]
+fn fluid_momentum<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
+    f: &FluidView,
+    k: &PairConstants,
+    a: usize,
+    list: &[u32],
+) -> (Vector, Vector) {
+    let n = f.pos.len();
+    let (pos, vel, rho, p, mass, fluid, vol, c) = (
+        f.pos,
+        &f.vel[..n],
+        &f.rho[..n],
+        &f.p[..n],
+        &f.mass[..n],
+        &f.fluid[..n],
+        &f.vol[..n],
+        &f.c[..n],
+    );
+    let (x_a, v_a, rho_a, p_a, c_a, f_a) = (pos[a], vel[a], rho[a], p[a], c[a], fluid[a]);
+    let pg_a = p_a - k.fluids[f_a as usize].p_bg;
+    let mut sum_p = Vector::ZERO;
+    let mut sum_v = Vector::ZERO;
+    for &b in list {
+        let b = b as usize;
+        let r_ab = x_a - pos[b];
+        let r2 = r_ab.length_squared();
+        let w = k.kernel.grad_shape(r2.sqrt());
+        let p_b = p[b];
+        let mut bracket = momentum::pressure_term(p_a, p_b, vol[b]);
+        let f_b = fluid[b];
+        if INTERFACE && f_a != f_b {
+            let pg_b = p_b - k.fluids[f_b as usize].p_bg;
+            bracket += momentum::interface_term(k.eps, pg_a, pg_b, vol[b]);
+        }
+        sum_p += (bracket * w) * r_ab;
+        if !SAME_FLUID_VISC || f_a == f_b {
+            let vr = (v_a - vel[b]).dot(r_ab);
+            let pi = viscosity::pi_ab(
+                k.alpha_h,
+                vr,
+                r2,
+                k.eta2,
+                0.5 * (c_a + c[b]),
+                0.5 * (rho_a + rho[b]),
+            );
+            sum_v += (mass[b] * pi * w) * r_ab;
+        }
+    }
+    (sum_p, sum_v)
+}
+
+/// Updates the absolute pressure `p` and writes the sound speed `c` and the volume `m/ρ` of every
+/// particle.
+pub fn equation_of_state(
+    fluids: &[FluidConstants],
+    fp: &mut FluidParticles,
+    c: &mut [Real],
+    volume: &mut [Real],
+) {
+    let (rho, mass, fluid) = (&fp.rho, &fp.mass, &fp.fluid);
     fp.p.par_iter_mut()
         .zip(c.par_iter_mut())
+        .zip(volume.par_iter_mut())
         .enumerate()
-        .for_each(|(a, (p, c))| {
+        .for_each(|(a, ((p, c), vol))| {
             (*p, *c) = fluids[fluid[a] as usize]
                 .eos
                 .pressure_and_sound_speed(rho[a]);
+            *vol = mass[a] / rho[a];
         });
 }
 
@@ -222,6 +381,8 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         kernel,
         grid,
         particles: fp,
+        volume,
+        neighbours,
         boundary: bp,
         params,
         fluids,
@@ -229,6 +390,7 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
     let h = kernel.h;
     let inv_h = 1.0 / h;
     let support2 = kernel.support() * kernel.support();
+    let grad_scale = kernel.grad_scale();
     let alpha_h = params.alpha * h;
     let eta2 = 0.01 * h * h;
     let eps = params.epsilon;
@@ -244,76 +406,61 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
     } else {
         (0.0, 0.0)
     };
-    acc.par_iter_mut().enumerate().for_each(|(a, acc_a)| {
-        let x_a = fp.pos[a];
-        let v_a = fp.vel[a];
-        let rho_a = fp.rho[a];
-        let p_a = fp.p[a];
-        let c_a = c[a];
-        let f_a = fp.fluid[a];
-        let consts_a = &fluids[f_a as usize];
-        let pg_a = p_a - consts_a.p_bg;
-        let mut sum = Vector::ZERO;
-        for range in grid.fluid_ranges(x_a) {
-            for b in range {
-                let r_ab = x_a - fp.pos[b];
-                let r2 = r_ab.length_squared();
-                if r2 >= support2 || b == a {
-                    continue;
-                }
-                let rho_b = fp.rho[b];
-                let inv_rho_ab = 1.0 / (rho_a * rho_b);
-                let p_b = fp.p[b];
-                let mut bracket = momentum::pressure_term(p_a, p_b, inv_rho_ab);
-                let f_b = fp.fluid[b];
-                if INTERFACE && f_a != f_b {
-                    let pg_b = p_b - fluids[f_b as usize].p_bg;
-                    bracket += momentum::interface_term(eps, pg_a, pg_b, inv_rho_ab);
-                }
-                if !SAME_FLUID_VISC || f_a == f_b {
-                    let vr = (v_a - fp.vel[b]).dot(r_ab);
-                    bracket += viscosity::pi_ab(
-                        alpha_h,
-                        vr,
-                        r2,
-                        eta2,
-                        0.5 * (c_a + c[b]),
-                        0.5 * (rho_a + rho_b),
-                    );
-                }
-                sum -= (fp.mass[b] * bracket * kernel.dw_dr_over_r(r2.sqrt())) * r_ab;
-            }
-        }
-        let mass_factor = boundary_force::mass_factor(fp.mass[a], m_k);
-        let mut wall_sum = Vector::ZERO;
-        let mut core_sum = Vector::ZERO;
-        let mut mirror_sum = Vector::ZERO;
-        let g_a = body_force.at(x_a);
-        // The wall pressure model: each boundary particle is the mirror of particle a, with a's
-        // pressure plus the hydrostatic difference, P_k = P_a + ρ_a g·(r_k − r_a). A wall pushes but
-        // never pulls: both are clamped at zero, or fluid in tension beside a wall (a free surface
-        // meeting it, P_bg = 0) would be drawn into it.
-        let p_a_pos = p_a.max(0.0);
-        for range in grid.boundary_ranges(x_a) {
-            for &k in &grid.boundary_order[range] {
-                let r_ak = x_a - bp.pos[k as usize];
-                let r2 = r_ak.length_squared();
-                if r2 < support2 {
-                    wall_sum += boundary_force::shape(r_ak, r2, inv_h);
-                    let p_k = (p_a_pos - rho_a * g_a.dot(r_ak)).max(0.0);
-                    mirror_sum += ((p_a_pos + p_k) * kernel.dw_dr_over_r(r2.sqrt())) * r_ak;
-                    if r2 < core2 {
-                        core_sum += boundary_force::shape(r_ak, r2, inv_core_h);
+    let view = FluidView::new(fp, volume, c);
+    let (pos, rho, p, mass, fluid) = (view.pos, view.rho, view.p, view.mass, view.fluid);
+    let pair = PairConstants {
+        kernel,
+        alpha_h,
+        eta2,
+        eps,
+        fluids,
+    };
+    acc.par_chunks_mut(CHUNK)
+        .zip(neighbours.chunks().par_iter())
+        .enumerate()
+        .for_each(|(ci, (acc_chunk, list))| {
+            for (i, acc_a) in acc_chunk.iter_mut().enumerate() {
+                let a = ci * CHUNK + i;
+                let x_a = pos[a];
+                let rho_a = rho[a];
+                let p_a = p[a];
+                let consts_a = &fluids[fluid[a] as usize];
+                let cell = grid.fluid_cell[a];
+                let (sum_p, sum_v) =
+                    fluid_momentum::<SAME_FLUID_VISC, INTERFACE>(&view, &pair, a, list.of(i));
+                let sum = -grad_scale * (sum_p / rho_a + sum_v);
+                let mass_factor = boundary_force::mass_factor(mass[a], m_k);
+                let mut wall_sum = Vector::ZERO;
+                let mut core_sum = Vector::ZERO;
+                let mut mirror_sum = Vector::ZERO;
+                let g_a = body_force.at(x_a);
+                // The wall pressure model: each boundary particle is the mirror of particle a, with a's
+                // pressure plus the hydrostatic difference, P_k = P_a + ρ_a g·(r_k − r_a). A wall pushes but
+                // never pulls: both are clamped at zero, or fluid in tension beside a wall (a free surface
+                // meeting it, P_bg = 0) would be drawn into it.
+                let p_a_pos = p_a.max(0.0);
+                let near = grid.boundary_near(cell);
+                for range in grid.boundary_rows(cell).into_iter().filter(|_| near) {
+                    for &k in &grid.boundary_order[range] {
+                        let r_ak = x_a - bp.pos[k as usize];
+                        let r2 = r_ak.length_squared();
+                        if r2 < support2 {
+                            wall_sum += boundary_force::shape(r_ak, r2, inv_h);
+                            let p_k = (p_a_pos - rho_a * g_a.dot(r_ak)).max(0.0);
+                            mirror_sum += ((p_a_pos + p_k) * kernel.dw_dr_over_r(r2.sqrt())) * r_ak;
+                            if r2 < core2 {
+                                core_sum += boundary_force::shape(r_ak, r2, inv_core_h);
+                            }
+                        }
                     }
                 }
+                *acc_a = sum
+                    + mass_factor
+                        * (consts_a.k_over_beta * wall_sum + consts_a.k_core_over_beta * core_sum)
+                    - (mirror_volume / rho_a) * mirror_sum
+                    + g_a;
             }
-        }
-        *acc_a = sum
-            + mass_factor
-                * (consts_a.k_over_beta * wall_sum + consts_a.k_core_over_beta * core_sum)
-            - (mirror_volume / rho_a) * mirror_sum
-            + g_a;
-    });
+        });
 }
 
 /// Reaction of the fluid on boundary particles `first..first + out.len()` (body particles) [N/m]:
@@ -332,6 +479,7 @@ pub fn body_reaction_pass(input: &PassInput, first: usize, out: &mut [Vector]) {
         boundary: bp,
         params,
         fluids,
+        ..
     } = *input;
     let inv_h = 1.0 / kernel.h;
     let support2 = kernel.support() * kernel.support();

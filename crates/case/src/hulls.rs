@@ -238,7 +238,9 @@ impl Outline {
                         let (n0, n1) = (perp(d0), perp(d1));
                         // From n0 clockwise to n1.
                         let gap = cross(n1, n0).atan2(n0.dot(n1)).abs();
-                        let k = (depth * gap / dx).round() as usize;
+                        // depth/dx = j + ½: depth itself overflows at a huge dx (a hang of usize::MAX
+                        // steps, found by the hostile-input test).
+                        let k = ((j as Real + 0.5) * gap).round() as usize;
                         for s in 0..k {
                             let angle = -gap * (s as Real + 0.5) / k as Real;
                             let u = Vector::from_angle(angle).rotate(n0);

@@ -103,10 +103,12 @@ impl Case {
             segments += line.len().saturating_sub(1) as Real;
         }
         let boundary_particles = length * r.boundary_ratio.max(4.0) / r.dx + 32.0 * segments;
-        // As CellGrid::new lays them out (cells of half the support), one more for round-off.
+        // As CellGrid::new lays them out (cells of half the support).
         let support = 2.0 * r.h_over_dx * r.dx;
         let cell = support / airwater_core::neighbours::REACH as Real;
-        let along = |l: Real| (l + 2.0 * support) / cell + 2.0 + 2.0 * REACH as Real;
+        // (l + 2 support)/cell + 1 + 2 REACH, one more for round-off; 2 support/cell = 2 REACH, so no
+        // inf/inf when the support overflows.
+        let along = |l: Real| l / cell + 2.0 + 4.0 * REACH as Real;
         let cells = along(lx) * along(ly);
         // The neighbour lists: the particles within the support of each, a quarter more for
         // compression, and the lists' start and slack.

@@ -52,7 +52,8 @@ fn check_valid(case: &Case) {
         return;
     };
     let mut sim = built.simulation;
-    assert!(!sim.is_empty());
+    // A case with bodies may have no fluid (bodies moving in vacuum).
+    assert!(!sim.is_empty() || !sim.bodies.is_empty());
     for _ in 0..3 {
         if sim.step().is_err() {
             break;

@@ -6,15 +6,20 @@
 //! (ours, counted from the structures): a fluid particle has 86 bytes of state, 46 of sort buffers
 //! and sound speed, twice that while the vectors grow during the build, plus 40 bytes of build
 //! candidate, 28 of snapshot buffer and a checkpoint copy of its state; a boundary particle 69
-//! bytes of state plus the band search's hash set; a neighbour cell two `u32` starts.
+//! bytes of state plus the band search's hash set; a neighbour cell two `u32` starts. On top of
+//! that, a fluid particle's volume and cell (12 bytes, within the 512) and its neighbour list, 4 bytes
+//! a neighbour: about `π (2 h/dx)²` of them.
 
 use crate::error::CaseError;
 use crate::schema::Case;
 use crate::shapes::{self, Shape};
 use airwater_core::Real;
+use airwater_core::neighbours::REACH;
 
 /// Bytes per fluid particle, peak of build and run (upper bound; see the module doc).
 pub const BYTES_PER_FLUID_PARTICLE: Real = 512.0;
+/// Bytes per entry of a fluid particle's neighbour list.
+pub const BYTES_PER_NEIGHBOUR: Real = 4.0;
 /// Bytes per boundary particle (upper bound).
 pub const BYTES_PER_BOUNDARY_PARTICLE: Real = 256.0;
 /// Bytes per neighbour-search cell.
@@ -98,10 +103,18 @@ impl Case {
             segments += line.len().saturating_sub(1) as Real;
         }
         let boundary_particles = length * r.boundary_ratio.max(4.0) / r.dx + 32.0 * segments;
-        let cell = 2.0 * r.h_over_dx * r.dx;
-        let cells = ((lx + r.dx) / cell + 5.0) * ((ly + r.dx) / cell + 5.0);
+        // As CellGrid::new lays them out (cells of half the support).
+        let support = 2.0 * r.h_over_dx * r.dx;
+        let cell = support / airwater_core::neighbours::REACH as Real;
+        // (l + 2 support)/cell + 1 + 2 REACH, one more for round-off; 2 support/cell = 2 REACH, so no
+        // inf/inf when the support overflows.
+        let along = |l: Real| l / cell + 2.0 + 4.0 * REACH as Real;
+        let cells = along(lx) * along(ly);
+        // The neighbour lists: the particles within the support of each, a quarter more for
+        // compression, and the lists' start and slack.
+        let neighbours = 1.25 * std::f64::consts::PI * (2.0 * r.h_over_dx).powi(2) + 4.0;
         let bytes = BYTES_FIXED
-            + fluid_particles * BYTES_PER_FLUID_PARTICLE
+            + fluid_particles * (BYTES_PER_FLUID_PARTICLE + BYTES_PER_NEIGHBOUR * neighbours)
             + boundary_particles * BYTES_PER_BOUNDARY_PARTICLE
             + cells * BYTES_PER_CELL;
         Estimate {

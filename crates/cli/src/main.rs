@@ -1,12 +1,13 @@
 //! `airwater`: two-phase SPH for bodies hitting water with the air around them.
 //!
-//! Commands: `run` a case (or `--resume` one), list the built-in `cases`, `render` pictures and
-//! animations of a run, `plot` its time series, `validate` the paper's cases against theory. Exit
-//! codes: 0 completed, 1 the run failed (outputs kept, `summary.json` says why) or a validation
-//! failed, 2 bad input (case file, `--set`, arguments, a checkpoint that does not fit), 3 an output
-//! could not be written (unwritable directory, full disk), 130 / 143 interrupted by SIGINT / SIGTERM
-//! (checkpoint written; resume with `airwater run --resume DIR`).
+//! Commands: `run` a case (or `--resume` one), list the built-in `cases`, `bench` the time loop,
+//! `render` pictures and animations of a run, `plot` its time series, `validate` the paper's cases
+//! against theory. Exit codes: 0 completed, 1 the run failed (outputs kept, `summary.json` says why)
+//! or a validation failed, 2 bad input (case file, `--set`, arguments, a checkpoint that does not
+//! fit), 3 an output could not be written (unwritable directory, full disk), 130 / 143 interrupted by
+//! SIGINT / SIGTERM (checkpoint written; resume with `airwater run --resume DIR`).
 
+mod bench;
 mod plot;
 mod progress;
 mod render;
@@ -32,6 +33,8 @@ struct Cli {
 enum Command {
     /// Run a case (a built-in name or a TOML file; default: the built-in `dam-break`).
     Run(run::RunArgs),
+    /// Time the time loop of a case (default: `dam-break-air` at about 100,000 particles).
+    Bench(bench::BenchArgs),
     /// List the built-in cases, or print one to copy and edit.
     Cases {
         /// Print the TOML of this built-in case.
@@ -57,6 +60,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Run(args) => run::main(args),
+        Command::Bench(args) => bench::main(args),
         Command::Cases { show } => cases(show),
         Command::Render(args) => render::main(args),
         Command::Plot(args) => plot::main(args),

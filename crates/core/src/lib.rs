@@ -17,9 +17,11 @@ pub mod particles;
 pub mod physics;
 pub mod simulation;
 pub mod theory;
+pub mod timing;
 
 pub use checkpoint::{ParticleState, RestoreError, SimState};
 pub use diagnostics::Diagnostics;
 pub use fluid::{Eos, Fluid};
 pub use math::{Real, Vector};
 pub use simulation::{Settings, SetupError, Simulation, StepError};
+pub use timing::PhaseTimes;

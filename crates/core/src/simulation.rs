@@ -11,9 +11,11 @@ use crate::fluid::Fluid;
 use crate::integrator;
 use crate::kernel::WendlandC2;
 use crate::math::{Real, Vector};
-use crate::neighbours::{CellGrid, permute};
+use crate::neighbours::{CellGrid, NeighbourLists, permute};
 use crate::particles::{BoundaryParticles, FluidParticles};
 use crate::physics::{self, FluidConstants, PassInput, PhysicsParams};
+use crate::timing::{Lap, PhaseTimes};
+use rayon::prelude::*;
 
 /// Numerical settings of a simulation.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -178,12 +180,19 @@ pub struct Simulation {
     /// A step in which a fluid particle crosses a boundary line ends with [`StepError::Crossed`]
     /// (default false; the case's `run.stop_on_crossing` sets it).
     pub stop_on_crossing: bool,
+    /// Wall-clock time per phase of [`Simulation::step`], accumulated when `Some` (off by default).
+    pub phase_times: Option<PhaseTimes>,
     pub(crate) grid: CellGrid,
+    /// The fluid neighbours of every fluid particle, rebuilt by [`Simulation::sort`].
+    neighbours: NeighbourLists,
     consts: Vec<FluidConstants>,
     /// Density of zero absolute pressure of each fluid [kg/m³].
     rho_floor: Vec<Real>,
     /// Sound speed of each particle at the last force evaluation [m/s].
     pub(crate) c: Vec<Real>,
+    /// Volume `m/ρ` of each particle at its current density [m²] (set by [`Simulation::sort`] and
+    /// the equation of state).
+    volume: Vec<Real>,
     scratch_vec: Vec<Vector>,
     scratch_real: Vec<Real>,
     scratch_u16: Vec<u16>,
@@ -249,10 +258,13 @@ impl Simulation {
             bodies: Vec::new(),
             body_loads: Vec::new(),
             stop_on_crossing: false,
+            phase_times: None,
             grid,
+            neighbours: NeighbourLists::default(),
             consts,
             rho_floor,
             c: vec![0.0; n],
+            volume: vec![0.0; n],
             scratch_vec: Vec::with_capacity(n),
             scratch_real: Vec::with_capacity(n),
             scratch_u16: Vec::with_capacity(n),
@@ -349,6 +361,8 @@ impl Simulation {
             fluids: &self.consts,
             grid: &self.grid,
             particles: &self.particles,
+            volume: &self.volume,
+            neighbours: &self.neighbours,
             boundary: &self.boundary,
         }
     }
@@ -374,6 +388,13 @@ impl Simulation {
         permute(&mut fp.mass, perm, &mut self.scratch_real);
         permute(&mut fp.fluid, perm, &mut self.scratch_u16);
         permute(&mut fp.id, perm, &mut self.scratch_u32);
+        let (mass, rho) = (&fp.mass, &fp.rho);
+        self.volume
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, v)| *v = mass[i] / rho[i]);
+        self.neighbours
+            .build(&self.grid, &self.particles.pos, self.kernel.support());
         if let Err(e) = self.grid.bin_boundary(&self.boundary.pos) {
             return Err(StepError::LeftDomain {
                 time: self.time,
@@ -389,10 +410,15 @@ impl Simulation {
         Ok(())
     }
 
-    /// Pressure, sound speed and acceleration at the current state; the loads on the bodies and
-    /// their accelerations at time `t`.
+    /// Pressure, sound speed, volume and acceleration at the current state; the loads on the bodies
+    /// and their accelerations at time `t`.
     fn evaluate_forces(&mut self, t: Real) {
-        physics::equation_of_state(&self.consts, &mut self.particles, &mut self.c);
+        physics::equation_of_state(
+            &self.consts,
+            &mut self.particles,
+            &mut self.c,
+            &mut self.volume,
+        );
         let mut acc = std::mem::take(&mut self.particles.acc);
         physics::momentum_pass(&self.input(), &self.c, &mut acc);
         self.particles.acc = acc;
@@ -501,6 +527,7 @@ impl Simulation {
 
     /// Advances by one time step.
     pub fn step(&mut self) -> Result<(), StepError> {
+        let mut lap = Lap::new(self.phase_times.is_some());
         let mut dt = self.stable_dt();
         if self.time < 0.0 {
             dt = dt.min(-self.time);
@@ -530,10 +557,13 @@ impl Simulation {
                 self.place_body(i, v, w);
             }
         }
+        let t_integration = lap.lap();
+        // Bins the boundary again when any boundary particle (a body's, just placed) changed cell.
         self.sort()?;
         if moving && !self.bodies.is_empty() {
             self.check_bodies()?;
         }
+        let t_neighbours = lap.lap();
         let mut drho = std::mem::take(&mut self.particles.drho);
         let crossed =
             physics::continuity_pass(&self.input(), &mut drho, dt, self.boundary_spacing());
@@ -542,12 +572,15 @@ impl Simulation {
         // Found now, at the positions of the drift; reported once the step is complete.
         let crossing = (crossed > 0 && self.stop_on_crossing)
             .then(|| physics::first_crossing(&self.input(), dt, self.boundary_spacing()));
+        let t_continuity = lap.lap();
         let fp = &mut self.particles;
         if !integrator::advance_density(&mut fp.rho, &fp.drho, &fp.fluid, &self.rho_floor, dt) {
             return Err(self.non_finite("a density became non-finite or non-positive"));
         }
         let t_new = self.time + dt;
+        let mut t_integration = t_integration + lap.lap();
         self.evaluate_forces(t_new);
+        let mut t_momentum = lap.lap();
         let fp = &mut self.particles;
         if !integrator::kick(&mut fp.vel, &fp.acc, 0.5 * dt) {
             return Err(self.non_finite("a velocity became non-finite in the second half kick"));
@@ -574,10 +607,20 @@ impl Simulation {
                 for i in 0..self.bodies.len() {
                     self.bodies[i].start();
                     let (v, w) = (self.bodies[i].vel, self.bodies[i].omega);
+                    // The same pose, so the same cells: the boundary binning stays valid.
                     self.place_body(i, v, w);
                 }
+                t_integration += lap.lap();
                 self.evaluate_forces(0.0);
+                t_momentum += lap.lap();
             }
+        }
+        t_integration += lap.lap();
+        if let Some(t) = &mut self.phase_times {
+            t.integration += t_integration;
+            t.neighbours += t_neighbours;
+            t.continuity += t_continuity;
+            t.momentum += t_momentum;
         }
         if let Some(found) = crossing {
             return Err(self.crossed(found, crossed));
@@ -689,6 +732,30 @@ impl Simulation {
             }
         }
         (den > 0.0).then(|| num / den)
+    }
+
+    /// Mean number of fluid and of boundary neighbours per fluid particle within the kernel support
+    /// (the particle itself excluded), at the current positions. Counted on demand, off the step.
+    pub fn mean_neighbours(&self) -> (Real, Real) {
+        let fp = &self.particles;
+        let bp = &self.boundary;
+        let support2 = self.kernel.support() * self.kernel.support();
+        let (mut fluid, mut boundary) = (0usize, 0usize);
+        for (a, &x_a) in fp.pos.iter().enumerate() {
+            for range in self.grid.fluid_ranges(x_a) {
+                fluid += range
+                    .filter(|&b| b != a && (x_a - fp.pos[b]).length_squared() < support2)
+                    .count();
+            }
+            for range in self.grid.boundary_ranges(x_a) {
+                boundary += self.grid.boundary_order[range]
+                    .iter()
+                    .filter(|&&k| (x_a - bp.pos[k as usize]).length_squared() < support2)
+                    .count();
+            }
+        }
+        let n = fp.len().max(1) as Real;
+        (fluid as Real / n, boundary as Real / n)
     }
 
     /// Gauge pressure of particle `i` [Pa].

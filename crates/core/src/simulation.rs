@@ -354,7 +354,8 @@ impl Simulation {
         }
     }
 
-    fn input(&self) -> PassInput<'_> {
+    /// What the passes read, at the current state (for benchmarks and tools that call a pass alone).
+    pub fn input(&self) -> PassInput<'_> {
         PassInput {
             kernel: self.kernel,
             params: &self.params,

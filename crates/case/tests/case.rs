@@ -698,3 +698,19 @@ fn mutated_numbers_never_panic() {
     }
     assert!(built > 0);
 }
+
+/// Every allowed smoothing length builds the walled cases: a wall's band lies 2.5 dx behind the
+/// wall line, beyond a small kernel's support (h/dx = 1.2 made `dam-break` fail to build: its
+/// wall's particles fell outside the neighbour grid).
+#[test]
+fn walled_cases_build_at_small_and_large_h_over_dx() {
+    for h in ["1.0", "1.2", "1.3", "2.0", "2.5"] {
+        for name in ["dam-break", "still-tank", "wedge"] {
+            let set = sets(&["resolution.dx=0.04", &format!("resolution.h_over_dx={h}")]);
+            let case = airwater_case::load(name, &set).unwrap();
+            if let Err(e) = case.build() {
+                panic!("{name} at h/dx = {h}: {e}");
+            }
+        }
+    }
+}

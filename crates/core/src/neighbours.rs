@@ -91,9 +91,21 @@ fn cell_side(support: Real) -> (Real, Real) {
 impl CellGrid {
     /// A grid covering `[min, max]` for a kernel of support `support` [m].
     pub fn new(domain_min: Vector, domain_max: Vector, support: Real) -> Self {
+        Self::covering(domain_min, domain_max, domain_min, domain_max, support)
+    }
+
+    /// A grid whose fluid must stay in `[domain_min, domain_max]` and whose cells cover at least
+    /// `[cover_min, cover_max]` too (boundary particles behind the domain's edge).
+    pub fn covering(
+        domain_min: Vector,
+        domain_max: Vector,
+        cover_min: Vector,
+        cover_max: Vector,
+        support: Real,
+    ) -> Self {
         let (min, max) = (
-            domain_min - Vector::splat(support),
-            domain_max + Vector::splat(support),
+            domain_min.min(cover_min) - Vector::splat(support),
+            domain_max.max(cover_max) + Vector::splat(support),
         );
         let (cell, inv_cell) = cell_side(support);
         let size = max - min;

@@ -219,10 +219,22 @@ impl Simulation {
         let kernel = WendlandC2::new(settings.h_over_dx * settings.dx);
         // A fluid particle may run half a dx past the domain's edge: a wall there has its first row of
         // particles that far behind the line, and a fast jet reaches the line itself.
+        // The grid also covers every boundary particle: a wall's band lies up to 2.5 dx behind the
+        // line, beyond that skin (a small h/dx made the wall of `dam-break` fall outside the grid).
         let skin = Vector::splat(0.5 * settings.dx);
-        let grid = CellGrid::new(
-            settings.domain_min - skin,
-            settings.domain_max + skin,
+        let (domain_min, domain_max) = (settings.domain_min - skin, settings.domain_max + skin);
+        let (cover_min, cover_max) = boundary
+            .pos
+            .iter()
+            .filter(|p| p.is_finite())
+            .fold((domain_min, domain_max), |(lo, hi), &p| {
+                (lo.min(p), hi.max(p))
+            });
+        let grid = CellGrid::covering(
+            domain_min,
+            domain_max,
+            cover_min,
+            cover_max,
             kernel.support(),
         );
         let consts = fluids
@@ -280,9 +292,9 @@ impl Simulation {
                 sim.particles.pos[i]
             )));
         }
-        // Boundary particles may sit up to a kernel support outside the domain: a wall on the domain's
-        // edge has its band of particles behind it.
-        let margin = sim.kernel.support();
+        // Boundary particles may sit up to a kernel support (at least the 3 dx of a wall's band)
+        // outside the domain: a wall on the domain's edge has its band of particles behind it.
+        let margin = sim.kernel.support().max(3.0 * sim.settings.dx);
         if let Some(k) = sim.boundary.pos.iter().position(|&p| !inside(p, margin)) {
             return Err(SetupError::Outside(format!(
                 "boundary particle {k} at {:?}",

@@ -63,6 +63,12 @@ impl WendlandC2 {
         -self.norm * 5.0 * self.inv_h * self.inv_h
     }
 
+    /// 1/h [1/m].
+    #[inline(always)]
+    pub fn inv_h(&self) -> Real {
+        self.inv_h
+    }
+
     /// The shape of `(1/r) dW/dr`: `(1 − q/2)³`, for `r` inside the support (the caller has checked
     /// `r < 2h`; no second test here).
     #[inline(always)]

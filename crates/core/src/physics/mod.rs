@@ -33,6 +33,7 @@ use crate::particles::{BoundaryParticles, FluidParticles};
 use body_force::BodyForce;
 use rayon::prelude::*;
 use viscosity::ViscosityPairs;
+use wide::f64x2;
 
 /// Parameters of the force terms, resolved from the case.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -275,6 +276,22 @@ impl<'a> FluidView<'a> {
     }
 }
 
+/// `f64x2` of an expression in `b` for the neighbours `b0` and `b1`.
+macro_rules! lanes {
+    ($b0:expr, $b1:expr, |$b:ident| $e:expr) => {
+        f64x2::new([
+            {
+                let $b = $b0;
+                $e
+            },
+            {
+                let $b = $b1;
+                $e
+            },
+        ])
+    };
+}
+
 /// The constants of the fluid–fluid momentum terms.
 struct PairConstants<'a> {
     kernel: WendlandC2,
@@ -325,9 +342,55 @@ fn fluid_momentum<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
     let pg_a = p_a - k.fluids[f_a as usize].p_bg;
     // The pressure the pressure term sees: gauge with `gauge_pressure` (the default), else absolute.
     let pf_a = p_a - k.p_offset;
-    let mut sum_p = Vector::ZERO;
-    let mut sum_v = Vector::ZERO;
-    for &b in list {
+    // Two neighbours per step in the two lanes of an SSE2 register (`wide::f64x2`): the square root,
+    // the viscosity's division and the arithmetic of both at once. Each lane is the scalar formula
+    // below, operation for operation; only the sums are split in two.
+    let (xa, ya) = (f64x2::splat(x_a.x), f64x2::splat(x_a.y));
+    let (vxa, vya) = (f64x2::splat(v_a.x), f64x2::splat(v_a.y));
+    let pfa = f64x2::splat(pf_a);
+    let offset = f64x2::splat(k.p_offset);
+    let (ca, rhoa) = (f64x2::splat(c_a), f64x2::splat(rho_a));
+    let half = f64x2::splat(0.5);
+    let zero = f64x2::ZERO;
+    let (one, inv_2h) = (f64x2::ONE, f64x2::splat(0.5 * k.kernel.inv_h()));
+    let (alpha_h, eta2) = (f64x2::splat(-k.alpha_h), f64x2::splat(k.eta2));
+    let (eps, pga) = (f64x2::splat(k.eps), f64x2::splat(pg_a.abs()));
+    let (mut spx, mut spy, mut svx, mut svy) = (zero, zero, zero, zero);
+    let pairs = list.chunks_exact(2);
+    let rest = pairs.remainder();
+    for two in pairs {
+        let (b0, b1) = (two[0] as usize, two[1] as usize);
+        let rx = xa - lanes!(b0, b1, |b| pos[b].x);
+        let ry = ya - lanes!(b0, b1, |b| pos[b].y);
+        let dvx = vxa - lanes!(b0, b1, |b| vel[b].x);
+        let dvy = vya - lanes!(b0, b1, |b| vel[b].y);
+        let vb = lanes!(b0, b1, |b| vol[b]);
+        let r2 = rx * rx + ry * ry;
+        let s = one - inv_2h * r2.sqrt();
+        let w = s * s * s;
+        let mut bracket = (pfa + (lanes!(b0, b1, |b| p[b]) - offset)) * vb;
+        if INTERFACE {
+            let other = lanes!(b0, b1, |b| (f_a != fluid[b]) as u8 as Real);
+            let pgb = lanes!(b0, b1, |b| (p[b] - k.fluids[fluid[b] as usize].p_bg).abs());
+            bracket += other * (eps * (pga + pgb) * vb);
+        }
+        let vr = (dvx * rx + dvy * ry).fast_min(zero);
+        let pi = alpha_h * (half * (ca + lanes!(b0, b1, |b| c[b]))) * vr
+            / ((half * (rhoa + lanes!(b0, b1, |b| rho[b]))) * (r2 + eta2));
+        let mut mpi = lanes!(b0, b1, |b| mass[b]) * pi;
+        if SAME_FLUID_VISC {
+            mpi *= lanes!(b0, b1, |b| (f_a == fluid[b]) as u8 as Real);
+        }
+        let bw = bracket * w;
+        let vw = mpi * w;
+        spx += bw * rx;
+        spy += bw * ry;
+        svx += vw * rx;
+        svy += vw * ry;
+    }
+    let mut sum_p = Vector::new(spx.reduce_add(), spy.reduce_add());
+    let mut sum_v = Vector::new(svx.reduce_add(), svy.reduce_add());
+    for &b in rest {
         let b = b as usize;
         let r_ab = x_a - pos[b];
         let r2 = r_ab.length_squared();
@@ -546,4 +609,121 @@ pub fn body_reaction_pass(input: &PassInput, first: usize, out: &mut [Vector]) {
         }
         *f_k = sum;
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fluid::{Eos, Fluid};
+
+    /// The two-lane fluid loop of the momentum equation is the scalar formula of the module docs,
+    /// for odd and even neighbour counts, two fluids, with and without the interface term and with
+    /// viscosity between all pairs or same-fluid pairs only: agreement to round-off.
+    #[test]
+    fn two_lane_momentum_loop_is_the_scalar_formula() {
+        let fluids: Vec<FluidConstants> = [(1000.0, 0.0), (1.2, 101_325.0)]
+            .iter()
+            .map(|&(rho0, p_bg)| {
+                let f = Fluid {
+                    name: String::new(),
+                    rho0,
+                    eos: Eos::Tait {
+                        c0: 20.0,
+                        gamma: 7.0,
+                    },
+                    p_bg,
+                    k_wall: 0.0,
+                    k_core: 0.0,
+                };
+                FluidConstants {
+                    eos: f.eos_constants(),
+                    p_bg,
+                    p_force_offset: 3_000.0,
+                    k_over_beta: 0.0,
+                    k_core_over_beta: 0.0,
+                }
+            })
+            .collect();
+        let mut s = 3u64;
+        let mut rnd = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as Real / (1u64 << 53) as Real
+        };
+        let n = 40;
+        let h = 0.016;
+        let pos: Vec<Vector> = (0..n).map(|_| Vector::new(rnd(), rnd()) * 0.02).collect();
+        let vel: Vec<Vector> = (0..n).map(|_| Vector::new(rnd(), rnd()) - 0.5).collect();
+        let fluid: Vec<u16> = (0..n).map(|i| (i % 3 == 0) as u16).collect();
+        let rho: Vec<Real> = (0..n)
+            .map(|i| [1000.0, 1.2][fluid[i] as usize] * (1.0 + 0.01 * rnd()))
+            .collect();
+        let p: Vec<Real> = (0..n).map(|_| 1e5 * rnd()).collect();
+        let mass: Vec<Real> = (0..n).map(|i| rho[i] * 1e-4).collect();
+        let vol: Vec<Real> = (0..n).map(|i| mass[i] / rho[i]).collect();
+        let c: Vec<Real> = (0..n).map(|_| 20.0 + rnd()).collect();
+        let view = FluidView {
+            pos: &pos,
+            vel: &vel,
+            rho: &rho,
+            p: &p,
+            mass: &mass,
+            fluid: &fluid,
+            vol: &vol,
+            c: &c,
+        };
+        let pair = PairConstants {
+            kernel: WendlandC2::new(h),
+            alpha_h: 0.05 * h,
+            eta2: 0.01 * h * h,
+            eps: 0.3,
+            p_offset: 3_000.0,
+            fluids: &fluids,
+        };
+        let a = 0;
+        for count in [0, 1, 2, 7, 24, 39] {
+            let list: Vec<u32> = (1..=count as u32).collect();
+            for (same, interface) in [(false, false), (false, true), (true, false), (true, true)] {
+                let got = match (same, interface) {
+                    (false, false) => fluid_momentum::<false, false>(&view, &pair, a, &list),
+                    (false, true) => fluid_momentum::<false, true>(&view, &pair, a, &list),
+                    (true, false) => fluid_momentum::<true, false>(&view, &pair, a, &list),
+                    (true, true) => fluid_momentum::<true, true>(&view, &pair, a, &list),
+                };
+                let (mut sp, mut sv) = (Vector::ZERO, Vector::ZERO);
+                let (mut scale_p, mut scale_v) = (0.0, 0.0);
+                for &b in &list {
+                    let b = b as usize;
+                    let r = pos[a] - pos[b];
+                    let w = pair.kernel.grad_shape(r.length());
+                    let mut bracket = (p[a] - 3_000.0 + p[b] - 3_000.0) * vol[b];
+                    if interface && fluid[a] != fluid[b] {
+                        let pg = |i: usize| (p[i] - fluids[fluid[i] as usize].p_bg).abs();
+                        bracket += 0.3 * (pg(a) + pg(b)) * vol[b];
+                    }
+                    sp += bracket * w * r;
+                    scale_p += (bracket * w).abs() * r.length();
+                    if !same || fluid[a] == fluid[b] {
+                        let vr = (vel[a] - vel[b]).dot(r).min(0.0);
+                        let pi = -0.05 * h * 0.5 * (c[a] + c[b]) * vr
+                            / (0.5 * (rho[a] + rho[b]) * (r.length_squared() + 0.01 * h * h));
+                        sv += mass[b] * pi * w * r;
+                        scale_v += (mass[b] * pi * w).abs() * r.length();
+                    }
+                }
+                let tol = |scale: Real| 1e-13 * (scale + 1e-300);
+                assert!(
+                    (got.0 - sp).length() <= tol(scale_p),
+                    "pressure sum, {count} neighbours, {same} {interface}: {:?} vs {sp:?}",
+                    got.0
+                );
+                assert!(
+                    (got.1 - sv).length() <= tol(scale_v),
+                    "viscous sum, {count} neighbours, {same} {interface}: {:?} vs {sv:?}",
+                    got.1
+                );
+            }
+        }
+    }
 }

@@ -271,17 +271,37 @@ fn bodies_csv_does_not_depend_on_the_thread_count() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// The water level away from a body: the mean over lattice columns of the highest water particle
+/// centre, plus half a spacing (a particle stands for a dx × dx cell), in the columns of `x` within
+/// `[lo, hi]`.
+fn water_level(sim: &Simulation, dx: f64, lo: f64, hi: f64) -> f64 {
+    let columns = ((hi - lo) / dx).round() as usize;
+    let mut top = vec![f64::NEG_INFINITY; columns];
+    for (p, _) in sim.particles.pos.iter().zip(&sim.particles.fluid) {
+        if p.x >= lo && p.x < hi {
+            let c = (((p.x - lo) / dx) as usize).min(columns - 1);
+            top[c] = top[c].max(p.y);
+        }
+    }
+    let found: Vec<f64> = top.into_iter().filter(|y| y.is_finite()).collect();
+    found.iter().sum::<f64>() / found.len() as f64 + 0.5 * dx
+}
+
 /// A block of density 500 kg/m³ released with its bottom on the still surface floats at the
-/// Archimedes draft (half its height) within 3 %: mean position over the last 2 s of 3 s, the water
-/// level raised by the displaced area.
+/// Archimedes draft (half its height) below the water level within 3 %: mean over the last 2 s of
+/// 3 s, the level measured in the water away from the block (0.1 m from each wall and from the
+/// block). dx = 0.02.
 ///
-/// KNOWN FAILURE (run with `--ignored`): the block floats about 3 mm high — draft −5.9 % at
-/// dx = 0.02, −4.3 to −6 % at dx = 0.01 (mean over 0.8–2.4 s of a heave that the tank's second
-/// sloshing mode keeps alive, so the mean is itself uncertain by about a millimetre). The held
-/// block's buoyancy is right (+0.4 %), so the error is in the floating state: the free surface
-/// meeting the block's sides, or the dynamic mean. Kept as the target, not weakened.
-#[test]
+/// KNOWN FAILURE (run with `--ignored`): draft −5.4 % (47.3 mm against 50), the block rides 2.7 mm
+/// high. Not the level: measured 0.4103 m, 0.3 mm above what the water's area gives. Not the static
+/// load: held across the surface the block feels ρ g A_sub within 0.2 % (the test above). The mean
+/// fluid force over the heave (±8 mm decaying to ±3 mm, period about 1 s, still alive at 6 s) is the
+/// weight, around a mean centre 2.5 mm above the static equilibrium: the free floating state itself
+/// (the water's arrangement under a body that sank into it, rather than one built around it) is
+/// wrong. Tried: leaving out the band particles above the free surface (hydrostatic continuation
+/// `P_k ≤ 0`) in the pressure term: −4.5 %, not kept. Kept as the target, not weakened.
 #[ignore]
+#[test]
 fn floating_block_settles_at_the_archimedes_draft() {
     let text = TANK
         .replace("max = [1.0, 0.6] }", "max = [1.0, 0.4] }")
@@ -290,23 +310,27 @@ fn floating_block_settles_at_the_archimedes_draft() {
             "motion = { x = \"fixed\", rotation = \"fixed\" }",
         )
         .replace("position = [0.5, 0.31]", "position = [0.5, 0.45]");
+    let dx = 0.02;
     let mut sim = build(&text, &["run.end_time=3.0"]);
     while sim.time < 1.0 {
         sim.step().unwrap();
     }
-    let (mut sum, mut n) = (0.0, 0.0);
+    let (mut y, mut level, mut n) = (0.0, 0.0, 0.0);
     while sim.time < 3.0 {
         sim.step().unwrap();
-        sum += body(&sim, "block").pos.y;
+        y += body(&sim, "block").pos.y;
+        level += 0.5 * (water_level(&sim, dx, 0.1, 0.3) + water_level(&sim, dx, 0.7, 0.9));
         n += 1.0;
     }
-    let y = sum / n;
+    let (y, level) = (y / n, level / n);
     let (width, height, tank) = (0.2, 0.1, 1.0);
     let draft0 = 0.5 * height;
-    let level = 0.4 + width * draft0 / tank;
+    let level_from_area = 0.4 + width * draft0 / tank;
     let draft = level - (y - 0.5 * height);
     eprintln!(
-        "floating block at dx = 0.02: mean centre {y:.4} m, draft {draft:.4} m against {draft0:.4} ({:+.1} %)",
+        "floating block at dx = {dx}: mean centre {y:.4} m, water level {level:.4} m ({:+.1} mm \
+         above the area's {level_from_area:.4}), draft {draft:.4} m against {draft0:.4} ({:+.1} %)",
+        1e3 * (level - level_from_area),
         100.0 * (draft / draft0 - 1.0)
     );
     assert!((draft / draft0 - 1.0).abs() < 0.03);
@@ -377,4 +401,26 @@ motion = { x = "fixed", rotation = "fixed" }
         assert_eq!(line.split(',').count(), 13);
     }
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A block held across the free surface feels the buoyancy of its submerged part, `ρ g A_sub`
+/// within 1 % (the dry top face and the contact lines included): block 0.2 × 0.1 m, bottom 0.04 m
+/// below the still level (the water's lattice rows reach 0.40 m), dx = 0.02, mean over 0.5–1.5 s.
+/// Measured −0.16 %.
+#[test]
+fn a_held_block_across_the_surface_feels_the_buoyancy_of_its_submerged_part() {
+    let text = TANK
+        .replace("max = [1.0, 0.6] }", "max = [1.0, 0.41] }")
+        .replace("position = [0.5, 0.31]", "position = [0.5, 0.41]");
+    let mut sim = build(&text, &["run.end_time=3.0"]);
+    let (f, _) = mean_force(&mut sim, "block", 0.5, 1.5);
+    let (level, bottom, width) = (0.40, 0.41 - 0.05, 0.2);
+    let w = 1000.0 * 9.81 * (level - bottom) * width;
+    eprintln!(
+        "held across the surface: fy {:.3} N/m vs ρ g A_sub = {w:.3} ({:+.2} %)",
+        f.y,
+        100.0 * (f.y / w - 1.0)
+    );
+    assert!((f.y / w - 1.0).abs() < 0.01, "fy {} vs {w}", f.y);
+    assert!(f.x.abs() < 0.01 * w, "fx {}", f.x);
 }

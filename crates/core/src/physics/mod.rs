@@ -518,10 +518,13 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
                 let g_a = body_force.at(x_a);
                 // The wall pressure model: each boundary particle is the mirror of particle a, with a's
                 // pressure plus the hydrostatic difference, P_k = P_a + ρ_a g·(r_k − r_a). A wall pushes but
-                // never pulls in absolute terms: both absolute pressures are clamped at zero, or fluid
-                // in tension beside a wall (a free surface meeting it, P_bg = 0) would be drawn into
-                // it; with `gauge_pressure` the term then takes the gauge pressures `P − P_bg` of
-                // these (≥ −P_bg).
+                // never pulls in absolute terms: P_a is clamped at zero, or fluid in tension beside
+                // a wall (a free surface meeting it, P_bg = 0) would be drawn into it; with
+                // `gauge_pressure` the term then takes the gauge pressures `P − P_bg` of these
+                // (≥ −P_bg). A boundary particle whose continued pressure P_k is not positive lies
+                // above the continued free surface: no fluid there, so no term (with P_k clamped
+                // at zero instead it still pushed with P_a: a block held across the surface felt
+                // +1.32 % of its buoyancy from the dry band above the contact lines, −0.16 % now).
                 let p_a_pos = p_a.max(0.0);
                 let offset2 = 2.0 * pair.p_offset;
                 let near = grid.boundary_near(cell);
@@ -531,9 +534,12 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
                         let r2 = r_ak.length_squared();
                         if r2 < support2 {
                             wall_sum += boundary_force::shape(r_ak, r2, inv_h);
-                            let p_k = (p_a_pos - rho_a * g_a.dot(r_ak)).max(0.0);
-                            mirror_sum +=
-                                ((p_a_pos + p_k - offset2) * kernel.dw_dr_over_r(r2.sqrt())) * r_ak;
+                            let p_k = p_a_pos - rho_a * g_a.dot(r_ak);
+                            if p_k > 0.0 {
+                                mirror_sum += ((p_a_pos + p_k - offset2)
+                                    * kernel.dw_dr_over_r(r2.sqrt()))
+                                    * r_ak;
+                            }
                             if r2 < core2 {
                                 core_sum += boundary_force::shape(r_ak, r2, inv_core_h);
                             }
@@ -601,8 +607,13 @@ pub fn body_reaction_pass(input: &PassInput, first: usize, out: &mut [Vector]) {
                         consts_a.k_core_over_beta * boundary_force::shape(r_ak, r2, inv_core_h);
                 }
                 let p_a_pos = fp.p[a].max(0.0);
-                let p_k = (p_a_pos - rho_a * body_force.at(fp.pos[a]).dot(r_ak)).max(0.0);
-                let gauge = p_a_pos + p_k - 2.0 * consts_a.p_bg;
+                // As in the momentum pass: no term above the continued free surface.
+                let p_k = p_a_pos - rho_a * body_force.at(fp.pos[a]).dot(r_ak);
+                let gauge = if p_k > 0.0 {
+                    p_a_pos + p_k - 2.0 * consts_a.p_bg
+                } else {
+                    0.0
+                };
                 let mirror = (mirror_volume / rho_a) * gauge * kernel.dw_dr_over_r(r2.sqrt());
                 sum -= m_a * (boundary_force::mass_factor(m_a, m_k) * repulsion - mirror * r_ak);
             }

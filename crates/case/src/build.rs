@@ -342,7 +342,7 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
         boundary_mass,
         wall_pressure: case.physics.wall_pressure,
         core_h: 0.45 * dx,
-        gauge_pressure: case.physics.gauge_pressure,
+        pressure_reference: case.physics.pressure_reference,
     };
     let (settle_time, settle_damping) = crate::schema::default_settling(case);
     let settings = Settings {

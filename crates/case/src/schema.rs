@@ -171,10 +171,11 @@ pub struct Physics {
     /// Boundary particles also enter the pressure term (ours; see airwater-core's boundary_force).
     #[serde(default = "default_true")]
     pub wall_pressure: bool,
-    /// The pressure term uses gauge pressures `P − P_bg` (ours; only with `wall_pressure`; see
-    /// airwater-core's `physics::momentum`).
-    #[serde(default = "default_true")]
-    pub gauge_pressure: bool,
+    /// The uniform pressure the pressure term subtracts: `"background"` (gauge pressures, default),
+    /// `"minimum"` (the least pressure of all particles) or `"absolute"` (none) (ours; only with
+    /// `wall_pressure`; see airwater-core's `physics::momentum`).
+    #[serde(default)]
+    pub pressure_reference: airwater_core::physics::momentum::PressureReference,
 }
 
 fn default_true() -> bool {
@@ -191,7 +192,7 @@ impl Default for Physics {
             interface_epsilon: 0.0,
             central_force: None,
             wall_pressure: true,
-            gauge_pressure: true,
+            pressure_reference: Default::default(),
         }
     }
 }

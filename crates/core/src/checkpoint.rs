@@ -278,7 +278,7 @@ mod tests {
             boundary_mass: 1000.0 * dx * dx,
             wall_pressure: true,
             core_h: 0.45 * dx,
-            gauge_pressure: true,
+            pressure_reference: Default::default(),
         };
         let settings = Settings {
             dx,

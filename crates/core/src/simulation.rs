@@ -230,11 +230,6 @@ impl Simulation {
             .map(|f| FluidConstants {
                 eos: f.eos_constants(),
                 p_bg: f.p_bg,
-                p_force_offset: if params.gauge_pressure && params.wall_pressure {
-                    f.p_bg
-                } else {
-                    0.0
-                },
                 k_over_beta: f.k_wall / params.beta,
                 k_core_over_beta: f.k_core / params.beta,
             })

@@ -70,7 +70,7 @@ fn cloud(viscosity_pairs: ViscosityPairs) -> Simulation {
         boundary_mass: 1000.0 * dx * dx / 2.0,
         wall_pressure: true,
         core_h: 0.5 * dx,
-        gauge_pressure: true,
+        pressure_reference: Default::default(),
     };
     let settings = Settings {
         dx,

@@ -86,7 +86,7 @@ fn tiny_sim() -> Simulation {
         boundary_mass: 1000.0 * dx * dx / beta,
         wall_pressure: true,
         core_h: 0.5 * dx,
-        gauge_pressure: true,
+        pressure_reference: Default::default(),
     };
     let settings = Settings {
         dx,

@@ -19,11 +19,12 @@
 //! half lattice (h = 1.6 dx, β = 2) the next layer keeps 0.18 P/(ρ dx) of push toward the wall, which
 //! under a background P_bg = P_atm compressed the air beside the walls of the still tank to 1.6 ρ0.
 //!
-//! With `physics.gauge_pressure` (default) the band's term takes gauge pressures,
-//! `−Σ_k V_k (P_a⁺ + P_k − 2 P_bg)/ρ_a ∇_a W_ak`, as the fluid pairs do (see [`super::momentum`] for
-//! why: on absolute pressures at `P_bg = P_atm` the square lattice of the air is unstable to
-//! alternate columns sliding along each other, which walls seed). The band then holds a fluid below
-//! the background by pulling it (down to `P = 0` absolute), as the atmosphere behind it would push it.
+//! The band's term takes pressures relative to the reference pressure of
+//! `physics.pressure_reference` (default `P_bg`), `−Σ_k V_k (P_a⁺ + P_k − 2 P_ref)/ρ_a ∇_a W_ak`, as
+//! the fluid pairs do (see [`super::momentum`] for why: on absolute pressures at `P_bg = P_atm` the
+//! square lattice of the air is unstable to alternate columns sliding along each other, which walls
+//! seed). On `P − P_bg` the band then holds a fluid below the background by pulling it (down to
+//! `P = 0` absolute), as the atmosphere behind it would push it.
 //! Measured on the held piston (dx = 0.01, 4 ms): gauge pressures in the band term alone (fluid pairs
 //! absolute) blew the first column through the wall within 1.1 ms (233 m/s), the band term on
 //! absolute pressures projected on the wall normal within 1.2 ms (459 m/s): the instability is in the

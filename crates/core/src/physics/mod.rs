@@ -55,9 +55,9 @@ pub struct PhysicsParams {
     pub wall_pressure: bool,
     /// Smoothing length of the boundary force's hard core [m] (its range is twice this); 0 for none.
     pub core_h: Real,
-    /// The pressure term (fluid pairs and the wall band) uses gauge pressures `P − P_bg` (see
+    /// The uniform pressure the pressure term (fluid pairs and the wall band) subtracts (see
     /// [`momentum`]); only with `wall_pressure`, which holds fluid in tension beside a wall.
-    pub gauge_pressure: bool,
+    pub pressure_reference: momentum::PressureReference,
 }
 
 /// Per-fluid constants the passes need.
@@ -67,9 +67,6 @@ pub struct FluidConstants {
     pub eos: EosConstants,
     /// Background pressure [Pa].
     pub p_bg: Real,
-    /// Subtracted from the absolute pressure in the pressure term [Pa]: `p_bg` with
-    /// [`PhysicsParams::gauge_pressure`], else 0.
-    pub p_force_offset: Real,
     /// K/β [m²/s²].
     pub k_over_beta: Real,
     /// K_core/β [m²/s²].
@@ -289,12 +286,30 @@ struct PairConstants<'a> {
     fluids: &'a [FluidConstants],
 }
 
-/// The uniform pressure the pressure term subtracts [Pa]: the largest
-/// [`FluidConstants::p_force_offset`] (a case gives every fluid the same background). A uniform
-/// pressure has no net force on a complete support, so one value for all fluids is what keeps the
-/// pair term antisymmetric.
-pub fn pressure_offset(fluids: &[FluidConstants]) -> Real {
-    fluids.iter().map(|f| f.p_force_offset).fold(0.0, Real::max)
+/// The uniform pressure the pressure term subtracts [Pa] at this evaluation, by
+/// `params.pressure_reference` (see [`momentum`]): 0 for `Absolute` or without `wall_pressure`; for
+/// `Background` the largest `P_bg` of the fluids (a case gives every fluid the same background); for
+/// `Minimum` the least absolute pressure of all fluid particles, clamped at 0 (a minimum is exact in
+/// any order, so the result does not depend on the number of threads). A uniform pressure has no net
+/// force on a complete support, so one value for all fluids is what keeps the pair term
+/// antisymmetric.
+pub fn pressure_offset(params: &PhysicsParams, fluids: &[FluidConstants], p: &[Real]) -> Real {
+    use momentum::PressureReference as R;
+    if !params.wall_pressure {
+        return 0.0;
+    }
+    match params.pressure_reference {
+        R::Absolute => 0.0,
+        R::Background => fluids.iter().map(|f| f.p_bg).fold(0.0, Real::max),
+        R::Minimum => {
+            let p_min = p.par_iter().copied().reduce(|| Real::INFINITY, Real::min);
+            if p_min.is_finite() {
+                p_min.max(0.0)
+            } else {
+                0.0
+            }
+        }
+    }
 }
 
 /// The fluid–fluid loop of the momentum equation for particle `a` over its neighbours `list`:
@@ -323,7 +338,7 @@ fn fluid_momentum<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
     );
     let (x_a, v_a, rho_a, p_a, c_a, f_a) = (pos[a], vel[a], rho[a], p[a], c[a], fluid[a]);
     let pg_a = p_a - k.fluids[f_a as usize].p_bg;
-    // The pressure the pressure term sees: gauge with `gauge_pressure` (the default), else absolute.
+    // The pressure the pressure term sees: relative to the reference (see [`pressure_offset`]).
     let pf_a = p_a - k.p_offset;
     let mut sum_p = Vector::ZERO;
     let mut sum_v = Vector::ZERO;
@@ -431,7 +446,7 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         alpha_h,
         eta2,
         eps,
-        p_offset: pressure_offset(fluids),
+        p_offset: pressure_offset(params, fluids, p),
         fluids,
     };
     acc.par_chunks_mut(CHUNK)
@@ -457,8 +472,8 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
                 // pressure plus the hydrostatic difference, P_k = P_a + ρ_a g·(r_k − r_a). A wall pushes but
                 // never pulls in absolute terms: both absolute pressures are clamped at zero, or fluid
                 // in tension beside a wall (a free surface meeting it, P_bg = 0) would be drawn into
-                // it; with `gauge_pressure` the term then takes the gauge pressures `P − P_bg` of
-                // these (≥ −P_bg).
+                // it; the term then takes these less the reference pressure (`P − P_bg` by
+                // default, ≥ −P_bg).
                 let p_a_pos = p_a.max(0.0);
                 let offset2 = 2.0 * pair.p_offset;
                 let near = grid.boundary_near(cell);
@@ -489,9 +504,9 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
 /// Reaction of the fluid on boundary particles `first..first + out.len()` (body particles) [N/m]:
 /// `F_k = −Σ_a m_a f_ak`, `f_ak` the acceleration the boundary terms of [`momentum_pass`] give fluid
 /// particle `a` from `k` — the boundary force exactly, and the wall pressure term with gauge
-/// pressures `P − P_bg` (with `gauge_pressure`, the default, exactly the term the fluid feels, so
-/// fluid and bodies conserve momentum to round-off at any `P_bg`; without it in place of the
-/// absolute ones the fluid feels). A uniform background pressure on a closed outline
+/// pressures `P − P_bg` (with the default `pressure_reference = "background"` exactly the term the
+/// fluid feels, so fluid and bodies conserve momentum to round-off at any `P_bg`; otherwise in place
+/// of the `P − P_ref` the fluid feels). A uniform background pressure on a closed outline
 /// sums to zero in the continuum but not on the discrete band (its residue would be a spurious load
 /// of a few 0.1 % of `P_bg`), and a face with no fluid beside it (the top of a piston in the open)
 /// must feel the atmosphere's `−P_bg` from outside: gauge pressures do both. With `P_bg = 0` the

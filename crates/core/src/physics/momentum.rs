@@ -7,31 +7,65 @@
 //! continuity equation; it keeps the force on a light particle beside a heavy one bounded, and
 //! conserves momentum pair by pair. `b` runs over fluid particles of every fluid.
 //!
-//! **Gauge pressures** (ours, `physics.gauge_pressure`, default on, with the wall band of
-//! [`super::boundary_force`]): the pressure term takes `P − P_bg` for every fluid pair and
-//! `(P_a⁺ + P_k − 2 P_bg)` for the band; the equation of state still gives absolute pressures (clamped
-//! at zero, so a gauge pressure is never below `−P_bg`). A uniform background has no net force in the
-//! continuum, and none on a complete support — which the band makes of every support beside a wall —
-//! but on a lattice it acts as the pair potential `(2 P/ρ) V W(r)`, and a square lattice is a saddle
+//! **A reference pressure** (ours, [`PressureReference`], `physics.pressure_reference`, with the wall
+//! band of [`super::boundary_force`]): the pressure term takes `P − P_ref` for every fluid pair and
+//! `(P_a⁺ + P_k − 2 P_ref)` for the band ([`super::pressure_offset`]): by default `P_ref = P_bg`
+//! (`"background"`, gauge pressures), or `"minimum"`: `P_min ≥ 0`, the least absolute pressure of
+//! all fluid particles at this evaluation, or `"absolute"`: 0. The equation of state still gives
+//! absolute pressures (clamped at zero, so a gauge pressure is never below `−P_bg`). A uniform
+//! pressure has no net force in the continuum, and none on a complete support — which the band makes
+//! of every support beside a wall — so subtracting one changes only the lattice forces. There, a
+//! pressure P acts as the pair potential `(2 P/ρ) V W(r)`, and a square lattice is a saddle
 //! of it: linearised about the lattice, a Bloch wave q has `ω² = (2P/ρ) V λ(q)`,
 //! `λ` the least eigenvalue of `D(q) = Σ_b (1 − cos q·r_b) ∇∇W(r_b)` (pressure response included; the
 //! continuity term is blind to it). For Wendland C2 at h = 1.6 dx, `λ = −0.0160/dx⁴` at
 //! `q = (0, π/dx)`: alternate lattice columns sliding along each other (negative for every h/dx
 //! from 1.2 to 2.5 except a window near 2.0), growing at `γ = 0.179 √(P/ρ)/dx`. With water at
 //! `P_bg = 0`, `P/ρ` ≤ 6 m²/s²; with air at `P_atm`, 84,000 m²/s²: γ = 5,200 /s at dx = 0.01 m.
-//! Measured on absolute pressures, `piston` at dx = 0.01 with the piston held and no settling:
+//! Measured on `"absolute"`, `piston` at dx = 0.01 with the piston held and no settling:
 //! the columns beside the tube walls (seeded there) slide in alternation, growing at 4,520 /s
 //! (h = 1.6 dx; 2,320 /s at 1.8 dx against 2,880 predicted, 5,370 /s at 1.3 dx against 7,240; none
-//! at 2.0 dx), max speed 88 m/s within 0.05 s and the air at 1.08–2.76 ρ0. On gauge pressures:
-//! 2.5e-4 m/s, air within 4.2e-5 of ρ0 (also after the default settling). The still tank with air
-//! (dx = 0.025, 1 s): kinetic energy 0.24–3.6 J/m → 0.003–0.03 J/m, air 1.178–1.233 → 1.1999–1.2024
-//! kg/m³. With `P_bg = 0` nothing changes.
+//! at 2.0 dx), max speed 88 m/s within 0.05 s and the air at 1.08–2.76 ρ0. On `"background"` and on
+//! `"minimum"`: 2.5e-4 m/s, air within 4.2e-5 of ρ0 (also after the default settling). The still
+//! tank with air on `"background"` (dx = 0.025, 1 s): kinetic energy 0.24–3.6 J/m → 0.003–0.03
+//! J/m, air 1.178–1.233 → 1.1999–1.2024 kg/m³. With `P_bg = 0` `"background"` and `"absolute"` are
+//! the same.
+//!
+//! **Open: the default should be `"minimum"`, but it puts the acoustic test over its limit.** Below
+//! the subtracted pressure a pair is in tension, and in tension the radial part of the same potential
+//! is unstable (SPH's tensile instability). On `P − P_bg` the free piston (dx = 0.01, thrown down
+//! at 2 m/s) bounced once, then the expanding air (gauge down to −800 Pa) broke up: it kept ρ0
+//! with voids in it, and the piston rose to X = 0.61 m decelerating at g alone. On `P − P_min` no
+//! pair is ever in tension: bottom turning point 0.4578 m (adiabatic theory 0.4603), top 0.5371
+//! (0.5351), half period 62.5 ms (theory 58.5 ms at this coarse dx); on absolute pressures the run
+//! failed at 52 ms (an air particle out through the top). The lattice forces then scale with the
+//! pressure differences in the domain, not with `P_atm`. Caveat: a single particle near zero
+//! absolute pressure (a free surface in an air case) brings `P_min`, and the instability, back. A
+//! water-only case has a free surface at `P = 0`: nothing changes. But the acoustic standing wave
+//! (water, `P_bg = P_atm`, crates/cli/tests/acoustic.rs, limit 2 %) had a period of +1.08 % of
+//! `2L/c` on absolute pressures, +1.98 % on `"background"`, +2.05 % on `"minimum"` (measured on the
+//! loop before the two-lane rewrite); the infinite lattice predicts +0.99 % (absolute) and +0.42 %
+//! (either reference) for h = 1.6 dx, so about 1.5 % of it comes from elsewhere.
 //!
 //! Interface term (form ours, physics.md §4), only between particles of different fluids:
 //! `R_ab = ε (|P_a − P_bg| + |P_b − P_bg|)/(ρ_a ρ_b)` — on gauge pressures, because on absolute ones it
 //! would add a false repulsion of about `ε P_bg`. Default ε = 0 (see the case's `physics.interface_epsilon`).
 
 use crate::math::Real;
+
+/// The uniform pressure the pressure term subtracts from every absolute pressure (see the module doc;
+/// only with the wall band, `PhysicsParams::wall_pressure`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PressureReference {
+    /// None: absolute pressures.
+    Absolute,
+    /// The background `P_bg`: gauge pressures (the default).
+    #[default]
+    Background,
+    /// The least absolute pressure of all fluid particles, `P_min ≥ 0`: no pair in tension.
+    Minimum,
+}
 
 /// `(P_a + P_b) · f`: the pressure part of the bracket, `(P_a + P_b)/(ρ_a ρ_b)` for `f = 1/(ρ_a ρ_b)`.
 /// The pass uses `f = V_b = m_b/ρ_b` (the bracket times `m_b ρ_a`) and divides the sum by `ρ_a` once,

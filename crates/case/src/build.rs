@@ -109,6 +109,9 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
     let mut wall: Vec<(Vector, Vector, bool)> = Vec::new();
     let mut taken: HashSet<(i64, i64)> = HashSet::new();
     let mut segments = Vec::new();
+    // The mirror vector of each band particle, by its position's bits.
+    let key = |p: Vector| (p.x.to_bits(), p.y.to_bits());
+    let mut mirrors: std::collections::HashMap<(u64, u64), Vector> = Default::default();
     let wet = |p: Vector| shapes.iter().any(|s| s.contains(p));
     for w in &case.walls {
         let mut line: Vec<Vector> = Vec::new();
@@ -194,6 +197,11 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
                     if dist < WALL_DEPTH * dx && solid[m] * (p - a).dot(n) > 0.0 {
                         taken.insert((i, j));
                         wall.push((p, n, dist < dx));
+                        // The mirror image across the nearest point of the line (a point mirror
+                        // at a convex corner).
+                        let ab = b - a;
+                        let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+                        mirrors.insert(key(p), 2.0 * (a + ab * t - p));
                     }
                 }
             }
@@ -202,6 +210,9 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
     let mut boundary = BoundaryParticles::default();
     for &(p, n, watch) in &wall {
         boundary.push_wall(p, n, watch);
+        if let Some(&d) = mirrors.get(&key(p)) {
+            boundary.set_mirror(boundary.len() - 1, d);
+        }
     }
     let placed = place_bodies(case, &mut boundary);
 
@@ -343,6 +354,7 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
         wall_pressure: case.physics.wall_pressure,
         core_h: 0.45 * dx,
         pressure_reference: case.physics.pressure_reference,
+        wall_interpolation: case.physics.wall_interpolation,
     };
     let (settle_time, settle_damping) = crate::schema::default_settling(case);
     let settings = Settings {
@@ -451,6 +463,8 @@ fn place_bodies(case: &Case, boundary: &mut BoundaryParticles) -> Vec<Placed> {
         let rot = Vector::from_angle(angle);
         for (p, n, watch) in outline.band(dx) {
             boundary.push_body(i as u32, origin + rot.rotate(p), p - com, n, watch);
+            // Its mirror image across the nearest point of the outline, in the body frame.
+            boundary.set_mirror(boundary.len() - 1, 2.0 * (outline.closest_point(p) - p));
         }
         let dof = |m: &DofMotion| match m {
             DofMotion::Mode(DofMode::Free) => Motion::Free,

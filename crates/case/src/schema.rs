@@ -176,6 +176,11 @@ pub struct Physics {
     /// `wall_pressure`; see airwater-core's `physics::momentum`).
     #[serde(default)]
     pub pressure_reference: airwater_core::physics::momentum::PressureReference,
+    /// The wall band's mirror images carry the fluid's pressure and velocity interpolated at their
+    /// mirror points, not the seeing particle's own (ours; only with `wall_pressure`; see
+    /// airwater-core's `physics::mirror_pass`).
+    #[serde(default)]
+    pub wall_interpolation: bool,
 }
 
 fn default_true() -> bool {
@@ -193,6 +198,7 @@ impl Default for Physics {
             central_force: None,
             wall_pressure: true,
             pressure_reference: Default::default(),
+            wall_interpolation: false,
         }
     }
 }

@@ -3,13 +3,17 @@
 //! `v_x = U sin(π x/L)`. Over 50 periods its amplitude must not grow and its period must be within
 //! 2 % of `λ/c = 2L/c`, with `c` the settled water's own sound speed and `L` the box (the fluid fills
 //! it up to the wall line).
+//!
+//! Measured (dx = 0.01, L = 40 dx, h = 1.6 dx): +1.98 % on the default walls, +0.615 % with
+//! `physics.wall_interpolation` on `pressure_reference = "minimum"` (see airwater-core's
+//! `physics::boundary_force`, "Interpolated mirror images").
 
 use airwater_core::{Real, Simulation};
 use std::f64::consts::PI;
 
 const L: Real = 0.4;
 
-fn settled_box() -> Simulation {
+fn settled_box(sets: &[String]) -> Simulation {
     let toml = format!(
         r#"
 version = 1
@@ -40,7 +44,7 @@ rectangle = {{ min = [0.0, 0.0], max = [{L}, {L}] }}
 box = {{ min = [0.0, 0.0], max = [{L}, {L}] }}
 "#
     );
-    let case = airwater_case::parse(&toml, "acoustic test", &[]).unwrap();
+    let case = airwater_case::parse(&toml, "acoustic test", sets).unwrap();
     let mut sim = case.build().unwrap().simulation;
     while sim.settling() {
         sim.step().unwrap();
@@ -59,9 +63,10 @@ fn amplitude(sim: &Simulation) -> Real {
     num / den
 }
 
-#[test]
-fn standing_wave_neither_grows_nor_drifts_in_period() {
-    let mut sim = settled_box();
+/// Runs the fundamental mode for 50 periods: (period error against 2L/c, amplitude of the last 5
+/// periods over that of the first 5, boundary crossings).
+fn standing_wave(sets: &[String]) -> (Real, Real, u64) {
+    let mut sim = settled_box(sets);
     let c = sim.sound_speeds();
     let c_mean = c.iter().sum::<Real>() / c.len() as Real;
     let u = 0.002 * c_mean;
@@ -99,10 +104,28 @@ fn standing_wave_neither_grows_nor_drifts_in_period() {
         "amplitude: first 5 periods {first:.4e}, last 5 {final_:.4e} (ratio {:.4})",
         final_ / first
     );
-    assert!(err.abs() < 0.02, "period {measured} vs {period}");
-    assert!(
-        final_ <= first * 1.01,
-        "amplitude grew from {first} to {final_}"
-    );
-    assert_eq!(sim.crossings, 0);
+    (err, final_ / first, sim.crossings)
+}
+
+#[test]
+fn standing_wave_neither_grows_nor_drifts_in_period() {
+    let (err, ratio, crossings) = standing_wave(&[]);
+    assert!(err.abs() < 0.02, "period error {err}");
+    assert!(ratio <= 1.01, "amplitude grew by {ratio}");
+    assert_eq!(crossings, 0);
+}
+
+/// With the band's mirror images interpolated, the walls' share of the period error (1.7 % of
+/// the 1.98 %) goes: measured +0.615 % on `"minimum"`.
+#[test]
+fn standing_wave_with_interpolated_wall_images_keeps_its_period_within_1_percent() {
+    let sets = [
+        "physics.wall_interpolation=true",
+        "physics.pressure_reference=minimum",
+    ]
+    .map(String::from);
+    let (err, ratio, crossings) = standing_wave(&sets);
+    assert!(err.abs() < 0.01, "period error {err}");
+    assert!(ratio <= 1.01, "amplitude grew by {ratio}");
+    assert_eq!(crossings, 0);
 }

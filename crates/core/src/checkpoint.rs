@@ -279,6 +279,7 @@ mod tests {
             wall_pressure: true,
             core_h: 0.45 * dx,
             pressure_reference: Default::default(),
+            wall_interpolation: false,
         };
         let settings = Settings {
             dx,

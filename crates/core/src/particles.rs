@@ -77,6 +77,9 @@ pub struct BoundaryParticles {
     pub offset: Vec<Vector>,
     /// Normal in the owner's body frame (walls: the normal).
     pub local_normal: Vec<Vector>,
+    /// From the particle to its mirror image across the boundary line, in the owner's body frame
+    /// [m]: twice the vector to the nearest point of the line (zero: no image, e.g. a row on the line).
+    pub local_mirror: Vec<Vector>,
 }
 
 impl BoundaryParticles {
@@ -99,6 +102,7 @@ impl BoundaryParticles {
         self.owner.push(WALL);
         self.offset.push(pos);
         self.local_normal.push(normal);
+        self.local_mirror.push(Vector::ZERO);
     }
 
     /// Adds a particle of body `owner` at `pos`, body-frame offset `offset` from the centre of mass,
@@ -118,5 +122,24 @@ impl BoundaryParticles {
         self.owner.push(owner);
         self.offset.push(offset);
         self.local_normal.push(normal);
+        self.local_mirror.push(Vector::ZERO);
+    }
+
+    /// Sets the vector from particle `k` to its mirror image, in the owner's body frame [m].
+    pub fn set_mirror(&mut self, k: usize, local: Vector) {
+        self.local_mirror[k] = local;
+    }
+
+    /// The vector from particle `k` to its mirror image in the world frame [m]: `local_mirror`
+    /// turned as the owner has turned `local_normal` into `normal`.
+    #[inline]
+    pub fn mirror(&self, k: usize) -> Vector {
+        let lm = self.local_mirror[k];
+        if self.owner[k] == WALL || lm == Vector::ZERO {
+            return lm;
+        }
+        let (n, ln) = (self.normal[k], self.local_normal[k]);
+        let rot = Vector::new(n.x * ln.x + n.y * ln.y, n.y * ln.x - n.x * ln.y);
+        rot.rotate(lm)
     }
 }

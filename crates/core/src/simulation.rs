@@ -13,7 +13,7 @@ use crate::kernel::WendlandC2;
 use crate::math::{Real, Vector};
 use crate::neighbours::{CellGrid, NeighbourLists, permute};
 use crate::particles::{BoundaryParticles, FluidParticles};
-use crate::physics::{self, FluidConstants, PassInput, PhysicsParams};
+use crate::physics::{self, FluidConstants, MirrorFields, PassInput, PhysicsParams};
 use crate::timing::{Lap, PhaseTimes};
 use rayon::prelude::*;
 
@@ -193,6 +193,8 @@ pub struct Simulation {
     /// Volume `m/ρ` of each particle at its current density [m²] (set by [`Simulation::sort`] and
     /// the equation of state).
     volume: Vec<Real>,
+    /// The fluid at the boundary particles' mirror images (see [`physics::mirror_pass`]).
+    mirror: MirrorFields,
     scratch_vec: Vec<Vector>,
     scratch_real: Vec<Real>,
     scratch_u16: Vec<u16>,
@@ -264,6 +266,7 @@ impl Simulation {
             scratch_real: Vec::with_capacity(n),
             scratch_u16: Vec::with_capacity(n),
             scratch_u32: Vec::with_capacity(n),
+            mirror: MirrorFields::default(),
         };
         let (lo, hi) = (sim.settings.domain_min, sim.settings.domain_max);
         let inside = |p: Vector, m: Real| {
@@ -359,7 +362,15 @@ impl Simulation {
             volume: &self.volume,
             neighbours: &self.neighbours,
             boundary: &self.boundary,
+            mirror: &self.mirror,
         }
+    }
+
+    /// Interpolates the fluid at the boundary particles' mirror images ([`physics::mirror_pass`]).
+    fn update_mirror(&mut self) {
+        let mut mirror = std::mem::take(&mut self.mirror);
+        physics::mirror_pass(&self.input(), &mut mirror);
+        self.mirror = mirror;
     }
 
     /// Sorts the fluid particles by cell (reordering every field) and bins the boundary particles.
@@ -414,6 +425,7 @@ impl Simulation {
             &mut self.c,
             &mut self.volume,
         );
+        self.update_mirror();
         let mut acc = std::mem::take(&mut self.particles.acc);
         physics::momentum_pass(&self.input(), &self.c, &mut acc);
         self.particles.acc = acc;
@@ -559,6 +571,7 @@ impl Simulation {
             self.check_bodies()?;
         }
         let t_neighbours = lap.lap();
+        self.update_mirror();
         let mut drho = std::mem::take(&mut self.particles.drho);
         let crossed =
             physics::continuity_pass(&self.input(), &mut drho, dt, self.boundary_spacing());

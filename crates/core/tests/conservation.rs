@@ -71,6 +71,7 @@ fn cloud(viscosity_pairs: ViscosityPairs) -> Simulation {
         wall_pressure: true,
         core_h: 0.5 * dx,
         pressure_reference: Default::default(),
+        wall_interpolation: false,
     };
     let settings = Settings {
         dx,

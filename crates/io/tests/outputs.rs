@@ -87,6 +87,7 @@ fn tiny_sim() -> Simulation {
         wall_pressure: true,
         core_h: 0.5 * dx,
         pressure_reference: Default::default(),
+        wall_interpolation: false,
     };
     let settings = Settings {
         dx,

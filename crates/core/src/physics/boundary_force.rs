@@ -30,6 +30,32 @@
 //! absolute pressures projected on the wall normal within 1.2 ms (459 m/s): the instability is in the
 //! fluid's own lattice, not in the band.
 //!
+//! **Interpolated mirror images** (ours, `physics.wall_interpolation`, default off; see
+//! [`super::mirror_pass`]). The band gives each boundary particle the pressure and velocity of the
+//! fluid particle `a` that sees it, so `a`'s mirror neighbourhood moves rigidly with `a`: for a
+//! strain normal to the wall (the fluid compressed against it) the relative velocity of `a` and
+//! the mirror of a neighbour `b` is taken as `2 v_a` in place of `v_a + v_b`, and the pressure as
+//! `P_a` in place of `P_b`. The layers beside a wall are then too soft, and a closed box acts as if
+//! longer by about 0.34 dx per wall. Measured on the acoustic standing wave (crates/cli/tests/
+//! acoustic.rs, water, `P_bg = P_atm`, h = 1.6 dx, period error against `2L/c`): L = 40 dx +1.98 %,
+//! L = 80 dx +0.94 % (the same at L = 0.8 m, dx = 0.01 and L = 0.4 m, dx = 0.005), second mode at
+//! L = 40 dx +2.76 %: a wall part 1.72 % × (40 dx/L) and a lattice part 0.26 % × (k/k₁)² (the
+//! infinite lattice predicts 0.42 %); the settled box is exactly at ρ0 (no offset), α = 0.01 does
+//! not help (+2.24 %, and the wave decays to 0.08 in 50 periods), nor does a 2.5× smaller time
+//! step (+2.005 % over 20 periods). With the option each boundary particle with a mirror point
+//! (its reflection across the nearest point of its wall line or body outline, inside the fluid)
+//! takes the fluid's pressure and velocity interpolated there by linear moving least squares (after
+//! the fixed ghost particles of Marrone et al. 2011; velocity reflected, free slip), plus the
+//! hydrostatic difference: period +0.61 % on `"background"`, +0.615 % on `"minimum"`, L = 80 dx
+//! +0.45 %, second mode +1.30 %. Interpolating only the pressure gives −9.6 % (and growth), only the
+//! velocity −0.88 %: both must go together. Not the default: the pair terms are no longer exact
+//! conjugates, and the free piston (`"minimum"`, dx = 0.01, the piston flush with the tube walls)
+//! gains energy on it — turning points 0.4580 / 0.5383 m, then 0.4568 / 0.5460 m, half period
+//! 63.9 ms, and an air particle escaped past the piston at 0.26 s (on the tube walls alone:
+//! 0.4584 / 0.5411, period 131.8 ms against 124.8 without and 117.05 in theory). The still tank
+//! with air (dx = 0.025, 1 s, `"minimum"`): probes −2.34 / −1.03 / −0.62 % (−0.70 / −0.07 / −0.06
+//! without), max speed 0.32 m/s, 0 crossings.
+//!
 //! With the term on, the long-range repulsion is not needed (K = 0 by default). A **hard core** keeps
 //! fluid out of walls and bodies: the same profile with its own length `h_c = 0.45 dx` (range 0.9 dx,
 //! so it is zero at rest, where the first fluid layer lies 1.0 dx from the band's first row) and a

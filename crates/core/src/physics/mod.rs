@@ -58,6 +58,10 @@ pub struct PhysicsParams {
     /// The uniform pressure the pressure term (fluid pairs and the wall band) subtracts (see
     /// [`momentum`]); only with `wall_pressure`, which holds fluid in tension beside a wall.
     pub pressure_reference: momentum::PressureReference,
+    /// The band's mirror images carry the fluid's pressure and velocity interpolated at their
+    /// mirror points ([`mirror_pass`]), not those of the fluid particle that sees them; only with
+    /// `wall_pressure`.
+    pub wall_interpolation: bool,
 }
 
 /// Per-fluid constants the passes need.
@@ -91,6 +95,117 @@ pub struct PassInput<'a> {
     pub neighbours: &'a NeighbourLists,
     /// Boundary particles.
     pub boundary: &'a BoundaryParticles,
+    /// The fluid at each boundary particle's mirror image ([`mirror_pass`]).
+    pub mirror: &'a MirrorFields,
+}
+
+/// The fluid's pressure and velocity at the mirror image of every boundary particle (see
+/// [`mirror_pass`]); `p` is NaN where a particle has none (then the fluid particle's own are used).
+#[derive(Clone, Debug, Default)]
+pub struct MirrorFields {
+    /// Absolute pressure at the mirror point [Pa].
+    pub p: Vec<Real>,
+    /// The mirror image's velocity: the fluid's at the mirror point, reflected across the line [m/s].
+    pub v: Vec<Vector>,
+    /// From the mirror point to the boundary particle [m].
+    pub r: Vec<Vector>,
+}
+
+/// Interpolates the fluid's pressure and velocity at the mirror point `x_k + mirror(k)` of every
+/// boundary particle `k` with a mirror (ours, after the fixed ghost particles of Marrone et al. 2011):
+/// linear moving least squares, `f(m) = Σ_b V_b W(x_b − m) (c_0 + c·(x_b − m)) f_b` with the
+/// coefficients that make it exact for linear fields; Shepard where the moments are singular; none
+/// (NaN) where the kernel sum `Σ_b V_b W` is below 0.45, i.e. where the mirror point is not inside
+/// the fluid (h = 1.6 dx, lattice: 0.74 at 0.5 dx inside a straight wall, 0.54 at (0.5, 0.5) dx in a
+/// corner, 0.50 on the wall line, 0.27 at 0.5 dx outside — the side of a body facing a wall). The image's velocity is the
+/// interpolated one with its component along the mirror direction reflected about the boundary's
+/// velocity (free slip). Gather over each point's neighbours in fixed order: thread-independent.
+pub fn mirror_pass(input: &PassInput, out: &mut MirrorFields) {
+    let PassInput {
+        kernel,
+        grid,
+        particles: fp,
+        volume,
+        boundary: bp,
+        params,
+        ..
+    } = *input;
+    let nb = bp.len();
+    out.p.resize(nb, Real::NAN);
+    out.v.resize(nb, Vector::ZERO);
+    out.r.resize(nb, Vector::ZERO);
+    if !(params.wall_pressure && params.wall_interpolation) {
+        out.p.iter_mut().for_each(|p| *p = Real::NAN);
+        return;
+    }
+    let support2 = kernel.support() * kernel.support();
+    let inv_h = 1.0 / kernel.h;
+    out.p
+        .par_iter_mut()
+        .zip(out.v.par_iter_mut())
+        .zip(out.r.par_iter_mut())
+        .enumerate()
+        .for_each(|(k, ((p_k, v_k), r_k))| {
+            let d = bp.mirror(k);
+            *p_k = Real::NAN;
+            *v_k = Vector::ZERO;
+            *r_k = Vector::ZERO;
+            if d == Vector::ZERO {
+                return;
+            }
+            let m = bp.pos[k] + d;
+            if grid.coords(m).is_none() {
+                return;
+            }
+            // Moments in units of h: a[0] = Σ w, a[1] = Σ w ξ, a[2] = Σ w η, a[3] = Σ w ξ², ...
+            let (mut a00, mut a01, mut a02, mut a11, mut a12, mut a22) =
+                (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+            let mut fp_ = [0.0; 3];
+            let mut fvx = [0.0; 3];
+            let mut fvy = [0.0; 3];
+            for range in grid.fluid_ranges(m) {
+                for b in range {
+                    let r = fp.pos[b] - m;
+                    let r2 = r.length_squared();
+                    if r2 >= support2 {
+                        continue;
+                    }
+                    let w = volume[b] * kernel.w(r2.sqrt());
+                    let (x, y) = (r.x * inv_h, r.y * inv_h);
+                    a00 += w;
+                    a01 += w * x;
+                    a02 += w * y;
+                    a11 += w * x * x;
+                    a12 += w * x * y;
+                    a22 += w * y * y;
+                    let (pb, vb) = (fp.p[b], fp.vel[b]);
+                    for (f, val) in [(&mut fp_, pb), (&mut fvx, vb.x), (&mut fvy, vb.y)] {
+                        f[0] += w * val;
+                        f[1] += w * x * val;
+                        f[2] += w * y * val;
+                    }
+                }
+            }
+            if a00 < 0.45 {
+                return;
+            }
+            // The first row of the inverse of the symmetric moment matrix (cofactors / det).
+            let c0 = a11 * a22 - a12 * a12;
+            let c1 = a02 * a12 - a01 * a22;
+            let c2 = a01 * a12 - a02 * a11;
+            let det = a00 * c0 + a01 * c1 + a02 * c2;
+            let row = if det.abs() > 1e-6 * a00 * a00 * a00 {
+                [c0 / det, c1 / det, c2 / det]
+            } else {
+                [1.0 / a00, 0.0, 0.0]
+            };
+            let dot = |f: &[Real; 3]| row[0] * f[0] + row[1] * f[1] + row[2] * f[2];
+            let v = Vector::new(dot(&fvx), dot(&fvy));
+            let u = d.normalize();
+            *p_k = dot(&fp_);
+            *v_k = v - (2.0 * (v - bp.vel[k]).dot(u)) * u;
+            *r_k = -d;
+        });
 }
 
 /// Continuity pass: writes `dρ/dt` of every fluid particle at the current positions and velocities.
@@ -103,6 +218,7 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
         particles: fp,
         boundary: bp,
         params,
+        mirror,
         ..
     } = *input;
     let support2 = kernel.support() * kernel.support();
@@ -137,8 +253,17 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
                         let r2 = r_ak.length_squared();
                         if r2 < support2 {
                             let grad = r_ak * kernel.dw_dr_over_r(r2.sqrt());
-                            let v_ak = v_a - bp.vel[k];
-                            div += continuity::divergence_term(mirror_factor * vol_k, v_ak, grad);
+                            // The mirror image moves at `2 v_k − v_a` ([`mirror_pass`]: its own
+                            // interpolated velocity).
+                            div += if mirror.p[k].is_nan() {
+                                continuity::divergence_term(
+                                    mirror_factor * vol_k,
+                                    v_a - bp.vel[k],
+                                    grad,
+                                )
+                            } else {
+                                continuity::divergence_term(vol_k, v_a - mirror.v[k], grad)
+                            };
                             if bp.watch[k] && crosses(bp, k, x_old, r_ak, dt, half) {
                                 crossings += 1;
                             }
@@ -419,6 +544,7 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         boundary: bp,
         params,
         fluids,
+        mirror,
     } = *input;
     let h = kernel.h;
     let inv_h = 1.0 / h;
@@ -479,11 +605,12 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
                 let near = grid.boundary_near(cell);
                 for range in grid.boundary_rows(cell).into_iter().filter(|_| near) {
                     for &k in &grid.boundary_order[range] {
-                        let r_ak = x_a - bp.pos[k as usize];
+                        let k = k as usize;
+                        let r_ak = x_a - bp.pos[k];
                         let r2 = r_ak.length_squared();
                         if r2 < support2 {
                             wall_sum += boundary_force::shape(r_ak, r2, inv_h);
-                            let p_k = (p_a_pos - rho_a * g_a.dot(r_ak)).max(0.0);
+                            let p_k = mirror_pressure(mirror, k, p_a_pos, rho_a, g_a, r_ak);
                             mirror_sum +=
                                 ((p_a_pos + p_k - offset2) * kernel.dw_dr_over_r(r2.sqrt())) * r_ak;
                             if r2 < core2 {
@@ -499,6 +626,27 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
                     + g_a;
             }
         });
+}
+
+/// The absolute pressure (≥ 0) of boundary particle `k`'s mirror image as fluid particle `a` (at
+/// `x_k + r_ak`, pressure `p_a_pos` ≥ 0, density `rho_a`, body force `g_a`) sees it: the interpolated
+/// pressure at the mirror point ([`mirror_pass`]) or, without one, `a`'s own, plus the hydrostatic
+/// difference to the particle.
+#[inline(always)]
+fn mirror_pressure(
+    mirror: &MirrorFields,
+    k: usize,
+    p_a_pos: Real,
+    rho_a: Real,
+    g_a: Vector,
+    r_ak: Vector,
+) -> Real {
+    let p_m = mirror.p[k];
+    if p_m.is_nan() {
+        (p_a_pos - rho_a * g_a.dot(r_ak)).max(0.0)
+    } else {
+        (p_m + rho_a * g_a.dot(mirror.r[k])).max(0.0)
+    }
 }
 
 /// Reaction of the fluid on boundary particles `first..first + out.len()` (body particles) [N/m]:
@@ -519,6 +667,7 @@ pub fn body_reaction_pass(input: &PassInput, first: usize, out: &mut [Vector]) {
         boundary: bp,
         params,
         fluids,
+        mirror,
         ..
     } = *input;
     let inv_h = 1.0 / kernel.h;
@@ -553,7 +702,9 @@ pub fn body_reaction_pass(input: &PassInput, first: usize, out: &mut [Vector]) {
                         consts_a.k_core_over_beta * boundary_force::shape(r_ak, r2, inv_core_h);
                 }
                 let p_a_pos = fp.p[a].max(0.0);
-                let p_k = (p_a_pos - rho_a * body_force.at(fp.pos[a]).dot(r_ak)).max(0.0);
+                let g_a = body_force.at(fp.pos[a]);
+                // r_ak here is x_a − x_k, as in the momentum pass.
+                let p_k = mirror_pressure(mirror, first + i, p_a_pos, rho_a, g_a, r_ak);
                 let gauge = p_a_pos + p_k - 2.0 * consts_a.p_bg;
                 let mirror = (mirror_volume / rho_a) * gauge * kernel.dw_dr_over_r(r2.sqrt());
                 sum -= m_a * (boundary_force::mass_factor(m_a, m_k) * repulsion - mirror * r_ak);

@@ -56,6 +56,16 @@
 //! with air (dx = 0.025, 1 s, `"minimum"`): probes −2.34 / −1.03 / −0.62 % (−0.70 / −0.07 / −0.06
 //! without), max speed 0.32 m/s, 0 crossings.
 //!
+//! The same rigid neighbourhood misses a strain along a wall: with own values the band adds
+//! nothing to `∂v_t/∂t` (t along the wall), so on the lattice the first column beside a wall gets
+//! 0.73 of it, the second 0.971 (h = 1.6 dx). The free piston's air column (10 columns at dx =
+//! 0.01) should then take 94.0 % of its geometric compression into its density, 97.0 % at
+//! dx = 0.005; measured at the turning points (`"minimum"`): 93.4 % / 93.8 % and 96.2 % / 96.8 %.
+//! That softens the air by about 6 % (3 %) — half the piston's period excess, +6.6 % at dx = 0.01
+//! and +3.4 % at 0.005. The rest looks like the load the piston receives: 0.90–0.94 of `W (P − P_bg)`
+//! at the turning points (instantaneous, noisy), probably the corners where the piston meets the
+//! tube walls, whose bands take part of the air's vertical push.
+//!
 //! With the term on, the long-range repulsion is not needed (K = 0 by default). A **hard core** keeps
 //! fluid out of walls and bodies: the same profile with its own length `h_c = 0.45 dx` (range 0.9 dx,
 //! so it is zero at rest, where the first fluid layer lies 1.0 dx from the band's first row) and a

@@ -65,7 +65,8 @@ fn water_block() -> Simulation {
         boundary_mass: 1000.0 * DX * DX / 2.0,
         wall_pressure: true,
         core_h: 0.5 * DX,
-        gauge_pressure: true,
+        pressure_reference: Default::default(),
+        wall_interpolation: false,
     };
     let settings = Settings {
         dx: DX,

@@ -278,7 +278,8 @@ mod tests {
             boundary_mass: 1000.0 * dx * dx,
             wall_pressure: true,
             core_h: 0.45 * dx,
-            gauge_pressure: true,
+            pressure_reference: Default::default(),
+            wall_interpolation: false,
         };
         let settings = Settings {
             dx,

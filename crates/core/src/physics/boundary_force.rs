@@ -19,15 +19,52 @@
 //! half lattice (h = 1.6 dx, β = 2) the next layer keeps 0.18 P/(ρ dx) of push toward the wall, which
 //! under a background P_bg = P_atm compressed the air beside the walls of the still tank to 1.6 ρ0.
 //!
-//! With `physics.gauge_pressure` (default) the band's term takes gauge pressures,
-//! `−Σ_k V_k (P_a⁺ + P_k − 2 P_bg)/ρ_a ∇_a W_ak`, as the fluid pairs do (see [`super::momentum`] for
-//! why: on absolute pressures at `P_bg = P_atm` the square lattice of the air is unstable to
-//! alternate columns sliding along each other, which walls seed). The band then holds a fluid below
-//! the background by pulling it (down to `P = 0` absolute), as the atmosphere behind it would push it.
+//! The band's term takes pressures relative to the reference pressure of
+//! `physics.pressure_reference` (default `P_bg`), `−Σ_k V_k (P_a⁺ + P_k − 2 P_ref)/ρ_a ∇_a W_ak`, as
+//! the fluid pairs do (see [`super::momentum`] for why: on absolute pressures at `P_bg = P_atm` the
+//! square lattice of the air is unstable to alternate columns sliding along each other, which walls
+//! seed). On `P − P_bg` the band then holds a fluid below the background by pulling it (down to
+//! `P = 0` absolute), as the atmosphere behind it would push it.
 //! Measured on the held piston (dx = 0.01, 4 ms): gauge pressures in the band term alone (fluid pairs
 //! absolute) blew the first column through the wall within 1.1 ms (233 m/s), the band term on
 //! absolute pressures projected on the wall normal within 1.2 ms (459 m/s): the instability is in the
 //! fluid's own lattice, not in the band.
+//!
+//! **Interpolated mirror images** (ours, `physics.wall_interpolation`, default off; see
+//! [`super::mirror_pass`]). The band gives each boundary particle the pressure and velocity of the
+//! fluid particle `a` that sees it, so `a`'s mirror neighbourhood moves rigidly with `a`: for a
+//! strain normal to the wall (the fluid compressed against it) the relative velocity of `a` and
+//! the mirror of a neighbour `b` is taken as `2 v_a` in place of `v_a + v_b`, and the pressure as
+//! `P_a` in place of `P_b`. The layers beside a wall are then too soft, and a closed box acts as if
+//! longer by about 0.34 dx per wall. Measured on the acoustic standing wave (crates/cli/tests/
+//! acoustic.rs, water, `P_bg = P_atm`, h = 1.6 dx, period error against `2L/c`): L = 40 dx +1.98 %,
+//! L = 80 dx +0.94 % (the same at L = 0.8 m, dx = 0.01 and L = 0.4 m, dx = 0.005), second mode at
+//! L = 40 dx +2.76 %: a wall part 1.72 % × (40 dx/L) and a lattice part 0.26 % × (k/k₁)² (the
+//! infinite lattice predicts 0.42 %); the settled box is exactly at ρ0 (no offset), α = 0.01 does
+//! not help (+2.24 %, and the wave decays to 0.08 in 50 periods), nor does a 2.5× smaller time
+//! step (+2.005 % over 20 periods). With the option each boundary particle with a mirror point
+//! (its reflection across the nearest point of its wall line or body outline, inside the fluid)
+//! takes the fluid's pressure and velocity interpolated there by linear moving least squares (after
+//! the fixed ghost particles of Marrone et al. 2011; velocity reflected, free slip), plus the
+//! hydrostatic difference: period +0.61 % on `"background"`, +0.615 % on `"minimum"`, L = 80 dx
+//! +0.45 %, second mode +1.30 %. Interpolating only the pressure gives −9.6 % (and growth), only the
+//! velocity −0.88 %: both must go together. Not the default: the pair terms are no longer exact
+//! conjugates, and the free piston (`"minimum"`, dx = 0.01, the piston flush with the tube walls)
+//! gains energy on it — turning points 0.4580 / 0.5383 m, then 0.4568 / 0.5460 m, half period
+//! 63.9 ms, and an air particle escaped past the piston at 0.26 s (on the tube walls alone:
+//! 0.4584 / 0.5411, period 131.8 ms against 124.8 without and 117.05 in theory). The still tank
+//! with air (dx = 0.025, 1 s, `"minimum"`): probes −2.34 / −1.03 / −0.62 % (−0.70 / −0.07 / −0.06
+//! without), max speed 0.32 m/s, 0 crossings.
+//!
+//! The same rigid neighbourhood misses a strain along a wall: with own values the band adds
+//! nothing to `∂v_t/∂t` (t along the wall), so on the lattice the first column beside a wall gets
+//! 0.73 of it, the second 0.971 (h = 1.6 dx). The free piston's air column (10 columns at dx =
+//! 0.01) should then take 94.0 % of its geometric compression into its density, 97.0 % at
+//! dx = 0.005; measured at the turning points (`"minimum"`): 93.4 % / 93.8 % and 96.2 % / 96.8 %.
+//! That softens the air by about 6 % (3 %) — half the piston's period excess, +6.6 % at dx = 0.01
+//! and +3.4 % at 0.005. The rest looks like the load the piston receives: 0.90–0.94 of `W (P − P_bg)`
+//! at the turning points (instantaneous, noisy), probably the corners where the piston meets the
+//! tube walls, whose bands take part of the air's vertical push.
 //!
 //! With the term on, the long-range repulsion is not needed (K = 0 by default). A **hard core** keeps
 //! fluid out of walls and bodies: the same profile with its own length `h_c = 0.45 dx` (range 0.9 dx,

@@ -56,9 +56,13 @@ pub struct PhysicsParams {
     pub wall_pressure: bool,
     /// Smoothing length of the boundary force's hard core [m] (its range is twice this); 0 for none.
     pub core_h: Real,
-    /// The pressure term (fluid pairs and the wall band) uses gauge pressures `P − P_bg` (see
+    /// The uniform pressure the pressure term (fluid pairs and the wall band) subtracts (see
     /// [`momentum`]); only with `wall_pressure`, which holds fluid in tension beside a wall.
-    pub gauge_pressure: bool,
+    pub pressure_reference: momentum::PressureReference,
+    /// The band's mirror images carry the fluid's pressure and velocity interpolated at their
+    /// mirror points ([`mirror_pass`]), not those of the fluid particle that sees them; only with
+    /// `wall_pressure`.
+    pub wall_interpolation: bool,
 }
 
 /// Per-fluid constants the passes need.
@@ -68,9 +72,6 @@ pub struct FluidConstants {
     pub eos: EosConstants,
     /// Background pressure [Pa].
     pub p_bg: Real,
-    /// Subtracted from the absolute pressure in the pressure term [Pa]: `p_bg` with
-    /// [`PhysicsParams::gauge_pressure`], else 0.
-    pub p_force_offset: Real,
     /// K/β [m²/s²].
     pub k_over_beta: Real,
     /// K_core/β [m²/s²].
@@ -95,6 +96,117 @@ pub struct PassInput<'a> {
     pub neighbours: &'a NeighbourLists,
     /// Boundary particles.
     pub boundary: &'a BoundaryParticles,
+    /// The fluid at each boundary particle's mirror image ([`mirror_pass`]).
+    pub mirror: &'a MirrorFields,
+}
+
+/// The fluid's pressure and velocity at the mirror image of every boundary particle (see
+/// [`mirror_pass`]); `p` is NaN where a particle has none (then the fluid particle's own are used).
+#[derive(Clone, Debug, Default)]
+pub struct MirrorFields {
+    /// Absolute pressure at the mirror point [Pa].
+    pub p: Vec<Real>,
+    /// The mirror image's velocity: the fluid's at the mirror point, reflected across the line [m/s].
+    pub v: Vec<Vector>,
+    /// From the mirror point to the boundary particle [m].
+    pub r: Vec<Vector>,
+}
+
+/// Interpolates the fluid's pressure and velocity at the mirror point `x_k + mirror(k)` of every
+/// boundary particle `k` with a mirror (ours, after the fixed ghost particles of Marrone et al. 2011):
+/// linear moving least squares, `f(m) = Σ_b V_b W(x_b − m) (c_0 + c·(x_b − m)) f_b` with the
+/// coefficients that make it exact for linear fields; Shepard where the moments are singular; none
+/// (NaN) where the kernel sum `Σ_b V_b W` is below 0.45, i.e. where the mirror point is not inside
+/// the fluid (h = 1.6 dx, lattice: 0.74 at 0.5 dx inside a straight wall, 0.54 at (0.5, 0.5) dx in a
+/// corner, 0.50 on the wall line, 0.27 at 0.5 dx outside — the side of a body facing a wall). The image's velocity is the
+/// interpolated one with its component along the mirror direction reflected about the boundary's
+/// velocity (free slip). Gather over each point's neighbours in fixed order: thread-independent.
+pub fn mirror_pass(input: &PassInput, out: &mut MirrorFields) {
+    let PassInput {
+        kernel,
+        grid,
+        particles: fp,
+        volume,
+        boundary: bp,
+        params,
+        ..
+    } = *input;
+    let nb = bp.len();
+    out.p.resize(nb, Real::NAN);
+    out.v.resize(nb, Vector::ZERO);
+    out.r.resize(nb, Vector::ZERO);
+    if !(params.wall_pressure && params.wall_interpolation) {
+        out.p.iter_mut().for_each(|p| *p = Real::NAN);
+        return;
+    }
+    let support2 = kernel.support() * kernel.support();
+    let inv_h = 1.0 / kernel.h;
+    out.p
+        .par_iter_mut()
+        .zip(out.v.par_iter_mut())
+        .zip(out.r.par_iter_mut())
+        .enumerate()
+        .for_each(|(k, ((p_k, v_k), r_k))| {
+            let d = bp.mirror(k);
+            *p_k = Real::NAN;
+            *v_k = Vector::ZERO;
+            *r_k = Vector::ZERO;
+            if d == Vector::ZERO {
+                return;
+            }
+            let m = bp.pos[k] + d;
+            if grid.coords(m).is_none() {
+                return;
+            }
+            // Moments in units of h: a[0] = Σ w, a[1] = Σ w ξ, a[2] = Σ w η, a[3] = Σ w ξ², ...
+            let (mut a00, mut a01, mut a02, mut a11, mut a12, mut a22) =
+                (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+            let mut fp_ = [0.0; 3];
+            let mut fvx = [0.0; 3];
+            let mut fvy = [0.0; 3];
+            for range in grid.fluid_ranges(m) {
+                for b in range {
+                    let r = fp.pos[b] - m;
+                    let r2 = r.length_squared();
+                    if r2 >= support2 {
+                        continue;
+                    }
+                    let w = volume[b] * kernel.w(r2.sqrt());
+                    let (x, y) = (r.x * inv_h, r.y * inv_h);
+                    a00 += w;
+                    a01 += w * x;
+                    a02 += w * y;
+                    a11 += w * x * x;
+                    a12 += w * x * y;
+                    a22 += w * y * y;
+                    let (pb, vb) = (fp.p[b], fp.vel[b]);
+                    for (f, val) in [(&mut fp_, pb), (&mut fvx, vb.x), (&mut fvy, vb.y)] {
+                        f[0] += w * val;
+                        f[1] += w * x * val;
+                        f[2] += w * y * val;
+                    }
+                }
+            }
+            if a00 < 0.45 {
+                return;
+            }
+            // The first row of the inverse of the symmetric moment matrix (cofactors / det).
+            let c0 = a11 * a22 - a12 * a12;
+            let c1 = a02 * a12 - a01 * a22;
+            let c2 = a01 * a12 - a02 * a11;
+            let det = a00 * c0 + a01 * c1 + a02 * c2;
+            let row = if det.abs() > 1e-6 * a00 * a00 * a00 {
+                [c0 / det, c1 / det, c2 / det]
+            } else {
+                [1.0 / a00, 0.0, 0.0]
+            };
+            let dot = |f: &[Real; 3]| row[0] * f[0] + row[1] * f[1] + row[2] * f[2];
+            let v = Vector::new(dot(&fvx), dot(&fvy));
+            let u = d.normalize();
+            *p_k = dot(&fp_);
+            *v_k = v - (2.0 * (v - bp.vel[k]).dot(u)) * u;
+            *r_k = -d;
+        });
 }
 
 /// Continuity pass: writes `dρ/dt` of every fluid particle at the current positions and velocities.
@@ -107,6 +219,7 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
         particles: fp,
         boundary: bp,
         params,
+        mirror,
         ..
     } = *input;
     let support2 = kernel.support() * kernel.support();
@@ -141,8 +254,17 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
                         let r2 = r_ak.length_squared();
                         if r2 < support2 {
                             let grad = r_ak * kernel.dw_dr_over_r(r2.sqrt());
-                            let v_ak = v_a - bp.vel[k];
-                            div += continuity::divergence_term(mirror_factor * vol_k, v_ak, grad);
+                            // The mirror image moves at `2 v_k − v_a` ([`mirror_pass`]: its own
+                            // interpolated velocity).
+                            div += if mirror.p[k].is_nan() {
+                                continuity::divergence_term(
+                                    mirror_factor * vol_k,
+                                    v_a - bp.vel[k],
+                                    grad,
+                                )
+                            } else {
+                                continuity::divergence_term(vol_k, v_a - mirror.v[k], grad)
+                            };
                             if bp.watch[k] && crosses(bp, k, x_old, r_ak, dt, half) {
                                 crossings += 1;
                             }
@@ -306,12 +428,30 @@ struct PairConstants<'a> {
     fluids: &'a [FluidConstants],
 }
 
-/// The uniform pressure the pressure term subtracts [Pa]: the largest
-/// [`FluidConstants::p_force_offset`] (a case gives every fluid the same background). A uniform
-/// pressure has no net force on a complete support, so one value for all fluids is what keeps the
-/// pair term antisymmetric.
-pub fn pressure_offset(fluids: &[FluidConstants]) -> Real {
-    fluids.iter().map(|f| f.p_force_offset).fold(0.0, Real::max)
+/// The uniform pressure the pressure term subtracts [Pa] at this evaluation, by
+/// `params.pressure_reference` (see [`momentum`]): 0 for `Absolute` or without `wall_pressure`; for
+/// `Background` the largest `P_bg` of the fluids (a case gives every fluid the same background); for
+/// `Minimum` the least absolute pressure of all fluid particles, clamped at 0 (a minimum is exact in
+/// any order, so the result does not depend on the number of threads). A uniform pressure has no net
+/// force on a complete support, so one value for all fluids is what keeps the pair term
+/// antisymmetric.
+pub fn pressure_offset(params: &PhysicsParams, fluids: &[FluidConstants], p: &[Real]) -> Real {
+    use momentum::PressureReference as R;
+    if !params.wall_pressure {
+        return 0.0;
+    }
+    match params.pressure_reference {
+        R::Absolute => 0.0,
+        R::Background => fluids.iter().map(|f| f.p_bg).fold(0.0, Real::max),
+        R::Minimum => {
+            let p_min = p.par_iter().copied().reduce(|| Real::INFINITY, Real::min);
+            if p_min.is_finite() {
+                p_min.max(0.0)
+            } else {
+                0.0
+            }
+        }
+    }
 }
 
 /// The fluid–fluid loop of the momentum equation for particle `a` over its neighbours `list`:
@@ -340,7 +480,7 @@ fn fluid_momentum<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
     );
     let (x_a, v_a, rho_a, p_a, c_a, f_a) = (pos[a], vel[a], rho[a], p[a], c[a], fluid[a]);
     let pg_a = p_a - k.fluids[f_a as usize].p_bg;
-    // The pressure the pressure term sees: gauge with `gauge_pressure` (the default), else absolute.
+    // The pressure the pressure term sees: relative to the reference (see [`pressure_offset`]).
     let pf_a = p_a - k.p_offset;
     // Two neighbours per step in the two lanes of an SSE2 register (`wide::f64x2`): the square root,
     // the viscosity's division and the arithmetic of both at once. Each lane is the scalar formula
@@ -467,6 +607,7 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         boundary: bp,
         params,
         fluids,
+        mirror,
     } = *input;
     let h = kernel.h;
     let inv_h = 1.0 / h;
@@ -494,7 +635,7 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         alpha_h,
         eta2,
         eps,
-        p_offset: pressure_offset(fluids),
+        p_offset: pressure_offset(params, fluids, p),
         fluids,
     };
     acc.par_chunks_mut(CHUNK)
@@ -519,22 +660,23 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
                 // The wall pressure model: each boundary particle is the mirror of particle a, with a's
                 // pressure plus the hydrostatic difference, P_k = P_a + ρ_a g·(r_k − r_a). A wall pushes but
                 // never pulls in absolute terms: P_a is clamped at zero, or fluid in tension beside
-                // a wall (a free surface meeting it, P_bg = 0) would be drawn into it; with
-                // `gauge_pressure` the term then takes the gauge pressures `P − P_bg` of these
-                // (≥ −P_bg). A boundary particle whose continued pressure P_k is not positive lies
-                // above the continued free surface: no fluid there, so no term (with P_k clamped
-                // at zero instead it still pushed with P_a: a block held across the surface felt
-                // +1.32 % of its buoyancy from the dry band above the contact lines, −0.16 % now).
+                // a wall (a free surface meeting it, P_bg = 0) would be drawn into it; the term
+                // then takes these less the reference pressure (`P − P_bg` by default, ≥ −P_bg).
+                // A boundary particle whose continued pressure P_k is not positive lies above the
+                // continued free surface: no fluid there, so no term (with P_k clamped at zero
+                // instead it still pushed with P_a: a block held across the surface felt +1.32 %
+                // of its buoyancy from the dry band above the contact lines, −0.14 % now).
                 let p_a_pos = p_a.max(0.0);
                 let offset2 = 2.0 * pair.p_offset;
                 let near = grid.boundary_near(cell);
                 for range in grid.boundary_rows(cell).into_iter().filter(|_| near) {
                     for &k in &grid.boundary_order[range] {
-                        let r_ak = x_a - bp.pos[k as usize];
+                        let k = k as usize;
+                        let r_ak = x_a - bp.pos[k];
                         let r2 = r_ak.length_squared();
                         if r2 < support2 {
                             wall_sum += boundary_force::shape(r_ak, r2, inv_h);
-                            let p_k = p_a_pos - rho_a * g_a.dot(r_ak);
+                            let p_k = mirror_pressure(mirror, k, p_a_pos, rho_a, g_a, r_ak);
                             if p_k > 0.0 {
                                 mirror_sum += ((p_a_pos + p_k - offset2)
                                     * kernel.dw_dr_over_r(r2.sqrt()))
@@ -555,12 +697,34 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         });
 }
 
+/// The absolute pressure (not clamped: ≤ 0 beyond the continued free surface, where the callers
+/// leave the term out) of boundary particle `k`'s mirror image as fluid particle `a` (at
+/// `x_k + r_ak`, pressure `p_a_pos` ≥ 0, density `rho_a`, body force `g_a`) sees it: the interpolated
+/// pressure at the mirror point ([`mirror_pass`]) or, without one, `a`'s own, plus the hydrostatic
+/// difference to the particle.
+#[inline(always)]
+fn mirror_pressure(
+    mirror: &MirrorFields,
+    k: usize,
+    p_a_pos: Real,
+    rho_a: Real,
+    g_a: Vector,
+    r_ak: Vector,
+) -> Real {
+    let p_m = mirror.p[k];
+    if p_m.is_nan() {
+        p_a_pos - rho_a * g_a.dot(r_ak)
+    } else {
+        p_m + rho_a * g_a.dot(mirror.r[k])
+    }
+}
+
 /// Reaction of the fluid on boundary particles `first..first + out.len()` (body particles) [N/m]:
 /// `F_k = −Σ_a m_a f_ak`, `f_ak` the acceleration the boundary terms of [`momentum_pass`] give fluid
 /// particle `a` from `k` — the boundary force exactly, and the wall pressure term with gauge
-/// pressures `P − P_bg` (with `gauge_pressure`, the default, exactly the term the fluid feels, so
-/// fluid and bodies conserve momentum to round-off at any `P_bg`; without it in place of the
-/// absolute ones the fluid feels). A uniform background pressure on a closed outline
+/// pressures `P − P_bg` (with the default `pressure_reference = "background"` exactly the term the
+/// fluid feels, so fluid and bodies conserve momentum to round-off at any `P_bg`; otherwise in place
+/// of the `P − P_ref` the fluid feels). A uniform background pressure on a closed outline
 /// sums to zero in the continuum but not on the discrete band (its residue would be a spurious load
 /// of a few 0.1 % of `P_bg`), and a face with no fluid beside it (the top of a piston in the open)
 /// must feel the atmosphere's `−P_bg` from outside: gauge pressures do both. With `P_bg = 0` the
@@ -573,6 +737,7 @@ pub fn body_reaction_pass(input: &PassInput, first: usize, out: &mut [Vector]) {
         boundary: bp,
         params,
         fluids,
+        mirror,
         ..
     } = *input;
     let inv_h = 1.0 / kernel.h;
@@ -607,8 +772,10 @@ pub fn body_reaction_pass(input: &PassInput, first: usize, out: &mut [Vector]) {
                         consts_a.k_core_over_beta * boundary_force::shape(r_ak, r2, inv_core_h);
                 }
                 let p_a_pos = fp.p[a].max(0.0);
-                // As in the momentum pass: no term above the continued free surface.
-                let p_k = p_a_pos - rho_a * body_force.at(fp.pos[a]).dot(r_ak);
+                let g_a = body_force.at(fp.pos[a]);
+                // r_ak here is x_a − x_k, as in the momentum pass; no term above the continued
+                // free surface, as there.
+                let p_k = mirror_pressure(mirror, first + i, p_a_pos, rho_a, g_a, r_ak);
                 let gauge = if p_k > 0.0 {
                     p_a_pos + p_k - 2.0 * consts_a.p_bg
                 } else {
@@ -649,7 +816,6 @@ mod tests {
                 FluidConstants {
                     eos: f.eos_constants(),
                     p_bg,
-                    p_force_offset: 3_000.0,
                     k_over_beta: 0.0,
                     k_core_over_beta: 0.0,
                 }

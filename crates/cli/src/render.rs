@@ -3,6 +3,7 @@
 //! `run` makes at its end ([`after_run`]).
 
 use crate::{EXIT_BAD_INPUT, EXIT_FAILED};
+use airwater_core::Vector as DVec2;
 use airwater_io::PictureError;
 use airwater_io::animation::{AnimationOptions, write_animation};
 use airwater_io::render::{Field, PictureOptions, Size, select_frames, write_pictures};
@@ -42,6 +43,10 @@ pub struct RenderArgs {
     /// Fixed colour range LO,HI of the field in SI units (Pa, m/s, kg/m³).
     #[arg(long, value_name = "LO,HI", value_parser = parse_range, allow_hyphen_values = true)]
     pub range: Option<(f64, f64)>,
+    /// Draw only this part of the world, X0,Y0,X1,Y1 in metres (lower left, upper right; default:
+    /// the domain and the walls).
+    #[arg(long, value_name = "X0,Y0,X1,Y1", value_parser = parse_view, allow_hyphen_values = true)]
+    pub view: Option<(DVec2, DVec2)>,
     /// Where the pictures go (default DIR/pictures).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -63,6 +68,26 @@ fn parse_range(s: &str) -> Result<(f64, f64), String> {
         return Err(format!("bad range {s:?}: HI must exceed LO"));
     }
     Ok((lo, hi))
+}
+
+fn parse_view(s: &str) -> Result<(DVec2, DVec2), String> {
+    let bad = || format!("bad view {s:?} (expected X0,Y0,X1,Y1 in metres, e.g. 0.5,0.8,1.5,1.4)");
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|x| x.trim().parse::<f64>().map_err(|_| bad()))
+        .collect::<Result<_, _>>()?;
+    match v[..] {
+        [x0, y0, x1, y1] if [x0, y0, x1, y1].iter().all(|x| x.is_finite()) => {
+            if x1 > x0 && y1 > y0 {
+                Ok((DVec2::new(x0, y0), DVec2::new(x1, y1)))
+            } else {
+                Err(format!(
+                    "bad view {s:?}: X1 must exceed X0 and Y1 exceed Y0"
+                ))
+            }
+        }
+        _ => Err(bad()),
+    }
 }
 
 /// The exit code of a picture error: 2 for bad input, 1 otherwise.
@@ -112,6 +137,7 @@ fn render(args: &RenderArgs) -> Result<(), PictureError> {
         field: args.field,
         size: args.size.unwrap_or(Size::Width(width)),
         range: args.range,
+        view: args.view,
     };
     if args.animate {
         std::fs::create_dir_all(&out)

@@ -121,6 +121,9 @@ pub struct PictureOptions {
     pub size: Size,
     /// The colour range of the field in SI units (Pa, m/s, kg/m³); `None`: from the snapshots.
     pub range: Option<(f64, f64)>,
+    /// The part of the world drawn, lower left and upper right corners \[m\]; `None`: the domain
+    /// and every boundary particle.
+    pub view: Option<(DVec2, DVec2)>,
 }
 
 impl Default for PictureOptions {
@@ -129,6 +132,7 @@ impl Default for PictureOptions {
             field: Field::Fluid,
             size: Size::Width(1200),
             range: None,
+            view: None,
         }
     }
 }
@@ -413,6 +417,9 @@ impl Renderer {
         }
         view_min -= DVec2::splat(dx);
         view_max += DVec2::splat(dx);
+        if let Some(view) = options.view {
+            (view_min, view_max) = view;
+        }
 
         let names: Vec<String> = if survey.fluid_names.is_empty() {
             run.fluids.iter().map(|f| f.name.clone()).collect()
@@ -1153,6 +1160,45 @@ mod tests {
         );
     }
 
+    /// `view` frames a part of the world: the layout takes its corners, particles inside keep
+    /// their colour at the zoom, and no particle is drawn beside, above or below the plot.
+    #[test]
+    fn a_view_frames_part_of_the_world() {
+        let (run, snap) = block();
+        let (lo, hi) = (DVec2::new(0.3, 0.1), DVec2::new(0.7, 0.4));
+        let options = PictureOptions {
+            size: Size::Exact(400, 300),
+            view: Some((lo, hi)),
+            ..PictureOptions::default()
+        };
+        let r = renderer_for(&run, &snap, &options);
+        assert_eq!((r.layout().view_min, r.layout().view_max), (lo, hi));
+        let mut img = Image::new(1, 1, BACKGROUND);
+        r.draw(&snap, &mut img);
+        let (x, y) = r.layout().to_pixel(DVec2::new(0.525, 0.225));
+        assert_eq!(img.get(x as u32, y as u32).unwrap(), colour::WATER);
+        // A water disc of 0.05 m at this zoom spans many pixels: its neighbour's centre too.
+        let (x2, _) = r.layout().to_pixel(DVec2::new(0.575, 0.225));
+        assert!(x2 - x > 20.0, "{x} {x2}");
+        let plot = r.layout().plot;
+        // (Right of the plot is the legend, with its fluid swatches.)
+        for px in 0..plot[2].floor() as u32 {
+            for py in 0..img.height {
+                let inside = (px as f64) >= plot[0].floor()
+                    && (px as f64) < plot[2].ceil()
+                    && (py as f64) >= plot[1].floor()
+                    && (py as f64) < plot[3].ceil();
+                let c = img.get(px, py).unwrap();
+                if !inside {
+                    assert!(
+                        c != colour::WATER && c != colour::AIR,
+                        "fluid at ({px}, {py})"
+                    );
+                }
+            }
+        }
+    }
+
     #[test]
     fn field_pictures_use_the_colour_map() {
         let (run, snap) = block();
@@ -1161,6 +1207,7 @@ mod tests {
                 field,
                 size: Size::Width(300),
                 range: None,
+                view: None,
             };
             let r = renderer_for(&run, &snap, &options);
             let s = r.scale().unwrap();

@@ -73,3 +73,114 @@ fn free_piston_turns_at_the_adiabatic_turning_points() {
     assert!((hi / 0.5351 - 1.0).abs() < 0.01, "highest {hi}");
     assert_eq!(sim.crossings, 0);
 }
+
+/// Mean vertical fluid force on the piston [N/m] over `[from, to]`, sampled every step.
+fn mean_piston_force(sets: &[&str], from: f64, to: f64) -> f64 {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let mut sim = airwater_case::load("piston", &sets)
+        .unwrap()
+        .build()
+        .unwrap()
+        .simulation;
+    while sim.time < from {
+        sim.step().unwrap();
+    }
+    let (mut sum, mut n) = (0.0, 0.0);
+    while sim.time < to {
+        sim.step().unwrap();
+        sum += sim.bodies[0].force.y;
+        n += 1.0;
+    }
+    assert_eq!(sim.crossings, 0);
+    sum / n
+}
+
+/// A body with air on one side only feels the air's gauge pressure (issue 3; physics.md §12 reports
+/// a prototype whose piston felt 1 kPa of a 10 kPa gauge): the `piston` held over air at +10 kPa
+/// (`region.pressure`), its top face dry, dx = 0.01, mean over 10–50 ms: `10 kPa × 0.1 m` within
+/// 3 %, the air's own weight (0.6 N/m) aside.
+///
+/// KNOWN FAILURE (run with `--ignored`): the piston feels 932 N/m, 93.9 % of the 9,930 Pa its air
+/// has beside it (probe 9,935 Pa); at dx = 0.005, 959 N/m, 96.5 %: the deficit halves with dx, about
+/// 0.3 dx of the piston's width lost at each corner where it meets the tube's walls. There the
+/// fluid particles also see the wall's band above the piston's face, where no fluid continues, and
+/// that part of the air's push goes to the wall. It is half of the free piston's period excess
+/// (+6.6 % at dx = 0.01; the other half is the air's compression along the walls, 94 %).
+#[test]
+#[ignore]
+fn a_piston_held_over_compressed_air_feels_its_gauge_pressure() {
+    let f = mean_piston_force(
+        &[
+            "resolution.dx=0.01",
+            "body.piston.motion.y=fixed",
+            "region.0.pressure=10000",
+        ],
+        0.01,
+        0.05,
+    );
+    let expected = 10_000.0 * 0.1;
+    eprintln!(
+        "piston held over air at +10 kPa: {f:.2} N/m against {expected} ({:+.2} %)",
+        100.0 * (f / expected - 1.0)
+    );
+    assert!((f / expected - 1.0).abs() < 0.03, "force {f} N/m");
+}
+
+/// A body held in still air feels no net force beyond the air's buoyancy (issue 3): a 0.2 × 0.1 m
+/// block in the middle of a closed 1 × 0.6 m box of air at the atmospheric background, dx = 0.02,
+/// mean over 0.1–0.3 s: |F − ρ_air g A| within 0.1 % of `P_atm` times its width (20 N/m).
+/// Measured: (0.0000, 0.2443) N/m against the buoyancy 0.2354 N/m.
+#[test]
+fn a_body_held_in_still_air_feels_only_the_air_buoyancy() {
+    let text = r#"
+version = 1
+name = "block-in-air"
+[domain]
+min = [0.0, 0.0]
+max = [1.0, 0.6]
+[resolution]
+dx = 0.02
+[run]
+end_time = 0.3
+output_interval = 0.05
+[[fluid]]
+name = "air"
+eos = "adiabatic"
+rho0 = 1.2
+[[region]]
+fluid = "air"
+rectangle = { min = [0.0, 0.0], max = [1.0, 0.6] }
+[[wall]]
+box = { min = [0.0, 0.0], max = [1.0, 0.6] }
+[[body]]
+name = "block"
+rectangle = { width = 0.2, height = 0.1 }
+position = [0.5, 0.3]
+density = 500.0
+motion = { x = "fixed", y = "fixed", rotation = "fixed" }
+"#;
+    let mut sim = airwater_case::parse(text, "test", &[])
+        .unwrap()
+        .build()
+        .unwrap()
+        .simulation;
+    while sim.time < 0.1 {
+        sim.step().unwrap();
+    }
+    let (mut f, mut n) = (airwater_core::Vector::ZERO, 0.0);
+    while sim.time < 0.3 {
+        sim.step().unwrap();
+        f += sim.bodies[0].force;
+        n += 1.0;
+    }
+    let f = f / n;
+    let buoyancy = 1.2 * 9.81 * 0.2 * 0.1;
+    let limit = 1e-3 * 101_325.0 * 0.2;
+    eprintln!(
+        "block in still air: force ({:.4}, {:.4}) N/m, air buoyancy {buoyancy:.4}, limit {limit:.1}",
+        f.x, f.y
+    );
+    assert!(f.x.abs() < limit, "fx {}", f.x);
+    assert!((f.y - buoyancy).abs() < limit, "fy {}", f.y);
+    assert_eq!(sim.crossings, 0);
+}

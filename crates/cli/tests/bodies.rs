@@ -337,6 +337,37 @@ fn floating_block_settles_at_the_archimedes_draft() {
     assert_eq!(sim.crossings, 0);
 }
 
+/// A neutrally buoyant circle (density 1000 kg/m³, radius 0.05 m) released at mid-depth stays
+/// within dx of where it started for 1 s (issue 3), free in x, y and rotation, dx = 0.02.
+/// Measured: 0.0150 m at most (0.75 dx).
+#[test]
+fn a_neutrally_buoyant_circle_stays_where_it_is() {
+    let text = TANK
+        .replace(
+            "rectangle = { width = 0.2, height = 0.1 }",
+            "circle = { radius = 0.05 }",
+        )
+        .replace("density = 500.0", "density = 1000.0")
+        .replace(
+            "motion = { x = \"fixed\", y = \"fixed\", rotation = \"fixed\" }",
+            "motion = { x = \"free\", y = \"free\", rotation = \"free\" }",
+        );
+    let dx = 0.02;
+    let mut sim = build(&text, &["run.end_time=1.0"]);
+    while sim.settling() {
+        sim.step().unwrap();
+    }
+    let start = body(&sim, "block").pos;
+    let mut worst: f64 = 0.0;
+    while sim.time < 1.0 {
+        sim.step().unwrap();
+        worst = worst.max((body(&sim, "block").pos - start).length());
+    }
+    eprintln!("neutral circle: largest drift {worst:.5} m over 1 s (dx = {dx})");
+    assert!(worst < dx, "drifted {worst} m");
+    assert_eq!(sim.crossings, 0);
+}
+
 /// A body that falls onto the floor (issue 6: a body overlapping a wall) stops the run: exit 1,
 /// `summary.json` failed with the body, the wall and the place, the series intact.
 #[test]

@@ -38,7 +38,8 @@ fn air_in_a_held_piston_stays_at_rest() {
 
 /// The free piston (thrown down at 2 m/s) turns where the adiabatic energy integral says, 0.4603 m
 /// and 0.5351 m of air column (physics.md §9.2), at dx = 0.01, with `physics.pressure_reference =
-/// "minimum"`: measured 0.4578 and 0.5371 (on the loop before the two-lane rewrite). The up-stroke
+/// "minimum"`: measured 0.4590 and 0.5362 (0.4578 and 0.5371 before the wall particles beyond the
+/// piston's corners were counted as its own), half period 60.8 ms (theory 58.5). The up-stroke
 /// takes the air below the atmosphere: on `P − P_bg` it broke up there and the piston rose past
 /// 0.6 m; on absolute pressures the run failed at 52 ms.
 #[test]
@@ -100,14 +101,11 @@ fn mean_piston_force(sets: &[&str], from: f64, to: f64) -> f64 {
 /// (`region.pressure`), its top face dry, dx = 0.01, mean over 10–50 ms: `10 kPa × 0.1 m` within
 /// 3 %, the air's own weight (0.6 N/m) aside.
 ///
-/// KNOWN FAILURE (run with `--ignored`): the piston feels 932 N/m, 93.9 % of the 9,930 Pa its air
-/// has beside it (probe 9,935 Pa); at dx = 0.005, 959 N/m, 96.5 %: the deficit halves with dx, about
-/// 0.3 dx of the piston's width lost at each corner where it meets the tube's walls. There the
-/// fluid particles also see the wall's band above the piston's face, where no fluid continues, and
-/// that part of the air's push goes to the wall. It is half of the free piston's period excess
-/// (+6.6 % at dx = 0.01; the other half is the air's compression along the walls, 94 %).
+/// Measured: 981.4 N/m (−1.9 %; 98.8 % of the 9,930 Pa its air has beside it, probe 9,935 Pa).
+/// Before the wall particles beyond the piston's corners were counted as the piston's
+/// (`Simulation::adopt_wall_particles`): 932 N/m, 93.9 % (96.5 % at dx = 0.005), about 0.3 dx of
+/// the piston's width lost at each corner where it meets the tube's walls.
 #[test]
-#[ignore]
 fn a_piston_held_over_compressed_air_feels_its_gauge_pressure() {
     let f = mean_piston_force(
         &[

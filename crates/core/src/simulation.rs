@@ -10,7 +10,7 @@ use crate::bodies::Body;
 use crate::fluid::Fluid;
 use crate::integrator;
 use crate::kernel::WendlandC2;
-use crate::math::{Real, Vector};
+use crate::math::{Real, Vector, cross};
 use crate::neighbours::{CellGrid, NeighbourLists, permute};
 use crate::particles::{BoundaryParticles, FluidParticles};
 use crate::physics::{self, FluidConstants, MirrorFields, PassInput, PhysicsParams};
@@ -177,6 +177,11 @@ pub struct Simulation {
     /// Reaction of the fluid on each boundary particle of a body (indexed from the first body
     /// particle) [N/m].
     body_loads: Vec<Vector>,
+    /// Wall particles whose wall-line point lies on a body's outline, with that body
+    /// ([`Simulation::adopt_wall_particles`]), and the fluid's reaction on them [N/m].
+    adopted: Vec<u32>,
+    adopted_body: Vec<u32>,
+    adopted_loads: Vec<Vector>,
     /// A step in which a fluid particle crosses a boundary line ends with [`StepError::Crossed`]
     /// (default false; the case's `run.stop_on_crossing` sets it).
     pub stop_on_crossing: bool,
@@ -266,6 +271,9 @@ impl Simulation {
             dt_floor: 0.0,
             bodies: Vec::new(),
             body_loads: Vec::new(),
+            adopted: Vec::new(),
+            adopted_body: Vec::new(),
+            adopted_loads: Vec::new(),
             stop_on_crossing: false,
             phase_times: None,
             grid,
@@ -447,14 +455,70 @@ impl Simulation {
             let (first, last) = (first.first, last.last);
             let mut loads = std::mem::take(&mut self.body_loads);
             loads.resize(last - first, Vector::ZERO);
-            physics::body_reaction_pass(&self.input(), first, &mut loads);
+            physics::body_reaction_pass(&self.input(), physics::Reacting::Range(first), &mut loads);
+            self.adopt_wall_particles();
+            let mut adopted_loads = std::mem::take(&mut self.adopted_loads);
+            adopted_loads.resize(self.adopted.len(), Vector::ZERO);
+            physics::body_reaction_pass(
+                &self.input(),
+                physics::Reacting::List(&self.adopted),
+                &mut adopted_loads,
+            );
             let gravity = self.params.body_force.gravity;
             let held = t < 0.0;
-            for body in &mut self.bodies {
+            for (i, body) in self.bodies.iter_mut().enumerate() {
                 body.sum_loads(&self.boundary.pos, &loads, first);
+                for (j, &k) in self.adopted.iter().enumerate() {
+                    if self.adopted_body[j] == i as u32 {
+                        let f = adopted_loads[j];
+                        body.force += f;
+                        body.torque += cross(self.boundary.pos[k as usize] - body.pos, f);
+                    }
+                }
                 body.update_acceleration(gravity, t, held);
             }
             self.body_loads = loads;
+            self.adopted_loads = adopted_loads;
+        }
+    }
+
+    /// Finds the wall particles whose wall-line point (half way to their mirror image) lies on a
+    /// body's outline: within 0.75 dx of one of the body's first-layer particles (which lie 0.5 dx
+    /// inside the outline, at most dx apart, so a point of the outline is within 0.71 dx of one and
+    /// a point a lattice row off it 1.1 dx or more away). Where a body meets a wall — a piston
+    /// flush in its tube — the wall's band continues beyond the contact, and a fluid particle in
+    /// the corner is pushed by the wall's particles there across the body's face, not the wall's:
+    /// their reaction is the body's. Without this the piston held over air at +10 kPa felt 93.9 %
+    /// of its gauge load at dx = 0.01 (96.5 % at 0.005: about 0.3 dx of width lost per corner).
+    fn adopt_wall_particles(&mut self) {
+        self.adopted.clear();
+        self.adopted_body.clear();
+        let dx = self.settings.dx;
+        let reach2 = (0.75 * dx) * (0.75 * dx);
+        let bp = &self.boundary;
+        for (b, body) in self.bodies.iter().enumerate() {
+            let first_layer = || (body.first..body.last).filter(|&k| bp.watch[k]);
+            let (lo, hi) = first_layer().fold(
+                (
+                    Vector::splat(Real::INFINITY),
+                    Vector::splat(Real::NEG_INFINITY),
+                ),
+                |(lo, hi), k| (lo.min(bp.pos[k]), hi.max(bp.pos[k])),
+            );
+            let (lo, hi) = (lo - Vector::splat(dx), hi + Vector::splat(dx));
+            for k in 0..bp.len() {
+                if bp.owner[k] != crate::particles::WALL {
+                    continue;
+                }
+                let s = bp.pos[k] + 0.5 * bp.mirror(k);
+                if s.x < lo.x || s.y < lo.y || s.x > hi.x || s.y > hi.y {
+                    continue;
+                }
+                if first_layer().any(|j| (bp.pos[j] - s).length_squared() <= reach2) {
+                    self.adopted.push(k as u32);
+                    self.adopted_body.push(b as u32);
+                }
+            }
         }
     }
 

@@ -62,9 +62,11 @@
 //! 0.01) should then take 94.0 % of its geometric compression into its density, 97.0 % at
 //! dx = 0.005; measured at the turning points (`"minimum"`): 93.4 % / 93.8 % and 96.2 % / 96.8 %.
 //! That softens the air by about 6 % (3 %) — half the piston's period excess, +6.6 % at dx = 0.01
-//! and +3.4 % at 0.005. The rest looks like the load the piston receives: 0.90–0.94 of `W (P − P_bg)`
-//! at the turning points (instantaneous, noisy), probably the corners where the piston meets the
-//! tube walls, whose bands take part of the air's vertical push.
+//! and +3.4 % at 0.005. The rest was the load the piston received: 93.9 % of `W (P − P_bg)` held
+//! over air at +10 kPa (96.5 % at dx = 0.005), lost at the corners where the piston meets the tube
+//! walls, whose bands took part of the air's vertical push; with those wall particles counted as
+//! the piston's (`Simulation::adopt_wall_particles`) 98.8 %, and the free piston's half period is
+//! +3.9 % (60.8 ms) at dx = 0.01.
 //!
 //! With the term on, the long-range repulsion is not needed (K = 0 by default). A **hard core** keeps
 //! fluid out of walls and bodies: the same profile with its own length `h_c = 0.45 dx` (range 0.9 dx,

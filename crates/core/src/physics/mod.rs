@@ -729,7 +729,7 @@ fn mirror_pressure(
 /// of a few 0.1 % of `P_bg`), and a face with no fluid beside it (the top of a piston in the open)
 /// must feel the atmosphere's `−P_bg` from outside: gauge pressures do both. With `P_bg = 0` the
 /// reaction is exact, so fluid and bodies conserve momentum to round-off.
-pub fn body_reaction_pass(input: &PassInput, first: usize, out: &mut [Vector]) {
+pub fn body_reaction_pass(input: &PassInput, which: Reacting, out: &mut [Vector]) {
     let PassInput {
         kernel,
         grid,
@@ -754,8 +754,8 @@ pub fn body_reaction_pass(input: &PassInput, first: usize, out: &mut [Vector]) {
     } else {
         (0.0, 0.0)
     };
-    out.par_iter_mut().enumerate().for_each(|(i, f_k)| {
-        let x_k = bp.pos[first + i];
+    let reaction = |k: usize| {
+        let x_k = bp.pos[k];
         let mut sum = Vector::ZERO;
         for range in grid.fluid_ranges(x_k) {
             for a in range {
@@ -775,7 +775,7 @@ pub fn body_reaction_pass(input: &PassInput, first: usize, out: &mut [Vector]) {
                 let g_a = body_force.at(fp.pos[a]);
                 // r_ak here is x_a − x_k, as in the momentum pass; no term above the continued
                 // free surface, as there.
-                let p_k = mirror_pressure(mirror, first + i, p_a_pos, rho_a, g_a, r_ak);
+                let p_k = mirror_pressure(mirror, k, p_a_pos, rho_a, g_a, r_ak);
                 let gauge = if p_k > 0.0 {
                     p_a_pos + p_k - 2.0 * consts_a.p_bg
                 } else {
@@ -785,8 +785,27 @@ pub fn body_reaction_pass(input: &PassInput, first: usize, out: &mut [Vector]) {
                 sum -= m_a * (boundary_force::mass_factor(m_a, m_k) * repulsion - mirror * r_ak);
             }
         }
-        *f_k = sum;
-    });
+        sum
+    };
+    match which {
+        Reacting::Range(first) => out
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, f_k)| *f_k = reaction(first + i)),
+        Reacting::List(list) => out
+            .par_iter_mut()
+            .zip(list.par_iter())
+            .for_each(|(f_k, &k)| *f_k = reaction(k as usize)),
+    }
+}
+
+/// The boundary particles [`body_reaction_pass`] takes the reaction on.
+#[derive(Clone, Copy, Debug)]
+pub enum Reacting<'a> {
+    /// `first..first + out.len()`.
+    Range(usize),
+    /// These, one per entry of `out`.
+    List(&'a [u32]),
 }
 
 #[cfg(test)]

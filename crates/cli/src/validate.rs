@@ -32,6 +32,11 @@ pub struct ValidateArgs {
     /// Output directory (default `out/validate`).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Override a key of every case by its dotted path (repeatable), after `--quick`'s dx: a
+    /// resolution study (`--set resolution.dx=0.0025`) or a method option
+    /// (`--set physics.pressure_reference=minimum`). The report lists them.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
     /// Print only the table.
     #[arg(long)]
     pub quiet: bool,
@@ -115,6 +120,7 @@ fn validate(args: &ValidateArgs) -> Result<bool> {
         if args.quick {
             overrides.push(format!("resolution.dx={}", quick_dx(name)));
         }
+        overrides.extend(args.set.iter().cloned());
         overrides.push("output.snapshots=vtu".to_string());
         let case = airwater_case::load(name, &overrides)?;
         let built = case.build()?;
@@ -174,7 +180,7 @@ fn validate(args: &ValidateArgs) -> Result<bool> {
         }
     }
     checks.extend(pairs(&runs));
-    let report = report(&runs, &checks, &plots, args.quick);
+    let report = report(&runs, &checks, &plots, args.quick, &args.set);
     let path = out.join("report.md");
     std::fs::write(&path, &report).with_context(|| format!("cannot write {}", path.display()))?;
     println!("{}", table(&checks));
@@ -697,7 +703,13 @@ fn table(checks: &[Check]) -> String {
     s
 }
 
-fn report(runs: &[CaseRun], checks: &[Check], plots: &[(String, String)], quick: bool) -> String {
+fn report(
+    runs: &[CaseRun],
+    checks: &[Check],
+    plots: &[(String, String)],
+    quick: bool,
+    sets: &[String],
+) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -709,6 +721,9 @@ fn report(runs: &[CaseRun], checks: &[Check], plots: &[(String, String)], quick:
             ""
         }
     );
+    if !sets.is_empty() {
+        let _ = writeln!(s, "Overrides of every case: `{}`.\n", sets.join("`, `"));
+    }
     s.push_str("## Runs\n\n| case | dx [m] | fluid particles | wall time [s] | status |\n|---|---|---|---|---|\n");
     for r in runs {
         let _ = writeln!(

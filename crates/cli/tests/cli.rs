@@ -242,3 +242,42 @@ fn bad_input_exits_2_naming_the_key() {
     assert_eq!(code, 2, "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `validate` runs a case, compares it with theory and writes the report, with `--set` overrides
+/// listed: the piston for 10 ms (no full oscillation in that time, so its period comparison fails
+/// and the command exits 1 — a failed comparison, not a crash). An unknown case exits 2.
+#[test]
+fn validate_writes_its_report_and_exits_1_on_a_failed_comparison() {
+    let dir = scratch("validate");
+    let out = airwater()
+        .args([
+            "validate",
+            "piston",
+            "--quick",
+            "--quiet",
+            "--set",
+            "run.end_time=0.01",
+        ])
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    assert!(stdout.contains("| piston | period |"), "{stdout}");
+    let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(
+        report.contains("Overrides of every case: `run.end_time=0.01`"),
+        "{report}"
+    );
+    assert!(report.contains("| piston | 0.01 |"), "{report}");
+    assert!(report.contains("FAIL"), "{report}");
+    let bad = airwater()
+        .args(["validate", "no-such-case", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("no-such-case"));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -484,7 +484,8 @@ fn fluid_momentum<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
     let pf_a = p_a - k.p_offset;
     // Two neighbours per step in the two lanes of an SSE2 register (`wide::f64x2`): the square root,
     // the viscosity's division and the arithmetic of both at once. Each lane is the scalar formula
-    // below, operation for operation; only the sums are split in two.
+    // (`momentum::pressure_term`, `momentum::interface_term`, `viscosity::pi_ab`) operation for
+    // operation; only the sums are split in two (the unit test below holds it to them).
     let (xa, ya) = (f64x2::splat(x_a.x), f64x2::splat(x_a.y));
     let (vxa, vya) = (f64x2::splat(v_a.x), f64x2::splat(v_a.y));
     let pfa = f64x2::splat(pf_a);
@@ -496,9 +497,10 @@ fn fluid_momentum<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
     let (alpha_h, eta2) = (f64x2::splat(-k.alpha_h), f64x2::splat(k.eta2));
     let (eps, pga) = (f64x2::splat(k.eps), f64x2::splat(pg_a.abs()));
     let (mut spx, mut spy, mut svx, mut svy) = (zero, zero, zero, zero);
+    // An odd last neighbour is paired with `a` itself, whose terms are exactly zero (`r_aa = 0`).
     let pairs = list.chunks_exact(2);
-    let rest = pairs.remainder();
-    for two in pairs {
+    let last = pairs.remainder().first().map(|&b| [b, a as u32]);
+    for two in pairs.chain(last.as_ref().map(|l| &l[..])) {
         let (b0, b1) = (two[0] as usize, two[1] as usize);
         let rx = xa - lanes!(b0, b1, |b| pos[b].x);
         let ry = ya - lanes!(b0, b1, |b| pos[b].y);
@@ -528,35 +530,10 @@ fn fluid_momentum<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         svx += vw * rx;
         svy += vw * ry;
     }
-    let mut sum_p = Vector::new(spx.reduce_add(), spy.reduce_add());
-    let mut sum_v = Vector::new(svx.reduce_add(), svy.reduce_add());
-    for &b in rest {
-        let b = b as usize;
-        let r_ab = x_a - pos[b];
-        let r2 = r_ab.length_squared();
-        let w = k.kernel.grad_shape(r2.sqrt());
-        let p_b = p[b];
-        let mut bracket = momentum::pressure_term(pf_a, p_b - k.p_offset, vol[b]);
-        let f_b = fluid[b];
-        if INTERFACE && f_a != f_b {
-            let pg_b = p_b - k.fluids[f_b as usize].p_bg;
-            bracket += momentum::interface_term(k.eps, pg_a, pg_b, vol[b]);
-        }
-        sum_p += (bracket * w) * r_ab;
-        if !SAME_FLUID_VISC || f_a == f_b {
-            let vr = (v_a - vel[b]).dot(r_ab);
-            let pi = viscosity::pi_ab(
-                k.alpha_h,
-                vr,
-                r2,
-                k.eta2,
-                0.5 * (c_a + c[b]),
-                0.5 * (rho_a + rho[b]),
-            );
-            sum_v += (mass[b] * pi * w) * r_ab;
-        }
-    }
-    (sum_p, sum_v)
+    (
+        Vector::new(spx.reduce_add(), spy.reduce_add()),
+        Vector::new(svx.reduce_add(), svy.reduce_add()),
+    )
 }
 
 /// Updates the absolute pressure `p` and writes the sound speed `c` and the volume `m/ρ` of every
@@ -677,11 +654,9 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
                         if r2 < support2 {
                             wall_sum += boundary_force::shape(r_ak, r2, inv_h);
                             let p_k = mirror_pressure(mirror, k, p_a_pos, rho_a, g_a, r_ak);
-                            if p_k > 0.0 {
-                                mirror_sum += ((p_a_pos + p_k - offset2)
-                                    * kernel.dw_dr_over_r(r2.sqrt()))
-                                    * r_ak;
-                            }
+                            mirror_sum += (band_pressure(p_a_pos, p_k, offset2)
+                                * kernel.dw_dr_over_r(r2.sqrt()))
+                                * r_ak;
                             if r2 < core2 {
                                 core_sum += boundary_force::shape(r_ak, r2, inv_core_h);
                             }
@@ -697,8 +672,20 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         });
 }
 
-/// The absolute pressure (not clamped: ≤ 0 beyond the continued free surface, where the callers
-/// leave the term out) of boundary particle `k`'s mirror image as fluid particle `a` (at
+/// The pressure sum `P_a⁺ + P_k − 2 P_ref` of the wall band's term for a fluid particle at `p_a_pos`
+/// ≥ 0 and its image at `p_k` ([`mirror_pressure`]), `offset2 = 2 P_ref`: none where `P_k ≤ 0`, an
+/// image beyond the continued free surface, where no fluid continues.
+#[inline(always)]
+fn band_pressure(p_a_pos: Real, p_k: Real, offset2: Real) -> Real {
+    if p_k > 0.0 {
+        p_a_pos + p_k - offset2
+    } else {
+        0.0
+    }
+}
+
+/// The absolute pressure (not clamped: ≤ 0 beyond the continued free surface, see
+/// [`band_pressure`]) of boundary particle `k`'s mirror image as fluid particle `a` (at
 /// `x_k + r_ak`, pressure `p_a_pos` ≥ 0, density `rho_a`, body force `g_a`) sees it: the interpolated
 /// pressure at the mirror point ([`mirror_pass`]) or, without one, `a`'s own, plus the hydrostatic
 /// difference to the particle.
@@ -776,11 +763,7 @@ pub fn body_reaction_pass(input: &PassInput, which: Reacting, out: &mut [Vector]
                 // r_ak here is x_a − x_k, as in the momentum pass; no term above the continued
                 // free surface, as there.
                 let p_k = mirror_pressure(mirror, k, p_a_pos, rho_a, g_a, r_ak);
-                let gauge = if p_k > 0.0 {
-                    p_a_pos + p_k - 2.0 * consts_a.p_bg
-                } else {
-                    0.0
-                };
+                let gauge = band_pressure(p_a_pos, p_k, 2.0 * consts_a.p_bg);
                 let mirror = (mirror_volume / rho_a) * gauge * kernel.dw_dr_over_r(r2.sqrt());
                 sum -= m_a * (boundary_force::mass_factor(m_a, m_k) * repulsion - mirror * r_ak);
             }

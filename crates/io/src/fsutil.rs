@@ -3,8 +3,8 @@
 
 use crate::error::IoError;
 use std::borrow::Cow;
-use std::fs::{self, File};
-use std::io::{self, BufWriter, Write};
+use std::fs::{self, File, OpenOptions};
+use std::io::{self, BufWriter, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 /// Size of the write buffer of every output file [bytes].
@@ -26,18 +26,8 @@ pub(crate) fn write_atomically(
     path: &Path,
     fill: impl FnOnce(&mut BufWriter<File>) -> io::Result<()>,
 ) -> Result<(), IoError> {
-    let tmp = temporary(path);
-    let file = File::create(&tmp).map_err(|e| IoError::new("write", path, e))?;
-    let mut w = BufWriter::with_capacity(BUFFER, file);
-    let written = fill(&mut w).and_then(|()| w.flush());
-    drop(w);
-    if let Err(e) = written {
-        let _ = fs::remove_file(&tmp);
-        return Err(IoError::new("write", path, e));
-    }
-    fs::rename(&tmp, path).map_err(|e| {
-        let _ = fs::remove_file(&tmp);
-        IoError::new(format_args!("rename {} to", tmp.display()), path, e)
+    write_atomically_with(path, |w| {
+        fill(w).map_err(|e| IoError::new("write", path, e))
     })
 }
 
@@ -90,6 +80,48 @@ pub fn remove_stale_temporaries(dir: &Path) -> usize {
         }
     }
     removed
+}
+
+/// An error of resuming `path`: its content is not what the checkpoint says.
+pub(crate) fn resume_error(path: &Path, what: String) -> IoError {
+    IoError::new(
+        "resume",
+        path,
+        io::Error::new(io::ErrorKind::InvalidData, what),
+    )
+}
+
+/// Opens the series file `path` of a resumed run for reading and writing, checking that it still
+/// holds at least the `len` bytes it had at the checkpoint.
+pub(crate) fn open_to_resume(path: &Path, len: u64) -> Result<File, IoError> {
+    let file = OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open(path)
+        .map_err(|e| IoError::new("open", path, e))?;
+    let have = file
+        .metadata()
+        .map_err(|e| IoError::new("open", path, e))?
+        .len();
+    if have < len {
+        return Err(resume_error(
+            path,
+            format!(
+                "it has {have} bytes, fewer than the {len} it had at the checkpoint (changed or lost since)"
+            ),
+        ));
+    }
+    Ok(file)
+}
+
+/// Cuts `file` (at `path`) back to its first `len` bytes and returns a writer appending there.
+pub(crate) fn append_at(file: File, path: &Path, len: u64) -> Result<BufWriter<File>, IoError> {
+    file.set_len(len)
+        .map_err(|e| IoError::new("truncate", path, e))?;
+    let mut w = BufWriter::with_capacity(BUFFER, file);
+    w.seek(SeekFrom::Start(len))
+        .map_err(|e| IoError::new("seek in", path, e))?;
+    Ok(w)
 }
 
 /// Creates (truncates) `path` for writing.

@@ -12,11 +12,11 @@
 //! and appended to; `len()` is the length to record in a checkpoint.
 
 use crate::error::IoError;
-use crate::fsutil::{BUFFER, create, csv_field};
+use crate::fsutil::{append_at, create, csv_field, open_to_resume, resume_error};
 use airwater_core::Diagnostics;
 use std::fmt::Write as _;
-use std::fs::{File, OpenOptions};
-use std::io::{self, BufRead, BufReader, BufWriter, Read, Seek, SeekFrom, Write};
+use std::fs::File;
+use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 
 /// The fixed leading columns of `diagnostics.csv`.
@@ -52,41 +52,18 @@ impl Series {
     /// Reopens `path` to append after its first `len` bytes, which must start with `header` and a
     /// newline; anything after them is cut off.
     fn resume(path: PathBuf, header: &str, len: u64) -> Result<Self, IoError> {
-        let invalid = |what: String| {
-            IoError::new(
-                "resume",
-                &path,
-                io::Error::new(io::ErrorKind::InvalidData, what),
-            )
-        };
-        let file = OpenOptions::new()
-            .read(true)
-            .write(true)
-            .open(&path)
-            .map_err(|e| IoError::new("open", &path, e))?;
-        let have = file
-            .metadata()
-            .map_err(|e| IoError::new("open", &path, e))?
-            .len();
-        if have < len {
-            return Err(invalid(format!(
-                "it has {have} bytes, fewer than the {len} it had at the checkpoint (changed or lost since)"
-            )));
-        }
+        let file = open_to_resume(&path, len)?;
         let mut first = String::new();
         BufReader::new((&file).take(header.len() as u64 + 1))
             .read_line(&mut first)
             .map_err(|e| IoError::new("read", &path, e))?;
         if first.strip_suffix('\n') != Some(header) || (first.len() as u64) > len {
-            return Err(invalid(format!(
-                "its first line is not the header this run writes ({header})"
-            )));
+            return Err(resume_error(
+                &path,
+                format!("its first line is not the header this run writes ({header})"),
+            ));
         }
-        file.set_len(len)
-            .map_err(|e| IoError::new("truncate", &path, e))?;
-        let mut w = BufWriter::with_capacity(BUFFER, file);
-        w.seek(SeekFrom::Start(len))
-            .map_err(|e| IoError::new("seek in", &path, e))?;
+        let w = append_at(file, &path, len)?;
         Ok(Self {
             w,
             path,

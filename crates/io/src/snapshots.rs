@@ -19,8 +19,8 @@ use crate::pvd::write_pvd;
 use crate::vtu::write_vtu;
 use airwater_core::Simulation;
 use std::fmt;
-use std::fs::{File, OpenOptions};
-use std::io::{self, BufRead, BufReader, BufWriter, Read, Seek, SeekFrom, Write};
+use std::fs::File;
+use std::io::{BufRead, BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
@@ -139,42 +139,21 @@ impl SnapshotWriter {
         };
         let particles = dir.join("particles");
         let path = particles.join(TIMES_FILE);
-        let invalid = |what: String| {
-            IoError::new(
-                "resume",
-                &path,
-                io::Error::new(io::ErrorKind::InvalidData, what),
-            )
-        };
-        let file = OpenOptions::new()
-            .read(true)
-            .write(true)
-            .open(&path)
-            .map_err(|e| IoError::new("open", &path, e))?;
-        let have = file
-            .metadata()
-            .map_err(|e| IoError::new("open", &path, e))?
-            .len();
-        if have < times_len {
-            return Err(invalid(format!(
-                "it has {have} bytes, fewer than the {times_len} it had at the checkpoint"
-            )));
-        }
+        let file = fsutil::open_to_resume(&path, times_len)?;
         let rows = BufReader::new((&file).take(times_len))
             .lines()
             .count()
             .saturating_sub(1);
         if rows != entries.len() {
-            return Err(invalid(format!(
-                "{rows} snapshots listed up to the checkpoint, the checkpoint has {}",
-                entries.len()
-            )));
+            return Err(fsutil::resume_error(
+                &path,
+                format!(
+                    "{rows} snapshots listed up to the checkpoint, the checkpoint has {}",
+                    entries.len()
+                ),
+            ));
         }
-        file.set_len(times_len)
-            .map_err(|e| IoError::new("truncate", &path, e))?;
-        let mut w = BufWriter::with_capacity(fsutil::BUFFER, file);
-        w.seek(SeekFrom::Start(times_len))
-            .map_err(|e| IoError::new("seek in", &path, e))?;
+        let w = fsutil::append_at(file, &path, times_len)?;
         // Snapshots written after the checkpoint are written again; drop them so none is stale.
         if let Ok(list) = std::fs::read_dir(&particles) {
             for e in list.flatten() {

@@ -277,7 +277,7 @@ fn bodies_csv_does_not_depend_on_the_thread_count() {
 fn water_level(sim: &Simulation, dx: f64, lo: f64, hi: f64) -> f64 {
     let columns = ((hi - lo) / dx).round() as usize;
     let mut top = vec![f64::NEG_INFINITY; columns];
-    for (p, _) in sim.particles.pos.iter().zip(&sim.particles.fluid) {
+    for p in &sim.particles.pos {
         if p.x >= lo && p.x < hi {
             let c = (((p.x - lo) / dx) as usize).min(columns - 1);
             top[c] = top[c].max(p.y);

@@ -181,6 +181,14 @@ pub struct Physics {
     /// airwater-core's `physics::mirror_pass`).
     #[serde(default)]
     pub wall_interpolation: bool,
+    /// Density diffusion δ (Molteni & Colagrossi 2009 with the hydrostatic correction of Fourtakas
+    /// et al. 2019; same-fluid pairs; 0 for none; see airwater-core's `physics::continuity`).
+    #[serde(default = "default_density_diffusion")]
+    pub density_diffusion: Real,
+}
+
+fn default_density_diffusion() -> Real {
+    0.1
 }
 
 fn default_true() -> bool {
@@ -199,6 +207,7 @@ impl Default for Physics {
             wall_pressure: true,
             pressure_reference: Default::default(),
             wall_interpolation: false,
+            density_diffusion: default_density_diffusion(),
         }
     }
 }

@@ -67,6 +67,7 @@ fn water_block() -> Simulation {
         core_h: 0.5 * DX,
         pressure_reference: Default::default(),
         wall_interpolation: false,
+        density_diffusion: 0.0,
     };
     let settings = Settings {
         dx: DX,

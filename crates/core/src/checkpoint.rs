@@ -280,6 +280,7 @@ mod tests {
             core_h: 0.45 * dx,
             pressure_reference: Default::default(),
             wall_interpolation: false,
+            density_diffusion: 0.0,
         };
         let settings = Settings {
             dx,

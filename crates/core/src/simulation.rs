@@ -251,6 +251,8 @@ impl Simulation {
                 p_bg: f.p_bg,
                 k_over_beta: f.k_wall / params.beta,
                 k_core_over_beta: f.k_core / params.beta,
+                diffusion: 2.0 * params.density_diffusion * kernel.h * f.c0(),
+                hydrostatic_gradient: f.rho0 * params.body_force.gravity / (f.c0() * f.c0()),
             })
             .collect();
         let rho_floor = fluids.iter().map(|f| f.density_at_gauge(-f.p_bg)).collect();

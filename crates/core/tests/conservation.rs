@@ -72,6 +72,7 @@ fn cloud(viscosity_pairs: ViscosityPairs) -> Simulation {
         core_h: 0.5 * dx,
         pressure_reference: Default::default(),
         wall_interpolation: false,
+        density_diffusion: 0.0,
     };
     let settings = Settings {
         dx,

@@ -88,6 +88,7 @@ fn tiny_sim() -> Simulation {
         core_h: 0.5 * dx,
         pressure_reference: Default::default(),
         wall_interpolation: false,
+        density_diffusion: 0.0,
     };
     let settings = Settings {
         dx,

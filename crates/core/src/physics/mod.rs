@@ -63,6 +63,9 @@ pub struct PhysicsParams {
     /// mirror points ([`mirror_pass`]), not those of the fluid particle that sees them; only with
     /// `wall_pressure`.
     pub wall_interpolation: bool,
+    /// Density diffusion δ ([`continuity`]: Molteni & Colagrossi 2009 with the hydrostatic
+    /// correction of Fourtakas et al. 2019, same-fluid pairs only); 0 for none.
+    pub density_diffusion: Real,
 }
 
 /// Per-fluid constants the passes need.
@@ -76,6 +79,10 @@ pub struct FluidConstants {
     pub k_over_beta: Real,
     /// K_core/β [m²/s²].
     pub k_core_over_beta: Real,
+    /// `2 δ h c0` of the density diffusion [m²/s] (0 without it).
+    pub diffusion: Real,
+    /// `ρ0 g / c0²` [kg/m⁴]: the hydrostatic density gradient the diffusion leaves alone.
+    pub hydrostatic_gradient: Vector,
 }
 
 /// Everything a pass reads.
@@ -232,6 +239,8 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
     let grad_scale = kernel.grad_scale();
     let n = fp.len();
     let (pos, vel, vol) = (&fp.pos[..n], &fp.vel[..n], &input.volume[..n]);
+    let diffusing = params.density_diffusion > 0.0;
+    let (rho, fluid) = (&fp.rho[..n], &fp.fluid[..n]);
     drho.par_chunks_mut(CHUNK)
         .zip(input.neighbours.chunks().par_iter())
         .enumerate()
@@ -272,6 +281,18 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
                     }
                 }
                 *drho_a = fp.rho[a] * div;
+                if diffusing {
+                    let consts = &input.fluids[fluid[a] as usize];
+                    *drho_a -= consts.diffusion
+                        * grad_scale
+                        * continuity::fluid_diffusion(
+                            kernel,
+                            a,
+                            list.of(i),
+                            consts.hydrostatic_gradient,
+                            (pos, rho, vol, fluid),
+                        );
+                }
                 chunk_crossings += crossings;
             }
             chunk_crossings
@@ -820,6 +841,8 @@ mod tests {
                     p_bg,
                     k_over_beta: 0.0,
                     k_core_over_beta: 0.0,
+                    diffusion: 0.0,
+                    hydrostatic_gradient: Vector::ZERO,
                 }
             })
             .collect();

@@ -6,7 +6,7 @@
 //! The VTU reader reads exactly what our writer writes, not VTK XML in general: `TimeValue` and
 //! `fluid_names` in the field data, then inline `DataArray`s with `format="binary"` (base64 of a
 //! UInt64 byte count followed by little-endian values) or `format="ascii"`. It needs `Points`; it
-//! reads `velocity`, `density`, `pressure`, `fluid`, `kind` and `body` when present (without
+//! reads `velocity`, `density`, `pressure`, `mass`, `fluid`, `kind` and `body` when present (without
 //! `kind`, a negative `fluid` marks a wall particle; without `body`, every boundary particle is a
 //! wall) and skips every other array without decoding it.
 //!
@@ -46,6 +46,8 @@ pub struct Snapshot {
     pub rho: Vec<f64>,
     /// Gauge pressure \[Pa\] (0 on boundary particles).
     pub p: Vec<f64>,
+    /// Mass [kg/m]; NaN where the file has none (a CSV snapshot, or a VTU written before `mass`).
+    pub mass: Vec<f64>,
     /// Fluid index, −1 for boundary particles.
     pub fluid: Vec<i32>,
     /// Fluid, wall or body.
@@ -72,6 +74,7 @@ impl Snapshot {
         self.vel.clear();
         self.rho.clear();
         self.p.clear();
+        self.mass.clear();
         self.fluid.clear();
         self.kind.clear();
         self.body.clear();
@@ -198,8 +201,8 @@ impl SnapshotReader {
                 continue;
             };
             let wanted: &[u8] = match name {
-                b"Points" | b"velocity" | b"density" | b"pressure" | b"fluid" | b"kind"
-                | b"body" => name,
+                b"Points" | b"velocity" | b"density" | b"pressure" | b"mass" | b"fluid"
+                | b"kind" | b"body" => name,
                 _ => continue,
             };
             let label = String::from_utf8_lossy(wanted).into_owned();
@@ -226,6 +229,7 @@ impl SnapshotReader {
                     .extend((0..n).map(|i| DVec2::new(array.f64(3 * i), array.f64(3 * i + 1)))),
                 b"density" => snap.rho.extend((0..n).map(|i| array.f64(i))),
                 b"pressure" => snap.p.extend((0..n).map(|i| array.f64(i))),
+                b"mass" => snap.mass.extend((0..n).map(|i| array.f64(i))),
                 b"fluid" => snap.fluid.extend((0..n).map(|i| array.i64(i) as i32)),
                 b"kind" => {
                     have_kind = true;
@@ -255,6 +259,9 @@ impl SnapshotReader {
         }
         if snap.p.is_empty() {
             snap.p.resize(n, f64::NAN);
+        }
+        if snap.mass.is_empty() {
+            snap.mass.resize(n, f64::NAN);
         }
         if snap.fluid.is_empty() {
             snap.fluid.resize(n, 0);
@@ -338,6 +345,7 @@ fn parse_csv(text: &[u8], path: &Path, snap: &mut Snapshot) -> Result<(), Pictur
         snap.vel.push(DVec2::new(v[2], v[3]));
         snap.rho.push(v[4]);
         snap.p.push(v[5]);
+        snap.mass.push(f64::NAN);
         snap.fluid.push(fluid as i32);
         snap.kind.push(Kind::Fluid);
         snap.body.push(-1);

@@ -8,6 +8,7 @@
 //! | `velocity` | Float64 ×3 | velocity [m/s], `z = 0`; boundary particles: their velocity |
 //! | `density`  | Float64    | density [kg/m³]; boundary particles: the largest fluid `ρ0` |
 //! | `pressure` | Float64    | gauge pressure `P − P_bg` \[Pa\]; boundary particles: 0 |
+//! | `mass`     | Float64    | mass [kg/m] (so `mass/density` is the particle's volume [m²/m]); boundary particles: the mass their pressure term uses |
 //! | `fluid`    | Int32      | fluid index; boundary particles: −1 |
 //! | `kind`     | Int32      | 0 fluid, 1 wall, 2 body |
 //! | `body`     | Int32      | index of the owning body, else −1 |
@@ -122,6 +123,14 @@ pub fn write_vtu_to<W: Write>(w: &mut W, sim: &Simulation) -> io::Result<()> {
         }
         for _ in 0..bp.len() {
             put_f64s(b, [0.0]);
+        }
+    })?;
+    binary_array(w, &mut buf, "Float64", Some("mass"), 1, |b| {
+        for &i in &order {
+            put_f64s(b, [fp.mass[i as usize]]);
+        }
+        for _ in 0..bp.len() {
+            put_f64s(b, [sim.params.boundary_mass]);
         }
     })?;
     binary_array(w, &mut buf, "Int32", Some("fluid"), 1, |b| {

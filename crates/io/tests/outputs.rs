@@ -189,6 +189,9 @@ fn vtu_reads_back_with_vtkio() {
     let IOBuffer::F64(p) = expect_len("pressure", 1) else {
         panic!("pressure not f64")
     };
+    let IOBuffer::F64(mass) = expect_len("mass", 1) else {
+        panic!("mass not f64")
+    };
     let IOBuffer::I32(fluid) = expect_len("fluid", 1) else {
         panic!("fluid not i32")
     };
@@ -207,6 +210,7 @@ fn vtu_reads_back_with_vtkio() {
         assert_eq!(&vel[3 * j..3 * j + 3], &[fp.vel[i].x, fp.vel[i].y, 0.0]);
         assert_eq!(rho[j], fp.rho[i]);
         assert_eq!(p[j], sim.gauge_pressure(i));
+        assert_eq!(mass[j], fp.mass[i]);
         assert_eq!(fluid[j], fp.fluid[i] as i32);
     }
     let expected_ids: Vec<i32> = (0..NF as i32).chain(0..NB as i32).collect();
@@ -527,7 +531,8 @@ fn errors_name_the_path() {
 }
 
 /// Issue 7: the pictures' reader reads what the writers write — both fluids, the wall and the
-/// body particle, velocities, densities, pressures and the time — from VTU and from CSV.
+/// body particle, velocities, densities, pressures, masses (VTU only) and the time — from VTU and
+/// from CSV.
 #[test]
 fn snapshots_read_back_for_pictures() {
     use airwater_io::snapshot_read::{Kind, Snapshot, SnapshotReader};
@@ -561,11 +566,14 @@ fn snapshots_read_back_for_pictures() {
         assert_eq!(snap.vel[n], sim.particles.vel[i]);
         assert_eq!(snap.rho[n], sim.particles.rho[i]);
         assert_eq!(snap.p[n], sim.gauge_pressure(i));
+        assert_eq!(snap.mass[n], sim.particles.mass[i]);
         assert_eq!(snap.fluid[n], i32::from(sim.particles.fluid[i]));
     }
-    // The same reader, reused, on the CSV snapshot: fluid particles only, the time given.
+    assert_eq!(snap.mass[body], sim.params.boundary_mass);
+    // The same reader, reused, on the CSV snapshot: fluid particles only, the time given, no mass.
     reader.read(&csv, 0.125, &mut snap).unwrap();
     assert_eq!(snap.len(), NF);
+    assert!(snap.mass.iter().all(|m| m.is_nan()));
     assert_eq!(snap.time, 0.125);
     assert_eq!(kinds(&snap, Kind::Fluid), NF);
     let order = sim.id_order();

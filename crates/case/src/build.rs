@@ -453,7 +453,7 @@ fn place_bodies(case: &Case, boundary: &mut BoundaryParticles) -> Vec<Placed> {
             (None, Some(d)) => (d * area, d),
             (None, None) => (0.0, 0.0),
         };
-        let com = spec.center_of_mass.map_or(centroid, v);
+        let com = crate::hulls::center_of_mass(spec);
         let inertia = spec
             .inertia
             .unwrap_or(density * polar + mass * (com - centroid).length_squared());

@@ -13,7 +13,7 @@
 //! layers overlap; the first layer wins).
 
 use crate::build::WALL_DEPTH;
-use crate::schema::BodySpec;
+use crate::schema::{BodySpec, CatamaranSpec};
 use airwater_core::math::{cross, distance_to_segment, perp};
 use airwater_core::{Real, Vector};
 use std::f64::consts::PI;
@@ -29,6 +29,125 @@ pub enum Outline {
 
 fn v(p: [Real; 2]) -> Vector {
     Vector::new(p[0], p[1])
+}
+
+/// A catamaran's vertices' coordinates in its body frame (origin midway between the keels, at keel
+/// level) [m].
+struct CatamaranFrame {
+    /// Half the beam: the outer faces at `x = ±half`.
+    half: Real,
+    /// The side hulls' inner faces at `x = ±inner`.
+    inner: Real,
+    /// The keels at `x = ±keel`, `y = 0`.
+    keel: Real,
+    /// Height of the side hulls' V bottoms at their faces.
+    rise: Real,
+    /// Height of the wet deck at the inner faces.
+    deck: Real,
+    /// Height of the wet deck at the centre (`deck` when it is flat).
+    apex: Real,
+    /// Height of the top.
+    top: Real,
+}
+
+impl CatamaranFrame {
+    fn of(c: &CatamaranSpec) -> Self {
+        let half = 0.5 * c.beam;
+        let inner = half - c.hull_width;
+        let deck = c.hull_depth;
+        Self {
+            half,
+            inner,
+            keel: half - 0.5 * c.hull_width,
+            rise: 0.5 * c.hull_width * c.hull_deadrise_deg.to_radians().tan(),
+            deck,
+            apex: deck + inner * c.deck_deadrise_deg.to_radians().tan(),
+            top: c.hull_depth + c.deck_height,
+        }
+    }
+}
+
+/// The air pocket of a catamaran in its body frame: between the inner faces of the side hulls
+/// (`|x| < half_width`) and below the wet deck, however deep: air pushed down below the keels' line
+/// is still enclosed until it passes under a keel, which takes it outside the inner faces.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pocket {
+    /// Half the clear width between the side hulls' inner faces [m].
+    pub half_width: Real,
+    /// Height of the wet deck above the keels at the inner faces [m].
+    pub deck: Real,
+    /// Height of the wet deck above the keels at the centre (`deck` when it is flat) [m].
+    pub apex: Real,
+    /// The keels lie at `(±keel, 0)` [m].
+    pub keel: Real,
+}
+
+impl Pocket {
+    /// The pocket of a catamaran body; `None` for any other shape.
+    pub fn of(spec: &BodySpec) -> Option<Self> {
+        let f = CatamaranFrame::of(spec.catamaran.as_ref()?);
+        Some(Self {
+            half_width: f.inner,
+            deck: f.deck,
+            apex: f.apex,
+            keel: f.keel,
+        })
+    }
+
+    /// Height of the wet deck's underside above the keels at body-frame `x` [m] (`|x| ≤ half_width`).
+    pub fn deck_at(&self, x: Real) -> Real {
+        self.deck + (self.apex - self.deck) * (1.0 - x.abs() / self.half_width).max(0.0)
+    }
+
+    /// Whether a body-frame point [m] lies in the pocket.
+    pub fn contains(&self, q: Vector) -> bool {
+        q.x.abs() < self.half_width && q.y < self.deck_at(q.x)
+    }
+
+    /// The two keels in the body frame [m].
+    pub fn keels(&self) -> [Vector; 2] {
+        [Vector::new(-self.keel, 0.0), Vector::new(self.keel, 0.0)]
+    }
+}
+
+/// A body's centre of mass in its body frame [m]: `center_of_mass` if given, else the centroid of
+/// its outline.
+pub fn center_of_mass(spec: &BodySpec) -> Vector {
+    spec.center_of_mass
+        .map_or_else(|| Outline::of(spec).mass_properties().1, v)
+}
+
+/// A body's pose: its centre of mass in the world and its angle (the `x, y, theta` of `bodies.csv`),
+/// with the centre of mass in the body frame, to carry points between the world and the body frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyFrame {
+    /// Centre of mass in the body frame [m].
+    pub com_body: Vector,
+    /// Centre of mass in the world [m].
+    pub com_world: Vector,
+    /// Angle, counter-clockwise [rad].
+    pub angle: Real,
+}
+
+impl BodyFrame {
+    /// The frame of body `spec` with its centre of mass at `com_world` [m] and angle `angle` [rad].
+    pub fn new(spec: &BodySpec, com_world: Vector, angle: Real) -> Self {
+        Self {
+            com_body: center_of_mass(spec),
+            com_world,
+            angle,
+        }
+    }
+
+    /// A world point [m] in the body frame [m].
+    pub fn to_body(&self, p: Vector) -> Vector {
+        Vector::from_angle(-self.angle).rotate(p - self.com_world) + self.com_body
+    }
+
+    /// A body-frame point [m] in the world [m].
+    pub fn to_world(&self, q: Vector) -> Vector {
+        self.com_world + Vector::from_angle(self.angle).rotate(q - self.com_body)
+    }
 }
 
 impl Outline {
@@ -65,14 +184,15 @@ impl Outline {
             pts.push(Vector::new(-half, chine));
             poly(pts)
         } else if let Some(c) = &spec.catamaran {
-            let half = 0.5 * c.beam;
-            let wh = c.hull_width;
-            let rise = 0.5 * wh * c.hull_deadrise_deg.to_radians().tan();
-            let deck = c.hull_depth;
-            let top = c.hull_depth + c.deck_height;
-            let inner = half - wh;
-            let keel = half - 0.5 * wh;
-            let apex = deck + inner * c.deck_deadrise_deg.to_radians().tan();
+            let CatamaranFrame {
+                half,
+                inner,
+                keel,
+                rise,
+                deck,
+                apex,
+                top,
+            } = CatamaranFrame::of(c);
             let mut pts = vec![
                 Vector::new(-keel, 0.0),
                 Vector::new(-inner, rise),
@@ -413,6 +533,82 @@ pub(crate) mod tests {
         });
         let o = Outline::of(&s);
         check_band(&o, 0.01, 0.39, 0.8);
+    }
+
+    #[test]
+    fn catamaran_pocket_lies_between_the_hulls_under_the_deck() {
+        let mut s = spec();
+        s.catamaran = Some(CatamaranSpec {
+            beam: 0.6,
+            hull_depth: 0.1,
+            hull_width: 0.1,
+            deck_height: 0.1,
+            hull_deadrise_deg: 30.0,
+            deck_deadrise_deg: 0.0,
+        });
+        let o = Outline::of(&s);
+        let p = Pocket::of(&s).unwrap();
+        // 0.6/2 − 0.1 = 0.2 between the inner faces, the keels at 0.25, the deck 0.1 up.
+        let got = [p.half_width, p.deck, p.apex, p.keel];
+        for (g, want) in got.iter().zip([0.2, 0.1, 0.1, 0.25]) {
+            assert!((g - want).abs() < 1e-15, "{p:?}");
+        }
+        // The keels are vertices of the outline; the pocket's corners touch it, its inside is clear.
+        for k in p.keels() {
+            assert!(o.distance(k) < 1e-15);
+        }
+        for q in [(-0.2, 0.1), (0.2, 0.1), (-0.2, 0.05), (0.2, 0.05)] {
+            assert!(o.distance(Vector::new(q.0, q.1)) < 1e-15, "{q:?}");
+        }
+        for q in [(0.0, 0.05), (0.19, 0.01), (-0.19, 0.099), (0.1, -0.02)] {
+            let q = Vector::new(q.0, q.1);
+            assert!(p.contains(q) && !o.contains(q), "{q:?}");
+        }
+        for q in [
+            (0.0, 0.101),
+            (0.21, 0.05),
+            (-0.21, 0.05),
+            (-0.21, -0.02),
+            (0.25, 0.0),
+        ] {
+            assert!(!p.contains(Vector::new(q.0, q.1)), "{q:?}");
+        }
+        // A V-shaped deck, 10° each side: its underside at the centre is 0.2 tan 10° higher.
+        if let Some(c) = s.catamaran.as_mut() {
+            c.deck_deadrise_deg = 10.0;
+        }
+        let p = Pocket::of(&s).unwrap();
+        let rise = 0.2 * 10f64.to_radians().tan();
+        assert!((p.apex - (0.1 + rise)).abs() < 1e-15);
+        assert!((p.deck_at(0.1) - (0.1 + 0.5 * rise)).abs() < 1e-15);
+        let o = Outline::of(&s);
+        assert!(o.distance(Vector::new(-0.1, p.deck_at(-0.1))) < 1e-15);
+        assert!(p.contains(Vector::new(0.0, 0.1 + 0.9 * rise)));
+        s.catamaran = None;
+        assert_eq!(Pocket::of(&s), None);
+    }
+
+    #[test]
+    fn body_frame_maps_the_world_to_the_body_and_back() {
+        let mut s = spec();
+        s.rectangle = Some(crate::schema::BodyRectangle {
+            width: 2.0,
+            height: 1.0,
+        });
+        s.center_of_mass = Some([0.5, 0.0]);
+        assert_eq!(center_of_mass(&s), Vector::new(0.5, 0.0));
+        // Reference point at (3, 1), turned 90°: the centre of mass is at (3, 1.5) in the world.
+        let f = BodyFrame::new(&s, Vector::new(3.0, 1.5), 0.5 * PI);
+        let near = |a: Vector, b: Vector| (a - b).length() < 1e-15;
+        assert!(near(f.to_body(Vector::new(3.0, 1.0)), Vector::ZERO));
+        assert!(near(
+            f.to_world(Vector::new(1.0, 0.0)),
+            Vector::new(3.0, 2.0)
+        ));
+        let w = Vector::new(-0.3, 0.7);
+        assert!(near(f.to_world(f.to_body(w)), w));
+        s.center_of_mass = None;
+        assert_eq!(center_of_mass(&s), Vector::ZERO);
     }
 
     #[test]

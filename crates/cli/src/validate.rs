@@ -859,23 +859,23 @@ fn air_pocket(run: &CaseRun, s: &BodySeries) -> Analysis {
     }
     let v_min = series.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
     let p_max = series.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
-    let m_min = sealed
-        .iter()
-        .map(|s| s.air.mass)
-        .fold(f64::INFINITY, f64::min);
+    let (m_min, m_max) = sealed.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), s| {
+        (lo.min(s.air.mass), hi.max(s.air.mass))
+    });
     let m_end = sealed[sealed.len() - 1].air.mass;
     checks.push(check(
         run,
         "pocket while sealed",
         format!(
-            "V0 = {:.4} m²/m ({} particles), V_min/V0 = {:.3}; p0 = {:.2} kPa, p_max − p0 = {:.2} kPa; air mass lost {:.1} % at the end, {:.1} % at most; sealed until: {ended} (series: {}/pocket.csv)",
+            "V0 = {:.4} m²/m ({} particles), V_min/V0 = {:.3}; p0 = {:.2} kPa, p_max − p0 = {:.2} kPa; air mass {:+.1} % at the end ({:+.1} … {:+.1} %); sealed until: {ended} (series: {}/pocket.csv)",
             v0,
             sealed[0].air.count,
             v_min / v0,
             p0 / 1e3,
             (p_max - p0) / 1e3,
-            100.0 * (1.0 - m_end / m0),
-            100.0 * (1.0 - m_min / m0),
+            100.0 * (m_end / m0 - 1.0),
+            100.0 * (m_min / m0 - 1.0),
+            100.0 * (m_max / m0 - 1.0),
             run.name,
         ),
         "—".into(),

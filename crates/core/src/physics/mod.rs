@@ -251,8 +251,20 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
                 let x_a = pos[a];
                 let v_a = vel[a];
                 let cell = grid.fluid_cell[a];
-                let mut div =
-                    grad_scale * fluid_divergence(kernel, x_a, v_a, list.of(i), pos, vel, vol);
+                let consts = &input.fluids[fluid[a] as usize];
+                let fields = DensityView {
+                    pos,
+                    vel,
+                    vol,
+                    rho,
+                    fluid,
+                };
+                let [fluid_div, diffusion] = if diffusing {
+                    fluid_density_rate::<true>(kernel, a, list.of(i), &fields, consts)
+                } else {
+                    fluid_density_rate::<false>(kernel, a, list.of(i), &fields, consts)
+                };
+                let mut div = grad_scale * fluid_div;
                 let mut crossings = 0;
                 let x_old = x_a - dt * v_a;
                 let near = grid.boundary_near(cell);
@@ -280,19 +292,8 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
                         }
                     }
                 }
-                *drho_a = fp.rho[a] * div;
-                if diffusing {
-                    let consts = &input.fluids[fluid[a] as usize];
-                    *drho_a -= consts.diffusion
-                        * grad_scale
-                        * continuity::fluid_diffusion(
-                            kernel,
-                            a,
-                            list.of(i),
-                            consts.hydrostatic_gradient,
-                            (pos, rho, vol, fluid),
-                        );
-                }
+                // The diffusion sum times `−2 δ h c0 · grad_scale` is `D_a` ([`continuity`]).
+                *drho_a = fp.rho[a] * div - consts.diffusion * grad_scale * diffusion;
                 chunk_crossings += crossings;
             }
             chunk_crossings
@@ -348,47 +349,75 @@ pub fn first_crossing(input: &PassInput, dt: Real, spacing: Real) -> Option<(usi
     })
 }
 
-/// `Σ_b V_b (v_a − v_b)·r_ab grad_shape(r_ab)` over the fluid neighbours `list` of a particle at
-/// `x_a` moving at `v_a`: its `dρ/dt / ρ_a` from the fluid, over `grad_scale`. Not inlined, like
-/// [`fluid_momentum`].
+/// `f64x2` of an expression in `b` for the neighbours `b0` and `b1`.
+macro_rules! lanes {
+    ($b0:expr, $b1:expr, |$b:ident| $e:expr) => {
+        f64x2::new([
+            {
+                let $b = $b0;
+                $e
+            },
+            {
+                let $b = $b1;
+                $e
+            },
+        ])
+    };
+}
+
+/// The fluid particles' fields the continuity pass reads, all of the same length.
+struct DensityView<'a> {
+    pos: &'a [Vector],
+    vel: &'a [Vector],
+    vol: &'a [Real],
+    rho: &'a [Real],
+    fluid: &'a [u16],
+}
+
+/// Over the fluid neighbours `list` of particle `a`, over `grad_scale`: `[Σ_b V_b (v_a − v_b)·r_ab
+/// grad_shape(r_ab), the density diffusion sum]` — the first is its `dρ/dt / ρ_a` from the fluid, the
+/// second [`continuity::fluid_diffusion`] when `DIFFUSE` (else 0), in the same loop (one square root
+/// per pair for both). Not inlined, like [`fluid_momentum`].
 #[inline(never)]
-fn fluid_divergence(
+fn fluid_density_rate<const DIFFUSE: bool>(
     kernel: WendlandC2,
-    x_a: Vector,
-    v_a: Vector,
+    a: usize,
     list: &[u32],
-    pos: &[Vector],
-    vel: &[Vector],
-    vol: &[Real],
-) -> Real {
-    let n = pos.len();
-    let (vel, vol) = (&vel[..n], &vol[..n]);
-    // Two neighbours per step, in two lanes, so that the arithmetic (and the square root) runs on
-    // both halves of an SSE2 register.
-    let mut div = [0.0; 2];
+    f: &DensityView,
+    consts: &FluidConstants,
+) -> [Real; 2] {
+    let n = f.pos.len();
+    let (pos, vel, vol, rho, fluid) = (f.pos, &f.vel[..n], &f.vol[..n], &f.rho[..n], &f.fluid[..n]);
+    let (x_a, v_a, rho_a, f_a) = (pos[a], vel[a], rho[a], fluid[a]);
+    let g = consts.hydrostatic_gradient;
+    // Two neighbours per step in the two lanes of an SSE2 register (`wide::f64x2`), as in
+    // [`fluid_momentum`]; an odd last neighbour is paired with `a` itself, whose terms are exactly
+    // zero (`r_aa = 0`, and it is its own fluid with no density jump).
+    let (xa, ya) = (f64x2::splat(x_a.x), f64x2::splat(x_a.y));
+    let (vxa, vya) = (f64x2::splat(v_a.x), f64x2::splat(v_a.y));
+    let (gx, gy, rhoa) = (f64x2::splat(g.x), f64x2::splat(g.y), f64x2::splat(rho_a));
+    let (one, inv_2h) = (f64x2::ONE, f64x2::splat(0.5 * kernel.inv_h()));
+    let (mut div, mut diff) = (f64x2::ZERO, f64x2::ZERO);
     let pairs = list.chunks_exact(2);
-    let rest = pairs.remainder();
-    for two in pairs {
+    let last = pairs.remainder().first().map(|&b| [b, a as u32]);
+    for two in pairs.chain(last.as_ref().map(|l| &l[..])) {
         let (b0, b1) = (two[0] as usize, two[1] as usize);
-        let (x0, x1) = (pos[b0], pos[b1]);
-        let (v0, v1) = (vel[b0], vel[b1]);
-        let rx = [x_a.x - x0.x, x_a.x - x1.x];
-        let ry = [x_a.y - x0.y, x_a.y - x1.y];
-        let vx = [v_a.x - v0.x, v_a.x - v1.x];
-        let vy = [v_a.y - v0.y, v_a.y - v1.y];
-        let m = [vol[b0], vol[b1]];
-        for k in 0..2 {
-            let w = kernel.grad_shape((rx[k] * rx[k] + ry[k] * ry[k]).sqrt());
-            div[k] += m[k] * w * (vx[k] * rx[k] + vy[k] * ry[k]);
+        let rx = xa - lanes!(b0, b1, |b| pos[b].x);
+        let ry = ya - lanes!(b0, b1, |b| pos[b].y);
+        let dvx = vxa - lanes!(b0, b1, |b| vel[b].x);
+        let dvy = vya - lanes!(b0, b1, |b| vel[b].y);
+        let s = one - inv_2h * (rx * rx + ry * ry).sqrt();
+        let w = lanes!(b0, b1, |b| vol[b]) * (s * s * s);
+        div += w * (dvx * rx + dvy * ry);
+        if DIFFUSE {
+            // r_ba = −r_ab: `ρ_b − ρ_a − G·r_ba = ρ_b − ρ_a + G·r_ab`, for the same fluid only.
+            let same = lanes!(b0, b1, |b| (fluid[b] == f_a) as u8 as Real);
+            let jump = (lanes!(b0, b1, |b| rho[b]) - rhoa) + (gx * rx + gy * ry);
+            diff += same * (w * jump);
         }
     }
-    for &b in rest {
-        let b = b as usize;
-        let r_ab = x_a - pos[b];
-        let grad = r_ab * kernel.grad_shape(r_ab.length());
-        div[0] += continuity::divergence_term(vol[b], v_a - vel[b], grad);
-    }
-    div[0] + div[1]
+    let (div, diff) = (div.to_array(), diff.to_array());
+    [div[0] + div[1], diff[0] + diff[1]]
 }
 
 /// The fluid particles' fields a pair loop reads, all of the same length.
@@ -417,22 +446,6 @@ impl<'a> FluidView<'a> {
             c: &c[..n],
         }
     }
-}
-
-/// `f64x2` of an expression in `b` for the neighbours `b0` and `b1`.
-macro_rules! lanes {
-    ($b0:expr, $b1:expr, |$b:ident| $e:expr) => {
-        f64x2::new([
-            {
-                let $b = $b0;
-                $e
-            },
-            {
-                let $b = $b1;
-                $e
-            },
-        ])
-    };
 }
 
 /// The constants of the fluid–fluid momentum terms.
@@ -816,6 +829,87 @@ pub enum Reacting<'a> {
 mod tests {
     use super::*;
     use crate::fluid::{Eos, Fluid};
+
+    /// The fused two-lane continuity loop is the scalar divergence and the scalar diffusion sum
+    /// ([`continuity::fluid_diffusion`]), for odd and even neighbour counts and two fluids: agreement
+    /// to round-off; without diffusion its second sum is exactly 0.
+    #[test]
+    fn two_lane_continuity_loop_is_the_scalar_formula() {
+        let mut s = 7u64;
+        let mut rnd = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as Real / (1u64 << 53) as Real
+        };
+        let n = 40;
+        let kernel = WendlandC2::new(0.016);
+        let pos: Vec<Vector> = (0..n).map(|_| Vector::new(rnd(), rnd()) * 0.02).collect();
+        let vel: Vec<Vector> = (0..n).map(|_| Vector::new(rnd(), rnd()) - 0.5).collect();
+        let fluid: Vec<u16> = (0..n).map(|i| (i % 3 == 0) as u16).collect();
+        let rho: Vec<Real> = (0..n)
+            .map(|i| [1000.0, 1.2][fluid[i] as usize] * (1.0 + 0.01 * rnd()))
+            .collect();
+        let vol: Vec<Real> = (0..n).map(|i| rho[i] * 1e-4 / rho[i]).collect();
+        let view = DensityView {
+            pos: &pos,
+            vel: &vel,
+            vol: &vol,
+            rho: &rho,
+            fluid: &fluid,
+        };
+        let consts = FluidConstants {
+            eos: Fluid {
+                name: String::new(),
+                rho0: 1000.0,
+                eos: Eos::Tait {
+                    c0: 20.0,
+                    gamma: 7.0,
+                },
+                p_bg: 0.0,
+                k_wall: 0.0,
+                k_core: 0.0,
+            }
+            .eos_constants(),
+            p_bg: 0.0,
+            k_over_beta: 0.0,
+            k_core_over_beta: 0.0,
+            diffusion: 1.0,
+            hydrostatic_gradient: Vector::new(0.3, -24.5),
+        };
+        for a in [1, 3] {
+            for count in [0, 1, 2, 7, 24, 39] {
+                let list: Vec<u32> = (0..count as u32).filter(|&b| b as usize != a).collect();
+                let div: Real = list
+                    .iter()
+                    .map(|&b| {
+                        let r = pos[a] - pos[b as usize];
+                        continuity::divergence_term(
+                            vol[b as usize],
+                            vel[a] - vel[b as usize],
+                            r * kernel.grad_shape(r.length()),
+                        )
+                    })
+                    .sum();
+                let diff = continuity::fluid_diffusion(
+                    kernel,
+                    a,
+                    &list,
+                    consts.hydrostatic_gradient,
+                    (&pos, &rho, &vol, &fluid),
+                );
+                let [d1, f1] = fluid_density_rate::<true>(kernel, a, &list, &view, &consts);
+                let [d0, f0] = fluid_density_rate::<false>(kernel, a, &list, &view, &consts);
+                let close = |x: Real, y: Real| (x - y).abs() <= 1e-12 * (1.0 + y.abs());
+                assert!(
+                    close(d1, div) && close(d0, div),
+                    "{a} {count}: {d1} {d0} {div}"
+                );
+                assert!(close(f1, diff), "{a} {count}: {f1} vs {diff}");
+                assert_eq!(f0, 0.0);
+            }
+        }
+    }
 
     /// The two-lane fluid loop of the momentum equation is the scalar formula of the module docs,
     /// for odd and even neighbour counts, two fluids, with and without the interface term and with

@@ -355,7 +355,7 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
         core_h: 0.45 * dx,
         pressure_reference: case.physics.pressure_reference,
         wall_interpolation: case.physics.wall_interpolation,
-        density_diffusion: case.physics.density_diffusion,
+        density_diffusion: case.physics.density_diffusion(),
     };
     let (settle_time, settle_damping) = crate::schema::default_settling(case);
     let settings = Settings {

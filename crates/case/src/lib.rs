@@ -61,6 +61,7 @@ pub fn load(source: &str, overrides: &[String]) -> Result<Case, CaseError> {
 #[derive(Clone, Copy)]
 enum Derived {
     Background,
+    DensityDiffusion,
     SettleTime,
     SettleDamping,
     Gamma(usize),
@@ -74,6 +75,9 @@ impl Derived {
         let mut out = Vec::new();
         if case.physics.background_pressure.is_none() {
             out.push(Derived::Background);
+        }
+        if case.physics.density_diffusion.is_none() {
+            out.push(Derived::DensityDiffusion);
         }
         if case.run.settle_time.is_none() {
             out.push(Derived::SettleTime);
@@ -102,6 +106,7 @@ impl Derived {
         let p = |s: &[&str]| s.iter().map(|s| s.to_string()).collect();
         match self {
             Derived::Background => p(&["physics", "background_pressure"]),
+            Derived::DensityDiffusion => p(&["physics", "density_diffusion"]),
             Derived::SettleTime => p(&["run", "settle_time"]),
             Derived::SettleDamping => p(&["run", "settle_damping"]),
             Derived::Gamma(i) => p(&["fluid", &i.to_string(), "gamma"]),
@@ -115,6 +120,7 @@ impl Derived {
     fn clear(self, case: &mut Case) {
         match self {
             Derived::Background => case.physics.background_pressure = None,
+            Derived::DensityDiffusion => case.physics.density_diffusion = None,
             Derived::SettleTime => case.run.settle_time = None,
             Derived::SettleDamping => case.run.settle_damping = None,
             Derived::Gamma(i) => {

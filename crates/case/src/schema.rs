@@ -4,7 +4,8 @@
 //! A few defaults depend on other keys, so they are `Option`s that [`Case::resolved`] fills in:
 //! `physics.background_pressure` (`"auto"`: [`P_ATM`] when any fluid is adiabatic, else 0),
 //! `fluid[i].gamma` (7 for Tait, 1.4 for adiabatic), `fluid[i].reference_pressure` (adiabatic: [`P_ATM`]),
-//! `fluid[i].wall_strength` ([`Case::default_wall_strength`]) and `run.settle_time` / `run.settle_damping` ([`default_settling`]).
+//! `fluid[i].wall_strength` ([`Case::default_wall_strength`]), `physics.density_diffusion`
+//! ([`Physics::density_diffusion`]) and `run.settle_time` / `run.settle_damping` ([`default_settling`]).
 //! A parsed [`Case`] always has them filled, so [`Case::to_toml`] writes every value the run used.
 //!
 //! Bodies (`[[body]]`): a shape in the body frame (`polygon`, `circle`, `rectangle`, `wedge` or
@@ -182,13 +183,25 @@ pub struct Physics {
     #[serde(default)]
     pub wall_interpolation: bool,
     /// Density diffusion δ (Molteni & Colagrossi 2009 with the hydrostatic correction of Fourtakas
-    /// et al. 2019; same-fluid pairs; 0 for none; see airwater-core's `physics::continuity`).
-    #[serde(default = "default_density_diffusion")]
-    pub density_diffusion: Real,
+    /// et al. 2019; same-fluid pairs; 0 for none; see airwater-core's `physics::continuity`);
+    /// `None` is the default of [`Physics::density_diffusion`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density_diffusion: Option<Real>,
 }
 
-fn default_density_diffusion() -> Real {
-    0.1
+impl Physics {
+    /// δ of the density diffusion: as given, else 0.1, or 0 on `pressure_reference = "minimum"`
+    /// (the diffusion slowly compacts the particles, and `P − P_min` does not resist a uniform
+    /// compression: the still tank's air compressed by 3 % in 1.6 s; see airwater-core's
+    /// `physics::continuity`).
+    pub fn density_diffusion(&self) -> Real {
+        use airwater_core::physics::momentum::PressureReference;
+        self.density_diffusion
+            .unwrap_or(match self.pressure_reference {
+                PressureReference::Minimum => 0.0,
+                _ => 0.1,
+            })
+    }
 }
 
 fn default_true() -> bool {
@@ -207,7 +220,7 @@ impl Default for Physics {
             wall_pressure: true,
             pressure_reference: Default::default(),
             wall_interpolation: false,
-            density_diffusion: default_density_diffusion(),
+            density_diffusion: None,
         }
     }
 }
@@ -735,6 +748,7 @@ impl Case {
     pub fn resolved(&self) -> Case {
         let mut c = self.clone();
         c.physics.background_pressure = Some(self.background_pressure());
+        c.physics.density_diffusion = Some(self.physics.density_diffusion());
         for f in &mut c.fluids {
             f.gamma = Some(f.gamma());
             if f.eos == EosKind::Adiabatic && f.reference_pressure.is_none() {

@@ -188,7 +188,9 @@ impl Case {
         }
         c.non_negative("physics.viscosity_alpha", ph.viscosity_alpha)?;
         c.non_negative("physics.interface_epsilon", ph.interface_epsilon)?;
-        c.non_negative("physics.density_diffusion", ph.density_diffusion)?;
+        if let Some(d) = ph.density_diffusion {
+            c.non_negative("physics.density_diffusion", d)?;
+        }
         if let Some(cf) = &ph.central_force {
             c.point("physics.central_force.center", cf.center)?;
             c.finite("physics.central_force.omega", cf.omega)?;

@@ -107,6 +107,26 @@ fn defaults_are_filled_in() {
     assert_eq!(water.physics.background_pressure, Some(0.0));
     let drop = load("elliptical-drop", &[]).unwrap();
     assert_eq!(drop.run.settle_time, Some(0.0));
+    // Density diffusion: 0.1, but 0 on "minimum" (which does not resist its compaction), and
+    // derived again when an override changes the reference; a given value is kept.
+    assert_eq!(case.physics.density_diffusion, Some(0.1));
+    let minimum = sets(&["physics.pressure_reference=\"minimum\""]);
+    assert_eq!(
+        load("still-tank", &minimum)
+            .unwrap()
+            .physics
+            .density_diffusion,
+        Some(0.0)
+    );
+    let mut given = minimum.clone();
+    given.push("physics.density_diffusion=0.05".into());
+    assert_eq!(
+        load("still-tank", &given)
+            .unwrap()
+            .physics
+            .density_diffusion,
+        Some(0.05)
+    );
 }
 
 #[test]

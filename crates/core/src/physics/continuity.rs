@@ -22,6 +22,18 @@
 //! acoustic noise; the correction leaves the hydrostatic density gradient `ρ0 g/c0²` (the linearised
 //! equation of state) untouched, so a still column does not diffuse towards uniform density (which
 //! would pull a free surface down).
+//!
+//! Measured (ours): the still tank with air (dx = 0.025, 0.6 s of settling, 1 s): the alternating
+//! pressure of the water's first rows under the interface (−170 Pa, +825 Pa against 122 and 368
+//! hydrostatic) is gone, max speed 0.128 → 0.056 m/s; the acoustic standing wave keeps its period
+//! (+1.98 → +2.00 % of `2L/c`) and loses 85 % of its amplitude over 50 periods (18 % without); the
+//! free piston (`"minimum"`, dx = 0.01): period 121.7 → 122.1 ms, amplitude 99.9 → 99.7 % over the
+//! run. The sum does not conserve the particles' volume `Σ m/ρ` (it loses
+//! `∝ Σ V_a V_b (ρ_b − ρ_a)²/(ρ_a ρ_b)`, second order in the noise): in the still tank the air's
+//! volume shrinks 0.15 % (its pressure +215 Pa against +117 without diffusion). With
+//! `pressure_reference = "minimum"` nothing resists that drift (a uniform compression changes
+//! `P − P_min` by nothing) and the still tank's air compressed by 3 % (+4.4 kPa) in 1.6 s: there
+//! turn the diffusion off (`physics.density_diffusion = 0`).
 
 use crate::kernel::WendlandC2;
 use crate::math::{Real, Vector};

@@ -290,17 +290,13 @@ fn water_level(sim: &Simulation, dx: f64, lo: f64, hi: f64) -> f64 {
 /// A block of density 500 kg/m³ released with its bottom on the still surface floats at the
 /// Archimedes draft (half its height) below the water level within 3 %: mean over the last 2 s of
 /// 3 s, the level measured in the water away from the block (0.1 m from each wall and from the
-/// block). dx = 0.02.
+/// block). dx = 0.01 (the draft is 5 dx).
 ///
-/// KNOWN FAILURE (run with `--ignored`): draft −5.4 % (47.3 mm against 50), the block rides 2.7 mm
-/// high. Not the level: measured 0.4103 m, 0.3 mm above what the water's area gives. Not the static
-/// load: held across the surface the block feels ρ g A_sub within 0.2 % (the test above). The mean
-/// fluid force over the heave (±8 mm decaying to ±3 mm, period about 1 s, still alive at 6 s) is the
-/// weight, around a mean centre 2.5 mm above the static equilibrium: the free floating state itself
-/// (the water's arrangement under a body that sank into it, rather than one built around it) is
-/// wrong. Tried: leaving out the band particles above the free surface (hydrostatic continuation
-/// `P_k ≤ 0`) in the pressure term: −4.5 %, not kept. Kept as the target, not weakened.
-#[ignore]
+/// Measured: −0.5 % (49.8 mm against 50; −1.1 % without density diffusion). At dx = 0.02 (a draft of
+/// 2.5 dx) it is −3.3 % (−5.4 % without diffusion): the block rides 1.6 mm (0.08 dx) high there,
+/// 0.25 mm (0.025 dx) at dx = 0.01. The level is right at both (within 0.3 mm of what the water's
+/// area gives), and so is the static load (held across the surface: within 0.2 %, the test above).
+/// The heave (±8 mm decaying, period about 1 s) is still alive at 3 s; the mean covers two periods.
 #[test]
 fn floating_block_settles_at_the_archimedes_draft() {
     let text = TANK
@@ -310,8 +306,8 @@ fn floating_block_settles_at_the_archimedes_draft() {
             "motion = { x = \"fixed\", rotation = \"fixed\" }",
         )
         .replace("position = [0.5, 0.31]", "position = [0.5, 0.45]");
-    let dx = 0.02;
-    let mut sim = build(&text, &["run.end_time=3.0"]);
+    let dx = 0.01;
+    let mut sim = build(&text, &["run.end_time=3.0", "resolution.dx=0.01"]);
     while sim.time < 1.0 {
         sim.step().unwrap();
     }

@@ -329,8 +329,28 @@ fn floating_block_settles_at_the_archimedes_draft() {
         1e3 * (level - level_from_area),
         100.0 * (draft / draft0 - 1.0)
     );
+    // Penetration: fluid particles inside the block's outline at the end (none), and the closest
+    // approach of a fluid particle to the outline (reported; 0.29 dx measured at dx = 0.01).
+    let c = body(&sim, "block").pos;
+    let (inside, gap) = sim.particles.pos.iter().fold((0, f64::MAX), |(n, gap), p| {
+        let (dx_, dy_) = (
+            (p.x - c.x).abs() - 0.5 * width,
+            (p.y - c.y).abs() - 0.5 * height,
+        );
+        let outside = dx_.max(0.0).hypot(dy_.max(0.0));
+        if dx_ < 0.0 && dy_ < 0.0 {
+            (n + 1, gap)
+        } else {
+            (n, gap.min(outside))
+        }
+    });
+    eprintln!(
+        "fluid particles inside the block: {inside}; closest approach to its outline {:.2} dx",
+        gap / dx
+    );
     assert!((draft / draft0 - 1.0).abs() < 0.03);
     assert_eq!(sim.crossings, 0);
+    assert_eq!(inside, 0);
 }
 
 /// A neutrally buoyant circle (density 1000 kg/m³, radius 0.05 m) released at mid-depth stays

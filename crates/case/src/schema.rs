@@ -173,8 +173,9 @@ pub struct Physics {
     #[serde(default = "default_true")]
     pub wall_pressure: bool,
     /// The uniform pressure the pressure term subtracts: `"background"` (gauge pressures, default),
-    /// `"minimum"` (the least pressure of all particles) or `"absolute"` (none) (ours; only with
-    /// `wall_pressure`; see airwater-core's `physics::momentum`).
+    /// `"minimum"` (the least pressure of all particles), `"background-or-minimum"` (the lower of
+    /// the two) or `"absolute"` (none) (ours; only with `wall_pressure`; see airwater-core's
+    /// `physics::momentum`).
     #[serde(default)]
     pub pressure_reference: airwater_core::physics::momentum::PressureReference,
     /// The wall band's mirror images carry the fluid's pressure and velocity interpolated at their

@@ -474,17 +474,20 @@ pub fn pressure_offset(params: &PhysicsParams, fluids: &[FluidConstants], p: &[R
     if !params.wall_pressure {
         return 0.0;
     }
+    let background = || fluids.iter().map(|f| f.p_bg).fold(0.0, Real::max);
+    let minimum = || {
+        let p_min = p.par_iter().copied().reduce(|| Real::INFINITY, Real::min);
+        if p_min.is_finite() {
+            p_min.max(0.0)
+        } else {
+            0.0
+        }
+    };
     match params.pressure_reference {
         R::Absolute => 0.0,
-        R::Background => fluids.iter().map(|f| f.p_bg).fold(0.0, Real::max),
-        R::Minimum => {
-            let p_min = p.par_iter().copied().reduce(|| Real::INFINITY, Real::min);
-            if p_min.is_finite() {
-                p_min.max(0.0)
-            } else {
-                0.0
-            }
-        }
+        R::Background => background(),
+        R::Minimum => minimum(),
+        R::BackgroundOrMinimum => background().min(minimum()),
     }
 }
 
@@ -829,6 +832,61 @@ pub enum Reacting<'a> {
 mod tests {
     use super::*;
     use crate::fluid::{Eos, Fluid};
+
+    /// `pressure_offset` by reference: the background, the least absolute pressure (clamped at 0),
+    /// and the lower of the two.
+    #[test]
+    fn pressure_offset_by_reference() {
+        use momentum::PressureReference as R;
+        let fluid = FluidConstants {
+            eos: Fluid {
+                name: String::new(),
+                rho0: 1.2,
+                eos: Eos::Adiabatic {
+                    p_ref: 101_325.0,
+                    gamma: 1.4,
+                },
+                p_bg: 101_325.0,
+                k_wall: 0.0,
+                k_core: 0.0,
+            }
+            .eos_constants(),
+            p_bg: 101_325.0,
+            k_over_beta: 0.0,
+            k_core_over_beta: 0.0,
+            diffusion: 0.0,
+            hydrostatic_gradient: Vector::ZERO,
+        };
+        let mut params = PhysicsParams {
+            alpha: 0.0,
+            viscosity_pairs: ViscosityPairs::All,
+            epsilon: 0.0,
+            body_force: BodyForce {
+                gravity: Vector::ZERO,
+                central: None,
+            },
+            beta: 2.0,
+            boundary_volume: 0.0,
+            boundary_mass: 0.0,
+            wall_pressure: true,
+            core_h: 0.0,
+            pressure_reference: R::Background,
+            wall_interpolation: false,
+            density_diffusion: 0.0,
+        };
+        let above = [101_500.0, 102_000.0];
+        let below = [101_500.0, 99_000.0];
+        let mut offset = |r, p: &[Real]| {
+            params.pressure_reference = r;
+            pressure_offset(&params, &[fluid], p)
+        };
+        assert_eq!(offset(R::Absolute, &below), 0.0);
+        assert_eq!(offset(R::Background, &below), 101_325.0);
+        assert_eq!(offset(R::Minimum, &above), 101_500.0);
+        assert_eq!(offset(R::Minimum, &[-5.0, 3.0]), 0.0);
+        assert_eq!(offset(R::BackgroundOrMinimum, &above), 101_325.0);
+        assert_eq!(offset(R::BackgroundOrMinimum, &below), 99_000.0);
+    }
 
     /// The fused two-lane continuity loop is the scalar divergence and the scalar diffusion sum
     /// ([`continuity::fluid_diffusion`]), for odd and even neighbour counts and two fluids: agreement

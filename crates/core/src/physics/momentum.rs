@@ -65,6 +65,14 @@ pub enum PressureReference {
     Background,
     /// The least absolute pressure of all fluid particles, `P_min ≥ 0`: no pair in tension.
     Minimum,
+    /// The background, or the least absolute pressure where some particle is below it:
+    /// `min(P_bg, P_min)`. Gauge pressures while nothing is below the background, and no pair in
+    /// tension when something is (air expanding below the atmosphere). Measured: the free piston
+    /// (dx = 0.01, with density diffusion) bounces with its amplitude kept (100 %, period +4.0 %,
+    /// as on `Minimum`), where `Background` breaks its air up on the up-stroke; but as the default
+    /// the acoustic standing wave is at +2.02 % (limit 2 %) and the still tank's air reaches
+    /// 0.051 m/s (limit 0.049): the reference then jumps whenever one particle dips below `P_bg`.
+    BackgroundOrMinimum,
 }
 
 /// `(P_a + P_b) · f`: the pressure part of the bracket, `(P_a + P_b)/(ρ_a ρ_b)` for `f = 1/(ρ_a ρ_b)`.

@@ -47,8 +47,8 @@ pub fn divergence_term(volume_b: Real, v_ab: Vector, grad_w: Vector) -> Real {
 /// `Σ_b V_b (ρ_b − ρ_a − G·(r_b − r_a)) grad_shape(r_ab)` over the neighbours `list` of particle `a`
 /// that belong to its fluid, with `G = ρ0 g/c0²` its hydrostatic density gradient; times
 /// `−2 δ h c0 · grad_scale` it is the density diffusion `D_a` (module doc). Fields as
-/// `(pos, rho, vol, fluid)`.
-#[inline(never)]
+/// `(pos, rho, vol, fluid)`. The scalar statement of the formula; the continuity pass evaluates it
+/// in the same two-lane loop as the divergence, held to this by a unit test.
 pub fn fluid_diffusion(
     kernel: WendlandC2,
     a: usize,

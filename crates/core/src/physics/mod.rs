@@ -241,6 +241,13 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
     let (pos, vel, vol) = (&fp.pos[..n], &fp.vel[..n], &input.volume[..n]);
     let diffusing = params.density_diffusion > 0.0;
     let (rho, fluid) = (&fp.rho[..n], &fp.fluid[..n]);
+    let fields = DensityView {
+        pos,
+        vel,
+        vol,
+        rho,
+        fluid,
+    };
     drho.par_chunks_mut(CHUNK)
         .zip(input.neighbours.chunks().par_iter())
         .enumerate()
@@ -252,13 +259,6 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
                 let v_a = vel[a];
                 let cell = grid.fluid_cell[a];
                 let consts = &input.fluids[fluid[a] as usize];
-                let fields = DensityView {
-                    pos,
-                    vel,
-                    vol,
-                    rho,
-                    fluid,
-                };
                 let [fluid_div, diffusion] = if diffusing {
                     fluid_density_rate::<true>(kernel, a, list.of(i), &fields, consts)
                 } else {
@@ -365,6 +365,17 @@ macro_rules! lanes {
     };
 }
 
+/// The neighbours `list` of particle `a` two at a time, for the two-lane loops; an odd last one is
+/// paired with `a` itself, whose terms are exactly zero (`r_aa = 0`).
+#[inline(always)]
+fn lane_pairs(list: &[u32], a: usize) -> impl Iterator<Item = (usize, usize)> + '_ {
+    let pairs = list.chunks_exact(2);
+    let last = pairs.remainder().first().map(|&b| (b as usize, a));
+    pairs
+        .map(|two| (two[0] as usize, two[1] as usize))
+        .chain(last)
+}
+
 /// The fluid particles' fields the continuity pass reads, all of the same length.
 struct DensityView<'a> {
     pos: &'a [Vector],
@@ -391,17 +402,13 @@ fn fluid_density_rate<const DIFFUSE: bool>(
     let (x_a, v_a, rho_a, f_a) = (pos[a], vel[a], rho[a], fluid[a]);
     let g = consts.hydrostatic_gradient;
     // Two neighbours per step in the two lanes of an SSE2 register (`wide::f64x2`), as in
-    // [`fluid_momentum`]; an odd last neighbour is paired with `a` itself, whose terms are exactly
-    // zero (`r_aa = 0`, and it is its own fluid with no density jump).
+    // [`fluid_momentum`] ([`lane_pairs`]; `a` itself is its own fluid with no density jump).
     let (xa, ya) = (f64x2::splat(x_a.x), f64x2::splat(x_a.y));
     let (vxa, vya) = (f64x2::splat(v_a.x), f64x2::splat(v_a.y));
     let (gx, gy, rhoa) = (f64x2::splat(g.x), f64x2::splat(g.y), f64x2::splat(rho_a));
     let (one, inv_2h) = (f64x2::ONE, f64x2::splat(0.5 * kernel.inv_h()));
     let (mut div, mut diff) = (f64x2::ZERO, f64x2::ZERO);
-    let pairs = list.chunks_exact(2);
-    let last = pairs.remainder().first().map(|&b| [b, a as u32]);
-    for two in pairs.chain(last.as_ref().map(|l| &l[..])) {
-        let (b0, b1) = (two[0] as usize, two[1] as usize);
+    for (b0, b1) in lane_pairs(list, a) {
         let rx = xa - lanes!(b0, b1, |b| pos[b].x);
         let ry = ya - lanes!(b0, b1, |b| pos[b].y);
         let dvx = vxa - lanes!(b0, b1, |b| vel[b].x);
@@ -534,11 +541,7 @@ fn fluid_momentum<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
     let (alpha_h, eta2) = (f64x2::splat(-k.alpha_h), f64x2::splat(k.eta2));
     let (eps, pga) = (f64x2::splat(k.eps), f64x2::splat(pg_a.abs()));
     let (mut spx, mut spy, mut svx, mut svy) = (zero, zero, zero, zero);
-    // An odd last neighbour is paired with `a` itself, whose terms are exactly zero (`r_aa = 0`).
-    let pairs = list.chunks_exact(2);
-    let last = pairs.remainder().first().map(|&b| [b, a as u32]);
-    for two in pairs.chain(last.as_ref().map(|l| &l[..])) {
-        let (b0, b1) = (two[0] as usize, two[1] as usize);
+    for (b0, b1) in lane_pairs(list, a) {
         let rx = xa - lanes!(b0, b1, |b| pos[b].x);
         let ry = ya - lanes!(b0, b1, |b| pos[b].y);
         let dvx = vxa - lanes!(b0, b1, |b| vel[b].x);
@@ -833,30 +836,47 @@ mod tests {
     use super::*;
     use crate::fluid::{Eos, Fluid};
 
+    /// Uniform numbers in [0, 1) from a 64-bit LCG started at `seed` (reproducible test data).
+    fn uniform(mut s: u64) -> impl FnMut() -> Real {
+        move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as Real / (1u64 << 53) as Real
+        }
+    }
+
+    /// The pass constants of a fluid of density `rho0` with equation of state `eos` at background
+    /// `p_bg`: no boundary force, no diffusion.
+    fn constants(rho0: Real, eos: Eos, p_bg: Real) -> FluidConstants {
+        let f = Fluid {
+            name: String::new(),
+            rho0,
+            eos,
+            p_bg,
+            k_wall: 0.0,
+            k_core: 0.0,
+        };
+        FluidConstants {
+            eos: f.eos_constants(),
+            p_bg,
+            k_over_beta: 0.0,
+            k_core_over_beta: 0.0,
+            diffusion: 0.0,
+            hydrostatic_gradient: Vector::ZERO,
+        }
+    }
+
     /// `pressure_offset` by reference: the background, the least absolute pressure (clamped at 0),
     /// and the lower of the two.
     #[test]
     fn pressure_offset_by_reference() {
         use momentum::PressureReference as R;
-        let fluid = FluidConstants {
-            eos: Fluid {
-                name: String::new(),
-                rho0: 1.2,
-                eos: Eos::Adiabatic {
-                    p_ref: 101_325.0,
-                    gamma: 1.4,
-                },
-                p_bg: 101_325.0,
-                k_wall: 0.0,
-                k_core: 0.0,
-            }
-            .eos_constants(),
-            p_bg: 101_325.0,
-            k_over_beta: 0.0,
-            k_core_over_beta: 0.0,
-            diffusion: 0.0,
-            hydrostatic_gradient: Vector::ZERO,
+        let air = Eos::Adiabatic {
+            p_ref: 101_325.0,
+            gamma: 1.4,
         };
+        let fluid = constants(1.2, air, 101_325.0);
         let mut params = PhysicsParams {
             alpha: 0.0,
             viscosity_pairs: ViscosityPairs::All,
@@ -893,13 +913,7 @@ mod tests {
     /// to round-off; without diffusion its second sum is exactly 0.
     #[test]
     fn two_lane_continuity_loop_is_the_scalar_formula() {
-        let mut s = 7u64;
-        let mut rnd = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as Real / (1u64 << 53) as Real
-        };
+        let mut rnd = uniform(7);
         let n = 40;
         let kernel = WendlandC2::new(0.016);
         let pos: Vec<Vector> = (0..n).map(|_| Vector::new(rnd(), rnd()) * 0.02).collect();
@@ -908,7 +922,7 @@ mod tests {
         let rho: Vec<Real> = (0..n)
             .map(|i| [1000.0, 1.2][fluid[i] as usize] * (1.0 + 0.01 * rnd()))
             .collect();
-        let vol: Vec<Real> = (0..n).map(|i| rho[i] * 1e-4 / rho[i]).collect();
+        let vol: Vec<Real> = (0..n).map(|_| 1e-4 * (1.0 + 0.1 * rnd())).collect();
         let view = DensityView {
             pos: &pos,
             vel: &vel,
@@ -916,24 +930,14 @@ mod tests {
             rho: &rho,
             fluid: &fluid,
         };
+        let water = Eos::Tait {
+            c0: 20.0,
+            gamma: 7.0,
+        };
         let consts = FluidConstants {
-            eos: Fluid {
-                name: String::new(),
-                rho0: 1000.0,
-                eos: Eos::Tait {
-                    c0: 20.0,
-                    gamma: 7.0,
-                },
-                p_bg: 0.0,
-                k_wall: 0.0,
-                k_core: 0.0,
-            }
-            .eos_constants(),
-            p_bg: 0.0,
-            k_over_beta: 0.0,
-            k_core_over_beta: 0.0,
             diffusion: 1.0,
             hydrostatic_gradient: Vector::new(0.3, -24.5),
+            ..constants(1000.0, water, 0.0)
         };
         for a in [1, 3] {
             for count in [0, 1, 2, 7, 24, 39] {
@@ -977,34 +981,14 @@ mod tests {
         let fluids: Vec<FluidConstants> = [(1000.0, 0.0), (1.2, 101_325.0)]
             .iter()
             .map(|&(rho0, p_bg)| {
-                let f = Fluid {
-                    name: String::new(),
-                    rho0,
-                    eos: Eos::Tait {
-                        c0: 20.0,
-                        gamma: 7.0,
-                    },
-                    p_bg,
-                    k_wall: 0.0,
-                    k_core: 0.0,
+                let tait = Eos::Tait {
+                    c0: 20.0,
+                    gamma: 7.0,
                 };
-                FluidConstants {
-                    eos: f.eos_constants(),
-                    p_bg,
-                    k_over_beta: 0.0,
-                    k_core_over_beta: 0.0,
-                    diffusion: 0.0,
-                    hydrostatic_gradient: Vector::ZERO,
-                }
+                constants(rho0, tait, p_bg)
             })
             .collect();
-        let mut s = 3u64;
-        let mut rnd = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as Real / (1u64 << 53) as Real
-        };
+        let mut rnd = uniform(3);
         let n = 40;
         let h = 0.016;
         let pos: Vec<Vector> = (0..n).map(|_| Vector::new(rnd(), rnd()) * 0.02).collect();

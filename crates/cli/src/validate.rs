@@ -51,6 +51,10 @@ pub struct ValidateArgs {
     /// Print only the table.
     #[arg(long)]
     pub quiet: bool,
+    /// Compare the runs already in the output directory (left by an earlier `validate` with the
+    /// same options) instead of running them again; their run times are those of that run.
+    #[arg(long)]
+    pub reuse: bool,
 }
 
 const ALL: &[&str] = &[
@@ -144,7 +148,9 @@ fn validate(args: &ValidateArgs) -> Result<bool> {
             );
         }
         let started = Instant::now();
-        let _ = execute(Start::fresh(case.clone(), built, dir.clone()), true);
+        if !args.reuse {
+            let _ = execute(Start::fresh(case.clone(), built, dir.clone()), true);
+        }
         let summary: serde_json::Value = std::fs::read_to_string(dir.join("summary.json"))
             .ok()
             .and_then(|t| serde_json::from_str(&t).ok())
@@ -159,7 +165,10 @@ fn validate(args: &ValidateArgs) -> Result<bool> {
             name: name.clone(),
             dx: case.resolution.dx,
             dir,
-            seconds: started.elapsed().as_secs_f64(),
+            seconds: match summary["wall_seconds"].as_f64() {
+                Some(s) if args.reuse => s,
+                _ => started.elapsed().as_secs_f64(),
+            },
             particles,
             status,
             case,
@@ -490,6 +499,15 @@ fn piston(run: &CaseRun) -> Analysis {
             false,
         )),
     }
+    let leaked = air_above_piston(run, &s, half)?;
+    checks.push(check(
+        run,
+        "air particles past the piston (most in any snapshot)",
+        format!("{leaked}"),
+        "0".into(),
+        "0",
+        leaked == 0,
+    ));
     let th = theory.trajectory(&s.t);
     let p = LinePlot::new(
         "piston: air column length",
@@ -507,20 +525,61 @@ fn piston(run: &CaseRun) -> Analysis {
     Ok((checks, vec![plot(run, "column.png", p)?]))
 }
 
-fn bubble_rise(run: &CaseRun) -> Analysis {
+/// The most air particles above the piston's underside (its centre `s.y` less `half`, at the
+/// body sample nearest each snapshot) in any snapshot: air that leaked past the piston.
+fn air_above_piston(run: &CaseRun, s: &BodySeries, half: f64) -> Result<usize> {
+    let rd = airwater_io::run_dir::RunDir::open(&run.dir).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let Some(air) = rd.fluids.iter().position(|f| f.name == "air") else {
+        return Ok(0);
+    };
+    let (mut reader, mut snap) = (SnapshotReader::new(), Snapshot::default());
+    let mut most = 0;
+    for e in &rd.snapshots {
+        reader
+            .read(&e.path, e.time, &mut snap)
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+        let k = s.t.partition_point(|&t| t < snap.time).min(s.t.len() - 1);
+        let underside = s.y[k] - half;
+        let n = (0..snap.len())
+            .filter(|&i| {
+                snap.kind[i] == Kind::Fluid
+                    && snap.fluid[i] == air as i32
+                    && snap.pos[i].y > underside
+            })
+            .count();
+        most = most.max(n);
+    }
+    Ok(most)
+}
+
+/// The bubble in one snapshot.
+#[derive(Clone, Copy, Debug)]
+struct BubbleSample {
+    t: f64,
+    /// Height of the centroid of all air [m].
+    centroid: f64,
+    /// Height of the main body's highest particle [m].
+    nose: f64,
+    /// Radius of the circle fitted to the main body's upper surface within a radius `R` of its
+    /// centroid's x [m] (NaN if no fit).
+    nose_radius: f64,
+    /// Share of the air in the main body (the largest group of air particles within 1.5 dx of
+    /// each other).
+    main: f64,
+    /// Air particles farther than 2 R from the centroid of all air.
+    left_behind: usize,
+}
+
+fn bubble_samples(run: &CaseRun, radius: f64) -> Result<Vec<BubbleSample>> {
     let rd = airwater_io::run_dir::RunDir::open(&run.dir).map_err(|e| anyhow::anyhow!("{e}"))?;
     let air = rd
         .fluids
         .iter()
         .position(|f| f.name == "air")
         .context("no air in the bubble case")? as i32;
-    let radius = run.case.regions[1]
-        .circle
-        .as_ref()
-        .map_or(0.1, |c| c.radius);
     let (mut reader, mut snap) = (SnapshotReader::new(), Snapshot::default());
-    let (mut t, mut yc, mut nose_r) = (vec![], vec![], vec![]);
-    let mut left_behind = 0usize;
+    let dx = run.dx;
+    let mut out = Vec::new();
     for e in &rd.snapshots {
         reader
             .read(&e.path, e.time, &mut snap)
@@ -532,28 +591,64 @@ fn bubble_rise(run: &CaseRun) -> Analysis {
         if pts.is_empty() {
             continue;
         }
-        let c = pts.iter().copied().sum::<airwater_core::Vector>() / pts.len() as f64;
-        t.push(snap.time);
-        yc.push(c.y);
-        left_behind = pts
+        let mean = |p: &[airwater_core::Vector]| {
+            p.iter().copied().sum::<airwater_core::Vector>() / p.len() as f64
+        };
+        let c = mean(&pts);
+        let labels = analysis::clusters(&pts, 1.5 * dx);
+        let main: Vec<_> = pts
             .iter()
-            .filter(|p| (**p - c).length() > 2.0 * radius)
-            .count();
-        // The nose: the topmost air particle of each column within half a radius of the axis.
-        let dx = run.dx;
+            .zip(&labels)
+            .filter(|&(_, &l)| l == 0)
+            .map(|(p, _)| *p)
+            .collect();
+        let mc = mean(&main);
+        // The upper surface: the highest main-body particle of each lattice column near the axis.
         let mut tops: std::collections::BTreeMap<i64, airwater_core::Vector> = Default::default();
-        for p in &pts {
-            if (p.x - c.x).abs() < 0.5 * radius {
-                let k = (p.x / dx).round() as i64;
-                let e = tops.entry(k).or_insert(*p);
-                if p.y > e.y {
-                    *e = *p;
-                }
+        for p in main.iter().filter(|p| (p.x - mc.x).abs() < radius) {
+            let e = tops.entry((p.x / dx).round() as i64).or_insert(*p);
+            if p.y > e.y {
+                *e = *p;
             }
         }
         let tops: Vec<_> = tops.into_values().collect();
-        nose_r.push(analysis::fit_circle(&tops).map_or(f64::NAN, |c| c.radius));
+        out.push(BubbleSample {
+            t: snap.time,
+            centroid: c.y,
+            nose: main.iter().map(|p| p.y).fold(f64::MIN, f64::max),
+            nose_radius: analysis::fit_circle(&tops).map_or(f64::NAN, |c| c.radius),
+            main: main.len() as f64 / pts.len() as f64,
+            left_behind: pts
+                .iter()
+                .filter(|p| (**p - c).length() > 2.0 * radius)
+                .count(),
+        });
     }
+    let mut csv = String::from("time,centroid_y,nose_y,nose_radius,main_fraction,left_behind\n");
+    for b in &out {
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{}",
+            b.t, b.centroid, b.nose, b.nose_radius, b.main, b.left_behind
+        );
+    }
+    let path = run.dir.join("bubble.csv");
+    std::fs::write(&path, csv).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(out)
+}
+
+/// The rising bubble: the centroid's initial acceleration against the added-mass theory, and the
+/// nose's rise speed over the last quarter of the run against the cap speed `½ √(g R_c)` of the
+/// nose's mean radius of curvature there (a cap bubble rises at its nose's speed; the centroid
+/// also follows the skirts). Writes `bubble.csv` and pictures of the shape at four times.
+fn bubble_rise(run: &CaseRun) -> Analysis {
+    let radius = run.case.regions[1]
+        .circle
+        .as_ref()
+        .map_or(0.1, |c| c.radius);
+    let b = bubble_samples(run, radius)?;
+    let t: Vec<f64> = b.iter().map(|b| b.t).collect();
+    let yc: Vec<f64> = b.iter().map(|b| b.centroid).collect();
     let g = 9.81;
     let a0 = bubble::initial_acceleration(1000.0, 1.2, g);
     let window = bubble::fit_window(radius, g);
@@ -568,31 +663,36 @@ fn bubble_rise(run: &CaseRun) -> Analysis {
         fit.as_ref()
             .is_some_and(|f| (f.acceleration() / a0 - 1.0).abs() < 0.1),
     )];
-    // Rise speed over the last quarter of the run against the cap speed of the nose's radius.
-    let n = t.len();
+    let n = b.len();
     if n >= 8 {
-        let from = 3 * n / 4;
-        let v = (yc[n - 1] - yc[from]) / (t[n - 1] - t[from]);
-        let rc: Vec<f64> = nose_r[from..]
+        let late = &b[3 * n / 4..];
+        let (tl, yl): (Vec<f64>, Vec<f64>) = late.iter().map(|b| (b.t, b.nose)).unzip();
+        let v = analysis::fit_polynomial(&tl, &yl, 1).map_or(f64::NAN, |f| f.coeffs[1]);
+        let rc: Vec<f64> = late
             .iter()
-            .copied()
+            .map(|b| b.nose_radius)
             .filter(|r| r.is_finite())
             .collect();
         let rc = rc.iter().sum::<f64>() / rc.len().max(1) as f64;
         let u = bubble::cap_rise_speed(rc, g);
+        let main = late.iter().map(|b| b.main).fold(1.0, f64::min);
         checks.push(check(
             run,
-            "late rise speed (last quarter)",
-            format!("{v:.3} m/s (nose radius {rc:.3} m)"),
+            "late rise speed of the nose (last quarter)",
+            format!(
+                "{v:.3} m/s (nose radius {rc:.3} m; main body ≥ {:.0} % of the air)",
+                100.0 * main
+            ),
             format!("{u:.3} m/s"),
             "±20 %",
             (v / u - 1.0).abs() < 0.2,
         ));
     }
+    let last = b.last().map_or(0, |b| b.left_behind);
     checks.push(check(
         run,
         "air particles left behind (> 2 R from the centroid) at the end",
-        format!("{left_behind}"),
+        format!("{last}"),
         "—".into(),
         "reported",
         true,
@@ -609,7 +709,32 @@ fn bubble_rise(run: &CaseRun) -> Analysis {
                 .map(|&t| (t, bubble::early_height(y0, a0, t)))
                 .collect(),
         ));
-    Ok((checks, vec![plot(run, "centroid.png", p)?]))
+    let mut plots = vec![plot(run, "centroid.png", p)?];
+    plots.extend(shapes(run, 4)?);
+    Ok((checks, plots))
+}
+
+/// Pictures of the fluids at `count` snapshots spread over the run, into `shapes/`.
+fn shapes(run: &CaseRun, count: usize) -> Result<Vec<(String, String)>> {
+    use airwater_io::render::{PictureOptions, Size, select_frames, write_pictures};
+    let rd = airwater_io::run_dir::RunDir::open(&run.dir).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let options = PictureOptions {
+        size: Size::Width(600),
+        ..Default::default()
+    };
+    let frames = select_frames(&rd.snapshots, &[], count);
+    let written = write_pictures(&rd, &options, &frames, &run.dir.join("shapes"))
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    Ok(written
+        .iter()
+        .filter_map(|p| p.file_name())
+        .map(|f| {
+            (
+                run.name.clone(),
+                format!("{}/shapes/{}", run.name, f.to_string_lossy()),
+            )
+        })
+        .collect())
 }
 
 fn catamaran(run: &CaseRun) -> Analysis {

@@ -10,6 +10,9 @@
 //!   against noise), and the amplitude (half the peak-to-peak) of each full cycle, hence its decay.
 //! - [`fit_circle`]: the algebraic circle fit of Kåsa (1976), least squares on
 //!   `x² + y² + D x + E y + F = 0`, for the radius of curvature of a bubble's nose.
+//! - [`clusters`]: the connected groups of a point set, two points joined when closer than a link
+//!   length (union–find over a hash of cells one link wide), e.g. a bubble's main body apart from
+//!   the air it left behind.
 //! - [`derivative`]: the derivative of a sampled series by the three-point Lagrange formula, centred in
 //!   the interior and one-sided at the ends, second order on any grid.
 //!
@@ -405,6 +408,52 @@ fn lagrange3_derivative(xs: [Real; 3], ys: [Real; 3], x: Real) -> Real {
         .sum()
 }
 
+/// The connected groups of `points`: two points belong together when closer than `link` [m]
+/// (directly or through others). Returns a group label per point, labels numbered from 0 in order
+/// of decreasing group size (ties by first point), so label 0 is the largest group.
+pub fn clusters(points: &[Vector], link: Real) -> Vec<usize> {
+    let n = points.len();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    let cell = |p: Vector| ((p.x / link).floor() as i64, (p.y / link).floor() as i64);
+    let mut cells: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+    for (i, &p) in points.iter().enumerate() {
+        cells.entry(cell(p)).or_default().push(i);
+    }
+    let link2 = link * link;
+    for (i, &p) in points.iter().enumerate() {
+        let (cx, cy) = cell(p);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for &j in cells.get(&(cx + dx, cy + dy)).map_or(&[][..], |v| v) {
+                    if j < i && (points[j] - p).length_squared() < link2 {
+                        let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+                        parent[a.max(b)] = a.min(b);
+                    }
+                }
+            }
+        }
+    }
+    let roots: Vec<usize> = (0..n).map(|i| root(&mut parent, i)).collect();
+    let mut size = vec![0usize; n];
+    for &r in &roots {
+        size[r] += 1;
+    }
+    let mut order: Vec<usize> = (0..n).filter(|&i| roots[i] == i).collect();
+    order.sort_by_key(|&r| (std::cmp::Reverse(size[r]), r));
+    let mut label = vec![0usize; n];
+    for (k, &r) in order.iter().enumerate() {
+        label[r] = k;
+    }
+    roots.iter().map(|&r| label[r]).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -563,5 +612,29 @@ mod tests {
         }
         assert_eq!(derivative(&[0.0, 2.0], &[1.0, 5.0]), vec![2.0, 2.0]);
         assert!(derivative(&[], &[]).is_empty());
+    }
+
+    /// Two lattice patches 3 spacings apart and a lone point: three groups, the larger first;
+    /// a chain joins whatever it links.
+    #[test]
+    fn clusters_by_link_length() {
+        let mut pts = vec![];
+        for i in 0..4 {
+            for j in 0..3 {
+                pts.push(Vector::new(i as Real, j as Real) * 0.01);
+            }
+        }
+        for i in 0..2 {
+            pts.push(Vector::new(0.07 + 0.01 * i as Real, 0.0));
+        }
+        pts.push(Vector::new(0.5, 0.5));
+        let l = clusters(&pts, 0.015);
+        assert!(l[..12].iter().all(|&k| k == 0));
+        assert_eq!(&l[12..], &[1, 1, 2]);
+        // A link of 0.045 bridges the 0.04 gap between the patches.
+        let l = clusters(&pts, 0.045);
+        assert!(l[..14].iter().all(|&k| k == 0));
+        assert_eq!(l[14], 1);
+        assert!(clusters(&[], 1.0).is_empty());
     }
 }

@@ -172,9 +172,11 @@ pub struct Physics {
     /// Boundary particles also enter the pressure term (ours; see airwater-core's boundary_force).
     #[serde(default = "default_true")]
     pub wall_pressure: bool,
-    /// The uniform pressure the pressure term subtracts: `"background"` (gauge pressures, default),
-    /// `"minimum"` (the least pressure of all particles), `"background-or-minimum"` (the lower of
-    /// the two) or `"absolute"` (none) (ours; only with `wall_pressure`; see airwater-core's
+    /// The uniform pressure the pressure term subtracts: `"background-or-gas-minimum"` (the
+    /// background, or the least pressure of the air where that is lower: no air in tension;
+    /// default), `"background"` (gauge pressures), `"minimum"` (the least pressure of all
+    /// particles), `"background-or-minimum"` (the lower of the background and that) or
+    /// `"absolute"` (none) (ours; only with `wall_pressure`; see airwater-core's
     /// `physics::momentum`).
     #[serde(default)]
     pub pressure_reference: airwater_core::physics::momentum::PressureReference,

@@ -72,6 +72,11 @@ impl Fluid {
         }
     }
 
+    /// An ideal gas (the adiabatic equation of state).
+    pub fn is_gas(&self) -> bool {
+        matches!(self.eos, Eos::Adiabatic { .. })
+    }
+
     /// Reference sound speed `c0 = √(γ B/ρ0)` [m/s].
     pub fn c0(&self) -> Real {
         (self.gamma() * self.stiffness() / self.rho0).sqrt()

@@ -253,6 +253,7 @@ impl Simulation {
                 k_core_over_beta: f.k_core / params.beta,
                 diffusion: 2.0 * params.density_diffusion * kernel.h * f.c0(),
                 hydrostatic_gradient: f.rho0 * params.body_force.gravity / (f.c0() * f.c0()),
+                gas: f.is_gas(),
             })
             .collect();
         let rho_floor = fluids.iter().map(|f| f.density_at_gauge(-f.p_bg)).collect();

@@ -83,6 +83,9 @@ pub struct FluidConstants {
     pub diffusion: Real,
     /// `ρ0 g / c0²` [kg/m⁴]: the hydrostatic density gradient the diffusion leaves alone.
     pub hydrostatic_gradient: Vector,
+    /// An ideal gas (the adiabatic equation of state): the particles the reference pressure
+    /// `"background-or-gas-minimum"` keeps out of tension.
+    pub gas: bool,
 }
 
 /// Everything a pass reads.
@@ -472,29 +475,41 @@ struct PairConstants<'a> {
 /// The uniform pressure the pressure term subtracts [Pa] at this evaluation, by
 /// `params.pressure_reference` (see [`momentum`]): 0 for `Absolute` or without `wall_pressure`; for
 /// `Background` the largest `P_bg` of the fluids (a case gives every fluid the same background); for
-/// `Minimum` the least absolute pressure of all fluid particles, clamped at 0 (a minimum is exact in
-/// any order, so the result does not depend on the number of threads). A uniform pressure has no net
-/// force on a complete support, so one value for all fluids is what keeps the pair term
-/// antisymmetric.
-pub fn pressure_offset(params: &PhysicsParams, fluids: &[FluidConstants], p: &[Real]) -> Real {
+/// `Minimum` the least absolute pressure `p` of all fluid particles, clamped at 0; for
+/// `BackgroundOrGasMinimum` the background or, if lower, the least pressure of the particles of a
+/// gas (`fluid` gives each particle's fluid). A minimum is exact in any order, so the result does
+/// not depend on the number of threads. A uniform pressure has no net force on a complete support,
+/// so one value for all fluids is what keeps the pair term antisymmetric.
+pub fn pressure_offset(
+    params: &PhysicsParams,
+    fluids: &[FluidConstants],
+    p: &[Real],
+    fluid: &[u16],
+) -> Real {
     use momentum::PressureReference as R;
     if !params.wall_pressure {
         return 0.0;
     }
-    let background = || fluids.iter().map(|f| f.p_bg).fold(0.0, Real::max);
-    let minimum = || {
-        let p_min = p.par_iter().copied().reduce(|| Real::INFINITY, Real::min);
+    let background = fluids.iter().map(|f| f.p_bg).fold(0.0, Real::max);
+    let least = |gas_only: bool| {
+        let p_min = p
+            .par_iter()
+            .zip(fluid.par_iter())
+            .filter(|&(_, &f)| !gas_only || fluids[f as usize].gas)
+            .map(|(&p, _)| p)
+            .reduce(|| Real::INFINITY, Real::min);
         if p_min.is_finite() {
             p_min.max(0.0)
         } else {
-            0.0
+            background
         }
     };
     match params.pressure_reference {
         R::Absolute => 0.0,
-        R::Background => background(),
-        R::Minimum => minimum(),
-        R::BackgroundOrMinimum => background().min(minimum()),
+        R::Background => background,
+        R::Minimum => least(false),
+        R::BackgroundOrMinimum => background.min(least(false)),
+        R::BackgroundOrGasMinimum => background.min(least(true)),
     }
 }
 
@@ -652,7 +667,7 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         alpha_h,
         eta2,
         eps,
-        p_offset: pressure_offset(params, fluids, p),
+        p_offset: pressure_offset(params, fluids, p, fluid),
         fluids,
     };
     acc.par_chunks_mut(CHUNK)
@@ -864,11 +879,12 @@ mod tests {
             k_core_over_beta: 0.0,
             diffusion: 0.0,
             hydrostatic_gradient: Vector::ZERO,
+            gas: matches!(eos, Eos::Adiabatic { .. }),
         }
     }
 
     /// `pressure_offset` by reference: the background, the least absolute pressure (clamped at 0),
-    /// and the lower of the two.
+    /// the lower of the two, and the lower of the background and the least pressure of a gas.
     #[test]
     fn pressure_offset_by_reference() {
         use momentum::PressureReference as R;
@@ -894,18 +910,37 @@ mod tests {
             wall_interpolation: false,
             density_diffusion: 0.0,
         };
+        let water = Eos::Tait {
+            c0: 20.0,
+            gamma: 7.0,
+        };
+        let fluids = [fluid, constants(1000.0, water, 101_325.0)];
         let above = [101_500.0, 102_000.0];
         let below = [101_500.0, 99_000.0];
-        let mut offset = |r, p: &[Real]| {
+        let mut offset = |r, p: &[Real], f: &[u16]| {
             params.pressure_reference = r;
-            pressure_offset(&params, &[fluid], p)
+            pressure_offset(&params, &fluids, p, f)
         };
-        assert_eq!(offset(R::Absolute, &below), 0.0);
-        assert_eq!(offset(R::Background, &below), 101_325.0);
-        assert_eq!(offset(R::Minimum, &above), 101_500.0);
-        assert_eq!(offset(R::Minimum, &[-5.0, 3.0]), 0.0);
-        assert_eq!(offset(R::BackgroundOrMinimum, &above), 101_325.0);
-        assert_eq!(offset(R::BackgroundOrMinimum, &below), 99_000.0);
+        let air = [0, 0];
+        assert_eq!(offset(R::Absolute, &below, &air), 0.0);
+        assert_eq!(offset(R::Background, &below, &air), 101_325.0);
+        assert_eq!(offset(R::Minimum, &above, &air), 101_500.0);
+        assert_eq!(offset(R::Minimum, &[-5.0, 3.0], &air), 0.0);
+        assert_eq!(offset(R::BackgroundOrMinimum, &above, &air), 101_325.0);
+        assert_eq!(offset(R::BackgroundOrMinimum, &below, &air), 99_000.0);
+        assert_eq!(offset(R::BackgroundOrGasMinimum, &below, &air), 99_000.0);
+        // Water below the background does not lower it; air does.
+        assert_eq!(offset(R::BackgroundOrMinimum, &below, &[0, 1]), 99_000.0);
+        assert_eq!(
+            offset(R::BackgroundOrGasMinimum, &below, &[0, 1]),
+            101_325.0
+        );
+        assert_eq!(offset(R::BackgroundOrGasMinimum, &below, &[1, 0]), 99_000.0);
+        // Without gas particles it is the background.
+        assert_eq!(
+            offset(R::BackgroundOrGasMinimum, &below, &[1, 1]),
+            101_325.0
+        );
     }
 
     /// The fused two-lane continuity loop is the scalar divergence and the scalar diffusion sum

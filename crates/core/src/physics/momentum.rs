@@ -9,9 +9,10 @@
 //!
 //! **A reference pressure** (ours, [`PressureReference`], `physics.pressure_reference`, with the wall
 //! band of [`super::boundary_force`]): the pressure term takes `P − P_ref` for every fluid pair and
-//! `(P_a⁺ + P_k − 2 P_ref)` for the band ([`super::pressure_offset`]): by default `P_ref = P_bg`
+//! `(P_a⁺ + P_k − 2 P_ref)` for the band ([`super::pressure_offset`]): `P_ref = P_bg`
 //! (`"background"`, gauge pressures), or `"minimum"`: `P_min ≥ 0`, the least absolute pressure of
-//! all fluid particles at this evaluation, or `"absolute"`: 0. The equation of state still gives
+//! all fluid particles at this evaluation, or `"absolute"`: 0, or the lower of the background and a
+//! minimum (`"background-or-minimum"`, `"background-or-gas-minimum"`: the default, below). The equation of state still gives
 //! absolute pressures (clamped at zero, so a gauge pressure is never below `−P_bg`). A uniform
 //! pressure has no net force in the continuum, and none on a complete support — which the band makes
 //! of every support beside a wall — so subtracting one changes only the lattice forces. There, a
@@ -31,21 +32,26 @@
 //! J/m, air 1.178–1.233 → 1.1999–1.2024 kg/m³. With `P_bg = 0` `"background"` and `"absolute"` are
 //! the same.
 //!
-//! **Open: the default should be `"minimum"`, but it puts the acoustic test over its limit.** Below
-//! the subtracted pressure a pair is in tension, and in tension the radial part of the same potential
-//! is unstable (SPH's tensile instability). On `P − P_bg` the free piston (dx = 0.01, thrown down
-//! at 2 m/s) bounced once, then the expanding air (gauge down to −800 Pa) broke up: it kept ρ0
-//! with voids in it, and the piston rose to X = 0.61 m decelerating at g alone. On `P − P_min` no
-//! pair is ever in tension: bottom turning point 0.4578 m (adiabatic theory 0.4603), top 0.5371
-//! (0.5351), half period 62.5 ms (theory 58.5 ms at this coarse dx); on absolute pressures the run
-//! failed at 52 ms (an air particle out through the top). The lattice forces then scale with the
-//! pressure differences in the domain, not with `P_atm`. Caveat: a single particle near zero
-//! absolute pressure (a free surface in an air case) brings `P_min`, and the instability, back. A
-//! water-only case has a free surface at `P = 0`: nothing changes. But the acoustic standing wave
-//! (water, `P_bg = P_atm`, crates/cli/tests/acoustic.rs, limit 2 %) had a period of +1.08 % of
-//! `2L/c` on absolute pressures, +1.98 % on `"background"`, +2.05 % on `"minimum"` (measured on the
-//! loop before the two-lane rewrite); the infinite lattice predicts +0.99 % (absolute) and +0.42 %
-//! (either reference) for h = 1.6 dx, so about 1.5 % of it comes from elsewhere.
+//! **The default, `"background-or-gas-minimum"`: `min(P_bg, P_min,gas)`**, the background or, where
+//! an air particle is below it, the least pressure of the gas particles. Below the subtracted
+//! pressure a pair is in tension, and in tension the radial part of the same potential is unstable
+//! (SPH's tensile instability). On `P − P_bg` the free piston (dx = 0.01, thrown down at 2 m/s)
+//! bounced once, then the expanding air (gauge down to −800 Pa) broke up: it kept ρ0 with voids in
+//! it, and the piston rose to X = 0.61 m decelerating at g alone (at dx = 0.005 it left the tube at
+//! 0.207 s). With no air particle in tension it bounces: period 121.8 ms at dx = 0.01 (+4.0 % of
+//! the adiabatic 117.05 ms), 119.9 ms at 0.005 (+2.4 %), 118.8 ms at 0.0025 (+1.5 %), mean column
+//! within 0.3 %, amplitude kept (100 %) — the excess converging as dx^0.7 (the air's softness
+//! along walls, see [`super::boundary_force`]). On `"absolute"` pressures the run failed at 52 ms
+//! (an air particle out through the top). Why the gas only: at the same tension T a lattice's
+//! instability grows as `√(T/ρ)`, 30 times slower in water than in air, and the water's surface
+//! particles dip below `P_bg` with every ripple. Taking the minimum over all particles
+//! (`"background-or-minimum"`) made the reference jump with them: the still tank with air (dx =
+//! 0.02) reached 0.051 m/s (0.045 on `"background"`, 0.043 on the gas only; limit 0.049) and the
+//! acoustic wave (water only) +2.02 % (limit 2 %; +2.00 % on the background, which the gas-only
+//! rule is there). `"minimum"` alone (`P_min ≥ 0` of all particles): acoustic +2.05 %, and it does
+//! not resist a uniform compression, so the density diffusion (which slowly compacts the
+//! particles) is off by default on it. Caveat of every minimum: one particle near zero absolute
+//! pressure brings the lattice forces of `P_atm` back (a free surface in an air case; none of ours).
 //!
 //! Interface term (form ours, physics.md §4), only between particles of different fluids:
 //! `R_ab = ε (|P_a − P_bg| + |P_b − P_bg|)/(ρ_a ρ_b)` — on gauge pressures, because on absolute ones it
@@ -60,8 +66,7 @@ use crate::math::Real;
 pub enum PressureReference {
     /// None: absolute pressures.
     Absolute,
-    /// The background `P_bg`: gauge pressures (the default).
-    #[default]
+    /// The background `P_bg`: gauge pressures.
     Background,
     /// The least absolute pressure of all fluid particles, `P_min ≥ 0`: no pair in tension.
     Minimum,
@@ -73,6 +78,13 @@ pub enum PressureReference {
     /// the acoustic standing wave is at +2.02 % (limit 2 %) and the still tank's air reaches
     /// 0.051 m/s (limit 0.049): the reference then jumps whenever one particle dips below `P_bg`.
     BackgroundOrMinimum,
+    /// The background, or the least absolute pressure of the gas particles where one is below it:
+    /// `min(P_bg, P_min,gas)`. No air particle is ever in tension; a liquid may be, a little (at
+    /// the same tension its lattice instability grows `√(ρ_w/ρ_a)` ≈ 30 times slower). Unlike
+    /// `BackgroundOrMinimum` it does not jump with the noise of the water's surface particles.
+    /// The default (see the module doc).
+    #[default]
+    BackgroundOrGasMinimum,
 }
 
 /// `(P_a + P_b) · f`: the pressure part of the bracket, `(P_a + P_b)/(ρ_a ρ_b)` for `f = 1/(ρ_a ρ_b)`.

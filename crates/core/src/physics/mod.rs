@@ -492,6 +492,9 @@ pub fn pressure_offset(
     }
     let background = fluids.iter().map(|f| f.p_bg).fold(0.0, Real::max);
     let least = |gas_only: bool| {
+        if gas_only && !fluids.iter().any(|f| f.gas) {
+            return background;
+        }
         let p_min = p
             .par_iter()
             .zip(fluid.par_iter())

@@ -28,6 +28,9 @@ use crate::math::{Real, Vector};
 use rayon::prelude::*;
 use std::ops::Range;
 
+/// The skin of the neighbour lists over the smoothing length h.
+pub const SKIN_OVER_H: Real = 0.1;
+
 /// Cells per kernel support along each axis.
 pub const REACH: usize = 2;
 /// Rows (and cells per row) of the block around a particle's cell.
@@ -200,6 +203,43 @@ impl CellGrid {
         self.bin(pos, true)?;
         self.counting_sort(Which::Fluid);
         Ok(())
+    }
+
+    /// Checks that every fluid particle of `pos` is inside the domain (as [`CellGrid::sort_fluid`]
+    /// does) and returns the largest squared displacement `|pos − build|²` since the positions
+    /// `build` of the last sort (infinite when `build` does not hold one per particle). Parallel, and
+    /// exact in any order (a maximum; the offending particle is the first in order).
+    pub fn check_fluid(&self, pos: &[Vector], build: &[Vector]) -> Result<Real, OutOfGrid> {
+        const BLOCK: usize = 4096;
+        let (lo, hi) = self.domain;
+        let inside = |p: Vector| {
+            // NaN fails the comparisons.
+            p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y && self.coords(p).is_some()
+        };
+        let fresh = build.len() != pos.len();
+        let build = if fresh { pos } else { build };
+        let (moved2, first_out) = pos
+            .par_chunks(BLOCK)
+            .zip(build.par_chunks(BLOCK))
+            .enumerate()
+            .map(|(ci, (pos, build))| {
+                let (mut moved2, mut first_out) = (0.0, usize::MAX);
+                for (i, (&p, &b)) in pos.iter().zip(build).enumerate() {
+                    if !inside(p) {
+                        first_out = first_out.min(ci * BLOCK + i);
+                    }
+                    moved2 = Real::max(moved2, (p - b).length_squared());
+                }
+                (moved2, first_out)
+            })
+            .reduce(|| (0.0, usize::MAX), |a, b| (a.0.max(b.0), a.1.min(b.1)));
+        if first_out != usize::MAX {
+            return Err(OutOfGrid {
+                index: first_out,
+                pos: pos[first_out],
+            });
+        }
+        Ok(if fresh { Real::INFINITY } else { moved2 })
     }
 
     /// Bins boundary particles by cell (their storage order is kept). Cheap when no boundary particle
@@ -469,5 +509,70 @@ mod tests {
             .sort_fluid(&[Vector::new(0.5, 0.5), Vector::new(5.0, 0.5)])
             .unwrap_err();
         assert_eq!(err.index, 1);
+    }
+
+    /// Lists and cells built with a skin stay complete while no particle has moved more than half
+    /// the skin: every pair now within the support is listed, every fluid particle within the
+    /// support of any point is in the rows around that point, and the boundary rows of a particle's
+    /// cell at the sort hold every boundary particle now within its support.
+    #[test]
+    fn lists_with_a_skin_cover_moves_of_half_the_skin() {
+        let (min, max) = (Vector::new(0.0, 0.0), Vector::new(1.0, 0.7));
+        let (support, skin) = (0.09, 0.1 * 0.045);
+        let mut grid = CellGrid::new(min, max, support + skin);
+        let mut s = 777u64;
+        let mut rnd = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as Real / (1u64 << 53) as Real
+        };
+        let pos: Vec<Vector> = (0..3000)
+            .map(|_| Vector::new(0.05 + 0.9 * rnd(), 0.05 + 0.6 * rnd()))
+            .collect();
+        grid.sort_fluid(&pos).unwrap();
+        let build: Vec<Vector> = grid.perm.iter().map(|&j| pos[j as usize]).collect();
+        let mut lists = NeighbourLists::default();
+        lists.build(&grid, &build, support + skin);
+        // Every particle moves by just under half the skin, in a random direction.
+        let moved: Vec<Vector> = build
+            .iter()
+            .map(|&p| p + 0.4999 * skin * Vector::from_angle(std::f64::consts::TAU * rnd()))
+            .collect();
+        let d2 = grid.check_fluid(&moved, &build).unwrap();
+        assert!(
+            d2 <= (0.5 * skin).powi(2) && d2 > (0.49 * skin).powi(2),
+            "{d2}"
+        );
+        assert_eq!(grid.check_fluid(&moved, &[]).unwrap(), Real::INFINITY);
+        let wall: Vec<Vector> = (0..100)
+            .map(|i| Vector::new(0.01 * i as Real, 0.04))
+            .collect();
+        grid.bin_boundary(&wall).unwrap();
+        for (a, &pa) in moved.iter().enumerate() {
+            let within = |b: &Vector| (*b - pa).length_squared() < support * support;
+            let listed: Vec<usize> = lists.of(a).iter().map(|&b| b as usize).collect();
+            for b in (0..moved.len()).filter(|&b| within(&moved[b])) {
+                assert!(listed.contains(&b), "pair ({a}, {b}) not listed");
+                assert!(
+                    grid.fluid_ranges(pa).iter().any(|r| r.contains(&b)),
+                    "{b} not in the rows around {a}"
+                );
+            }
+            let rows: Vec<u32> = grid
+                .boundary_rows(grid.fluid_cell[a])
+                .into_iter()
+                .flat_map(|r| grid.boundary_order[r].to_vec())
+                .collect();
+            for k in (0..wall.len()).filter(|&k| within(&wall[k])) {
+                assert!(grid.boundary_near(grid.fluid_cell[a]));
+                assert!(rows.contains(&(k as u32)), "wall {k} not near {a}");
+            }
+        }
+        // Leaving the domain is found at once, the first particle out in order.
+        let mut out = moved.clone();
+        out[7].x = -0.5;
+        out[2900].y = Real::NAN;
+        assert_eq!(grid.check_fluid(&out, &build).unwrap_err().index, 7);
     }
 }

@@ -93,13 +93,16 @@ pub struct PassInput<'a> {
     pub params: &'a PhysicsParams,
     /// Per fluid.
     pub fluids: &'a [FluidConstants],
-    /// The cell grid, sorted for the current positions.
+    /// The cell grid, sorted at positions within half the lists' skin of the current ones (see
+    /// [`crate::neighbours`]).
     pub grid: &'a CellGrid,
     /// Fluid particles (sorted by cell).
     pub particles: &'a FluidParticles,
     /// Volume `m/ρ` of every fluid particle at its current density [m²].
     pub volume: &'a [Real],
-    /// The fluid neighbours of every fluid particle, listed for the current positions.
+    /// The fluid neighbours of every fluid particle within the support plus the skin at the last
+    /// sort: a superset of the current neighbours (the loops give the pairs beyond the support no
+    /// term).
     pub neighbours: &'a NeighbourLists,
     /// Boundary particles.
     pub boundary: &'a BoundaryParticles,
@@ -406,14 +409,15 @@ fn fluid_density_rate<const DIFFUSE: bool>(
     let (xa, ya) = (f64x2::splat(x_a.x), f64x2::splat(x_a.y));
     let (vxa, vya) = (f64x2::splat(v_a.x), f64x2::splat(v_a.y));
     let (gx, gy, rhoa) = (f64x2::splat(g.x), f64x2::splat(g.y), f64x2::splat(rho_a));
-    let (one, inv_2h) = (f64x2::ONE, f64x2::splat(0.5 * kernel.inv_h()));
-    let (mut div, mut diff) = (f64x2::ZERO, f64x2::ZERO);
+    let (zero, one, inv_2h) = (f64x2::ZERO, f64x2::ONE, f64x2::splat(0.5 * kernel.inv_h()));
+    let (mut div, mut diff) = (zero, zero);
     for (b0, b1) in lane_pairs(list, a) {
         let rx = xa - lanes!(b0, b1, |b| pos[b].x);
         let ry = ya - lanes!(b0, b1, |b| pos[b].y);
         let dvx = vxa - lanes!(b0, b1, |b| vel[b].x);
         let dvy = vya - lanes!(b0, b1, |b| vel[b].y);
-        let s = one - inv_2h * (rx * rx + ry * ry).sqrt();
+        // Listed pairs may lie up to the skin beyond the support: none of their terms there.
+        let s = (one - inv_2h * (rx * rx + ry * ry).sqrt()).fast_max(zero);
         let w = lanes!(b0, b1, |b| vol[b]) * (s * s * s);
         div += w * (dvx * rx + dvy * ry);
         if DIFFUSE {
@@ -548,7 +552,8 @@ fn fluid_momentum<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         let dvy = vya - lanes!(b0, b1, |b| vel[b].y);
         let vb = lanes!(b0, b1, |b| vol[b]);
         let r2 = rx * rx + ry * ry;
-        let s = one - inv_2h * r2.sqrt();
+        // Listed pairs may lie up to the skin beyond the support: none of their terms there.
+        let s = (one - inv_2h * r2.sqrt()).fast_max(zero);
         let w = s * s * s;
         let mut bracket = (pfa + (lanes!(b0, b1, |b| p[b]) - offset)) * vb;
         if INTERFACE {

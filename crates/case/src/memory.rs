@@ -103,16 +103,18 @@ impl Case {
             segments += line.len().saturating_sub(1) as Real;
         }
         let boundary_particles = length * r.boundary_ratio.max(4.0) / r.dx + 32.0 * segments;
-        // As CellGrid::new lays them out (cells of half the support).
+        // As CellGrid::new lays them out (cells of half the support; with the lists' skin they are a
+        // little larger, so fewer: an upper bound).
         let support = 2.0 * r.h_over_dx * r.dx;
         let cell = support / airwater_core::neighbours::REACH as Real;
         // (l + 2 support)/cell + 1 + 2 REACH, one more for round-off; 2 support/cell = 2 REACH, so no
         // inf/inf when the support overflows.
         let along = |l: Real| l / cell + 2.0 + 4.0 * REACH as Real;
         let cells = along(lx) * along(ly);
-        // The neighbour lists: the particles within the support of each, a quarter more for
-        // compression, and the lists' start and slack.
-        let neighbours = 1.25 * std::f64::consts::PI * (2.0 * r.h_over_dx).powi(2) + 4.0;
+        // The neighbour lists: the particles within the support and the skin of each, a quarter
+        // more for compression, and the lists' start and slack.
+        let radius = (2.0 + airwater_core::neighbours::SKIN_OVER_H) * r.h_over_dx;
+        let neighbours = 1.25 * std::f64::consts::PI * radius.powi(2) + 4.0;
         let bytes = BYTES_FIXED
             + fluid_particles * (BYTES_PER_FLUID_PARTICLE + BYTES_PER_NEIGHBOUR * neighbours)
             + boundary_particles * BYTES_PER_BOUNDARY_PARTICLE

@@ -5,8 +5,10 @@
 //! including the rates and derived fields of the last force evaluation (`acc`, `p`, `drho`, the
 //! sound speed `c`), which the next step uses before it evaluates them again. So
 //! `rebuilt.restore(sim.state())` continues exactly as `sim` would: the particles keep their order
-//! (the cell sort of a sorted set is the identity, so the neighbour sums add in the same order) and
-//! every `f64` is stored as its bits.
+//! (the cell sort of a sorted set is the identity, so the neighbour sums add in the same order),
+//! the neighbour lists kept over several steps are rebuilt from the positions of the last sort
+//! (`build_pos`: the same lists, and the same steps until the next sort) and every `f64` is stored as
+//! its bits.
 //!
 //! The struct is plain data (serde, no enums) so that any serde format stores it; the file format
 //! (`checkpoint.bin`: header, case, this state and the run loop's state) lives in airwater-io.
@@ -44,6 +46,9 @@ pub struct ParticleState {
     pub drho: Vec<Real>,
     /// Sound speed of the last force evaluation [m/s].
     pub c: Vec<Real>,
+    /// Position at the last cell sort [m]: the neighbour lists are kept over several steps (see
+    /// [`crate::neighbours`]), and a restored run sorts and lists by these, as the saved run did.
+    pub build_pos: Vec<Vector>,
 }
 
 /// The dynamic state of a simulation (see the module doc).
@@ -103,6 +108,7 @@ impl Simulation {
                 p: fp.p.clone(),
                 drho: fp.drho.clone(),
                 c: self.c.clone(),
+                build_pos: self.build_pos.clone(),
             },
             boundary_pos: self.boundary.pos.clone(),
             boundary_vel: self.boundary.vel.clone(),
@@ -141,6 +147,7 @@ impl Simulation {
             ("p", ps.p.len()),
             ("drho", ps.drho.len()),
             ("c", ps.c.len()),
+            ("build_pos", ps.build_pos.len()),
         ];
         if let Some((name, len)) = lengths.iter().find(|(_, len)| *len != n) {
             return err(format!("{len} values of `{name}` for {n} particles"));
@@ -184,6 +191,7 @@ impl Simulation {
             std::mem::take(&mut self.c),
             std::mem::take(&mut self.boundary.pos),
             std::mem::take(&mut self.boundary.vel),
+            std::mem::take(&mut self.build_pos),
         );
         let ps = state.particles;
         let fp = &mut self.particles;
@@ -197,12 +205,19 @@ impl Simulation {
         fp.p = ps.p;
         fp.drho = ps.drho;
         self.c = ps.c;
+        self.build_pos = ps.build_pos;
         self.boundary.pos = state.boundary_pos;
         self.boundary.vel = state.boundary_vel;
-        if let Err(e) = self.sort() {
-            (self.particles, self.c, self.boundary.pos, self.boundary.vel) = before;
+        if let Err(e) = self.sort_at_build() {
+            (
+                self.particles,
+                self.c,
+                self.boundary.pos,
+                self.boundary.vel,
+                self.build_pos,
+            ) = before;
             // Bin the old state again so the simulation stays usable.
-            let _ = self.sort();
+            let _ = self.sort_at_build();
             return err(format!("{e}"));
         }
         // The stored order was sorted, so the sort is the identity and moved nothing. Were it not,
@@ -230,7 +245,7 @@ impl Simulation {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::fluid::{Eos, Fluid};
     use crate::particles::{BoundaryParticles, FluidParticles};
@@ -239,7 +254,8 @@ mod tests {
     use crate::physics::viscosity::ViscosityPairs;
     use crate::simulation::Settings;
 
-    fn sim() -> Simulation {
+    /// A swirling block of water over a wall (its particles change cells).
+    pub(crate) fn sim() -> Simulation {
         let dx = 0.1;
         let water = Fluid {
             name: "water".into(),
@@ -297,15 +313,20 @@ mod tests {
 
     #[test]
     fn a_restored_simulation_continues_bit_for_bit() {
-        let mut a = sim();
+        // A skin of h keeps the swirl's lists for a few steps (it moves about 0.1 h per step).
+        let mut a = sim().with_neighbour_skin(1.0).unwrap();
         for _ in 0..20 {
             a.step().unwrap();
         }
         let saved = a.state();
+        // Saved while the neighbour lists of an earlier step are in use (so that the restore must
+        // rebuild those, not lists for the saved positions).
+        assert_ne!(saved.particles.build_pos, saved.particles.pos);
+        assert!(a.neighbour_builds < a.step_count);
         for _ in 0..30 {
             a.step().unwrap();
         }
-        let mut b = sim();
+        let mut b = sim().with_neighbour_skin(1.0).unwrap();
         b.restore(saved).unwrap();
         for _ in 0..30 {
             b.step().unwrap();

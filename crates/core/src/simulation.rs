@@ -11,7 +11,7 @@ use crate::fluid::Fluid;
 use crate::integrator;
 use crate::kernel::WendlandC2;
 use crate::math::{Real, Vector, cross};
-use crate::neighbours::{CellGrid, NeighbourLists, permute};
+use crate::neighbours::{self, CellGrid, NeighbourLists, permute};
 use crate::particles::{BoundaryParticles, FluidParticles};
 use crate::physics::{self, FluidConstants, MirrorFields, PassInput, PhysicsParams};
 use crate::timing::{Lap, PhaseTimes};
@@ -166,6 +166,9 @@ pub struct Simulation {
     pub step_count: u64,
     /// Force evaluations (one per particle per momentum pass) since the start.
     pub force_evaluations: u64,
+    /// Cell sorts and neighbour-list builds since this simulation was built (not restored by a
+    /// checkpoint: a count for the benchmark).
+    pub neighbour_builds: u64,
     /// Last time step [s].
     pub dt: Real,
     /// Boundary-line crossings since the start.
@@ -200,7 +203,11 @@ pub struct Simulation {
     volume: Vec<Real>,
     /// The fluid at the boundary particles' mirror images (see [`physics::mirror_pass`]).
     mirror: MirrorFields,
-    scratch_vec: Vec<Vector>,
+    /// The fluid positions at the last sort, in the sorted order (the scratch of the sort's
+    /// permutation of positions and velocities).
+    pub(crate) build_pos: Vec<Vector>,
+    /// The skin of the neighbour lists [m] ([`crate::neighbours::SKIN_OVER_H`] times h).
+    skin: Real,
     scratch_real: Vec<Real>,
     scratch_u16: Vec<u16>,
     scratch_u32: Vec<u32>,
@@ -224,26 +231,8 @@ impl Simulation {
             ));
         }
         let kernel = WendlandC2::new(settings.h_over_dx * settings.dx);
-        // A fluid particle may run half a dx past the domain's edge: a wall there has its first row of
-        // particles that far behind the line, and a fast jet reaches the line itself.
-        // The grid also covers every boundary particle: a wall's band lies up to 2.5 dx behind the
-        // line, beyond that skin (a small h/dx made the wall of `dam-break` fall outside the grid).
-        let skin = Vector::splat(0.5 * settings.dx);
-        let (domain_min, domain_max) = (settings.domain_min - skin, settings.domain_max + skin);
-        let (cover_min, cover_max) = boundary
-            .pos
-            .iter()
-            .filter(|p| p.is_finite())
-            .fold((domain_min, domain_max), |(lo, hi), &p| {
-                (lo.min(p), hi.max(p))
-            });
-        let grid = CellGrid::covering(
-            domain_min,
-            domain_max,
-            cover_min,
-            cover_max,
-            kernel.support(),
-        );
+        let list_skin = neighbours::SKIN_OVER_H * kernel.h;
+        let grid = Self::grid(&settings, &boundary, kernel.support() + list_skin);
         let consts = fluids
             .iter()
             .map(|f| FluidConstants {
@@ -268,6 +257,7 @@ impl Simulation {
             kernel,
             step_count: 0,
             force_evaluations: 0,
+            neighbour_builds: 0,
             dt: 0.0,
             crossings: 0,
             dt_floor: 0.0,
@@ -284,7 +274,8 @@ impl Simulation {
             rho_floor,
             c: vec![0.0; n],
             volume: vec![0.0; n],
-            scratch_vec: Vec::with_capacity(n),
+            build_pos: Vec::with_capacity(n),
+            skin: list_skin,
             scratch_real: Vec::with_capacity(n),
             scratch_u16: Vec::with_capacity(n),
             scratch_u32: Vec::with_capacity(n),
@@ -315,6 +306,48 @@ impl Simulation {
         sim.dt = sim.stable_dt();
         sim.dt_floor = sim.dt * sim.settings.dt_floor_fraction;
         Ok(sim)
+    }
+
+    /// The cell grid for neighbours within `radius` [m] (the support and the lists' skin).
+    fn grid(settings: &Settings, boundary: &BoundaryParticles, radius: Real) -> CellGrid {
+        // A fluid particle may run half a dx past the domain's edge: a wall there has its first row of
+        // particles that far behind the line, and a fast jet reaches the line itself.
+        // The grid also covers every boundary particle: a wall's band lies up to 2.5 dx behind the
+        // line, beyond that margin (a small h/dx made the wall of `dam-break` fall outside the grid).
+        let margin = Vector::splat(0.5 * settings.dx);
+        let (domain_min, domain_max) = (settings.domain_min - margin, settings.domain_max + margin);
+        let (cover_min, cover_max) = boundary
+            .pos
+            .iter()
+            .filter(|p| p.is_finite())
+            .fold((domain_min, domain_max), |(lo, hi), &p| {
+                (lo.min(p), hi.max(p))
+            });
+        CellGrid::covering(domain_min, domain_max, cover_min, cover_max, radius)
+    }
+
+    /// The same simulation with neighbour lists of skin `skin_over_h` times h (default
+    /// [`neighbours::SKIN_OVER_H`]; 0 sorts and lists every step), sorted and evaluated again (the
+    /// particles' order changes, so the sums change by round-off). For measurements and tests.
+    pub fn with_neighbour_skin(mut self, skin_over_h: Real) -> Result<Self, SetupError> {
+        if !(skin_over_h >= 0.0 && skin_over_h.is_finite()) {
+            return Err(SetupError::Invalid(format!(
+                "the neighbour skin {skin_over_h} must be a finite number ≥ 0"
+            )));
+        }
+        self.skin = skin_over_h * self.kernel.h;
+        self.grid = Self::grid(
+            &self.settings,
+            &self.boundary,
+            self.kernel.support() + self.skin,
+        );
+        self.build_pos.clear();
+        self.sort()
+            .map_err(|e| SetupError::Outside(format!("{e}")))?;
+        self.evaluate_forces(self.time);
+        self.dt = self.stable_dt();
+        self.dt_floor = self.dt * self.settings.dt_floor_fraction;
+        Ok(self)
     }
 
     /// Number of fluid particles.
@@ -396,34 +429,84 @@ impl Simulation {
         self.mirror = mirror;
     }
 
-    /// Sorts the fluid particles by cell (reordering every field) and bins the boundary particles.
+    /// Keeps the cell sort and the neighbour lists valid for the current positions (see
+    /// [`crate::neighbours`], "Verlet lists"): checks that every fluid particle is inside the domain,
+    /// sorts the fluid by cell again (reordering every field) and lists the neighbours within the
+    /// support plus the skin when a particle has moved more than half the skin since the last sort,
+    /// updates the volumes and bins the boundary particles at their current positions.
     pub(crate) fn sort(&mut self) -> Result<(), StepError> {
-        if let Err(e) = self.grid.sort_fluid(&self.particles.pos) {
-            let fp = &self.particles;
-            let fluid = &self.fluids[fp.fluid[e.index] as usize].name;
-            return Err(StepError::LeftDomain {
-                time: self.time,
-                step: self.step_count,
-                what: format!("fluid particle {} ({fluid})", fp.id[e.index]),
-                x: e.pos.x,
-                y: e.pos.y,
-            });
+        self.update_neighbours(false)
+    }
+
+    /// As [`Simulation::sort`], but always sorts, by the positions of the last sort
+    /// (`build_pos`, which a restored state brings): the grid and the lists are then those the
+    /// saved run had.
+    pub(crate) fn sort_at_build(&mut self) -> Result<(), StepError> {
+        self.update_neighbours(true)
+    }
+
+    fn update_neighbours(&mut self, at_build: bool) -> Result<(), StepError> {
+        let moved2 = match self.grid.check_fluid(&self.particles.pos, &self.build_pos) {
+            Ok(d2) => d2,
+            Err(e) => {
+                let fp = &self.particles;
+                let fluid = &self.fluids[fp.fluid[e.index] as usize].name;
+                return Err(StepError::LeftDomain {
+                    time: self.time,
+                    step: self.step_count,
+                    what: format!("fluid particle {} ({fluid})", fp.id[e.index]),
+                    x: e.pos.x,
+                    y: e.pos.y,
+                });
+            }
+        };
+        // Half the skin, a millionth less for the round-off of the distances.
+        let half_skin = 0.5 * self.skin * (1.0 - 1e-6);
+        // Build positions that do not cover the current ones (none, or a state not saved by a run)
+        // are not sorted by: the sort starts afresh.
+        let at_build = at_build && moved2 <= half_skin * half_skin;
+        if at_build || moved2 > half_skin * half_skin {
+            let key = if at_build {
+                &self.build_pos
+            } else {
+                &self.particles.pos
+            };
+            // Inside the domain, checked above: the sort cannot fail.
+            let sorted = self.grid.sort_fluid(key);
+            debug_assert!(sorted.is_ok());
+            let perm = &self.grid.perm;
+            let fp = &mut self.particles;
+            if at_build {
+                // The only sort outside a step (a restore): it may allocate.
+                let mut scratch = Vec::new();
+                permute(&mut self.build_pos, perm, &mut scratch);
+                permute(&mut fp.pos, perm, &mut scratch);
+                permute(&mut fp.vel, perm, &mut scratch);
+            } else {
+                // The last build's positions are spent: their buffer is the scratch.
+                permute(&mut fp.pos, perm, &mut self.build_pos);
+                permute(&mut fp.vel, perm, &mut self.build_pos);
+                self.build_pos.clear();
+                self.build_pos.extend_from_slice(&fp.pos);
+            }
+            permute(&mut fp.rho, perm, &mut self.scratch_real);
+            permute(&mut fp.mass, perm, &mut self.scratch_real);
+            permute(&mut fp.fluid, perm, &mut self.scratch_u16);
+            permute(&mut fp.id, perm, &mut self.scratch_u32);
+            self.neighbours.build(
+                &self.grid,
+                &self.build_pos,
+                self.kernel.support() + self.skin,
+            );
+            self.neighbour_builds += 1;
         }
-        let perm = &self.grid.perm;
-        let fp = &mut self.particles;
-        permute(&mut fp.pos, perm, &mut self.scratch_vec);
-        permute(&mut fp.vel, perm, &mut self.scratch_vec);
-        permute(&mut fp.rho, perm, &mut self.scratch_real);
-        permute(&mut fp.mass, perm, &mut self.scratch_real);
-        permute(&mut fp.fluid, perm, &mut self.scratch_u16);
-        permute(&mut fp.id, perm, &mut self.scratch_u32);
-        let (mass, rho) = (&fp.mass, &fp.rho);
+        // What the sort set before the lists were kept: the equation of state keeps the volumes too,
+        // but a restored state or a quiet start's end must not depend on that.
+        let (mass, rho) = (&self.particles.mass, &self.particles.rho);
         self.volume
             .par_iter_mut()
             .enumerate()
             .for_each(|(i, v)| *v = mass[i] / rho[i]);
-        self.neighbours
-            .build(&self.grid, &self.particles.pos, self.kernel.support());
         if let Err(e) = self.grid.bin_boundary(&self.boundary.pos) {
             return Err(StepError::LeftDomain {
                 time: self.time,
@@ -848,5 +931,36 @@ impl Simulation {
     /// Gauge pressure of particle `i` [Pa].
     pub fn gauge_pressure(&self, i: usize) -> Real {
         self.particles.p[i] - self.fluids[self.particles.fluid[i] as usize].p_bg
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::checkpoint::tests::sim;
+
+    /// Lists kept over several steps with a skin give the run of lists built every step, within
+    /// round-off (the pairs come in another order; those beyond the support add exactly zero). The
+    /// swirl moves about 0.1 h per step: a skin of h keeps the lists for a few steps.
+    #[test]
+    fn kept_neighbour_lists_agree_with_lists_built_every_step() {
+        let mut kept = sim().with_neighbour_skin(1.0).unwrap();
+        let mut every = sim().with_neighbour_skin(0.0).unwrap();
+        let (kept0, every0) = (kept.neighbour_builds, every.neighbour_builds);
+        for _ in 0..60 {
+            kept.step().unwrap();
+            every.step().unwrap();
+        }
+        assert_eq!(every.neighbour_builds - every0, 60);
+        let builds = kept.neighbour_builds - kept0;
+        assert!(builds > 1 && builds < 30, "{builds} builds");
+        assert_eq!(kept.time.to_bits(), every.time.to_bits());
+        let (ka, ea) = (kept.id_order(), every.id_order());
+        for (&i, &j) in ka.iter().zip(&ea) {
+            let (i, j) = (i as usize, j as usize);
+            let (pk, pe) = (&kept.particles, &every.particles);
+            assert!((pk.pos[i] - pe.pos[j]).length() < 1e-12, "{i}");
+            assert!((pk.rho[i] - pe.rho[j]).abs() < 1e-9 * pe.rho[j], "{i}");
+            assert!((pk.acc[i] - pe.acc[j]).length() < 1e-9 * (1.0 + pe.acc[j].length()));
+        }
     }
 }

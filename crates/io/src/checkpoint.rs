@@ -35,7 +35,7 @@ use std::path::Path;
 /// First bytes of a checkpoint file.
 pub const MAGIC: [u8; 8] = *b"AIRWCKPT";
 /// The checkpoint format this build writes and reads.
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 /// The file name inside the output directory.
 pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
 

@@ -47,6 +47,10 @@ pub struct BenchArgs {
     /// output phase (default: never; the bench writes no files).
     #[arg(long, value_name = "K")]
     pub output_every: Option<u64>,
+    /// The neighbour lists' skin over h (default: the solver's, `neighbours::SKIN_OVER_H`; 0 sorts
+    /// and lists every step), to measure it.
+    #[arg(long, value_name = "SKIN_OVER_H")]
+    pub skin: Option<f64>,
     /// Override a case key by its dotted path (repeatable), before scaling.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
@@ -104,6 +108,8 @@ struct Report {
     peak_rss: Option<u64>,
     loop_peak_rss: Option<u64>,
     simulated_time: f64,
+    /// Cell sorts and neighbour-list builds in the timed loop.
+    neighbour_builds: u64,
 }
 
 fn build(source: &str, sets: &[String]) -> Result<Simulation> {
@@ -134,6 +140,11 @@ fn bench(args: &BenchArgs, threads: usize) -> Result<Report> {
             sim = build(source, &sets)?;
         }
     }
+    if let Some(skin) = args.skin {
+        sim = sim
+            .with_neighbour_skin(skin)
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+    }
     let setup_seconds = setup.elapsed().as_secs_f64();
     let n = sim.len();
     let steps = args
@@ -146,6 +157,7 @@ fn bench(args: &BenchArgs, threads: usize) -> Result<Report> {
     let reset = reset_peak_rss();
     sim.phase_times = Some(PhaseTimes::default());
     let evaluations = sim.force_evaluations;
+    let builds = sim.neighbour_builds;
     let t0 = sim.time;
     let cpu0 = cpu_seconds();
     let start = Instant::now();
@@ -187,6 +199,7 @@ fn bench(args: &BenchArgs, threads: usize) -> Result<Report> {
         },
         loop_peak_rss: if reset { loop_peak } else { None },
         simulated_time: sim.time - t0,
+        neighbour_builds: sim.neighbour_builds - builds,
     })
 }
 
@@ -285,8 +298,8 @@ impl Report {
         }
         let _ = writeln!(
             s,
-            "  neighbours per particle: {:.1} fluid + {:.2} boundary",
-            self.neighbours.0, self.neighbours.1
+            "  neighbours per particle: {:.1} fluid + {:.2} boundary; neighbour lists built {} times in {} steps",
+            self.neighbours.0, self.neighbours.1, self.neighbour_builds, self.steps
         );
         let shares: Vec<String> = self
             .shares()
@@ -345,6 +358,7 @@ impl Report {
             "peak_rss_bytes_per_particle": self.per_particle(self.peak_rss),
             "loop_peak_rss_bytes_per_particle": self.per_particle(self.loop_peak_rss),
             "simulated_time": self.simulated_time,
+            "neighbour_builds": self.neighbour_builds,
         })
         .to_string()
     }

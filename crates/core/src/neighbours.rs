@@ -11,12 +11,54 @@
 //! candidates per neighbour; cells of the whole support (3 × 3, side 6h) hold 2.9.
 //!
 //! **Neighbour lists** ([`NeighbourLists`], ours): the fluid neighbours of each fluid particle within
-//! the support are listed once per step, after the sort, and both passes of the step (continuity and
-//! momentum, at the same positions) read the list instead of scanning the block twice. Building it
+//! the support (and the skin, below) are listed after each sort, and both passes of every step
+//! (continuity and momentum) read the list instead of scanning the block twice. Building it
 //! is branch-free: every candidate's index is written and the write cursor advances only when the
 //! candidate is inside the support (a coin toss that a branch predictor loses a third of the time).
 //! The lists are kept per chunk of [`CHUNK`] particles, each chunk built by one thread into buffers
 //! reused from step to step; the passes run over the same chunks. About 4 bytes per neighbour.
+//!
+//! **Verlet lists** (Verlet 1967; ours for the choices): the sort and the lists are kept over
+//! several steps. The lists hold the fluid pairs closer than `2h + skin` ([`SKIN_OVER_H`]) at the
+//! positions of the last sort `x_build`, and the cells are `(2h + skin) / REACH` wide. Every step
+//! [`CellGrid::check_fluid`] checks that each fluid particle is still in the domain and takes the
+//! exact `max |x − x_build|` over the fluid particles; while it is at most `skin/2` (a millionth
+//! less, for round-off) nothing is sorted or listed: a pair now closer than `2h` was closer than
+//! `2h + skin` at the sort, so it is listed, and any point's neighbours within `2h` are in the rows
+//! of cells around it, so [`CellGrid::fluid_ranges`] of a current position and
+//! [`CellGrid::boundary_rows`] of a particle's cell at the sort ([`CellGrid::fluid_cell`]) still
+//! hold every neighbour. Boundary particles are binned at their current positions every step, as
+//! before (cheap: nothing is rebinned unless one changed cell), so a moving body needs no tracking.
+//! The pair loops give a listed pair beyond `2h` exactly zero (the fluid loops clamp `1 − q/2` at
+//! zero, the boundary loops test `r² < (2h)²`). The build positions are the sort's scratch buffer
+//! for positions and velocities (no memory added) and are saved in checkpoints, so a restored run
+//! sorts and lists by them, as the saved run did.
+//!
+//! Skin (measured on `dam-break`, 1 thread; instruction counts by callgrind, since the wall clock of
+//! this shared 2-core machine varies by ±15 % between runs of the same binary): instructions per step
+//! (A: lists built every step, before this):
+//!
+//! | skin | bench window (20,000 particles, t < 0.033 s) | fast surge (1,250 at dx = 0.04, t ≈ 0.46–0.52 s) |
+//! |---|---|---|
+//! | none (A) | 110.1 M | 6.40 M |
+//! | 0 (sorted every step) | 112.9 M (+2.5 %) | – |
+//! | 0.05 h | 84.2 M (−24 %), sorted every 11 steps | 5.86 M (−8.5 %), every 2 |
+//! | **0.1 h** | 82.9 M (−25 %), every 21 | 5.73 M (−10.4 %), every 3 |
+//! | 0.2 h | 82.3 M (−25 %), every 42 | 5.81 M (−9.2 %), every 5.3 |
+//! | 0.3 h | 94.6 M (−14 %), every 63 | – |
+//!
+//! The sort and the lists cost about 23 % of a step's time and 30 % of its instructions (the sort,
+//! the permutation of six fields and the branch-free list build), which a skin saves but for one
+//! step in the interval; the price is the pairs between `2h` and `2h + skin` in both loops, about
+//! `(1 + skin/2h)² − 1` more (+10 % at 0.1 h) once the lattice has melted. In the bench's window
+//! (500 steps from rest) the particles are still on their lattice, whose next shell beyond
+//! `2h = 3.2 dx` is at `√13 dx = 3.61 dx` (0.26 h further): skins up to 0.2 h list no extra pair
+//! there, 0.3 h does (+19 % in the loops). In the fast surge (front at 4–5 m/s, 0.02–0.03 h per
+//! step) a small skin means a sort every 2–3 steps, a large one more pairs; 0.1 h is the least of
+//! both, also at t ≈ 1 s (the jet up the far wall), where it sorts every 2 steps (0.2 h every 3).
+//! The list of 0.1 h takes about 10 % more memory once melted (4 bytes a pair). The check itself
+//! (positions, volumes and the boundary binning every step, and the clamp in the loops) is about
+//! 3 % of a step's instructions.
 //!
 //! The sort also keeps each sorted fluid particle's cell ([`CellGrid::fluid_cell`]), so a pass finds
 //! the rows around a particle without converting its position again, and can tell from two loads
@@ -28,7 +70,8 @@ use crate::math::{Real, Vector};
 use rayon::prelude::*;
 use std::ops::Range;
 
-/// The skin of the neighbour lists over the smoothing length h.
+/// The skin of the neighbour lists over the smoothing length h (see the module doc for the
+/// measurement behind 0.1).
 pub const SKIN_OVER_H: Real = 0.1;
 
 /// Cells per kernel support along each axis.

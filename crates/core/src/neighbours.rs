@@ -11,12 +11,54 @@
 //! candidates per neighbour; cells of the whole support (3 × 3, side 6h) hold 2.9.
 //!
 //! **Neighbour lists** ([`NeighbourLists`], ours): the fluid neighbours of each fluid particle within
-//! the support are listed once per step, after the sort, and both passes of the step (continuity and
-//! momentum, at the same positions) read the list instead of scanning the block twice. Building it
+//! the support (and the skin, below) are listed after each sort, and both passes of every step
+//! (continuity and momentum) read the list instead of scanning the block twice. Building it
 //! is branch-free: every candidate's index is written and the write cursor advances only when the
 //! candidate is inside the support (a coin toss that a branch predictor loses a third of the time).
 //! The lists are kept per chunk of [`CHUNK`] particles, each chunk built by one thread into buffers
 //! reused from step to step; the passes run over the same chunks. About 4 bytes per neighbour.
+//!
+//! **Verlet lists** (Verlet 1967; ours for the choices): the sort and the lists are kept over
+//! several steps. The lists hold the fluid pairs closer than `2h + skin` ([`SKIN_OVER_H`]) at the
+//! positions of the last sort `x_build`, and the cells are `(2h + skin) / REACH` wide. Every step
+//! [`CellGrid::check_fluid`] checks that each fluid particle is still in the domain and takes the
+//! exact `max |x − x_build|` over the fluid particles; while it is at most `skin/2` (a millionth
+//! less, for round-off) nothing is sorted or listed: a pair now closer than `2h` was closer than
+//! `2h + skin` at the sort, so it is listed, and any point's neighbours within `2h` are in the rows
+//! of cells around it, so [`CellGrid::fluid_ranges`] of a current position and
+//! [`CellGrid::boundary_rows`] of a particle's cell at the sort ([`CellGrid::fluid_cell`]) still
+//! hold every neighbour. Boundary particles are binned at their current positions every step, as
+//! before (cheap: nothing is rebinned unless one changed cell), so a moving body needs no tracking.
+//! The pair loops give a listed pair beyond `2h` exactly zero (the fluid loops clamp `1 − q/2` at
+//! zero, the boundary loops test `r² < (2h)²`). The build positions are the sort's scratch buffer
+//! for positions and velocities (no memory added) and are saved in checkpoints, so a restored run
+//! sorts and lists by them, as the saved run did.
+//!
+//! Skin (measured on `dam-break`, 1 thread; instruction counts by callgrind, since the wall clock of
+//! this shared 2-core machine varies by ±15 % between runs of the same binary): instructions per step
+//! (A: lists built every step, before this):
+//!
+//! | skin | bench window (20,000 particles, t < 0.033 s) | fast surge (1,250 at dx = 0.04, t ≈ 0.46–0.52 s) |
+//! |---|---|---|
+//! | none (A) | 110.1 M | 6.40 M |
+//! | 0 (sorted every step) | 112.9 M (+2.5 %) | – |
+//! | 0.05 h | 84.2 M (−24 %), sorted every 11 steps | 5.86 M (−8.5 %), every 2 |
+//! | **0.1 h** | 82.9 M (−25 %), every 21 | 5.73 M (−10.4 %), every 3 |
+//! | 0.2 h | 82.3 M (−25 %), every 42 | 5.81 M (−9.2 %), every 5.3 |
+//! | 0.3 h | 94.6 M (−14 %), every 63 | – |
+//!
+//! The sort and the lists cost about 23 % of a step's time and 30 % of its instructions (the sort,
+//! the permutation of six fields and the branch-free list build), which a skin saves but for one
+//! step in the interval; the price is the pairs between `2h` and `2h + skin` in both loops, about
+//! `(1 + skin/2h)² − 1` more (+10 % at 0.1 h) once the lattice has melted. In the bench's window
+//! (500 steps from rest) the particles are still on their lattice, whose next shell beyond
+//! `2h = 3.2 dx` is at `√13 dx = 3.61 dx` (0.26 h further): skins up to 0.2 h list no extra pair
+//! there, 0.3 h does (+19 % in the loops). In the fast surge (front at 4–5 m/s, 0.02–0.03 h per
+//! step) a small skin means a sort every 2–3 steps, a large one more pairs; 0.1 h is the least of
+//! both, also at t ≈ 1 s (the jet up the far wall), where it sorts every 2 steps (0.2 h every 3).
+//! The list of 0.1 h takes about 10 % more memory once melted (4 bytes a pair). The check itself
+//! (positions, volumes and the boundary binning every step, and the clamp in the loops) is about
+//! 3 % of a step's instructions.
 //!
 //! The sort also keeps each sorted fluid particle's cell ([`CellGrid::fluid_cell`]), so a pass finds
 //! the rows around a particle without converting its position again, and can tell from two loads
@@ -27,6 +69,10 @@
 use crate::math::{Real, Vector};
 use rayon::prelude::*;
 use std::ops::Range;
+
+/// The skin of the neighbour lists over the smoothing length h (see the module doc for the
+/// measurement behind 0.1).
+pub const SKIN_OVER_H: Real = 0.1;
 
 /// Cells per kernel support along each axis.
 pub const REACH: usize = 2;
@@ -200,6 +246,43 @@ impl CellGrid {
         self.bin(pos, true)?;
         self.counting_sort(Which::Fluid);
         Ok(())
+    }
+
+    /// Checks that every fluid particle of `pos` is inside the domain (as [`CellGrid::sort_fluid`]
+    /// does) and returns the largest squared displacement `|pos − build|²` since the positions
+    /// `build` of the last sort (infinite when `build` does not hold one per particle). Parallel, and
+    /// exact in any order (a maximum; the offending particle is the first in order).
+    pub fn check_fluid(&self, pos: &[Vector], build: &[Vector]) -> Result<Real, OutOfGrid> {
+        const BLOCK: usize = 4096;
+        let (lo, hi) = self.domain;
+        let inside = |p: Vector| {
+            // NaN fails the comparisons.
+            p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y && self.coords(p).is_some()
+        };
+        let fresh = build.len() != pos.len();
+        let build = if fresh { pos } else { build };
+        let (moved2, first_out) = pos
+            .par_chunks(BLOCK)
+            .zip(build.par_chunks(BLOCK))
+            .enumerate()
+            .map(|(ci, (pos, build))| {
+                let (mut moved2, mut first_out) = (0.0, usize::MAX);
+                for (i, (&p, &b)) in pos.iter().zip(build).enumerate() {
+                    if !inside(p) {
+                        first_out = first_out.min(ci * BLOCK + i);
+                    }
+                    moved2 = Real::max(moved2, (p - b).length_squared());
+                }
+                (moved2, first_out)
+            })
+            .reduce(|| (0.0, usize::MAX), |a, b| (a.0.max(b.0), a.1.min(b.1)));
+        if first_out != usize::MAX {
+            return Err(OutOfGrid {
+                index: first_out,
+                pos: pos[first_out],
+            });
+        }
+        Ok(if fresh { Real::INFINITY } else { moved2 })
     }
 
     /// Bins boundary particles by cell (their storage order is kept). Cheap when no boundary particle
@@ -469,5 +552,70 @@ mod tests {
             .sort_fluid(&[Vector::new(0.5, 0.5), Vector::new(5.0, 0.5)])
             .unwrap_err();
         assert_eq!(err.index, 1);
+    }
+
+    /// Lists and cells built with a skin stay complete while no particle has moved more than half
+    /// the skin: every pair now within the support is listed, every fluid particle within the
+    /// support of any point is in the rows around that point, and the boundary rows of a particle's
+    /// cell at the sort hold every boundary particle now within its support.
+    #[test]
+    fn lists_with_a_skin_cover_moves_of_half_the_skin() {
+        let (min, max) = (Vector::new(0.0, 0.0), Vector::new(1.0, 0.7));
+        let (support, skin) = (0.09, 0.1 * 0.045);
+        let mut grid = CellGrid::new(min, max, support + skin);
+        let mut s = 777u64;
+        let mut rnd = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as Real / (1u64 << 53) as Real
+        };
+        let pos: Vec<Vector> = (0..3000)
+            .map(|_| Vector::new(0.05 + 0.9 * rnd(), 0.05 + 0.6 * rnd()))
+            .collect();
+        grid.sort_fluid(&pos).unwrap();
+        let build: Vec<Vector> = grid.perm.iter().map(|&j| pos[j as usize]).collect();
+        let mut lists = NeighbourLists::default();
+        lists.build(&grid, &build, support + skin);
+        // Every particle moves by just under half the skin, in a random direction.
+        let moved: Vec<Vector> = build
+            .iter()
+            .map(|&p| p + 0.4999 * skin * Vector::from_angle(std::f64::consts::TAU * rnd()))
+            .collect();
+        let d2 = grid.check_fluid(&moved, &build).unwrap();
+        assert!(
+            d2 <= (0.5 * skin).powi(2) && d2 > (0.49 * skin).powi(2),
+            "{d2}"
+        );
+        assert_eq!(grid.check_fluid(&moved, &[]).unwrap(), Real::INFINITY);
+        let wall: Vec<Vector> = (0..100)
+            .map(|i| Vector::new(0.01 * i as Real, 0.04))
+            .collect();
+        grid.bin_boundary(&wall).unwrap();
+        for (a, &pa) in moved.iter().enumerate() {
+            let within = |b: &Vector| (*b - pa).length_squared() < support * support;
+            let listed: Vec<usize> = lists.of(a).iter().map(|&b| b as usize).collect();
+            for b in (0..moved.len()).filter(|&b| within(&moved[b])) {
+                assert!(listed.contains(&b), "pair ({a}, {b}) not listed");
+                assert!(
+                    grid.fluid_ranges(pa).iter().any(|r| r.contains(&b)),
+                    "{b} not in the rows around {a}"
+                );
+            }
+            let rows: Vec<u32> = grid
+                .boundary_rows(grid.fluid_cell[a])
+                .into_iter()
+                .flat_map(|r| grid.boundary_order[r].to_vec())
+                .collect();
+            for k in (0..wall.len()).filter(|&k| within(&wall[k])) {
+                assert!(grid.boundary_near(grid.fluid_cell[a]));
+                assert!(rows.contains(&(k as u32)), "wall {k} not near {a}");
+            }
+        }
+        // Leaving the domain is found at once, the first particle out in order.
+        let mut out = moved.clone();
+        out[7].x = -0.5;
+        out[2900].y = Real::NAN;
+        assert_eq!(grid.check_fluid(&out, &build).unwrap_err().index, 7);
     }
 }

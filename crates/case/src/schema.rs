@@ -174,10 +174,10 @@ pub struct Physics {
     pub wall_pressure: bool,
     /// The uniform pressure the pressure term subtracts: `"background-or-gas-minimum"` (the
     /// background, or the least pressure of the air where that is lower: no air in tension;
-    /// default), `"background"` (gauge pressures), `"minimum"` (the least pressure of all
-    /// particles), `"background-or-minimum"` (the lower of the background and that) or
-    /// `"absolute"` (none) (ours; only with `wall_pressure`; see airwater-core's
-    /// `physics::momentum`).
+    /// default), `"background-or-gas-mean"` (the same with the air's mean pressure),
+    /// `"background"` (gauge pressures), `"minimum"` (the least pressure of all particles),
+    /// `"background-or-minimum"` (the lower of the background and that) or `"absolute"` (none)
+    /// (ours; only with `wall_pressure`; see airwater-core's `physics::momentum`).
     #[serde(default)]
     pub pressure_reference: airwater_core::physics::momentum::PressureReference,
     /// The wall band's mirror images carry the fluid's pressure and velocity interpolated at their

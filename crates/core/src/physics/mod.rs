@@ -83,8 +83,8 @@ pub struct FluidConstants {
     pub diffusion: Real,
     /// `ρ0 g / c0²` [kg/m⁴]: the hydrostatic density gradient the diffusion leaves alone.
     pub hydrostatic_gradient: Vector,
-    /// An ideal gas (the adiabatic equation of state): the particles the reference pressure
-    /// `"background-or-gas-minimum"` keeps out of tension.
+    /// An ideal gas (the adiabatic equation of state): the particles whose minimum or mean the
+    /// reference pressures `"background-or-gas-minimum"` and `"-mean"` take.
     pub gas: bool,
 }
 
@@ -481,8 +481,9 @@ struct PairConstants<'a> {
 /// `Background` the largest `P_bg` of the fluids (a case gives every fluid the same background); for
 /// `Minimum` the least absolute pressure `p` of all fluid particles, clamped at 0; for
 /// `BackgroundOrGasMinimum` the background or, if lower, the least pressure of the particles of a
-/// gas (`fluid` gives each particle's fluid). A minimum is exact in any order, so the result does
-/// not depend on the number of threads. A uniform pressure has no net force on a complete support,
+/// gas (`fluid` gives each particle's fluid); for `BackgroundOrGasMean` the background or, if
+/// lower, their mean pressure. A minimum is exact in any order and the mean is summed in order, so
+/// the result does not depend on the number of threads. A uniform pressure has no net force on a complete support,
 /// so one value for all fluids is what keeps the pair term antisymmetric.
 pub fn pressure_offset(
     params: &PhysicsParams,
@@ -511,12 +512,28 @@ pub fn pressure_offset(
             background
         }
     };
+    let gas_mean = || {
+        // Sequential, so the sum does not depend on the number of threads (a few µs per pass).
+        let (mut sum, mut count) = (0.0, 0usize);
+        for (&p, &f) in p.iter().zip(fluid) {
+            if fluids[f as usize].gas {
+                sum += p;
+                count += 1;
+            }
+        }
+        if count == 0 {
+            background
+        } else {
+            (sum / count as Real).max(0.0)
+        }
+    };
     match params.pressure_reference {
         R::Absolute => 0.0,
         R::Background => background,
         R::Minimum => least(false),
         R::BackgroundOrMinimum => background.min(least(false)),
         R::BackgroundOrGasMinimum => background.min(least(true)),
+        R::BackgroundOrGasMean => background.min(gas_mean()),
     }
 }
 

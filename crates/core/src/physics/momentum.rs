@@ -12,7 +12,8 @@
 //! `(P_a⁺ + P_k − 2 P_ref)` for the band ([`super::pressure_offset`]): `P_ref = P_bg`
 //! (`"background"`, gauge pressures), or `"minimum"`: `P_min ≥ 0`, the least absolute pressure of
 //! all fluid particles at this evaluation, or `"absolute"`: 0, or the lower of the background and a
-//! minimum (`"background-or-minimum"`, `"background-or-gas-minimum"`: the default, below). The equation of state still gives
+//! minimum (`"background-or-minimum"`, `"background-or-gas-minimum"`: the default, below) or of
+//! the gas's mean (`"background-or-gas-mean"`). The equation of state still gives
 //! absolute pressures (clamped at zero, so a gauge pressure is never below `−P_bg`). A uniform
 //! pressure has no net force in the continuum, and none on a complete support — which the band makes
 //! of every support beside a wall — so subtracting one changes only the lattice forces. There, a
@@ -32,26 +33,33 @@
 //! J/m, air 1.178–1.233 → 1.1999–1.2024 kg/m³. With `P_bg = 0` `"background"` and `"absolute"` are
 //! the same.
 //!
-//! **The default, `"background-or-gas-minimum"`: `min(P_bg, P_min,gas)`**, the background or, where
-//! an air particle is below it, the least pressure of the gas particles. Below the subtracted
+//! **The default, `"background-or-gas-minimum"`: `min(P_bg, P_min,gas)`**, the background or,
+//! where an air particle is below it, the least pressure of the gas particles. Below the subtracted
 //! pressure a pair is in tension, and in tension the radial part of the same potential is unstable
 //! (SPH's tensile instability). On `P − P_bg` the free piston (dx = 0.01, thrown down at 2 m/s)
 //! bounced once, then the expanding air (gauge down to −800 Pa) broke up: it kept ρ0 with voids in
 //! it, and the piston rose to X = 0.61 m decelerating at g alone (at dx = 0.005 it left the tube at
-//! 0.207 s). With no air particle in tension it bounces: period 121.8 ms at dx = 0.01 (+4.0 % of
-//! the adiabatic 117.05 ms), 119.9 ms at 0.005 (+2.4 %), 118.8 ms at 0.0025 (+1.5 %), mean column
-//! within 0.3 %, amplitude kept (100 %) — the excess converging as dx^0.7 (the air's softness
-//! along walls, see [`super::boundary_force`]). On `"absolute"` pressures the run failed at 52 ms
-//! (an air particle out through the top). Why the gas only: at the same tension T a lattice's
-//! instability grows as `√(T/ρ)`, 30 times slower in water than in air, and the water's surface
-//! particles dip below `P_bg` with every ripple. Taking the minimum over all particles
-//! (`"background-or-minimum"`) made the reference jump with them: the still tank with air (dx =
-//! 0.02) reached 0.051 m/s (0.045 on `"background"`, 0.043 on the gas only; limit 0.049) and the
-//! acoustic wave (water only) +2.02 % (limit 2 %; +2.00 % on the background, which the gas-only
-//! rule is there). `"minimum"` alone (`P_min ≥ 0` of all particles): acoustic +2.05 %, and it does
-//! not resist a uniform compression, so the density diffusion (which slowly compacts the
-//! particles) is off by default on it. Caveat of every minimum: one particle near zero absolute
-//! pressure brings the lattice forces of `P_atm` back (a free surface in an air case; none of ours).
+//! 0.207 s). With no air particle in tension it bounces: period +4.0 % of the adiabatic theory at
+//! dx = 0.01, +2.4 % at 0.005, +1.5 % at 0.0025 (falling as dx^0.7: the air's softness along walls,
+//! see [`super::boundary_force`]), amplitude kept. On `"absolute"` pressures the run failed at
+//! 52 ms (an air particle out through the top).
+//! Why the gas: at the same tension T a lattice's instability grows as `√(T/ρ)`, 30 times slower
+//! in water than in air, and the water's surface particles dip below `P_bg` with every ripple: the
+//! least pressure of all particles (`"background-or-minimum"`) made the reference jump with them
+//! (the still tank with air at dx = 0.02: 0.051 m/s against 0.045 on the background, limit 0.049;
+//! the acoustic wave +2.02 %, limit 2 %); on the gas only 0.043 m/s, and water-only cases are on
+//! the background. **Open: one air particle in a suction peak sets the reference of the whole
+//! domain.** In the quick wedge (dx = 0.01) air under the keel dipped to −8 kPa gauge, every air
+//! particle then carried a lattice offset of that size, and the peak force rose from 31.5 to 36.6
+//! kN/m (with air against without 1.19, limit 1.1); at the wedge's own dx = 0.005 it is 29.3 against
+//! 28.8 kN/m on the background (ratio 1.033). The mean pressure of the gas
+//! (`"background-or-gas-mean"`) avoids that (quick wedge 31.5 kN/m) and is enough for the quick
+//! piston (period 121.8 ms, amplitude 99.4 %), but at dx = 0.0025 the tension left to single air
+//! particles broke the column up: period 124.4 ms (+6.3 %), 79.7 % of the amplitude kept. A
+//! reference between the two (a low quantile of the gas's pressure) is the next thing to measure.
+//! `"minimum"` alone (`P_min ≥ 0` of all particles): acoustic +2.05 %, and it does not resist a
+//! uniform compression, so the density diffusion (which slowly compacts the particles) is off by
+//! default on it.
 //!
 //! Interface term (form ours, physics.md §4), only between particles of different fluids:
 //! `R_ab = ε (|P_a − P_bg| + |P_b − P_bg|)/(ρ_a ρ_b)` — on gauge pressures, because on absolute ones it
@@ -82,9 +90,14 @@ pub enum PressureReference {
     /// `min(P_bg, P_min,gas)`. No air particle is ever in tension; a liquid may be, a little (at
     /// the same tension its lattice instability grows `√(ρ_w/ρ_a)` ≈ 30 times slower). Unlike
     /// `BackgroundOrMinimum` it does not jump with the noise of the water's surface particles.
-    /// The default (see the module doc).
+    /// The default (see the module doc). Its weakness: one air particle in a suction peak sets it
+    /// for the whole domain (the quick wedge, below).
     #[default]
     BackgroundOrGasMinimum,
+    /// The background, or the mean absolute pressure of the gas particles where that is lower:
+    /// `min(P_bg, P̄_gas)`: takes away the tension of the air as a whole, not that of single
+    /// particles. Not enough for the free piston at dx = 0.0025 (see the module doc).
+    BackgroundOrGasMean,
 }
 
 /// `(P_a + P_b) · f`: the pressure part of the bracket, `(P_a + P_b)/(ρ_a ρ_b)` for `f = 1/(ρ_a ρ_b)`.

@@ -476,6 +476,17 @@ pub fn permute<T: Copy>(v: &mut Vec<T>, perm: &[u32], scratch: &mut Vec<T>) {
 mod tests {
     use super::*;
 
+    /// A pseudo-random generator of numbers in [0, 1) (a 64-bit LCG) from `seed`.
+    fn uniform(seed: u64) -> impl FnMut() -> Real {
+        let mut s = seed;
+        move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as Real / (1u64 << 53) as Real
+        }
+    }
+
     #[test]
     fn sorted_ranges_contain_every_neighbour() {
         let min = Vector::new(0.0, 0.0);
@@ -484,13 +495,7 @@ mod tests {
         let mut grid = CellGrid::new(min, max, support);
         assert!(grid.cell * REACH as Real >= support);
         // A pseudo-random cloud.
-        let mut s = 12345u64;
-        let mut rnd = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as Real / (1u64 << 53) as Real
-        };
+        let mut rnd = uniform(12345);
         let pos: Vec<Vector> = (0..2000).map(|_| Vector::new(rnd(), 0.7 * rnd())).collect();
         grid.sort_fluid(&pos).unwrap();
         let sorted: Vec<Vector> = grid.perm.iter().map(|&j| pos[j as usize]).collect();
@@ -563,13 +568,7 @@ mod tests {
         let (min, max) = (Vector::new(0.0, 0.0), Vector::new(1.0, 0.7));
         let (support, skin) = (0.09, 0.1 * 0.045);
         let mut grid = CellGrid::new(min, max, support + skin);
-        let mut s = 777u64;
-        let mut rnd = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as Real / (1u64 << 53) as Real
-        };
+        let mut rnd = uniform(777);
         let pos: Vec<Vector> = (0..3000)
             .map(|_| Vector::new(0.05 + 0.9 * rnd(), 0.05 + 0.6 * rnd()))
             .collect();

@@ -301,12 +301,19 @@ impl Simulation {
                 sim.boundary.pos[k]
             )));
         }
-        sim.sort()
-            .map_err(|e| SetupError::Outside(format!("{e}")))?;
-        sim.evaluate_forces(sim.time);
-        sim.dt = sim.stable_dt();
-        sim.dt_floor = sim.dt * sim.settings.dt_floor_fraction;
+        sim.start_from_positions()?;
         Ok(sim)
+    }
+
+    /// Sorts and lists the particles at their current positions, evaluates the forces there and
+    /// sets the time step from them: the start of a run, or of a run with another grid.
+    fn start_from_positions(&mut self) -> Result<(), SetupError> {
+        self.sort()
+            .map_err(|e| SetupError::Outside(format!("{e}")))?;
+        self.evaluate_forces(self.time);
+        self.dt = self.stable_dt();
+        self.dt_floor = self.dt * self.settings.dt_floor_fraction;
+        Ok(())
     }
 
     /// The cell grid for neighbours within `radius` [m] (the support and the lists' skin).
@@ -343,11 +350,7 @@ impl Simulation {
             self.kernel.support() + self.skin,
         );
         self.build_pos.clear();
-        self.sort()
-            .map_err(|e| SetupError::Outside(format!("{e}")))?;
-        self.evaluate_forces(self.time);
-        self.dt = self.stable_dt();
-        self.dt_floor = self.dt * self.settings.dt_floor_fraction;
+        self.start_from_positions()?;
         Ok(self)
     }
 

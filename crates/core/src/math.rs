@@ -34,6 +34,18 @@ pub fn distance_to_segment(p: Vector, a: Vector, b: Vector) -> Real {
     (p - (a + t * ab)).length()
 }
 
+/// For tests: a pseudo-random generator of numbers in [0, 1) (a 64-bit LCG) from `seed`.
+#[cfg(test)]
+pub(crate) fn uniform(seed: u64) -> impl FnMut() -> Real {
+    let mut s = seed;
+    move || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (s >> 11) as Real / (1u64 << 53) as Real
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

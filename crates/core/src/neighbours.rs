@@ -475,17 +475,7 @@ pub fn permute<T: Copy>(v: &mut Vec<T>, perm: &[u32], scratch: &mut Vec<T>) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A pseudo-random generator of numbers in [0, 1) (a 64-bit LCG) from `seed`.
-    fn uniform(seed: u64) -> impl FnMut() -> Real {
-        let mut s = seed;
-        move || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as Real / (1u64 << 53) as Real
-        }
-    }
+    use crate::math::uniform;
 
     #[test]
     fn sorted_ranges_contain_every_neighbour() {

@@ -875,16 +875,7 @@ pub enum Reacting<'a> {
 mod tests {
     use super::*;
     use crate::fluid::{Eos, Fluid};
-
-    /// Uniform numbers in [0, 1) from a 64-bit LCG started at `seed` (reproducible test data).
-    fn uniform(mut s: u64) -> impl FnMut() -> Real {
-        move || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as Real / (1u64 << 53) as Real
-        }
-    }
+    use crate::math::uniform;
 
     /// The pass constants of a fluid of density `rho0` with equation of state `eos` at background
     /// `p_bg`: no boundary force, no diffusion.

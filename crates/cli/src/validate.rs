@@ -21,8 +21,8 @@
 use crate::EXIT_FAILED;
 use crate::run::{Start, execute};
 use airwater_case::hulls::{BodyFrame, Pocket};
-use airwater_core::analysis;
 use airwater_core::theory::{bubble, piston::Piston, pocket, wedge};
+use airwater_core::{Vector, analysis};
 use airwater_io::plot::{LinePlot, Series};
 use airwater_io::snapshot_read::{Kind, Snapshot, SnapshotReader};
 use anyhow::{Context, Result, bail};
@@ -591,9 +591,7 @@ fn bubble_samples(run: &CaseRun, radius: f64) -> Result<Vec<BubbleSample>> {
         if pts.is_empty() {
             continue;
         }
-        let mean = |p: &[airwater_core::Vector]| {
-            p.iter().copied().sum::<airwater_core::Vector>() / p.len() as f64
-        };
+        let mean = |p: &[Vector]| p.iter().copied().sum::<Vector>() / p.len() as f64;
         let c = mean(&pts);
         let labels = analysis::clusters(&pts, 1.5 * dx);
         let main: Vec<_> = pts
@@ -604,7 +602,7 @@ fn bubble_samples(run: &CaseRun, radius: f64) -> Result<Vec<BubbleSample>> {
             .collect();
         let mc = mean(&main);
         // The upper surface: the highest main-body particle of each lattice column near the axis.
-        let mut tops: std::collections::BTreeMap<i64, airwater_core::Vector> = Default::default();
+        let mut tops: std::collections::BTreeMap<i64, Vector> = Default::default();
         for p in main.iter().filter(|p| (p.x - mc.x).abs() < radius) {
             let e = tops.entry((p.x / dx).round() as i64).or_insert(*p);
             if p.y > e.y {
@@ -642,15 +640,25 @@ fn bubble_samples(run: &CaseRun, radius: f64) -> Result<Vec<BubbleSample>> {
 /// nose's mean radius of curvature there (a cap bubble rises at its nose's speed; the centroid
 /// also follows the skirts). Writes `bubble.csv` and pictures of the shape at four times.
 fn bubble_rise(run: &CaseRun) -> Analysis {
-    let radius = run.case.regions[1]
+    let circle = run.case.regions[1]
         .circle
         .as_ref()
-        .map_or(0.1, |c| c.radius);
+        .context("the bubble case's second region is not a circle")?;
+    let (radius, centre) = (circle.radius, Vector::from(circle.center));
+    // The tank: the walls' box (the added mass of the bubble grows near walls).
+    let tank = run
+        .case
+        .walls
+        .iter()
+        .find_map(|w| w.r#box.as_ref())
+        .context("the bubble case has no wall box (its tank)")?;
     let b = bubble_samples(run, radius)?;
     let t: Vec<f64> = b.iter().map(|b| b.t).collect();
     let yc: Vec<f64> = b.iter().map(|b| b.centroid).collect();
     let g = 9.81;
-    let a0 = bubble::initial_acceleration(1000.0, 1.2, g);
+    let (lo, hi) = (Vector::from(tank.min), Vector::from(tank.max));
+    let a0 = bubble::initial_acceleration_in_tank(lo, hi, centre, radius, 1000.0, 1.2, g);
+    let open = bubble::initial_acceleration(1000.0, 1.2, g);
     let window = bubble::fit_window(radius, g);
     let fit = analysis::fit_polynomial_in_window(&t, &yc, 0.0, window, 2);
     let mut checks = vec![check(
@@ -658,7 +666,7 @@ fn bubble_rise(run: &CaseRun) -> Analysis {
         "initial centroid acceleration",
         fit.as_ref()
             .map_or("—".into(), |f| format!("{:.2} m/s²", f.acceleration())),
-        format!("{a0:.2} m/s²"),
+        format!("{a0:.2} m/s² in this tank ({open:.2} in open water)"),
         "±10 %",
         fit.as_ref()
             .is_some_and(|f| (f.acceleration() / a0 - 1.0).abs() < 0.1),
@@ -704,9 +712,15 @@ fn bubble_rise(run: &CaseRun) -> Analysis {
             t.iter().zip(&yc).map(|(&t, &y)| (t, y)).collect(),
         ))
         .with(Series::dashed(
-            "y0 + a0 t²/2 (added mass)",
+            "y0 + a0 t²/2 (added mass, this tank)",
             t.iter()
                 .map(|&t| (t, bubble::early_height(y0, a0, t)))
+                .collect(),
+        ))
+        .with(Series::dashed(
+            "the same in open water",
+            t.iter()
+                .map(|&t| (t, bubble::early_height(y0, open, t)))
                 .collect(),
         ));
     let mut plots = vec![plot(run, "centroid.png", p)?];
@@ -918,7 +932,7 @@ fn air_pocket(run: &CaseRun, s: &BodySeries) -> Analysis {
                 e.path.display()
             );
         }
-        let frame = BodyFrame::new(spec, airwater_core::Vector::new(x, y), theta);
+        let frame = BodyFrame::new(spec, Vector::new(x, y), theta);
         samples.push(PocketSample {
             t: snap.time,
             keels_under: pocket.keels().iter().all(|&k| frame.to_world(k).y < level),
@@ -1184,7 +1198,6 @@ fn report(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use airwater_core::Vector;
 
     fn catamaran_frame() -> (Pocket, BodyFrame) {
         // The case's hull (beam 0.6, hulls 0.1 wide and 0.1 deep), its keels' midpoint at (1.2, 1.0):

@@ -556,7 +556,8 @@ fn air_above_piston(run: &CaseRun, s: &BodySeries, half: f64) -> Result<usize> {
 #[derive(Clone, Copy, Debug)]
 struct BubbleSample {
     t: f64,
-    /// Height of the centroid of all air [m].
+    /// Centroid of all air [m].
+    centroid_x: f64,
     centroid: f64,
     /// Height of the main body's highest particle [m].
     nose: f64,
@@ -612,6 +613,7 @@ fn bubble_samples(run: &CaseRun, radius: f64) -> Result<Vec<BubbleSample>> {
         let tops: Vec<_> = tops.into_values().collect();
         out.push(BubbleSample {
             t: snap.time,
+            centroid_x: c.x,
             centroid: c.y,
             nose: main.iter().map(|p| p.y).fold(f64::MIN, f64::max),
             nose_radius: analysis::fit_circle(&tops).map_or(f64::NAN, |c| c.radius),
@@ -622,12 +624,17 @@ fn bubble_samples(run: &CaseRun, radius: f64) -> Result<Vec<BubbleSample>> {
                 .count(),
         });
     }
-    let mut csv = String::from("time,centroid_y,nose_y,nose_radius,main_fraction,left_behind\n");
-    for b in &out {
+    let t: Vec<f64> = out.iter().map(|b| b.t).collect();
+    let vc = analysis::derivative(&t, &out.iter().map(|b| b.centroid).collect::<Vec<_>>());
+    let vn = analysis::derivative(&t, &out.iter().map(|b| b.nose).collect::<Vec<_>>());
+    let mut csv = String::from(
+        "time,centroid_y,nose_y,centroid_vy,nose_vy,nose_radius,main_fraction,left_behind\n",
+    );
+    for (i, b) in out.iter().enumerate() {
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{}",
-            b.t, b.centroid, b.nose, b.nose_radius, b.main, b.left_behind
+            "{},{},{},{},{},{},{},{}",
+            b.t, b.centroid, b.nose, vc[i], vn[i], b.nose_radius, b.main, b.left_behind
         );
     }
     let path = run.dir.join("bubble.csv");
@@ -644,7 +651,7 @@ fn bubble_rise(run: &CaseRun) -> Analysis {
         .circle
         .as_ref()
         .context("the bubble case's second region is not a circle")?;
-    let (radius, centre) = (circle.radius, Vector::from(circle.center));
+    let radius = circle.radius;
     // The tank: the walls' box (the added mass of the bubble grows near walls).
     let tank = run
         .case
@@ -657,6 +664,10 @@ fn bubble_rise(run: &CaseRun) -> Analysis {
     let yc: Vec<f64> = b.iter().map(|b| b.centroid).collect();
     let g = 9.81;
     let (lo, hi) = (Vector::from(tank.min), Vector::from(tank.max));
+    // Where the bubble starts at t = 0 (it drifts up during the settling before).
+    let centre = b.first().map_or(Vector::from(circle.center), |b| {
+        Vector::new(b.centroid_x, b.centroid)
+    });
     let a0 = bubble::initial_acceleration_in_tank(lo, hi, centre, radius, 1000.0, 1.2, g);
     let open = bubble::initial_acceleration(1000.0, 1.2, g);
     let window = bubble::fit_window(radius, g);
@@ -672,6 +683,7 @@ fn bubble_rise(run: &CaseRun) -> Analysis {
             .is_some_and(|f| (f.acceleration() / a0 - 1.0).abs() < 0.1),
     )];
     let n = b.len();
+    let mut cap = None;
     if n >= 8 {
         let late = &b[3 * n / 4..];
         let (tl, yl): (Vec<f64>, Vec<f64>) = late.iter().map(|b| (b.t, b.nose)).unzip();
@@ -683,6 +695,7 @@ fn bubble_rise(run: &CaseRun) -> Analysis {
             .collect();
         let rc = rc.iter().sum::<f64>() / rc.len().max(1) as f64;
         let u = bubble::cap_rise_speed(rc, g);
+        cap = Some((late[0].t, u));
         let main = late.iter().map(|b| b.main).fold(1.0, f64::min);
         checks.push(check(
             run,
@@ -724,6 +737,27 @@ fn bubble_rise(run: &CaseRun) -> Analysis {
                 .collect(),
         ));
     let mut plots = vec![plot(run, "centroid.png", p)?];
+    let speed = |y: &[f64]| -> Vec<(f64, f64)> {
+        t.iter().copied().zip(analysis::derivative(&t, y)).collect()
+    };
+    let nose: Vec<f64> = b.iter().map(|b| b.nose).collect();
+    let mut p = LinePlot::new("bubble: rise speed", "time [s]", "rise speed [m/s]")
+        .with(Series::line("centroid", speed(&yc)))
+        .with(Series::line("nose", speed(&nose)))
+        .with(Series::dashed(
+            "a0 t (added mass, this tank)",
+            t.iter()
+                .map(|&t| (t, a0 * t))
+                .filter(|p| p.0 <= 2.0 * window)
+                .collect(),
+        ));
+    if let (Some((t0, u)), Some(&t1)) = (cap, t.last()) {
+        p = p.with(Series::dashed(
+            "½ √(g R_c) (cap, last quarter)",
+            vec![(t0, u), (t1, u)],
+        ));
+    }
+    plots.push(plot(run, "rise.png", p)?);
     plots.extend(shapes(run, 4)?);
     Ok((checks, plots))
 }
@@ -763,7 +797,19 @@ fn catamaran(run: &CaseRun) -> Analysis {
         s.t.iter().zip(&s.fy).map(|(&t, &f)| (t, f / 1e3)).collect(),
     ));
     let mut plots = vec![plot(run, "force.png", p)?];
-    let mut checks = Vec::new();
+    // Boundary crossings of the whole run (any fluid particle through the hull or a wall).
+    let crossings = std::fs::read_to_string(run.dir.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v["results"]["crossings"].as_u64());
+    let mut checks = vec![check(
+        run,
+        "particles across the hull or a wall",
+        crossings.map_or("— (no summary.json)".into(), |n| n.to_string()),
+        "0".into(),
+        "0",
+        crossings == Some(0),
+    )];
     if run.case.fluids.iter().any(|f| f.name == "air") {
         let (c, p) = air_pocket(run, &s)?;
         checks.extend(c);

@@ -63,7 +63,15 @@
 //!
 //! Interface term (form ours, physics.md §4), only between particles of different fluids:
 //! `R_ab = ε (|P_a − P_bg| + |P_b − P_bg|)/(ρ_a ρ_b)` — on gauge pressures, because on absolute ones it
-//! would add a false repulsion of about `ε P_bg`. Default ε = 0 (see the case's `physics.interface_epsilon`).
+//! would add a false repulsion of about `ε P_bg`. The case's `physics.interface_epsilon`, default 0.1
+//! (measured on the rising bubble, dx = R/10): with ε = 0 the bubble's top breaks into air fingers
+//! (a particle-scale Rayleigh–Taylor instability, nothing resists it without surface tension) and
+//! the bubble into pieces, whose fingers rise faster than any bubble can (initial acceleration
+//! 10.0–10.2 m/s² at α = 0.01–0.02, above even the open-water 9.79); with ε = 0.1 it stays one
+//! cap with skirts. The term's cost: the early acceleration is 9 % below the potential-flow value
+//! (8.19 against 8.99 m/s² in the case's tank; 8.48 at ε = 0.5, 8.14 for a depth-independent
+//! strength). On the quick wedge (dx = 0.01) the peak force with air / without went from 1.188 to
+//! 0.993 (the suction in its air a little weaker: least density 1.126 → 1.139 kg/m³).
 
 use crate::math::Real;
 

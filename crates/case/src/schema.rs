@@ -163,9 +163,10 @@ pub struct Physics {
     /// Which pairs the artificial viscosity acts on.
     #[serde(default)]
     pub viscosity_pairs: ViscosityPairs,
-    /// Interface coefficient ε (physics.md §4): default 0.1, measured on the rising bubble (with ε = 0
-    /// its top breaks into air fingers and the bubble into pieces; with 0.1 it stays one cap).
-    #[serde(default = "default_interface_epsilon")]
+    /// Interface coefficient ε (physics.md §4), default 0: every ε tried (0.05, 0.1) keeps the
+    /// rising bubble in one piece but disturbs the still tank with air (see airwater-core's
+    /// `physics::momentum`).
+    #[serde(default)]
     pub interface_epsilon: Real,
     /// Optional central force `−Ω² (r − center)` per unit mass.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -219,7 +220,7 @@ impl Default for Physics {
             background_pressure: None,
             viscosity_alpha: default_viscosity_alpha(),
             viscosity_pairs: ViscosityPairs::All,
-            interface_epsilon: default_interface_epsilon(),
+            interface_epsilon: 0.0,
             central_force: None,
             wall_pressure: true,
             pressure_reference: Default::default(),
@@ -631,9 +632,6 @@ fn default_gravity() -> [Real; 2] {
 }
 fn default_viscosity_alpha() -> Real {
     0.05
-}
-fn default_interface_epsilon() -> Real {
-    0.1
 }
 
 /// The settling phase a case gets when it does not set `run.settle_time` / `run.settle_damping`:

@@ -63,15 +63,23 @@
 //!
 //! Interface term (form ours, physics.md §4), only between particles of different fluids:
 //! `R_ab = ε (|P_a − P_bg| + |P_b − P_bg|)/(ρ_a ρ_b)` — on gauge pressures, because on absolute ones it
-//! would add a false repulsion of about `ε P_bg`. The case's `physics.interface_epsilon`, default 0.1
-//! (measured on the rising bubble, dx = R/10): with ε = 0 the bubble's top breaks into air fingers
-//! (a particle-scale Rayleigh–Taylor instability, nothing resists it without surface tension) and
-//! the bubble into pieces, whose fingers rise faster than any bubble can (initial acceleration
-//! 10.0–10.2 m/s² at α = 0.01–0.02, above even the open-water 9.79); with ε = 0.1 it stays one
-//! cap with skirts. The term's cost: the early acceleration is 9 % below the potential-flow value
-//! (8.19 against 8.99 m/s² in the case's tank; 8.48 at ε = 0.5, 8.14 for a depth-independent
-//! strength). On the quick wedge (dx = 0.01) the peak force with air / without went from 1.188 to
-//! 0.993 (the suction in its air a little weaker: least density 1.126 → 1.139 kg/m³).
+//! would add a false repulsion of about `ε P_bg`. The case's `physics.interface_epsilon`, default 0.
+//!
+//! Measured on the rising bubble (dx = R/10, water c = 30 m/s; initial acceleration against the
+//! potential-flow 9.04 m/s² of its tank): with ε = 0 its top breaks into air fingers (a
+//! particle-scale Rayleigh–Taylor instability: nothing resists it without surface tension) and the
+//! bubble into pieces (68 % of the air in the main body), whose fingers run ahead (9.38 m/s²; at
+//! α = 0.01–0.02 with c = 100 m/s 10.0–10.2, above even the open-water 9.79) and the nose rises
+//! at 0.76 m/s against its cap's 0.46. With ε = 0.05 or 0.1 it stays one cap with skirts and its
+//! nose rises within 10–12 % of `½ √(g R_c)`, but the start is 9 % slow (8.22 and 8.19 m/s²; 7.93
+//! at dx = R/5; in a 2 m × 1.6 m tank 8.43 against 9.55). On the still tank with air (dx = 0.02)
+//! either value disturbs the rest: largest speed 0.056 (ε = 0.05) and 0.069 m/s (0.1) against
+//! 0.043 with ε = 0 (limit 0.049), the air's square lattice sliding near the centre line as at
+//! dx = 0.025 without ε; the term raises the air's overpressure (162 → 184 → 204 Pa), which drives
+//! that instability. The wedge with air barely notices ε = 0.1 (peak 29.0 against 29.3 kN/m; at
+//! dx = 0.01 the with/without-air peak ratio goes from 1.188 to 0.993), nor does the catamaran's
+//! pocket (2.5 % from p V^1.4 either way). So no ε yet keeps the interface sharper without
+//! disturbing the tank (physics.md §4's condition): the default stays 0.
 
 use crate::math::Real;
 

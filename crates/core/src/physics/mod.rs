@@ -371,15 +371,24 @@ macro_rules! lanes {
     };
 }
 
-/// The neighbours `list` of particle `a` two at a time, for the two-lane loops; an odd last one is
-/// paired with `a` itself, whose terms are exactly zero (`r_aa = 0`).
-#[inline(always)]
-fn lane_pairs(list: &[u32], a: usize) -> impl Iterator<Item = (usize, usize)> + '_ {
-    let pairs = list.chunks_exact(2);
-    let last = pairs.remainder().first().map(|&b| (b as usize, a));
-    pairs
-        .map(|two| (two[0] as usize, two[1] as usize))
-        .chain(last)
+/// Runs `body` with `b0, b1` over the neighbours `list` of particle `a` two at a time, for the
+/// two-lane loops; an odd last one is paired with `a` itself, whose terms are exactly zero
+/// (`r_aa = 0`). A loop over the pairs, then the body once more for the odd one: chained as one
+/// iterator the two cost an `Option` test per pair (6 % of all instructions), and as a closure
+/// the sums left their registers (+50 %).
+macro_rules! for_lane_pairs {
+    ($list:expr, $a:expr, |$b0:ident, $b1:ident| $body:block) => {{
+        let pairs = $list.chunks_exact(2);
+        let last = pairs.remainder();
+        for two in pairs {
+            let ($b0, $b1) = (two[0] as usize, two[1] as usize);
+            $body
+        }
+        if let [b] = *last {
+            let ($b0, $b1) = (b as usize, $a);
+            $body
+        }
+    }};
 }
 
 /// The fluid particles' fields the continuity pass reads, all of the same length.
@@ -408,13 +417,13 @@ fn fluid_density_rate<const DIFFUSE: bool>(
     let (x_a, v_a, rho_a, f_a) = (pos[a], vel[a], rho[a], fluid[a]);
     let g = consts.hydrostatic_gradient;
     // Two neighbours per step in the two lanes of an SSE2 register (`wide::f64x2`), as in
-    // [`fluid_momentum`] ([`lane_pairs`]; `a` itself is its own fluid with no density jump).
+    // [`fluid_momentum`] (`for_lane_pairs!`; `a` itself is its own fluid with no density jump).
     let (xa, ya) = (f64x2::splat(x_a.x), f64x2::splat(x_a.y));
     let (vxa, vya) = (f64x2::splat(v_a.x), f64x2::splat(v_a.y));
     let (gx, gy, rhoa) = (f64x2::splat(g.x), f64x2::splat(g.y), f64x2::splat(rho_a));
     let (zero, one, inv_2h) = (f64x2::ZERO, f64x2::ONE, f64x2::splat(0.5 * kernel.inv_h()));
     let (mut div, mut diff) = (zero, zero);
-    for (b0, b1) in lane_pairs(list, a) {
+    for_lane_pairs!(list, a, |b0, b1| {
         let rx = xa - lanes!(b0, b1, |b| pos[b].x);
         let ry = ya - lanes!(b0, b1, |b| pos[b].y);
         let dvx = vxa - lanes!(b0, b1, |b| vel[b].x);
@@ -429,7 +438,7 @@ fn fluid_density_rate<const DIFFUSE: bool>(
             let jump = (lanes!(b0, b1, |b| rho[b]) - rhoa) + (gx * rx + gy * ry);
             diff += same * (w * jump);
         }
-    }
+    });
     let (div, diff) = (div.to_array(), diff.to_array());
     [div[0] + div[1], diff[0] + diff[1]]
 }
@@ -580,7 +589,7 @@ fn fluid_momentum<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
     let (alpha_h, eta2) = (f64x2::splat(-k.alpha_h), f64x2::splat(k.eta2));
     let (eps, pga) = (f64x2::splat(k.eps), f64x2::splat(pg_a.abs()));
     let (mut spx, mut spy, mut svx, mut svy) = (zero, zero, zero, zero);
-    for (b0, b1) in lane_pairs(list, a) {
+    for_lane_pairs!(list, a, |b0, b1| {
         let rx = xa - lanes!(b0, b1, |b| pos[b].x);
         let ry = ya - lanes!(b0, b1, |b| pos[b].y);
         let dvx = vxa - lanes!(b0, b1, |b| vel[b].x);
@@ -609,7 +618,7 @@ fn fluid_momentum<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         spy += bw * ry;
         svx += vw * rx;
         svy += vw * ry;
-    }
+    });
     (
         Vector::new(spx.reduce_add(), spy.reduce_add()),
         Vector::new(svx.reduce_add(), svy.reduce_add()),

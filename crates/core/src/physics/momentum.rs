@@ -70,13 +70,16 @@
 //! particle-scale Rayleigh–Taylor instability: nothing resists it without surface tension) and the
 //! bubble into pieces (68 % of the air in the main body), whose fingers run ahead (9.38 m/s²; at
 //! α = 0.01–0.02 with c = 100 m/s 10.0–10.2, above even the open-water 9.79) and the nose rises
-//! at 0.76 m/s against its cap's 0.46. With ε = 0.05 or 0.1 it stays one cap with skirts and its
-//! nose rises within 10–12 % of `½ √(g R_c)`, but the start is 9 % slow (8.22 and 8.19 m/s²; 7.93
-//! at dx = R/5; in a 2 m × 1.6 m tank 8.43 against 9.55). On the still tank with air (dx = 0.02)
-//! either value disturbs the rest: largest speed 0.056 (ε = 0.05) and 0.069 m/s (0.1) against
-//! 0.043 with ε = 0 (limit 0.049), the air's square lattice sliding near the centre line as at
-//! dx = 0.025 without ε; the term raises the air's overpressure (162 → 184 → 204 Pa), which drives
-//! that instability. The wedge with air barely notices ε = 0.1 (peak 29.0 against 29.3 kN/m; at
+//! at 0.76 m/s against its cap's 0.46; 9.58, 9.38, 9.53 m/s² at dx = R/5, R/10, R/20 (+4–6 %).
+//! ε = 0.01 still breaks it up (40 % in the main body; 9.23 m/s²). With ε = 0.05 or 0.1 it stays
+//! one cap with skirts and its nose rises within 10–12 % of `½ √(g R_c)`, but the start is 9 %
+//! slow at every resolution (ε = 0.1: 7.93, 8.19, 8.21 m/s² at dx = R/5, R/10, R/20; ε = 0.05
+//! 8.22; in a 2 m × 1.6 m tank 8.43 against 9.55). On the still tank with air (dx = 0.02) the
+//! values that keep the bubble whole disturb the rest: largest speed 0.056 (ε = 0.05) and
+//! 0.069 m/s (0.1) against 0.043 with ε = 0 and 0.047 with 0.01 (limit 0.049), the air's square
+//! lattice sliding near the centre line as at dx = 0.025 without ε; the term raises the air's
+//! overpressure (162 → 169 → 184 → 204 Pa for ε = 0, 0.01, 0.05, 0.1), which drives that
+//! instability. So the bubble needs ε ≥ 0.05 and the tank allows ε ≤ 0.01. The wedge with air barely notices ε = 0.1 (peak 29.0 against 29.3 kN/m; at
 //! dx = 0.01 the with/without-air peak ratio goes from 1.188 to 0.993), nor does the catamaran's
 //! pocket (2.5 % from p V^1.4 either way). So no ε yet keeps the interface sharper without
 //! disturbing the tank (physics.md §4's condition): the default stays 0.

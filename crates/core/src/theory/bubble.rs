@@ -57,8 +57,9 @@ pub fn cap_rise_speed(nose_radius: Real, g: Real) -> Real {
 ///
 /// Solved by the method of fundamental solutions: `ψ = c₀ + Σ q_j ln|x − s_j|` with sources on a
 /// circle of radius `R/2` inside the bubble and on a rectangle around the tank; the boundary
-/// conditions are met in least squares at three points per source. Accurate to about 10⁻⁴ while
-/// the bubble keeps at least a quarter of its radius from every wall.
+/// conditions are met in least squares at three points per source. Checked against the image
+/// lattice (to 10⁻⁶ for a bubble at the centre of a square tank, R up to a tenth of its side) and
+/// the open-water limit; a bubble nearer a wall than about its radius is not checked.
 pub fn added_mass_coefficient_in_tank(
     lo: Vector,
     hi: Vector,

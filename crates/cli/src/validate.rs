@@ -95,6 +95,8 @@ struct CaseRun {
     seconds: f64,
     particles: usize,
     status: String,
+    /// Boundary crossings of the whole run (`summary.json`), if it wrote them.
+    crossings: Option<u64>,
     case: airwater_case::Case,
 }
 
@@ -171,6 +173,7 @@ fn validate(args: &ValidateArgs) -> Result<bool> {
             },
             particles,
             status,
+            crossings: summary["results"]["crossings"].as_u64(),
             case,
         });
     }
@@ -559,6 +562,9 @@ struct BubbleSample {
     /// Centroid of all air [m].
     centroid_x: f64,
     centroid: f64,
+    /// Rise speeds of the centroid and the nose [m/s] (`analysis::derivative` over the samples).
+    centroid_vy: f64,
+    nose_vy: f64,
     /// Height of the main body's highest particle [m].
     nose: f64,
     /// Radius of the circle fitted to the main body's upper surface within a radius `R` of its
@@ -615,6 +621,8 @@ fn bubble_samples(run: &CaseRun, radius: f64) -> Result<Vec<BubbleSample>> {
             t: snap.time,
             centroid_x: c.x,
             centroid: c.y,
+            centroid_vy: 0.0,
+            nose_vy: 0.0,
             nose: main.iter().map(|p| p.y).fold(f64::MIN, f64::max),
             nose_radius: analysis::fit_circle(&tops).map_or(f64::NAN, |c| c.radius),
             main: main.len() as f64 / pts.len() as f64,
@@ -627,14 +635,17 @@ fn bubble_samples(run: &CaseRun, radius: f64) -> Result<Vec<BubbleSample>> {
     let t: Vec<f64> = out.iter().map(|b| b.t).collect();
     let vc = analysis::derivative(&t, &out.iter().map(|b| b.centroid).collect::<Vec<_>>());
     let vn = analysis::derivative(&t, &out.iter().map(|b| b.nose).collect::<Vec<_>>());
+    for ((b, vc), vn) in out.iter_mut().zip(vc).zip(vn) {
+        (b.centroid_vy, b.nose_vy) = (vc, vn);
+    }
     let mut csv = String::from(
         "time,centroid_y,nose_y,centroid_vy,nose_vy,nose_radius,main_fraction,left_behind\n",
     );
-    for (i, b) in out.iter().enumerate() {
+    for b in &out {
         let _ = writeln!(
             csv,
             "{},{},{},{},{},{},{},{}",
-            b.t, b.centroid, b.nose, vc[i], vn[i], b.nose_radius, b.main, b.left_behind
+            b.t, b.centroid, b.nose, b.centroid_vy, b.nose_vy, b.nose_radius, b.main, b.left_behind
         );
     }
     let path = run.dir.join("bubble.csv");
@@ -737,13 +748,15 @@ fn bubble_rise(run: &CaseRun) -> Analysis {
                 .collect(),
         ));
     let mut plots = vec![plot(run, "centroid.png", p)?];
-    let speed = |y: &[f64]| -> Vec<(f64, f64)> {
-        t.iter().copied().zip(analysis::derivative(&t, y)).collect()
-    };
-    let nose: Vec<f64> = b.iter().map(|b| b.nose).collect();
     let mut p = LinePlot::new("bubble: rise speed", "time [s]", "rise speed [m/s]")
-        .with(Series::line("centroid", speed(&yc)))
-        .with(Series::line("nose", speed(&nose)))
+        .with(Series::line(
+            "centroid",
+            b.iter().map(|b| (b.t, b.centroid_vy)).collect(),
+        ))
+        .with(Series::line(
+            "nose",
+            b.iter().map(|b| (b.t, b.nose_vy)).collect(),
+        ))
         .with(Series::dashed(
             "a0 t (added mass, this tank)",
             t.iter()
@@ -798,10 +811,7 @@ fn catamaran(run: &CaseRun) -> Analysis {
     ));
     let mut plots = vec![plot(run, "force.png", p)?];
     // Boundary crossings of the whole run (any fluid particle through the hull or a wall).
-    let crossings = std::fs::read_to_string(run.dir.join("summary.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .and_then(|v| v["results"]["crossings"].as_u64());
+    let crossings = run.crossings;
     let mut checks = vec![check(
         run,
         "particles across the hull or a wall",

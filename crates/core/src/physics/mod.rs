@@ -246,7 +246,7 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
     let n = fp.len();
     let (pos, vel, vol) = (&fp.pos[..n], &fp.vel[..n], &input.volume[..n]);
     let diffusing = params.density_diffusion > 0.0;
-    // With one fluid the diffusion needs no fluid test per pair (−6 % of the bench's instructions).
+    // With one fluid the diffusion needs no fluid test per pair (−4.1 % of the bench's instructions).
     let mixed = input.fluids.len() > 1;
     let (rho, fluid) = (&fp.rho[..n], &fp.fluid[..n]);
     let fields = DensityView {

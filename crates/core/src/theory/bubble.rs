@@ -7,8 +7,8 @@
 //!   `y_c ≈ y_0 + a0 t²/2`. This holds only while the bubble is still nearly round and slow: we fit over
 //!   `t ≤ 0.5 √(R/g)` (the bubble has then risen `a0 t²/2 ≈ R/8`). That is open water: in a tank the
 //!   walls add mass ([`added_mass_coefficient_in_tank`], potential flow): 8.9 % for the bubble case
-//!   (R = 0.1 m, 0.3 m above the bottom of a 1 m square tank), so its centroid starts at 8.99 m/s²,
-//!   not 9.79. (Weakly compressible water feels the walls only after sound has crossed to them and
+//!   as placed (R = 0.1 m, 0.3 m above the bottom of a 1 m square tank: 8.99 m/s², not 9.79), 8.3 %
+//!   from where it starts at t = 0 after the settling has lifted it 24 mm (9.04 m/s²). (Weakly compressible water feels the walls only after sound has crossed to them and
 //!   back: with c = 30 m/s, 13 ms for the bottom, 27 ms for the sides, against the 50 ms fit.)
 //! - **Later**: the bubble becomes a cap that rises steadily at the 2D Davies–Taylor speed
 //!   `U = ½ √(g R_c)`, `R_c` the radius of curvature of its nose. Davies & Taylor's (1950) argument in
@@ -195,7 +195,6 @@ mod tests {
             let e = s * a * a;
             let images = (1.0 + e) / (1.0 - e);
             let full = added_mass_coefficient_in_tank(lo, hi, c, a);
-            println!("a {a}: C {full:.6}, images {images:.6}");
             assert!(
                 (full - images).abs() < tol * (images - 1.0),
                 "a {a}: {full} vs {images}"
@@ -204,7 +203,11 @@ mod tests {
         // Far from every wall the unbounded value C = 1 comes back; the tank's size and place do
         // not matter, only the proportions.
         let far = added_mass_coefficient_in_tank(lo, hi, c, 0.01);
-        assert!((far - 1.0).abs() < 1e-3, "{far}"); // images: 1 + 6.9·10⁻⁴
+        let images = (1.0 + s * 1e-4) / (1.0 - s * 1e-4); // 1 + 6.9·10⁻⁴
+        assert!(
+            (far - images).abs() < 1e-2 * (images - 1.0),
+            "{far} vs {images}"
+        );
         let moved = added_mass_coefficient_in_tank(
             Vector::new(-3.0, 2.0),
             Vector::new(-1.0, 4.0),

@@ -17,7 +17,7 @@
 
 use crate::error::CaseError;
 use crate::hulls::Outline;
-use crate::schema::{Case, DofMode, DofMotion};
+use crate::schema::{Case, DofMode, DofMotion, EosKind, Relax};
 use crate::shapes::{SegmentIndex, Shape, merge_particles, wall_particles};
 use crate::validate::MAX_PARTICLES;
 use airwater_core::bodies::{Body, Motion, VelocityLaw};
@@ -25,6 +25,7 @@ use airwater_core::math::{cross, distance_to_segment, perp};
 use airwater_core::particles::{BoundaryParticles, FluidParticles};
 use airwater_core::physics::PhysicsParams;
 use airwater_core::physics::body_force::BodyForce;
+use airwater_core::relax::RelaxReport;
 use airwater_core::{Real, Settings, Simulation, Vector};
 use std::collections::HashSet;
 
@@ -37,6 +38,9 @@ pub const WALL_DEPTH: Real = 3.0;
 /// Fluid points farther than this from every wall are never set back [dx].
 const SETBACK_REACH: Real = 2.5;
 
+/// Iterations of the relaxed start ([`airwater_core::relax`]).
+const RELAX_ITERATIONS: usize = 1_000;
+
 /// A built case: the simulation and the probes `(name, position [m])`.
 #[derive(Debug)]
 pub struct Built {
@@ -44,6 +48,8 @@ pub struct Built {
     pub simulation: Simulation,
     /// Pressure probes: name and position [m].
     pub probes: Vec<(String, Vector)>,
+    /// What the relaxed start did (`resolution.relax`).
+    pub relaxed: RelaxReport,
 }
 
 /// A filled lattice point before the setback.
@@ -336,6 +342,34 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
         particles.push(pos, vel, rho, mass, c.fluid);
     }
 
+    // The relaxed start: the chosen fluids' interiors off the lattice, the boundary particles held.
+    let moves: Vec<bool> = case
+        .fluids
+        .iter()
+        .map(|f| match case.resolution.relax {
+            Relax::Nothing => false,
+            Relax::Gas => f.eos == EosKind::Adiabatic,
+        })
+        .collect();
+    let relaxed = if case.physics.wall_pressure {
+        let volume: Vec<Real> = (0..particles.len())
+            .map(|a| particles.mass[a] / particles.rho[a])
+            .collect();
+        airwater_core::relax::relax(
+            &mut particles.pos,
+            &particles.fluid,
+            &moves,
+            &volume,
+            &boundary.pos,
+            boundary_volume,
+            dx,
+            h_over_dx * dx,
+            RELAX_ITERATIONS,
+        )
+    } else {
+        RelaxReport::default()
+    };
+
     let params = PhysicsParams {
         alpha: case.physics.viscosity_alpha,
         viscosity_pairs: case.physics.viscosity_pairs.into(),
@@ -397,7 +431,11 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
         .iter()
         .map(|p| (p.name.clone(), v(p.position)))
         .collect();
-    Ok(Built { simulation, probes })
+    Ok(Built {
+        simulation,
+        probes,
+        relaxed,
+    })
 }
 
 /// A body with its outline placed in the world, for the fluid's setback.

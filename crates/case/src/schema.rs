@@ -81,6 +81,23 @@ pub struct Resolution {
     /// β: fluid spacing over boundary-particle spacing (≥ 1).
     #[serde(default = "default_boundary_ratio")]
     pub boundary_ratio: Real,
+    /// Which fluids start relaxed off the square lattice ([`airwater_core::relax`]).
+    #[serde(default)]
+    pub relax: Relax,
+}
+
+/// `resolution.relax`: whose particles start relaxed off the square lattice
+/// (`airwater_core::relax`: the interior of each such fluid, away from other fluids and free
+/// surfaces; with the wall band only, `physics.wall_pressure`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Relax {
+    /// Every fluid stays on the lattice.
+    #[serde(rename = "none")]
+    Nothing,
+    /// The gases (adiabatic fluids); the liquids stay on the lattice.
+    #[default]
+    Gas,
 }
 
 /// `[run]`.

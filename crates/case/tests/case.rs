@@ -600,10 +600,23 @@ fn still_tank_is_hydrostatic_and_set_back_from_the_walls() {
             })
             .fold(f64::INFINITY, f64::min)
     };
-    // The first layer lies half a dx from the wall line, the wall's band behind it.
+    // The water's first layer lies half a dx from the wall line, the wall's band behind it; the
+    // relaxed air (`resolution.relax`) keeps 0.9 dx from every boundary particle (the hard core's
+    // reach).
     let dx = 0.02;
     for i in 0..n {
-        assert!((dist(fp.pos[i]) - 0.5 * dx) > -1e-9, "{:?}", fp.pos[i]);
+        let p = fp.pos[i];
+        if water.contains(&i) {
+            assert!((dist(p) - 0.5 * dx) > -1e-9, "{p:?}");
+        } else {
+            let nearest = sim
+                .boundary
+                .pos
+                .iter()
+                .map(|&k| (k - p).length())
+                .fold(f64::INFINITY, f64::min);
+            assert!(nearest > 0.9 * dx - 1e-9, "{p:?}: {nearest}");
+        }
     }
     assert!(
         sim.boundary

@@ -22,6 +22,7 @@ use crate::progress::Progress;
 use crate::signals;
 use crate::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OUTPUT};
 use airwater_case::Case;
+use airwater_core::relax::RelaxReport;
 use airwater_core::{Diagnostics, Simulation, StepError, Vector};
 use airwater_io::{
     BodiesWriter, Checkpoint, DiagnosticsWriter, Failure, IoError, ProbesWriter, RunState,
@@ -113,6 +114,8 @@ pub(crate) struct Start {
     /// The loop's state: default for a fresh run, the checkpoint's for a resume.
     run: RunState,
     resumed: bool,
+    /// What the relaxed start did (printed with the run's first line).
+    relaxed: RelaxReport,
 }
 
 type StartError = (u8, String);
@@ -127,6 +130,7 @@ impl Start {
             dir,
             run: RunState::default(),
             resumed: false,
+            relaxed: built.relaxed,
         }
     }
 }
@@ -147,6 +151,7 @@ fn fresh(args: &RunArgs) -> Result<Start, StartError> {
         dir,
         run: RunState::default(),
         resumed: false,
+        relaxed: built.relaxed,
     })
 }
 
@@ -181,6 +186,7 @@ fn resume(dir: &Path, sets: &[String]) -> Result<Start, StartError> {
         dir: dir.to_path_buf(),
         run: checkpoint.run,
         resumed: true,
+        relaxed: RelaxReport::default(),
     })
 }
 
@@ -417,6 +423,7 @@ pub(crate) fn execute(start: Start, quiet: bool) -> ExitCode {
         mut sim,
         run,
         resumed,
+        relaxed,
         ..
     } = start;
     let end = case.run.end_time;
@@ -452,6 +459,17 @@ pub(crate) fn execute(start: Start, quiet: bool) -> ExitCode {
                 String::new()
             }
         );
+        if relaxed.moved > 0 {
+            eprintln!(
+                "airwater: {} gas particles relaxed off the lattice ({} iterations; mean shift {:.2} dx, largest {:.2} dx; rms residual h|ΣV∇W| {:.1e} -> {:.1e})",
+                relaxed.moved,
+                relaxed.iterations,
+                relaxed.shift.0,
+                relaxed.shift.1,
+                relaxed.residual_start.1,
+                relaxed.residual_end.1
+            );
+        }
     }
     let mut evaluations_at_start = sim.force_evaluations;
     let mut timed_from = Instant::now();

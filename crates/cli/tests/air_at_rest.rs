@@ -2,7 +2,10 @@
 //! "A reference pressure"): the `piston` tube with the piston held, no settling, 0.05 s at dx = 0.01.
 //! On absolute pressures the air's square lattice is unstable (alternate columns sliding along the
 //! walls, growth 4,520 /s): 88 m/s and 1.08–2.76 ρ0 within 0.05 s. Measured on `P − P_bg`:
-//! 2.5e-4 m/s, density within 4.2e-5 of ρ0.
+//! 2.5e-4 m/s, density within 4.2e-5 of ρ0. The test keeps the lattice (`resolution.relax =
+//! "none"`), whose stability it is about: the relaxed start (the default) is in balance only to
+//! its residual, and without settling the same air reaches 1.9e-3 m/s; after the default 0.1 s of
+//! settling 6.8e-4 m/s.
 
 use airwater_core::Diagnostics;
 
@@ -11,6 +14,7 @@ fn air_in_a_held_piston_stays_at_rest() {
     let sets: Vec<String> = [
         "resolution.dx=0.01",
         "run.settle_time=0.0",
+        "resolution.relax=none",
         "body.piston.motion.y=fixed",
     ]
     .iter()

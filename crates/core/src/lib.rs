@@ -15,6 +15,7 @@ pub mod math;
 pub mod neighbours;
 pub mod particles;
 pub mod physics;
+pub mod relax;
 pub mod simulation;
 pub mod theory;
 pub mod timing;

@@ -83,6 +83,17 @@
 //! dx = 0.01 the with/without-air peak ratio goes from 1.188 to 0.993), nor does the catamaran's
 //! pocket (2.5 % from p V^1.4 either way). So no ε yet keeps the interface sharper without
 //! disturbing the tank (physics.md §4's condition): the default stays 0.
+//!
+//! The measurements above start from the square lattice. With the relaxed start of the gas
+//! ([`crate::relax`], `resolution.relax = "gas"`, the default) the bubble's air no longer sits on
+//! a lattice 7 kPa above the background (growth 1,400 /s at dx = 0.01) and its start matches the
+//! theory: 8.93 m/s² against 9.04 (dx = R/10, ε = 0) — the lattice's 9.38 was sped up by the
+//! fingers. But the top still fingers later (the air within a support of the water stays on the
+//! lattice: relaxed against a uniform pressure it is out of balance with the water's, and the start
+//! jumps to 10.76 m/s²), and by 0.4 s the bubble is in pieces (43 % of the air in the main body; nose
+//! 0.86 against ½√(g R_c) = 0.44 m/s). Relaxed with ε = 0.02 / 0.05: 8.29 / 8.14 m/s², 48 / 100 %
+//! in the main body, the nose within 20 % of its cap speed only at 0.05. The still tank with air at
+//! dx = 0.02 and ε = 0.05 moves at 0.058 m/s relaxed (0.056 on the lattice): the window stays empty.
 
 use crate::math::Real;
 

@@ -10,8 +10,9 @@
 //! 170 Pa (dx = 0.02) above `P_atm`: the water's probes read `ρ g d` plus that. The test takes the
 //! air's pressure above the interface as the surface pressure, and bounds its shift by what moving
 //! the interface by 0.1 dx would give. At dx = 0.025 the tank with air fails the speed limit (an air
-//! column beside the centre line slides at 0.056 m/s after 0.8 s; the limit is 0.0485): the
-//! `ignored` test keeps that as the target.
+//! column beside the centre line slid at 0.056 m/s after 0.8 s on the lattice; with the relaxed
+//! start of the air, the default, 0.052 m/s; the limit is 0.0485): the `ignored` test keeps that
+//! as the target. At dx = 0.02: 0.045 m/s relaxed, 0.043 on the lattice.
 
 use airwater_core::Diagnostics;
 
@@ -141,7 +142,7 @@ fn still_tank_with_air_is_hydrostatic_at_rest_and_sharp() {
 }
 
 #[test]
-#[ignore = "known failure at dx = 0.025: an air column slides at 0.056 m/s, see the module doc"]
+#[ignore = "known failure at dx = 0.025: the air moves at 0.052 m/s (limit 0.0485), see the module doc"]
 fn still_tank_with_air_at_rest_at_a_coarser_resolution() {
     let o = run("still-tank", 0.025);
     check_with_air(&o, 0.025);

@@ -105,13 +105,14 @@ pub fn relax(
     // balance with the water's hydrostatic pressure) or where its support is not full (a free
     // surface, which the descent would spread).
     let fixed_bins = (!fixed.is_empty()).then(|| Bins::new(fixed, kernel.support()));
+    let complete = FULL_SUPPORT * lattice_sum(&kernel, dx);
     let full = |a: usize| {
         let p = pos[a];
         let inside = all.kernel_sum(p, pos, |b| volume[b], &kernel);
         let beside = fixed_bins
             .as_ref()
             .map_or(0.0, |f| f.kernel_sum(p, fixed, |_| fixed_volume, &kernel));
-        inside + beside >= FULL_SUPPORT * lattice_sum(&kernel, dx)
+        inside + beside >= complete
     };
     let gap2 = (WALL_GAP * dx).powi(2);
     let near_wall = |p: Vector| {
@@ -250,7 +251,7 @@ impl Bins {
             (Vector::splat(Real::MAX), Vector::splat(Real::MIN)),
             |(l, h), &p| (l.min(p), h.max(p)),
         );
-        // Room for a move of the largest shift on every side.
+        // A cell of room below; points beyond the grid are binned into its edge cells.
         let lo = lo - Vector::splat(cell);
         let nx = ((hi.x - lo.x) / cell) as usize + 2;
         let ny = ((hi.y - lo.y) / cell) as usize + 2;

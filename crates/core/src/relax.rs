@@ -293,6 +293,16 @@ impl Bins {
         }
     }
 
+    /// The points in the 3 × 3 cells around `p`, as three rows of contiguous cells.
+    fn rows(&self, p: Vector) -> impl Iterator<Item = &[u32]> + '_ {
+        let (i, j) = self.coords(p);
+        (j.saturating_sub(1)..=(j + 1).min(self.ny - 1)).map(move |jj| {
+            let row = jj * self.nx;
+            let (c0, c1) = (row + i.saturating_sub(1), row + (i + 1).min(self.nx - 1));
+            &self.items[self.start[c0] as usize..self.start[c1 + 1] as usize]
+        })
+    }
+
     /// Whether some point `b` with `pick(b)` lies nearer than `sqrt(r2)` to `p`.
     fn any_within(
         &self,
@@ -301,16 +311,9 @@ impl Bins {
         r2: Real,
         pick: impl Fn(usize) -> bool,
     ) -> bool {
-        let (i, j) = self.coords(p);
-        (j.saturating_sub(1)..=(j + 1).min(self.ny - 1)).any(|jj| {
-            let row = jj * self.nx;
-            let (c0, c1) = (row + i.saturating_sub(1), row + (i + 1).min(self.nx - 1));
-            self.items[self.start[c0] as usize..self.start[c1 + 1] as usize]
-                .iter()
-                .any(|&b| {
-                    let b = b as usize;
-                    pick(b) && (p - points[b]).length_squared() < r2
-                })
+        self.rows(p).flatten().any(|&b| {
+            let b = b as usize;
+            pick(b) && (p - points[b]).length_squared() < r2
         })
     }
 
@@ -322,12 +325,9 @@ impl Bins {
         vol: impl Fn(usize) -> Real,
         k: &WendlandC2,
     ) -> Real {
-        let (i, j) = self.coords(p);
         let mut sum = 0.0;
-        for jj in j.saturating_sub(1)..=(j + 1).min(self.ny - 1) {
-            let row = jj * self.nx;
-            let (c0, c1) = (row + i.saturating_sub(1), row + (i + 1).min(self.nx - 1));
-            for &b in &self.items[self.start[c0] as usize..self.start[c1 + 1] as usize] {
+        for row in self.rows(p) {
+            for &b in row {
                 let b = b as usize;
                 sum += vol(b) * k.w((p - points[b]).length());
             }
@@ -338,13 +338,10 @@ impl Bins {
     /// `Σ_b V_b ∇_a W_ab` over every point `b ≠ a`.
     fn gradient_sum(&self, a: usize, points: &[Vector], vols: &[Real], k: &WendlandC2) -> Vector {
         let p = points[a];
-        let (i, j) = self.coords(p);
         let s2 = k.support() * k.support();
         let mut f = Vector::ZERO;
-        for jj in j.saturating_sub(1)..=(j + 1).min(self.ny - 1) {
-            let row = jj * self.nx;
-            let (c0, c1) = (row + i.saturating_sub(1), row + (i + 1).min(self.nx - 1));
-            for &b in &self.items[self.start[c0] as usize..self.start[c1 + 1] as usize] {
+        for row in self.rows(p) {
+            for &b in row {
                 let b = b as usize;
                 let r = p - points[b];
                 let r2 = r.length_squared();

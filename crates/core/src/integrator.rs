@@ -53,6 +53,31 @@ pub fn drift(pos: &mut [Vector], vel: &[Vector], dt: Real) {
         .for_each(|(x, v)| *x += dt * *v);
 }
 
+/// [`kick`] then [`drift`] in one pass over the particles (the same arithmetic, one fork–join and
+/// one read of `v` less): `v += dt_half · a`, `x += dt · v`. A particle whose velocity became
+/// non-finite keeps its position (so the error can say where it was); reports whether every
+/// velocity stays finite.
+pub fn kick_drift(
+    pos: &mut [Vector],
+    vel: &mut [Vector],
+    acc: &[Vector],
+    dt_half: Real,
+    dt: Real,
+) -> bool {
+    pos.par_iter_mut()
+        .zip(vel.par_iter_mut())
+        .zip(acc.par_iter())
+        .map(|((x, v), a)| {
+            *v += dt_half * *a;
+            let finite = v.is_finite();
+            if finite {
+                *x += dt * *v;
+            }
+            finite
+        })
+        .reduce(|| true, |x, y| x && y)
+}
+
 /// `ρ += dt · Dρ`, held at or above the density of zero absolute pressure of each particle's fluid
 /// (`floor[fluid]`): with no tension, a fluid below it is broken up and its density means nothing,
 /// while letting it fall further inflates its volume and with it its neighbours' density rates (a
@@ -69,10 +94,16 @@ pub fn advance_density(
         .zip(drho.par_iter())
         .zip(fluid.par_iter())
         .map(|((r, d), &f)| {
-            *r = (*r + dt * *d).max(floor[f as usize]);
+            *r = advanced_density(*r, *d, floor[f as usize], dt);
             r.is_finite() && *r > 0.0
         })
         .reduce(|| true, |x, y| x && y)
+}
+
+/// One particle's `ρ + dt · Dρ` held at `floor` (see [`advance_density`]).
+#[inline]
+pub fn advanced_density(rho: Real, drho: Real, floor: Real, dt: Real) -> Real {
+    (rho + dt * drho).max(floor)
 }
 
 #[cfg(test)]
@@ -97,5 +128,33 @@ mod tests {
             &[Vector::new(1e6, 0.0)],
         );
         assert!((dt - 0.25 * (0.01f64 / 1e6).sqrt()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn kick_drift_is_a_kick_then_a_drift_and_holds_a_blown_up_particle() {
+        let pos = vec![
+            Vector::new(0.1, 0.2),
+            Vector::new(-0.3, 0.7),
+            Vector::new(1.0, 1.0),
+        ];
+        let vel = vec![Vector::new(1.5, -2.0), Vector::new(0.25, 3.0), Vector::ZERO];
+        let acc = vec![
+            Vector::new(-9.81, 3.3),
+            Vector::new(7.0, -1e3),
+            Vector::new(1.0, 2.0),
+        ];
+        let (dt_half, dt) = (0.37e-3, 0.74e-3);
+        let (mut p1, mut v1) = (pos.clone(), vel.clone());
+        assert!(kick(&mut v1, &acc, dt_half));
+        drift(&mut p1, &v1, dt);
+        let (mut p2, mut v2) = (pos.clone(), vel.clone());
+        assert!(kick_drift(&mut p2, &mut v2, &acc, dt_half, dt));
+        assert_eq!((p1, v1), (p2, v2), "bit for bit");
+        let mut bad = acc.clone();
+        bad[1] = Vector::new(Real::INFINITY, 0.0);
+        let (mut p3, mut v3) = (pos.clone(), vel.clone());
+        assert!(!kick_drift(&mut p3, &mut v3, &bad, dt_half, dt));
+        assert_eq!(p3[1], pos[1], "the blown-up particle stays where it was");
+        assert_ne!(p3[0], pos[0]);
     }
 }

@@ -535,6 +535,12 @@ impl Simulation {
             &mut self.c,
             &mut self.volume,
         );
+        self.forces(t);
+    }
+
+    /// [`Simulation::evaluate_forces`] once the pressures, sound speeds and volumes are those of
+    /// the current densities.
+    fn forces(&mut self, t: Real) {
         self.update_mirror();
         let mut acc = std::mem::take(&mut self.particles.acc);
         physics::momentum_pass(&self.input(), &self.c, &mut acc);
@@ -718,10 +724,9 @@ impl Simulation {
         self.dt = dt;
         let moving = self.time >= 0.0;
         let fp = &mut self.particles;
-        if !integrator::kick(&mut fp.vel, &fp.acc, 0.5 * dt) {
+        if !integrator::kick_drift(&mut fp.pos, &mut fp.vel, &fp.acc, 0.5 * dt, dt) {
             return Err(self.non_finite("a velocity became non-finite in the first half kick"));
         }
-        integrator::drift(&mut fp.pos, &fp.vel, dt);
         if moving {
             for i in 0..self.bodies.len() {
                 let body = &mut self.bodies[i];
@@ -747,13 +752,19 @@ impl Simulation {
         let crossing = (crossed > 0 && self.stop_on_crossing)
             .then(|| physics::first_crossing(&self.input(), dt, self.boundary_spacing()));
         let t_continuity = lap.lap();
-        let fp = &mut self.particles;
-        if !integrator::advance_density(&mut fp.rho, &fp.drho, &fp.fluid, &self.rho_floor, dt) {
+        if !physics::advance_density_and_state(
+            &self.consts,
+            &mut self.particles,
+            &mut self.c,
+            &mut self.volume,
+            &self.rho_floor,
+            dt,
+        ) {
             return Err(self.non_finite("a density became non-finite or non-positive"));
         }
         let t_new = self.time + dt;
         let mut t_integration = t_integration + lap.lap();
-        self.evaluate_forces(t_new);
+        self.forces(t_new);
         let mut t_momentum = lap.lap();
         let fp = &mut self.particles;
         if !integrator::kick(&mut fp.vel, &fp.acc, 0.5 * dt) {

@@ -660,11 +660,40 @@ pub fn equation_of_state(
         });
 }
 
+/// `ρ += dt · Dρ` held at `floor[fluid]` ([`crate::integrator::advance_density`]), then the
+/// [`equation_of_state`], in one pass over the particles (the same arithmetic, one fork–join and
+/// one read of the fields less). Reports whether every density stays finite and positive.
+pub fn advance_density_and_state(
+    fluids: &[FluidConstants],
+    fp: &mut FluidParticles,
+    c: &mut [Real],
+    volume: &mut [Real],
+    floor: &[Real],
+    dt: Real,
+) -> bool {
+    let (drho, mass, fluid) = (&fp.drho, &fp.mass, &fp.fluid);
+    fp.rho
+        .par_iter_mut()
+        .zip(fp.p.par_iter_mut())
+        .zip(c.par_iter_mut())
+        .zip(volume.par_iter_mut())
+        .enumerate()
+        .map(|(a, (((rho, p), c), vol))| {
+            let f = fluid[a] as usize;
+            *rho = crate::integrator::advanced_density(*rho, drho[a], floor[f], dt);
+            (*p, *c) = fluids[f].eos.pressure_and_sound_speed(*rho);
+            *vol = mass[a] / *rho;
+            rho.is_finite() && *rho > 0.0
+        })
+        .reduce(|| true, |x, y| x && y)
+}
+
 /// Momentum pass: writes `dv/dt` of every fluid particle from the current positions, densities,
 /// pressures (`particles.p`), sound speeds `c` and velocities.
 pub fn momentum_pass(input: &PassInput, c: &[Real], acc: &mut [Vector]) {
     let same_fluid_visc = input.params.viscosity_pairs == ViscosityPairs::SameFluid;
-    let interface = input.params.epsilon != 0.0;
+    // One fluid has no interface: its pairs would all add exactly zero.
+    let interface = input.params.epsilon != 0.0 && input.fluids.len() > 1;
     match (same_fluid_visc, interface) {
         (false, false) => momentum_impl::<false, false>(input, c, acc),
         (false, true) => momentum_impl::<false, true>(input, c, acc),

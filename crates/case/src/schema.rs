@@ -180,10 +180,10 @@ pub struct Physics {
     /// Which pairs the artificial viscosity acts on.
     #[serde(default)]
     pub viscosity_pairs: ViscosityPairs,
-    /// Interface coefficient ε (physics.md §4), default 0: every ε tried (0.05, 0.1) keeps the
-    /// rising bubble in one piece but disturbs the still tank with air (see airwater-core's
+    /// Interface coefficient ε (physics.md §4), default 0.04: from 0.03 on the rising bubble stays
+    /// one cap, and 0.04 is the largest value the still tank with air allows (see airwater-core's
     /// `physics::momentum`).
-    #[serde(default)]
+    #[serde(default = "default_interface_epsilon")]
     pub interface_epsilon: Real,
     /// Optional central force `−Ω² (r − center)` per unit mass.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -237,7 +237,7 @@ impl Default for Physics {
             background_pressure: None,
             viscosity_alpha: default_viscosity_alpha(),
             viscosity_pairs: ViscosityPairs::All,
-            interface_epsilon: 0.0,
+            interface_epsilon: default_interface_epsilon(),
             central_force: None,
             wall_pressure: true,
             pressure_reference: Default::default(),
@@ -646,6 +646,9 @@ fn default_dt_floor_fraction() -> Real {
 }
 fn default_gravity() -> [Real; 2] {
     [0.0, -airwater_core::math::G]
+}
+fn default_interface_epsilon() -> Real {
+    0.04
 }
 fn default_viscosity_alpha() -> Real {
     0.05

@@ -9,10 +9,11 @@
 //! (the fluid stands a little further off the walls and the interface), so the air ends about
 //! 170 Pa (dx = 0.02) above `P_atm`: the water's probes read `ρ g d` plus that. The test takes the
 //! air's pressure above the interface as the surface pressure, and bounds its shift by what moving
-//! the interface by 0.1 dx would give. At dx = 0.025 the tank with air fails the speed limit (an air
-//! column beside the centre line slid at 0.056 m/s after 0.8 s on the lattice; with the relaxed
-//! start of the air, the default, 0.052 m/s; the limit is 0.0485): the `ignored` test keeps that
-//! as the target. At dx = 0.02: 0.045 m/s relaxed, 0.043 on the lattice.
+//! the interface by 0.1 dx would give. The largest speed is the air's, near the interface and the
+//! lid. With the default interface term (ε = 0.04): 0.0465 m/s at dx = 0.02 and 0.0481 at dx =
+//! 0.025 (the limit is 0.0485); with ε = 0 0.045 and 0.052 (an air column beside the centre line
+//! slid at 0.056 m/s after 0.8 s on the lattice), with ε = 0.05 0.058 at dx = 0.02. The coarser
+//! tank passes by 0.8 % only: its test is `ignored`, run with `--include-ignored`.
 
 use airwater_core::Diagnostics;
 
@@ -142,7 +143,7 @@ fn still_tank_with_air_is_hydrostatic_at_rest_and_sharp() {
 }
 
 #[test]
-#[ignore = "known failure at dx = 0.025: the air moves at 0.052 m/s (limit 0.0485), see the module doc"]
+#[ignore = "passes by 0.8 % at dx = 0.025 (0.0481 m/s, limit 0.0485; 0.052 with ε = 0), see the module doc"]
 fn still_tank_with_air_at_rest_at_a_coarser_resolution() {
     let o = run("still-tank", 0.025);
     check_with_air(&o, 0.025);

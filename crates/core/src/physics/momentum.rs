@@ -63,7 +63,8 @@
 //!
 //! Interface term (form ours, physics.md §4), only between particles of different fluids:
 //! `R_ab = ε (|P_a − P_bg| + |P_b − P_bg|)/(ρ_a ρ_b)` — on gauge pressures, because on absolute ones it
-//! would add a false repulsion of about `ε P_bg`. The case's `physics.interface_epsilon`, default 0.
+//! would add a false repulsion of about `ε P_bg`. The case's `physics.interface_epsilon`, default 0.04
+//! (below).
 //!
 //! Measured on the rising bubble (dx = R/10, water c = 30 m/s; initial acceleration against the
 //! potential-flow 9.04 m/s² of its tank): with ε = 0 its top breaks into air fingers (a
@@ -81,8 +82,8 @@
 //! overpressure (162 → 169 → 184 → 204 Pa for ε = 0, 0.01, 0.05, 0.1), which drives that
 //! instability. So the bubble needs ε ≥ 0.05 and the tank allows ε ≤ 0.01. The wedge with air barely notices ε = 0.1 (peak 29.0 against 29.3 kN/m; at
 //! dx = 0.01 the with/without-air peak ratio goes from 1.188 to 0.993), nor does the catamaran's
-//! pocket (2.5 % from p V^1.4 either way). So no ε yet keeps the interface sharper without
-//! disturbing the tank (physics.md §4's condition): the default stays 0.
+//! pocket (2.5 % from p V^1.4 either way). So no ε kept the interface sharper without disturbing
+//! the tank (physics.md §4's condition), and the default was 0.
 //!
 //! The measurements above start from the square lattice. With the relaxed start of the gas
 //! ([`crate::relax`], `resolution.relax = "gas"`, the default) the bubble's air no longer sits on
@@ -94,6 +95,25 @@
 //! 0.86 against ½√(g R_c) = 0.44 m/s). Relaxed with ε = 0.02 / 0.05: 8.29 / 8.14 m/s², 48 / 100 %
 //! in the main body, the nose within 20 % of its cap speed only at 0.05. The still tank with air at
 //! dx = 0.02 and ε = 0.05 moves at 0.058 m/s relaxed (0.056 on the lattice): the window stays empty.
+//!
+//! **The default, ε = 0.04.** The slow start with ε was the quiet start's doing, not the term's: a
+//! bubble released from rest is not at rest, and the default settling (0.1 s at 20 /s) let it rise
+//! 2.5 cm and flatten before t = 0. Without it (the bubble case sets `run.settle_time = 0`), dx =
+//! R/10, relaxed air, against 8.99 m/s² (the tank's theory at the true start height):
+//!
+//! | ε | start [m/s²] | air in the main body | nose / ½√(g R_c) [m/s] | still tank, dx 0.02 [m/s] |
+//! |---|---|---|---|---|
+//! | 0 | 8.94 (−0.6 %) | 45 % (in pieces) | 0.699 / 0.436 (+60 %) | 0.044 |
+//! | 0.03 | 8.71 (−3.1 %) | 100 % (a dimple at the top) | 0.676 / 0.550 (+23 %) | 0.041 |
+//! | 0.04 | 8.72 (−3.0 %) | 100 % (a smooth cap) | 0.695 / 0.558 (+25 %) | 0.047 |
+//! | 0.05 | 8.72 (−3.0 %) | 100 % (a smooth cap) | 0.626 / 0.647 (−3 %) | 0.058 |
+//!
+//! (still tank: largest speed over 1 s from the run's diagnostics, limit 2 % of √(gH) = 0.0485;
+//! at dx = 0.025, ε = 0.04: 0.048.) From ε = 0.03 on the bubble stays one cap with skirts; 0.04 is
+//! the largest value the still tank allows, and its top stays smooth. The nose check then fails by
+//! the fitted nose radius: the nose rises at 0.62–0.72 m/s for every ε ≥ 0.03 over the last
+//! quarter, while the circle fitted to its top swings between 0.09 and 0.23 m from sample to
+//! sample (mean 0.12 m at ε = 0.04, 0.16 m at 0.05).
 
 use crate::math::Real;
 

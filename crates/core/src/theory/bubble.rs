@@ -7,8 +7,8 @@
 //!   `y_c ≈ y_0 + a0 t²/2`. This holds only while the bubble is still nearly round and slow: we fit over
 //!   `t ≤ 0.5 √(R/g)` (the bubble has then risen `a0 t²/2 ≈ R/8`). That is open water: in a tank the
 //!   walls add mass ([`added_mass_coefficient_in_tank`], potential flow): 8.9 % for the bubble case
-//!   as placed (R = 0.1 m, 0.3 m above the bottom of a 1 m square tank: 8.99 m/s², not 9.79), 8.3 %
-//!   from where it starts at t = 0 after the settling has lifted it 24 mm (9.04 m/s²). (Weakly
+//!   as placed (R = 0.1 m, 0.3 m above the bottom of a 1 m square tank: 8.99 m/s², not 9.79; the
+//!   case has no settling, which lifted it 24 mm before t = 0, to 8.3 % and 9.04 m/s²). (Weakly
 //!   compressible water feels the walls only after sound has crossed to them and back: with
 //!   c = 30 m/s, 13 ms for the bottom, 27 ms for the sides, against the 50 ms fit.)
 //! - **Later**: the bubble becomes a cap that rises steadily at the 2D Davies–Taylor speed

@@ -4,9 +4,9 @@
 //! tolerance, pass/fail), the resolution and run time of each case, and PNG plots of measured
 //! against theory. Prints the table; exits 1 if any comparison fails.
 //!
-//! `--quick` runs coarse resolutions (stated in the report) with the same tolerances: at coarse
-//! resolution a failure says "not resolved here", not "wrong"; the default resolutions are the case
-//! files'.
+//! `--quick` runs coarse resolutions (stated in the report) with every relative tolerance widened by
+//! `(dx_quick / dx_case)^0.7` ([`quick_widening`]: the slowest convergence measured), so that a
+//! quick failure says more than "coarse"; the default resolutions are the case files'.
 //!
 //! The catamaran's air pocket (`catamaran`): in each snapshot, the air particles between the side
 //! hulls' inner faces and below the wet deck in the body's frame (its pose from `bodies.csv`,
@@ -98,6 +98,39 @@ struct CaseRun {
     /// Boundary crossings of the whole run (`summary.json`), if it wrote them.
     crossings: Option<u64>,
     case: airwater_case::Case,
+    /// What every relative tolerance is multiplied by: 1, or with `--quick` [`quick_widening`].
+    widen: f64,
+}
+
+impl CaseRun {
+    /// A relative tolerance `frac` for this run (widened with `--quick`) and its text, `±x %`.
+    fn tol(&self, frac: f64) -> (f64, String) {
+        let f = frac * self.widen;
+        (f, format!("±{} %", percent(f)))
+    }
+}
+
+/// `100 f` with the digits it needs (2, 3.2, 26).
+fn percent(f: f64) -> String {
+    let p = 100.0 * f;
+    if (p - p.round()).abs() < 1e-9 || p >= 10.0 {
+        format!("{p:.0}")
+    } else {
+        format!("{p:.1}")
+    }
+}
+
+/// The order at which `--quick` widens the tolerances: the slowest convergence measured among the
+/// paper's cases, the piston's period error (+1.5, +2.4, +4.0 % at dx = 0.0025, 0.005, 0.01: order
+/// 0.7; the bubble's start and nose converge at about 0.8 from R/10 to R/20).
+const QUICK_ORDER: f64 = 0.7;
+
+/// With `--quick`, every relative tolerance is multiplied by `(dx_quick / dx_case)^0.7`: the error
+/// a check allows at the case's own resolution, grown as the slowest measured convergence would
+/// grow it at the coarse one (wedges × 1.62, piston, bubble and catamaran × 2.64). Band checks with
+/// no tolerance ("within", "< 1", "earlier", counts) are not widened.
+fn quick_widening(dx_quick: f64, dx_case: f64) -> f64 {
+    (dx_quick / dx_case).powf(QUICK_ORDER).max(1.0)
 }
 
 /// Runs `airwater validate`.
@@ -142,6 +175,14 @@ fn validate(args: &ValidateArgs) -> Result<bool> {
         let case = airwater_case::load(name, &overrides)?;
         let built = case.build()?;
         let particles = built.simulation.len();
+        let widen = if args.quick {
+            quick_widening(
+                quick_dx(name),
+                airwater_case::load(name, &[])?.resolution.dx,
+            )
+        } else {
+            1.0
+        };
         let dir = out.join(name);
         if !args.quiet {
             eprintln!(
@@ -175,6 +216,7 @@ fn validate(args: &ValidateArgs) -> Result<bool> {
             status,
             crossings: summary["results"]["crossings"].as_u64(),
             case,
+            widen,
         });
     }
     let mut checks = Vec::new();
@@ -372,6 +414,8 @@ fn free_fall(run: &CaseRun) -> Analysis {
     let (mut meas_v, mut th_vk, mut th_wg, mut meas_f, mut f_vk, mut f_wg) =
         (vec![], vec![], vec![], vec![], vec![], vec![]);
     let f = smooth(&s.t, &s.fy, 0.5e-3);
+    let (tv, tol_v) = run.tol(0.02);
+    let (tf, tol_f) = run.tol(0.1);
     let mut peak = 0.0f64;
     for i in 0..s.t.len() {
         let t = s.t[i] - t0;
@@ -382,7 +426,7 @@ fn free_fall(run: &CaseRun) -> Analysis {
         let v = -s.vy[i];
         if t <= t_chine {
             n += 1;
-            let (lo, hi) = (b.v * 0.98, a.v * 1.02);
+            let (lo, hi) = (b.v * (1.0 - tv), a.v * (1.0 + tv));
             if v >= lo && v <= hi {
                 inside += 1;
             } else {
@@ -411,7 +455,7 @@ fn free_fall(run: &CaseRun) -> Analysis {
             "velocity up to the chine wetting",
             format!("{inside} of {n} samples inside (worst {worst:.3} m/s out)"),
             "Wagner … von Kármán".into(),
-            "±2 %",
+            &tol_v,
             n > 0 && inside == n,
         ),
         check(
@@ -419,8 +463,8 @@ fn free_fall(run: &CaseRun) -> Analysis {
             "peak vertical force up to the chine wetting",
             format!("{:.1} kN/m", peak / 1e3),
             format!("{:.1} … {:.1} kN/m", pk_vk / 1e3, pk_wg / 1e3),
-            "±10 %",
-            peak >= 0.9 * pk_vk && peak <= 1.1 * pk_wg,
+            &tol_f,
+            peak >= (1.0 - tf) * pk_vk && peak <= (1.0 + tf) * pk_wg,
         ),
     ];
     let pv = LinePlot::new(
@@ -463,6 +507,9 @@ fn piston(run: &CaseRun) -> Analysis {
         &x,
         0.1 * (x[0] - theory.equilibrium()).abs().max(1e-4),
     );
+    let (tp, tol_p) = run.tol(0.02);
+    let (tm, tol_m) = run.tol(0.01);
+    let (ta, _) = run.tol(0.1);
     match &osc {
         Some(o) if o.cycles() >= 1 => {
             checks.push(check(
@@ -470,8 +517,8 @@ fn piston(run: &CaseRun) -> Analysis {
                 "period",
                 format!("{:.2} ms", o.period * 1e3),
                 format!("{:.2} ms", period * 1e3),
-                "±2 %",
-                (o.period / period - 1.0).abs() < 0.02,
+                &tol_p,
+                (o.period / period - 1.0).abs() < tp,
             ));
             let mean = analysis::time_mean(&s.t, &x).unwrap_or(f64::NAN);
             let xe = theory.equilibrium();
@@ -480,8 +527,8 @@ fn piston(run: &CaseRun) -> Analysis {
                 "mean column length",
                 format!("{mean:.4} m"),
                 format!("{xe:.4} m (equilibrium)"),
-                "±1 %",
-                (mean / xe - 1.0).abs() < 0.01,
+                &tol_m,
+                (mean / xe - 1.0).abs() < tm,
             ));
             let decay = o.decay_ratio(o.amplitudes.len().min(3).saturating_sub(1));
             checks.push(check(
@@ -489,8 +536,8 @@ fn piston(run: &CaseRun) -> Analysis {
                 "amplitude kept over the cycles run (up to 3)",
                 decay.map_or("—".into(), |d| format!("{:.1} %", 100.0 * d)),
                 "100 %".into(),
-                "loss < 10 %",
-                decay.is_some_and(|d| d > 0.9),
+                &format!("loss < {} %", percent(ta)),
+                decay.is_some_and(|d| d > 1.0 - ta),
             ));
         }
         _ => checks.push(check(
@@ -498,7 +545,7 @@ fn piston(run: &CaseRun) -> Analysis {
             "period",
             "no full oscillation".into(),
             format!("{:.2} ms", period * 1e3),
-            "±2 %",
+            &tol_p,
             false,
         )),
     }
@@ -683,15 +730,17 @@ fn bubble_rise(run: &CaseRun) -> Analysis {
     let open = bubble::initial_acceleration(1000.0, 1.2, g);
     let window = bubble::fit_window(radius, g);
     let fit = analysis::fit_polynomial_in_window(&t, &yc, 0.0, window, 2);
+    let (ta, tol_a) = run.tol(0.1);
+    let (tu, tol_u) = run.tol(0.2);
     let mut checks = vec![check(
         run,
         "initial centroid acceleration",
         fit.as_ref()
             .map_or("—".into(), |f| format!("{:.2} m/s²", f.acceleration())),
         format!("{a0:.2} m/s² in this tank ({open:.2} in open water)"),
-        "±10 %",
+        &tol_a,
         fit.as_ref()
-            .is_some_and(|f| (f.acceleration() / a0 - 1.0).abs() < 0.1),
+            .is_some_and(|f| (f.acceleration() / a0 - 1.0).abs() < ta),
     )];
     let n = b.len();
     let mut cap = None;
@@ -716,8 +765,8 @@ fn bubble_rise(run: &CaseRun) -> Analysis {
                 100.0 * main
             ),
             format!("{u:.3} m/s"),
-            "±20 %",
-            (v / u - 1.0).abs() < 0.2,
+            &tol_u,
+            (v / u - 1.0).abs() < tu,
         ));
     }
     let last = b.last().map_or(0, |b| b.left_behind);
@@ -997,6 +1046,7 @@ fn air_pocket(run: &CaseRun, s: &BodySeries) -> Analysis {
     }
     let span = sealed_span(&samples);
     write_pocket_csv(run, &samples, span.as_ref().map(|s| s.0.clone()))?;
+    let (tp, tol_p) = run.tol(0.05);
     let Some((span, why)) = span else {
         return Ok((
             vec![check(
@@ -1005,7 +1055,7 @@ fn air_pocket(run: &CaseRun, s: &BodySeries) -> Analysis {
                 "never sealed (the keels never both under the still water with air between the hulls)"
                     .into(),
                 "const".into(),
-                "±5 %",
+                &tol_p,
                 false,
             )],
             vec![],
@@ -1030,7 +1080,7 @@ fn air_pocket(run: &CaseRun, s: &BodySeries) -> Analysis {
                 t0 * 1e3
             ),
             "const".into(),
-            "±5 %",
+            &tol_p,
             false,
         ));
     } else {
@@ -1048,8 +1098,8 @@ fn air_pocket(run: &CaseRun, s: &BodySeries) -> Analysis {
                 t1 * 1e3
             ),
             "0 (n = 1.4)".into(),
-            "±5 %",
-            dev < 0.05,
+            &tol_p,
+            dev < tp,
         ));
     }
     let v_min = series.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
@@ -1131,13 +1181,14 @@ fn pairs(runs: &[CaseRun]) -> Vec<Check> {
     {
         let peak = |s: &BodySeries| smooth(&s.t, &s.fy, 0.5e-3).into_iter().fold(0.0, f64::max);
         let (pa, pw) = (peak(&sa), peak(&sw));
+        let (tf, tol_f) = a.tol(0.1);
         out.push(check(
             a,
             "peak force with air / without",
             format!("{:.3}", pa / pw),
             "1".into(),
-            "±10 %",
-            (pa / pw - 1.0).abs() < 0.1,
+            &tol_f,
+            (pa / pw - 1.0).abs() < tf,
         ));
         let at = 0.025 + contact_time(a, 6.15);
         let (va, vw) = (
@@ -1145,13 +1196,14 @@ fn pairs(runs: &[CaseRun]) -> Vec<Check> {
             analysis::interpolate(&sw.t, &sw.vy, at),
         );
         if let (Some(va), Some(vw)) = (va, vw) {
+            let (tv, tol_v) = a.tol(0.02);
             out.push(check(
                 a,
                 "velocity 25 ms after contact, with air / without",
                 format!("{:.4}", va / vw),
                 "1".into(),
-                "±2 %",
-                (va / vw - 1.0).abs() < 0.02,
+                &tol_v,
+                (va / vw - 1.0).abs() < tv,
             ));
         }
     }
@@ -1226,7 +1278,7 @@ fn report(
         "# airwater validate{}\n\nThe paper's tests (Yan, Monaghan, Valizadeh & Xu 2015; physics.md §9) against their theory.{}\n",
         if quick { " --quick" } else { "" },
         if quick {
-            " Quick: coarse resolutions, the default tolerances; a failure here means \"not resolved at this dx\"."
+            " Quick: coarse resolutions; every relative tolerance widened by (dx / the case's dx)^0.7, the slowest convergence measured (the piston's period); checks without a tolerance are not widened."
         } else {
             ""
         }
@@ -1254,6 +1306,17 @@ fn report(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn quick_widens_by_the_slowest_measured_order() {
+        // Twice the dx: 2^0.7 = 1.6245; four times: 4^0.7 = 2.6390; never narrower.
+        assert!((quick_widening(0.01, 0.005) - 1.624_504_792_7).abs() < 1e-9);
+        assert!((quick_widening(0.02, 0.005) - 2.639_015_821_5).abs() < 1e-9);
+        assert_eq!(quick_widening(0.005, 0.01), 1.0);
+        assert_eq!(percent(0.02), "2");
+        assert_eq!(percent(0.02 * 1.6245), "3.2");
+        assert_eq!(percent(0.2 * 2.639), "53");
+    }
 
     fn catamaran_frame() -> (Pocket, BodyFrame) {
         // The case's hull (beam 0.6, hulls 0.1 wide and 0.1 deep), its keels' midpoint at (1.2, 1.0):

@@ -245,7 +245,8 @@ fn bad_input_exits_2_naming_the_key() {
 
 /// `validate` runs a case, compares it with theory and writes the report, with `--set` overrides
 /// listed: the piston for 10 ms (no full oscillation in that time, so its period comparison fails
-/// and the command exits 1 — a failed comparison, not a crash). An unknown case exits 2.
+/// and the command exits 1 — a failed comparison, not a crash), its tolerance widened as `--quick`
+/// states. An unknown case exits 2.
 #[test]
 fn validate_writes_its_report_and_exits_1_on_a_failed_comparison() {
     let dir = scratch("validate");
@@ -265,6 +266,8 @@ fn validate_writes_its_report_and_exits_1_on_a_failed_comparison() {
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(1), "{stdout}");
     assert!(stdout.contains("| piston | period |"), "{stdout}");
+    // `--quick` widens the period's 2 % by (0.01 / 0.0025)^0.7 = 2.64.
+    assert!(stdout.contains("| ±5.3 % | FAIL |"), "{stdout}");
     let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
     assert!(
         report.contains("Overrides of every case: `run.end_time=0.01`"),

@@ -113,7 +113,9 @@
 //! the largest value the still tank allows, and its top stays smooth. The nose check then fails by
 //! the fitted nose radius: the nose rises at 0.62–0.72 m/s for every ε ≥ 0.03 over the last
 //! quarter, while the circle fitted to its top swings between 0.09 and 0.23 m from sample to
-//! sample (mean 0.12 m at ε = 0.04, 0.16 m at 0.05).
+//! sample (mean 0.12 m at ε = 0.04, 0.16 m at 0.05). At dx = R/20 with ε = 0.04 (the bubble
+//! case's resolution since): start 8.84 m/s² (−1.7 %), nose 0.684 against ½√(g R_c) = 0.599 m/s
+//! (R_c = 0.146 m, +14 %), one cap with rolled skirts — both checks hold.
 
 use crate::math::Real;
 

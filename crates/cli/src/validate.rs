@@ -176,8 +176,9 @@ fn validate(args: &ValidateArgs) -> Result<bool> {
         let built = case.build()?;
         let particles = built.simulation.len();
         let widen = if args.quick {
+            // The dx the run has (a `--set resolution.dx` after `--quick` wins) over the case's own.
             quick_widening(
-                quick_dx(name),
+                case.resolution.dx,
                 airwater_case::load(name, &[])?.resolution.dx,
             )
         } else {

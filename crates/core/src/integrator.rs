@@ -46,17 +46,10 @@ pub fn kick(vel: &mut [Vector], acc: &[Vector], dt_half: Real) -> bool {
         .reduce(|| true, |x, y| x && y)
 }
 
-/// `x += dt · v`.
-pub fn drift(pos: &mut [Vector], vel: &[Vector], dt: Real) {
-    pos.par_iter_mut()
-        .zip(vel.par_iter())
-        .for_each(|(x, v)| *x += dt * *v);
-}
-
-/// [`kick`] then [`drift`] in one pass over the particles (the same arithmetic, one fork–join and
-/// one read of `v` less): `v += dt_half · a`, `x += dt · v`. A particle whose velocity became
-/// non-finite keeps its position (so the error can say where it was); reports whether every
-/// velocity stays finite.
+/// The first half kick and the drift in one pass over the particles: `v += dt_half · a`, then
+/// `x += dt · v` (one fork–join and one read of `v` less than two passes). A particle whose
+/// velocity became non-finite keeps its position (so the error can say where it was); reports
+/// whether every velocity stays finite.
 pub fn kick_drift(
     pos: &mut [Vector],
     vel: &mut [Vector],
@@ -78,29 +71,11 @@ pub fn kick_drift(
         .reduce(|| true, |x, y| x && y)
 }
 
-/// `ρ += dt · Dρ`, held at or above the density of zero absolute pressure of each particle's fluid
-/// (`floor[fluid]`): with no tension, a fluid below it is broken up and its density means nothing,
-/// while letting it fall further inflates its volume and with it its neighbours' density rates (a
-/// splash in the dam break went to negative density at t = 1.47 s). Reports whether every density
-/// stays finite and positive.
-pub fn advance_density(
-    rho: &mut [Real],
-    drho: &[Real],
-    fluid: &[u16],
-    floor: &[Real],
-    dt: Real,
-) -> bool {
-    rho.par_iter_mut()
-        .zip(drho.par_iter())
-        .zip(fluid.par_iter())
-        .map(|((r, d), &f)| {
-            *r = advanced_density(*r, *d, floor[f as usize], dt);
-            r.is_finite() && *r > 0.0
-        })
-        .reduce(|| true, |x, y| x && y)
-}
-
-/// One particle's `ρ + dt · Dρ` held at `floor` (see [`advance_density`]).
+/// One particle's `ρ + dt · Dρ`, held at or above `floor`, the density of zero absolute pressure of
+/// its fluid: with no tension, a fluid below it is broken up and its density means nothing, while
+/// letting it fall further inflates its volume and with it its neighbours' density rates (a splash
+/// in the dam break went to negative density at t = 1.47 s). The step applies it to every particle
+/// with the equation of state in one pass (`physics::advance_density_and_state`).
 #[inline]
 pub fn advanced_density(rho: Real, drho: Real, floor: Real, dt: Real) -> Real {
     (rho + dt * drho).max(floor)
@@ -131,7 +106,7 @@ mod tests {
     }
 
     #[test]
-    fn kick_drift_is_a_kick_then_a_drift_and_holds_a_blown_up_particle() {
+    fn kick_drift_is_the_kick_then_the_drift_and_holds_a_blown_up_particle() {
         let pos = vec![
             Vector::new(0.1, 0.2),
             Vector::new(-0.3, 0.7),
@@ -146,7 +121,7 @@ mod tests {
         let (dt_half, dt) = (0.37e-3, 0.74e-3);
         let (mut p1, mut v1) = (pos.clone(), vel.clone());
         assert!(kick(&mut v1, &acc, dt_half));
-        drift(&mut p1, &v1, dt);
+        p1.iter_mut().zip(&v1).for_each(|(x, v)| *x += dt * *v);
         let (mut p2, mut v2) = (pos.clone(), vel.clone());
         assert!(kick_drift(&mut p2, &mut v2, &acc, dt_half, dt));
         assert_eq!((p1, v1), (p2, v2), "bit for bit");

@@ -653,16 +653,20 @@ pub fn equation_of_state(
         .zip(volume.par_iter_mut())
         .enumerate()
         .for_each(|(a, ((p, c), vol))| {
-            (*p, *c) = fluids[fluid[a] as usize]
-                .eos
-                .pressure_and_sound_speed(rho[a]);
-            *vol = mass[a] / rho[a];
+            (*p, *c, *vol) = state(&fluids[fluid[a] as usize], rho[a], mass[a]);
         });
 }
 
-/// `ρ += dt · Dρ` held at `floor[fluid]` ([`crate::integrator::advance_density`]), then the
-/// [`equation_of_state`], in one pass over the particles (the same arithmetic, one fork–join and
-/// one read of the fields less). Reports whether every density stays finite and positive.
+/// One particle's absolute pressure, sound speed and volume `m/ρ` at density `rho`.
+#[inline]
+fn state(consts: &FluidConstants, rho: Real, mass: Real) -> (Real, Real, Real) {
+    let (p, c) = consts.eos.pressure_and_sound_speed(rho);
+    (p, c, mass / rho)
+}
+
+/// `ρ += dt · Dρ` held at `floor[fluid]` ([`crate::integrator::advanced_density`]), then the
+/// [`equation_of_state`], in one pass over the particles (one fork–join and one read of the fields
+/// less than two passes). Reports whether every density stays finite and positive.
 pub fn advance_density_and_state(
     fluids: &[FluidConstants],
     fp: &mut FluidParticles,
@@ -681,8 +685,7 @@ pub fn advance_density_and_state(
         .map(|(a, (((rho, p), c), vol))| {
             let f = fluid[a] as usize;
             *rho = crate::integrator::advanced_density(*rho, drho[a], floor[f], dt);
-            (*p, *c) = fluids[f].eos.pressure_and_sound_speed(*rho);
-            *vol = mass[a] / *rho;
+            (*p, *c, *vol) = state(&fluids[f], *rho, mass[a]);
             rho.is_finite() && *rho > 0.0
         })
         .reduce(|| true, |x, y| x && y)

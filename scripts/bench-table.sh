@@ -1,7 +1,7 @@
 #!/bin/sh
 # The figures of README "Performance": `airwater bench` on dam-break (about 20,000 particles), median
-# of 5 runs on 1 and 2 threads, the same at h = 1.3 dx (about 20 neighbours, as the reference codes
-# of issue 5 were measured), and the scaling to 1,000,000 particles. Prints one JSON line per run.
+# of 5 runs on 1 and 2 threads, the same at h = 1.3 dx (about 20 neighbours, the usual neighbour count of
+# peer codes), and the scaling to 1,000,000 particles. Prints one JSON line per run.
 # Usage: scripts/bench-table.sh [path/to/airwater]   (build first: cargo build --release)
 set -eu
 aw=${1:-target/release/airwater}

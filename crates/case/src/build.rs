@@ -1,8 +1,8 @@
-//! From a case to a [`Simulation`] (physics.md §1, §5, §6).
+//! From a case to a [`Simulation`].
 //!
 //! - **Lattice**: candidate points `domain.min + (i + ½, j + ½) dx`; each takes the fluid of the last
 //!   region containing it, points in no region stay empty.
-//! - **Hydrostatic start** (§5): down each lattice column from its top, the first filled point after
+//! - **Hydrostatic start**: down each lattice column from its top, the first filled point after
 //!   an empty gap (or the top) has gauge pressure `ρ0 |g_y| dx/2`, each next one adds
 //!   `|g_y| dx (ρ0_upper + ρ0_lower)/2` (gravity pointing up walks the columns upward). A region with a
 //!   `pressure_paraboloid` uses `peak (1 − r²/R²)` instead. Density from the inverted EOS, mass
@@ -480,7 +480,7 @@ impl Placed {
 /// 0.9 dx reach of its hard core).
 const BODY_SETBACK: Real = 0.5;
 /// Appends each body's band to `boundary` (after the walls) and returns the bodies at their
-/// initial pose (physics.md §7; the band: [`crate::hulls`]).
+/// initial pose (the band: [`crate::hulls`]).
 fn place_bodies(case: &Case, boundary: &mut BoundaryParticles) -> Vec<Placed> {
     let dx = case.resolution.dx;
     let mut placed = Vec::new();

@@ -1,4 +1,4 @@
-//! The case file's schema, version 1 (conventions.md, "The case file's shape"): serde structs with
+//! The case file's schema, version 1 (documented in README.md and `docs/`): serde structs with
 //! `deny_unknown_fields` everywhere. The table and key names are a public interface.
 //!
 //! A few defaults depend on other keys, so they are `Option`s that [`Case::resolved`] fills in:
@@ -180,7 +180,7 @@ pub struct Physics {
     /// Which pairs the artificial viscosity acts on.
     #[serde(default)]
     pub viscosity_pairs: ViscosityPairs,
-    /// Interface coefficient ε (physics.md §4), default 0.04: from 0.03 on the rising bubble stays
+    /// Interface coefficient ε, default 0.04: from 0.03 on the rising bubble stays
     /// one cap, and 0.04 is the largest value the still tank with air allows (see airwater-core's
     /// `physics::momentum`).
     #[serde(default = "default_interface_epsilon")]
@@ -657,7 +657,7 @@ fn default_viscosity_alpha() -> Real {
 /// The settling phase a case gets when it does not set `run.settle_time` / `run.settle_damping`:
 /// `(settle_time [s], settle_damping [1/s])`.
 ///
-/// PLACEHOLDER, to be tuned by measurement (physics.md §8): 0.1 s at 20 /s for every case. A case that
+/// PLACEHOLDER, to be tuned by measurement: 0.1 s at 20 /s for every case. A case that
 /// must start undisturbed (the elliptical drop) sets `settle_time = 0.0`.
 pub fn default_settling(case: &Case) -> (Real, Real) {
     let _ = case;
@@ -718,7 +718,7 @@ impl Case {
         })
     }
 
-    /// The default boundary-force strength K of a fluid [m²/s²] (physics.md §6; ours, measured).
+    /// The default boundary-force strength K of a fluid [m²/s²] (ours, measured).
     ///
     /// Zero with the wall pressure model (`physics.wall_pressure`, default), which balances the fluid
     /// beside a wall at any pressure by itself. Without it: walls are set half a dx behind the line that
@@ -726,7 +726,7 @@ impl Case {
     /// chosen so that the wall holds that layer there at the fluid's reference pressure `P_ref = P_bg + ρ0 |g| H` (H the height of its regions):
     /// `K = ratio(1.0 dx) · (P_ref/ρ0) / (2 m_k/(m_a + m_k))`, `ratio` from
     /// [`airwater_core::physics::boundary_force::balance_ratio`] (with the wall pressure term when it
-    /// is on). physics.md suggests `K = c²`; with h = 1.6 dx that holds air at 1.63 dx, off the lattice,
+    /// is on). The usual choice `K = c²`; with h = 1.6 dx that holds air at 1.63 dx, off the lattice,
     /// so the first air layer sat at 2.5 dx, was accelerated at 3.3e6 m/s² toward the wall, and the
     /// still tank blew up (244 m/s within 5 ms). The hard core (`wall_core_strength`) keeps fluid out.
     /// Where `P_ref` is zero (no gravity, no background) K falls back to `c0²`.

@@ -1,5 +1,5 @@
 //! Geometry: the region shapes (rectangle, circle, polygon by the even-odd rule) and the boundary
-//! particles of a wall polyline (physics.md §1, §6).
+//! particles of a wall polyline.
 //!
 //! A wall segment of length `L` gets `n = max(1, round(L β/dx))` equal intervals; particles sit at each
 //! segment's start and interior points, plus the final point of an open polyline, so a shared vertex

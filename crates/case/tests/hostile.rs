@@ -1,4 +1,4 @@
-//! Hostile input (issue 6): the case parser, the `--set` overrides and the geometry builders never
+//! Hostile input: the case parser, the `--set` overrides and the geometry builders never
 //! panic and never allocate without bound, whatever the bytes. Random and mutated case files —
 //! numbers made huge, NaN, negative or zero, keys deleted or duplicated, degenerate and
 //! self-intersecting shapes, things outside the domain, resolutions that would need billions of

@@ -1,5 +1,5 @@
 //! `airwater run`: load a case, build it, step it to the end time and write the outputs of the
-//! output contract (conventions.md): `case.toml`, `diagnostics.csv`, `probes.csv`, snapshots,
+//! output contract (README.md, Outputs): `case.toml`, `diagnostics.csv`, `probes.csv`, snapshots,
 //! `summary.json` — and `checkpoint.bin`, from which `airwater run --resume DIR` continues a run
 //! that was interrupted, killed or stopped, bit for bit as if it had never stopped.
 //!

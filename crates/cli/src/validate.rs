@@ -1,5 +1,5 @@
 //! `airwater validate [--quick] [--out DIR] [CASE...]`: runs the paper's cases (Yan, Monaghan,
-//! Valizadeh & Xu 2015; physics.md §9), compares each with its theory from
+//! Valizadeh & Xu 2015), compares each with its theory from
 //! `airwater_core::theory`, and writes `DIR/report.md` with a table (quantity, measured, theory,
 //! tolerance, pass/fail), the resolution and run time of each case, and PNG plots of measured
 //! against theory. Prints the table; exits 1 if any comparison fails.
@@ -1276,7 +1276,7 @@ fn report(
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "# airwater validate{}\n\nThe paper's tests (Yan, Monaghan, Valizadeh & Xu 2015; physics.md §9) against their theory.{}\n",
+        "# airwater validate{}\n\nThe paper's tests (Yan, Monaghan, Valizadeh & Xu 2015) against their theory.{}\n",
         if quick { " --quick" } else { "" },
         if quick {
             " Quick: coarse resolutions; every relative tolerance widened by (dx / the case's dx)^0.7, the slowest convergence measured (the piston's period); checks without a tolerance are not widened."

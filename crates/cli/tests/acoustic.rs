@@ -1,4 +1,4 @@
-//! The integrator on an acoustic standing wave (issue 2, item 2; physics.md §8): a closed square box
+//! The integrator on an acoustic standing wave: a closed square box
 //! of water, no gravity, atmospheric background, settled first, then given the fundamental mode
 //! `v_x = U sin(π x/L)`. Over 50 periods its amplitude must not grow and its period must be within
 //! 2 % of `λ/c = 2L/c`, with `c` the settled water's own sound speed and `L` the box (the fluid fills

@@ -41,7 +41,7 @@ fn air_in_a_held_piston_stays_at_rest() {
 }
 
 /// The free piston (thrown down at 2 m/s) turns where the adiabatic energy integral says, 0.4603 m
-/// and 0.5351 m of air column (physics.md §9.2), at dx = 0.01, with `physics.pressure_reference =
+/// and 0.5351 m of air column, at dx = 0.01, with `physics.pressure_reference =
 /// "minimum"`: measured 0.4590 and 0.5362 (0.4578 and 0.5371 before the wall particles beyond the
 /// piston's corners were counted as its own), half period 60.8 ms (theory 58.5). The up-stroke
 /// takes the air below the atmosphere: on `P − P_bg` it broke up there and the piston rose past
@@ -100,8 +100,8 @@ fn mean_piston_force(sets: &[&str], from: f64, to: f64) -> f64 {
     sum / n
 }
 
-/// A body with air on one side only feels the air's gauge pressure (issue 3; physics.md §12 reports
-/// a prototype whose piston felt 1 kPa of a 10 kPa gauge): the `piston` held over air at +10 kPa
+/// A body with air on one side only feels the air's gauge pressure (an earlier
+/// prototype's piston felt 1 kPa of a 10 kPa gauge): the `piston` held over air at +10 kPa
 /// (`region.pressure`), its top face dry, dx = 0.01, mean over 10–50 ms: `10 kPa × 0.1 m` within
 /// 3 %, the air's own weight (0.6 N/m) aside.
 ///
@@ -128,7 +128,7 @@ fn a_piston_held_over_compressed_air_feels_its_gauge_pressure() {
     assert!((f / expected - 1.0).abs() < 0.03, "force {f} N/m");
 }
 
-/// A body held in still air feels no net force beyond the air's buoyancy (issue 3): a 0.2 × 0.1 m
+/// A body held in still air feels no net force beyond the air's buoyancy: a 0.2 × 0.1 m
 /// block in the middle of a closed 1 × 0.6 m box of air at the atmospheric background, dx = 0.02,
 /// mean over 0.1–0.3 s: |F − ρ_air g A| within 0.1 % of `P_atm` times its width (20 N/m).
 /// Measured: (0.0000, 0.2443) N/m against the buoyancy 0.2354 N/m.

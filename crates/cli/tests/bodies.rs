@@ -1,4 +1,4 @@
-//! Rigid bodies (issue 3; physics.md §7): motion laws in vacuum, loads in still water and air, and
+//! Rigid bodies: motion laws in vacuum, loads in still water and air, and
 //! the conservation of momentum between fluid and body.
 
 use airwater_core::{Diagnostics, Simulation, Vector};
@@ -144,7 +144,7 @@ fn mean_force(sim: &mut Simulation, name: &str, from: f64, to: f64) -> (Vector, 
     (sum / n, torque / n)
 }
 
-/// A body held in still water feels the buoyancy `ρ g A` (physics.md §7): the gauge-pressure
+/// A body held in still water feels the buoyancy `ρ g A`: the gauge-pressure
 /// reaction on its band. The block's faces lie on lattice lines (half a dx from the nearest fluid
 /// row), so the fluid fills the tank up to them; with its faces a quarter of a dx off the lattice
 /// (centre at y = 0.3) the fluid moved out of the block's way leaves a disordered layer, and the
@@ -354,7 +354,7 @@ fn floating_block_settles_at_the_archimedes_draft() {
 }
 
 /// A neutrally buoyant circle (density 1000 kg/m³, radius 0.05 m) released at mid-depth stays
-/// within dx of where it started for 1 s (issue 3), free in x, y and rotation, dx = 0.02.
+/// within dx of where it started for 1 s, free in x, y and rotation, dx = 0.02.
 /// Measured: 0.0150 m at most (0.75 dx).
 #[test]
 fn a_neutrally_buoyant_circle_stays_where_it_is() {
@@ -384,7 +384,7 @@ fn a_neutrally_buoyant_circle_stays_where_it_is() {
     assert_eq!(sim.crossings, 0);
 }
 
-/// A body that falls onto the floor (issue 6: a body overlapping a wall) stops the run: exit 1,
+/// A body that falls onto the floor (a body overlapping a wall) stops the run: exit 1,
 /// `summary.json` failed with the body, the wall and the place, the series intact.
 #[test]
 fn a_body_hitting_a_wall_stops_the_run() {

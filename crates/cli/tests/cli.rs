@@ -1,6 +1,5 @@
 //! The command line: every built-in case runs a few steps and writes the output contract; a VTU
-//! written by the program reads back; bad input exits 2 with the key path in the message (issue 2,
-//! items 5 and 6).
+//! written by the program reads back; bad input exits 2 with the key path in the message.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

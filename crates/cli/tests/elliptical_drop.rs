@@ -1,4 +1,4 @@
-//! The elliptical drop (issue 2, item 4; physics.md §10): the semi-axis `a(t)`, from the particles'
+//! The elliptical drop: the semi-axis `a(t)`, from the particles'
 //! second moments (`⟨x²⟩ = a²/4` for a uniform ellipse), follows the exact ODE within 3 % up to its
 //! first maximum.
 

@@ -1,4 +1,4 @@
-//! Pictures, animations and plots of a run (issue 7): `run` draws the last snapshot and the plots;
+//! Pictures, animations and plots of a run: `run` draws the last snapshot and the plots;
 //! `render` writes PNGs of the asked size with water where water particles are and background
 //! where there is nothing; `render --animate` writes a GIF of more than one frame; `plot` writes
 //! decodable PNGs; a missing directory exits 2. And the speed: drawing a snapshot of 100,000

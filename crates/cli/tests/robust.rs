@@ -1,4 +1,4 @@
-//! Robust runs (issue 6): a run killed at a random moment and resumed ends bit for bit where an
+//! Robust runs: a run killed at a random moment and resumed ends bit for bit where an
 //! uninterrupted one does; SIGINT / SIGTERM checkpoint and say `interrupted`; every kind of failure
 //! stops with its message, its exit code, a checkpoint and whole, parseable outputs; an unwritable
 //! directory or a full disk is a clean error. Tiny cases (dx = 0.05 m): seconds in all.

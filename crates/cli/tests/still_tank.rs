@@ -1,4 +1,4 @@
-//! Still tanks (issue 2, item 3; physics.md §10): water alone with a free surface, and water under
+//! Still tanks: water alone with a free surface, and water under
 //! air in a closed box, after 1 s of simulated time (after the settling phase): probe pressures within
 //! 3 % of `ρ g d` below the pressure at the surface, maximum speed below 2 % of `√(gH)`, no boundary
 //! crossings, and with air a sharp interface.

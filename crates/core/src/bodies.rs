@@ -1,4 +1,4 @@
-//! Rigid bodies made of boundary particles, moved by the fluids (physics.md §7).
+//! Rigid bodies made of boundary particles, moved by the fluids.
 //!
 //! A body has mass `M` [kg/m], moment of inertia `I` about its centre of mass `R` [kg m²/m], angle `θ`,
 //! velocity `V` and angular velocity `Ω`. Its boundary particles sit at fixed body-frame offsets `s_k`:

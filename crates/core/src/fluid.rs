@@ -1,4 +1,4 @@
-//! Fluids and their equations of state (physics.md §5).
+//! Fluids and their equations of state.
 //!
 //! - Tait (weakly compressible water): `P = P_bg + B [(ρ/ρ0)^γ − 1]`, `B = ρ0 c0²/γ`,
 //!   sound speed `c² = dP/dρ = c0² (ρ/ρ0)^(γ−1)`.
@@ -47,7 +47,7 @@ pub struct Fluid {
     pub eos: Eos,
     /// Background pressure P_bg [Pa].
     pub p_bg: Real,
-    /// Boundary-force strength K [m²/s²] of this fluid's particles (physics.md §6).
+    /// Boundary-force strength K [m²/s²] of this fluid's particles.
     pub k_wall: Real,
     /// Strength of the short-range hard core of the boundary force [m²/s²] (see
     /// [`crate::physics::boundary_force`]).

@@ -1,4 +1,4 @@
-//! Time integration (physics.md §8): a kick–drift–kick leapfrog in which the density is advanced like
+//! Time integration: a kick–drift–kick leapfrog in which the density is advanced like
 //! a position, after the drift, from the continuity equation at the new positions:
 //!
 //! ```text

@@ -1,4 +1,4 @@
-//! Particle storage as structures of arrays (physics.md §1).
+//! Particle storage as structures of arrays.
 //!
 //! One [`FluidParticles`] set holds every fluid, each particle tagged by its fluid's index; the set is
 //! reordered by cell every step, so `id` keeps each particle's original number for outputs.

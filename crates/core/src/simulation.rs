@@ -1,7 +1,7 @@
 //! The simulation: fluids, particles, boundary particles, the grid and the clock; [`Simulation::step`]
 //! advances it by one time step of the scheme in [`crate::integrator`].
 //!
-//! **Quiet start** (ours, physics.md §8): a case may ask for a settling phase. The clock then starts at
+//! **Quiet start** (ours): a case may ask for a settling phase. The clock then starts at
 //! `−settle_time`; while it is negative every velocity is damped by `exp(−γ dt)` each step, the last
 //! settling step lands on `t = 0` exactly, and there all velocities are set to zero. Outputs start at
 //! `t = 0`.

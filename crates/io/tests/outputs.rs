@@ -531,7 +531,7 @@ fn errors_name_the_path() {
     fs::remove_dir_all(&dir).unwrap();
 }
 
-/// Issue 7: the pictures' reader reads what the writers write — both fluids, the wall and the
+/// The pictures' reader reads what the writers write — both fluids, the wall and the
 /// body particle, velocities, densities, pressures, masses (VTU only) and the time — from VTU and
 /// from CSV.
 #[test]
@@ -582,7 +582,7 @@ fn snapshots_read_back_for_pictures() {
     let _ = fs::remove_dir_all(&dir);
 }
 
-/// A resumed run (issue 6) cuts each series back to its length at the checkpoint and appends: the
+/// A resumed run cuts each series back to its length at the checkpoint and appends: the
 /// file ends up byte for byte as if the run had never stopped.
 #[test]
 fn series_and_snapshots_resume_at_a_byte_length() {

@@ -1,5 +1,5 @@
 //! External body forces per unit mass: gravity `g`, and optionally a central force `−Ω² (r − r_0)`
-//! (the elliptical-drop test of Monaghan & Rafiee 2013, appendix; physics.md §10).
+//! (the elliptical-drop test of Monaghan & Rafiee 2013, appendix).
 
 use crate::math::{Real, Vector};
 

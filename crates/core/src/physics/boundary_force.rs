@@ -1,4 +1,4 @@
-//! Boundary force particles (Monaghan & Kajtar 2009, eqs. 3.1–3.3; physics.md §6).
+//! Boundary force particles (Monaghan & Kajtar 2009, eqs. 3.1–3.3).
 //!
 //! Acceleration of fluid particle a due to boundary particle k, `r = |r_ak|`, `q = r/h`:
 //!
@@ -193,7 +193,7 @@ mod tests {
 
     #[test]
     fn balance_matches_the_prototype_table() {
-        // physics.md §12 (h = 1.5 dx, β = 2): 0.28 (0.5), 0.71 (1.0), 2.66 (1.5), 19.8 (2.0).
+        // The prototype's table (h = 1.5 dx, β = 2): 0.28 (0.5), 0.71 (1.0), 2.66 (1.5), 19.8 (2.0).
         for (gap, expected) in [(0.5, 0.28), (1.0, 0.71), (1.5, 2.66), (2.0, 19.8)] {
             let r = balance_ratio(gap, 1.5, 2.0, false);
             assert!(

@@ -7,7 +7,7 @@
 //! - [`body_force`]: gravity and the optional central force.
 //!
 //! The integrator needs `dρ/dt` at the new positions before it can evaluate the pressure there
-//! (physics.md §8), so there are two passes: [`continuity_pass`] and [`momentum_pass`]. Both are gather
+//!, so there are two passes: [`continuity_pass`] and [`momentum_pass`]. Both are gather
 //! loops: each particle sums over its neighbours in the fixed cell order and writes only its own entry,
 //! so the result does not depend on the number of threads. Options are resolved by a `match` into
 //! const-generic instances before the loop, never per pair.

@@ -61,7 +61,7 @@
 //! uniform compression, so the density diffusion (which slowly compacts the particles) is off by
 //! default on it.
 //!
-//! Interface term (form ours, physics.md §4), only between particles of different fluids:
+//! Interface term (form ours), only between particles of different fluids:
 //! `R_ab = ε (|P_a − P_bg| + |P_b − P_bg|)/(ρ_a ρ_b)` — on gauge pressures, because on absolute ones it
 //! would add a false repulsion of about `ε P_bg`. The case's `physics.interface_epsilon`, default 0.04
 //! (below).
@@ -83,7 +83,7 @@
 //! instability. So the bubble needs ε ≥ 0.05 and the tank allows ε ≤ 0.01. The wedge with air barely notices ε = 0.1 (peak 29.0 against 29.3 kN/m; at
 //! dx = 0.01 the with/without-air peak ratio goes from 1.188 to 0.993), nor does the catamaran's
 //! pocket (2.5 % from p V^1.4 either way). So no ε kept the interface sharper without disturbing
-//! the tank (physics.md §4's condition), and the default was 0.
+//! the tank (the term's purpose), and the default was 0.
 //!
 //! The measurements above start from the square lattice. With the relaxed start of the gas
 //! ([`crate::relax`], `resolution.relax = "gas"`, the default) the bubble's air no longer sits on

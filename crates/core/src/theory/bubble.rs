@@ -1,4 +1,4 @@
-//! The rising bubble (physics.md §9.1): a circular air bubble of radius R released from rest in water, no
+//! The rising bubble: a circular air bubble of radius R released from rest in water, no
 //! surface tension, density ratio about 1000.
 //!
 //! - **Start**: the buoyancy `(ρ_w − ρ_a) g πR²` accelerates the bubble's own mass `ρ_a πR²` and the added

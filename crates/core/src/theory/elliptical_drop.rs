@@ -1,4 +1,4 @@
-//! The elliptical drop (Monaghan & Rafiee 2013, appendix; physics.md §10), a check of the core that needs
+//! The elliptical drop (Monaghan & Rafiee 2013, appendix), a check of the core that needs
 //! no second fluid.
 //!
 //! A drop of radius R, no gravity, a central force `−Ω² r` per unit mass, started with
@@ -8,7 +8,7 @@
 
 use crate::math::Real;
 
-/// The elliptical drop (Monaghan & Rafiee 2013, appendix; physics.md §10): a drop of radius R under a
+/// The elliptical drop (Monaghan & Rafiee 2013, appendix): a drop of radius R under a
 /// central force `−Ω² r` per unit mass, started with `v = σ0 (x, −y)`. Its semi-axes obey
 /// `ȧ = σ a`, `ḃ = −σ b`, `σ̇ = (σ² + Ω²)(b² − a²)/(a² + b²)`, `a = b = R`, `σ = σ0` at t = 0.
 /// Returns `(t, a, b, σ)` every `dt` up to `t_end`, by fourth-order Runge–Kutta.
@@ -55,7 +55,7 @@ mod tests {
 
     #[test]
     fn elliptical_drop_first_maximum() {
-        // physics.md §10: with R = σ0 = Ω = 1 the first maximum is a ≈ 1.93 at t ≈ 1.21.
+        // Monaghan & Rafiee (2013): with R = σ0 = Ω = 1 the first maximum is a ≈ 1.93 at t ≈ 1.21.
         let sol = elliptical_drop(1.0, 1.0, 1.0, 2.0, 1e-4);
         let (t, a, b, _) = sol
             .iter()

@@ -1,11 +1,11 @@
-//! Analytic and semi-analytic results the simulations are compared with (physics.md §9–10), one file
+//! Analytic and semi-analytic results the simulations are compared with, one file
 //! per test:
 //!
-//! - [`elliptical_drop`]: the elliptical drop of Monaghan & Rafiee (2013), physics.md §10;
-//! - [`bubble`]: the rising bubble's added-mass acceleration and Davies–Taylor cap speed, §9.1;
-//! - [`piston`]: the piston on an adiabatic air column, its equilibrium, period and trajectory, §9.2;
-//! - [`wedge`]: von Kármán and Wagner at constant speed, and the momentum model of a free fall, §9.3;
-//! - [`pocket`]: the catamaran's trapped air against the adiabat `p V^γ = const`, §9.4.
+//! - [`elliptical_drop`]: the elliptical drop of Monaghan & Rafiee (2013);
+//! - [`bubble`]: the rising bubble's added-mass acceleration and Davies–Taylor cap speed;
+//! - [`piston`]: the piston on an adiabatic air column, its equilibrium, period and trajectory;
+//! - [`wedge`]: von Kármán and Wagner at constant speed, and the momentum model of a free fall;
+//! - [`pocket`]: the catamaran's trapped air against the adiabat `p V^γ = const`.
 //!
 //! Everything is per metre of span (2D), in SI units. The tools that process measured series (fits,
 //! periods, derivatives) live in [`crate::analysis`].

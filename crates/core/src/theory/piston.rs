@@ -1,4 +1,4 @@
-//! A piston bouncing on a column of air (physics.md §9.2).
+//! A piston bouncing on a column of air.
 //!
 //! A piston of mass M [kg/m] closes a tube of width W [m] over an air column of length X [m]; the air
 //! outside is at `P_atm`, gravity acts on the piston. The air is compressed adiabatically from its initial
@@ -74,7 +74,7 @@ impl Piston {
         }
     }
 
-    /// The prototype case of physics.md §12: tube 0.1 m wide, 0.5 m of air, 10 kg/m, thrown down at
+    /// The prototype case: tube 0.1 m wide, 0.5 m of air, 10 kg/m, thrown down at
     /// 2 m/s (period 117.05 ms).
     pub fn prototype() -> Self {
         Piston::new(10.0, 0.1, 0.5, -2.0)
@@ -295,7 +295,7 @@ mod tests {
 
     #[test]
     fn period_of_the_prototype() {
-        // physics.md §12: the adiabatic period of the prototype is 117.05 ms (the small-amplitude value
+        // The adiabatic period of the prototype is 117.05 ms (the small-amplitude value
         // 116.99 ms, slightly longer for the ±37 mm swing). A separate script (Python, bisection for the
         // turning points, 4096-node midpoint rule in θ) gave 117.0516 ms, turning points 0.460288 m and
         // 0.535106 m, mean 0.498260 m.

@@ -1,4 +1,4 @@
-//! The air pocket trapped under a catamaran's wet deck (physics.md §9.4).
+//! The air pocket trapped under a catamaran's wet deck.
 //!
 //! Once the side hulls reach the water the air beneath cannot escape and is compressed quickly, so
 //! adiabatically: `p V^γ = p_0 V_0^γ`, with p the absolute pressure and V the pocket's volume, in 2D its

@@ -1,4 +1,4 @@
-//! A 2D wedge entering calm water (physics.md §9.3): von Kármán (1929) and Wagner (1932) at constant
+//! A 2D wedge entering calm water: von Kármán (1929) and Wagner (1932) at constant
 //! speed, and the momentum (added-mass) model of a free fall.
 //!
 //! Deadrise β is the angle of each face to the undisturbed water [rad], B the breadth between the chines
@@ -31,7 +31,7 @@
 //! Without gravity this is `V = V0 M/(M + m_a)` and `F = 2 M a ζ V²/(M + a ζ²)`, whose peak lies at
 //! `a ζ² = M/5`, where `V = 5 V0/6` and `t = (16/15) ζ/V0`. The model holds up to the chine wetting,
 //! `ζ = B/(2k)`; the wedge is assumed deep enough that the water does not reach its top.
-//! Source: the momentum model of physics.md §9.3 (von Kármán 1929; Zhao, Faltinsen & Aarsnes 1997 for the
+//! Source: the momentum model (von Kármán 1929; Zhao, Faltinsen & Aarsnes 1997 for the
 //! drop test: β = 30°, B = 0.5 m, 241 kg/m, 6.15 m/s).
 
 use crate::math::Real;

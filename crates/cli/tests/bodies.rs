@@ -434,19 +434,17 @@ motion = { x = "fixed", rotation = "fixed" }
         stderr.contains("body \"stone\" overlaps a wall"),
         "{stderr}"
     );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    assert_eq!(summary["status"], "failed");
-    let reason = summary["reason"].as_str().unwrap();
+    let summary = airwater_io::read_summary(&out).unwrap();
+    assert_eq!(summary.status, airwater_io::Status::Failed);
+    let reason = summary.reason.as_deref().unwrap();
     assert!(reason.contains("overlaps a wall"), "{reason}");
     // It fell 0.25 − 0.75 dx ≈ 0.235 m: about 0.22 s.
-    let t = summary["simulated_time"].as_f64().unwrap();
+    let t = summary.simulated_time;
     assert!(t > 0.15 && t < 0.3, "{t}");
-    let rows = std::fs::read_to_string(out.join("bodies.csv")).unwrap();
-    assert!(rows.lines().count() >= 4);
-    for line in rows.lines().skip(1) {
-        assert_eq!(line.split(',').count(), 13);
-    }
+    // Every row whole: the reader refuses a row with a missing or unparsable column.
+    let rows = airwater_io::read_bodies(&out).unwrap();
+    assert!(rows.len() >= 3);
+    assert!(rows.iter().all(|r| r.body == "stone"), "{rows:?}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -83,11 +83,9 @@ fn every_builtin_case_runs_a_few_steps_and_writes_the_contract() {
             assert!(bodies.starts_with("time,body,x,y,theta,vx,vy,omega,ax,ay,fx,fy,torque\n"));
             assert!(bodies.lines().count() >= 2, "{name}: no body rows");
         }
-        let summary: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
-                .unwrap();
-        assert_eq!(summary["status"], "completed", "{name}");
-        assert!(summary["steps"].as_u64().unwrap() > 0);
+        let summary = airwater_io::read_summary(&dir).unwrap();
+        assert_eq!(summary.status, airwater_io::Status::Completed, "{name}");
+        assert!(summary.steps > 0);
         // case.toml runs again as it is.
         let again = scratch(&format!("{name}-again"));
         let out = airwater()
@@ -128,10 +126,8 @@ fn vtu_snapshot_reads_back_with_every_field() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
-    let n =
-        summary["particles"].as_u64().unwrap() + summary["boundary_particles"].as_u64().unwrap();
+    let summary = airwater_io::read_summary(&dir).unwrap();
+    let n = (summary.particles + summary.boundary_particles) as u64;
     let vtk = vtkio::Vtk::import(dir.join("particles/particles_000000.vtu")).unwrap();
     let vtkio::model::DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
         panic!("not an unstructured grid")

@@ -3,6 +3,7 @@
 //! stops with its message, its exit code, a checkpoint and whole, parseable outputs; an unwritable
 //! directory or a full disk is a clean error. Tiny cases (dx = 0.05 m): seconds in all.
 
+use airwater_io::{Status, Summary};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -69,8 +70,13 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-fn summary(dir: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+fn summary(dir: &Path) -> Summary {
+    airwater_io::read_summary(dir).unwrap()
+}
+
+/// The kind of the failure `s` records.
+fn failure(s: &Summary) -> &str {
+    &s.failure.as_ref().expect("a failure in the summary").kind
 }
 
 /// Waits until `dir/checkpoint.bin` exists (the run has passed its first checkpoint).
@@ -133,14 +139,25 @@ fn assert_same_outputs(a: &Path, b: &Path) {
 
 /// Every row of a CSV file has the header's number of fields, and every field in the named numeric
 /// columns parses as a number.
-fn assert_csv_whole(path: &Path, numeric: usize) -> usize {
+fn assert_csv_whole(path: &Path, numeric: &[&str]) -> usize {
     let mut r = csv::Reader::from_path(path).unwrap();
-    let width = r.headers().unwrap().len();
+    let headers = r.headers().unwrap().clone();
+    let width = headers.len();
+    let columns: Vec<usize> = numeric
+        .iter()
+        .map(|n| {
+            headers
+                .iter()
+                .position(|h| h == *n)
+                .unwrap_or_else(|| panic!("{}: no column {n}", path.display()))
+        })
+        .collect();
     let mut rows = 0;
     for rec in r.records() {
         let rec = rec.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         assert_eq!(rec.len(), width, "{}: a short row", path.display());
-        for field in rec.iter().take(numeric) {
+        for &c in &columns {
+            let field = &rec[c];
             field
                 .parse::<f64>()
                 .unwrap_or_else(|_| panic!("{}: `{field}` is no number", path.display()));
@@ -150,6 +167,11 @@ fn assert_csv_whole(path: &Path, numeric: usize) -> usize {
     rows
 }
 
+/// The fixed numeric columns of `diagnostics.csv`.
+fn diagnostics_columns() -> Vec<&'static str> {
+    airwater_io::DIAGNOSTICS_COLUMNS.split(',').collect()
+}
+
 fn reference() -> PathBuf {
     // One uninterrupted run per test binary.
     static REF: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
@@ -157,7 +179,7 @@ fn reference() -> PathBuf {
         let dir = scratch("reference");
         let out = run_to(&dir, TANK);
         assert!(out.status.success(), "{}", stderr(&out));
-        assert_eq!(summary(&dir)["status"], "completed");
+        assert_eq!(summary(&dir).status, Status::Completed);
         dir
     })
     .clone()
@@ -179,7 +201,7 @@ fn sigkill_at_a_random_moment_then_resume_matches_an_uninterrupted_run() {
         );
         let out = resume(&dir);
         assert!(out.status.success(), "resume: {}", stderr(&out));
-        assert_eq!(summary(&dir)["status"], "completed");
+        assert_eq!(summary(&dir).status, Status::Completed);
         assert_same_outputs(&reference, &dir);
         // A second resume of a completed run changes nothing.
         let out = resume(&dir);
@@ -212,19 +234,19 @@ fn sigint_and_sigterm_checkpoint_and_resume_cleanly() {
         }
         assert_eq!(out.status.code(), Some(code), "SIG{signal}: {err}");
         let s = summary(&dir);
-        assert_eq!(s["status"], "interrupted", "{s}");
+        assert_eq!(s.status, Status::Interrupted, "{s:?}");
         assert!(
-            s["reason"]
-                .as_str()
+            s.reason
+                .as_deref()
                 .unwrap()
                 .contains(&format!("SIG{signal}")),
-            "{s}"
+            "{s:?}"
         );
-        assert_eq!(s["failure"]["kind"], "signal");
-        let t = s["simulated_time"].as_f64().unwrap();
+        assert_eq!(failure(&s), "signal");
+        let t = s.simulated_time;
         assert!(t > 0.0 && t < 1.0, "{t}");
         assert!(dir.join("checkpoint.bin").exists());
-        assert_csv_whole(&dir.join("diagnostics.csv"), 11);
+        assert_csv_whole(&dir.join("diagnostics.csv"), &diagnostics_columns());
         let out = resume(&dir);
         assert!(out.status.success(), "resume: {}", stderr(&out));
         assert_same_outputs(&reference, &dir);
@@ -293,15 +315,15 @@ fn resume_refuses_what_it_cannot_continue_exactly() {
         .unwrap();
     assert!(out.status.success(), "{}", stderr(&out));
     let s = summary(&dir);
-    assert!(s["simulated_time"].as_f64().unwrap() >= 1.1 - 1e-9, "{s}");
-    let rows = assert_csv_whole(&dir.join("diagnostics.csv"), 11);
+    assert!(s.simulated_time >= 1.1 - 1e-9, "{s:?}");
+    let rows = assert_csv_whole(&dir.join("diagnostics.csv"), &diagnostics_columns());
     assert_eq!(rows, 56, "one row per 0.02 s from 0 to 1.1 s");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// Runs a failing case; checks the exit code, the message, the summary, the checkpoint and that the
 /// outputs before the failure are whole. Returns the summary.
-fn assert_fails(name: &str, args: &[&str], kind: &str, words: &[&str]) -> serde_json::Value {
+fn assert_fails(name: &str, args: &[&str], kind: &str, words: &[&str]) -> Summary {
     let dir = scratch(name);
     let out = run_to(&dir, args);
     let err = stderr(&out);
@@ -311,9 +333,9 @@ fn assert_fails(name: &str, args: &[&str], kind: &str, words: &[&str]) -> serde_
         assert!(err.contains(w), "{name}: no `{w}` in: {err}");
     }
     let s = summary(&dir);
-    assert_eq!(s["status"], "failed", "{name}: {s}");
-    assert_eq!(s["failure"]["kind"], kind, "{name}: {s}");
-    let reason = s["reason"].as_str().unwrap();
+    assert_eq!(s.status, Status::Failed, "{name}: {s:?}");
+    assert_eq!(failure(&s), kind, "{name}: {s:?}");
+    let reason = s.reason.as_deref().unwrap();
     for w in words {
         assert!(
             reason.contains(w),
@@ -321,13 +343,13 @@ fn assert_fails(name: &str, args: &[&str], kind: &str, words: &[&str]) -> serde_
         );
     }
     assert!(dir.join("checkpoint.bin").exists(), "{name}: no checkpoint");
-    let rows = assert_csv_whole(&dir.join("diagnostics.csv"), 11);
+    let rows = assert_csv_whole(&dir.join("diagnostics.csv"), &diagnostics_columns());
     assert!(rows >= 2, "{name}: {rows} rows (the start and the failure)");
-    let snaps = assert_csv_whole(&dir.join("particles/times.csv"), 2);
+    let snaps = assert_csv_whole(&dir.join("particles/times.csv"), &["index", "time"]);
     assert_eq!(snaps, rows, "{name}: one snapshot per row");
-    let last = std::fs::read_to_string(dir.join("particles/times.csv")).unwrap();
-    let file = last.lines().last().unwrap().rsplit(',').next().unwrap();
-    assert_csv_whole(&dir.join("particles").join(file), 6);
+    let last = airwater_io::run_dir::RunDir::open(&dir).unwrap().snapshots;
+    let numeric = ["x", "y", "vx", "vy", "rho", "p"];
+    assert_csv_whole(&last.last().unwrap().path, &numeric);
     let _ = std::fs::remove_dir_all(&dir);
     s
 }
@@ -425,8 +447,8 @@ fn a_particle_leaving_the_domain_fails_with_its_position() {
         "left_domain",
         &["left the domain", "fluid particle"],
     );
-    let x = s["failure"]["position"][0].as_f64().unwrap();
-    assert!(x > 2.0, "{s}");
+    let x = s.failure.as_ref().unwrap().position.unwrap()[0];
+    assert!(x > 2.0, "{s:?}");
 }
 
 #[test]
@@ -445,8 +467,8 @@ fn a_crossing_of_a_wall_fails_unless_only_counted() {
             "run.stop_on_crossing",
         ],
     );
-    let x = s["failure"]["position"][0].as_f64().unwrap();
-    assert!((1.2..1.5).contains(&x), "{s}");
+    let x = s.failure.as_ref().unwrap().position.unwrap()[0];
+    assert!((1.2..1.5).contains(&x), "{s:?}");
     // Counting only: the block goes through and out of the domain, the crossings in the summary.
     let dir = scratch("crossing-counted");
     let out = run_to(
@@ -455,8 +477,8 @@ fn a_crossing_of_a_wall_fails_unless_only_counted() {
     );
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
     let s = summary(&dir);
-    assert_eq!(s["failure"]["kind"], "left_domain", "{s}");
-    assert!(s["results"]["crossings"].as_u64().unwrap() > 0, "{s}");
+    assert_eq!(failure(&s), "left_domain", "{s:?}");
+    assert!(s.results["crossings"].as_u64().unwrap() > 0, "{s:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -503,9 +525,9 @@ fn unwritable_outputs_are_clean_errors() {
             "{err}"
         );
         let s = summary(&dir);
-        assert_eq!(s["status"], "failed", "{s}");
-        assert_eq!(s["failure"]["kind"], "output", "{s}");
-        assert_csv_whole(&dir.join("diagnostics.csv"), 11);
+        assert_eq!(s.status, Status::Failed, "{s:?}");
+        assert_eq!(failure(&s), "output", "{s:?}");
+        assert_csv_whole(&dir.join("diagnostics.csv"), &diagnostics_columns());
         std::fs::remove_file(dir.join("particles")).unwrap();
         std::fs::rename(&moved, dir.join("particles")).unwrap();
         let out = resume(&dir);

@@ -5,7 +5,8 @@
 //!   snapshots with their times;
 //! - [`csv_snapshot`]: a snapshot of the fluid particles as CSV;
 //! - [`snapshots`]: numbered snapshots in `DIR/particles/` with `times.csv` and `particles.pvd`;
-//! - [`series`]: `diagnostics.csv`, `probes.csv`, `bodies.csv`, flushed row by row;
+//! - [`series`]: `diagnostics.csv`, `probes.csv`, `bodies.csv`, flushed row by row; [`series_read`]:
+//!   the same read back by column name, and `summary.json` as its [`Summary`];
 //! - [`summary`]: `summary.json` at the end of a run;
 //! - [`checkpoint`]: `checkpoint.bin`, the state to resume a run from;
 //! - [`error`]: [`IoError`], which names the operation and the path, and [`PictureError`].
@@ -38,6 +39,7 @@ pub mod render;
 pub mod run_dir;
 pub mod run_plots;
 pub mod series;
+pub mod series_read;
 pub mod snapshot_read;
 pub mod snapshots;
 pub mod summary;
@@ -53,6 +55,10 @@ pub use fsutil::{remove_stale_temporaries, write_file_atomically};
 pub use pvd::{write_pvd, write_pvd_to};
 pub use series::{
     BODIES_HEADER, BodiesWriter, DIAGNOSTICS_COLUMNS, DiagnosticsWriter, ProbesWriter,
+};
+pub use series_read::{
+    BodyRow, DiagnosticsRow, DiagnosticsSeries, FluidColumns, ProbesSeries, SeriesTable,
+    read_bodies, read_diagnostics, read_probes, read_summary,
 };
 pub use snapshots::{SnapshotFormat, SnapshotWriter};
 pub use summary::{Failure, Status, Summary};

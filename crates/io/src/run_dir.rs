@@ -183,6 +183,20 @@ fn read_times(path: &Path) -> Result<Vec<SnapshotEntry>, PictureError> {
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
         .from_reader(text.as_bytes());
+    // The columns by name (the header was checked above).
+    let headers = reader
+        .headers()
+        .map_err(|e| PictureError::format(path, format!("header: {e}")))?
+        .clone();
+    let column = |name: &str| headers.iter().position(|h| h.trim() == name);
+    let (Some(c_index), Some(c_time), Some(c_file)) =
+        (column("index"), column("time"), column("file"))
+    else {
+        return Err(PictureError::format(
+            path,
+            "expected columns index,time,file",
+        ));
+    };
     let lines = text.lines().count();
     // A run still writing may have left its last line unfinished: that line is skipped.
     let unfinished = |line: usize| line == lines && !text.ends_with('\n');
@@ -194,9 +208,9 @@ fn read_times(path: &Path) -> Result<Vec<SnapshotEntry>, PictureError> {
             Err(e) => return Err(PictureError::format(path, format!("line {line}: {e}"))),
         };
         let field = |k: usize| record.get(k).map(str::trim).unwrap_or("");
-        let index = field(0).parse::<usize>();
-        let time = field(1).parse::<f64>();
-        let file = field(2);
+        let index = field(c_index).parse::<usize>();
+        let time = field(c_time).parse::<f64>();
+        let file = field(c_file);
         match (index, time) {
             (Ok(index), Ok(time)) if !file.is_empty() && time.is_finite() => {
                 out.push(SnapshotEntry {

@@ -11,7 +11,7 @@
 
 use crate::error::PictureError;
 use crate::plot::{LinePlot, Series, write_panels};
-use crate::run_dir::read_to_string;
+use crate::series_read::SeriesTable as Table;
 use std::path::{Path, PathBuf};
 
 /// Width of the plots \[px\].
@@ -20,84 +20,6 @@ pub const PLOT_WIDTH: u32 = 1000;
 pub const PANEL_HEIGHT: u32 = 300;
 /// Height of a figure of one panel \[px\].
 pub const SINGLE_HEIGHT: u32 = 500;
-
-/// A CSV file of numbers (and text columns) read whole.
-struct Table {
-    path: PathBuf,
-    headers: Vec<String>,
-    rows: Vec<csv::StringRecord>,
-}
-
-impl Table {
-    /// Reads `path`; `Ok(None)` when it does not exist.
-    fn read(path: &Path) -> Result<Option<Table>, PictureError> {
-        if !path.is_file() {
-            return Ok(None);
-        }
-        let text = read_to_string(path)?;
-        let mut reader = csv::ReaderBuilder::new()
-            .has_headers(true)
-            .flexible(false)
-            .from_reader(text.as_bytes());
-        let headers = reader
-            .headers()
-            .map_err(|e| PictureError::format(path, format!("header: {e}")))?
-            .iter()
-            .map(|h| h.trim().to_string())
-            .collect();
-        let mut rows = Vec::new();
-        for (i, r) in reader.records().enumerate() {
-            match r {
-                Ok(r) => rows.push(r),
-                // A run still writing (or killed while writing) may leave a short last line.
-                Err(_) if i > 0 && text.trim_end().lines().count() == i + 2 => break,
-                Err(e) => {
-                    return Err(PictureError::format(path, format!("line {}: {e}", i + 2)));
-                }
-            }
-        }
-        Ok(Some(Table {
-            path: path.to_path_buf(),
-            headers,
-            rows,
-        }))
-    }
-
-    fn column(&self, name: &str) -> Option<usize> {
-        self.headers.iter().position(|h| h == name)
-    }
-
-    fn require(&self, name: &str) -> Result<usize, PictureError> {
-        self.column(name).ok_or_else(|| {
-            PictureError::format(&self.path, format!("no column {name:?} in the header"))
-        })
-    }
-
-    /// The number in column `c` of `row` (NaN when empty).
-    fn number(&self, row: usize, c: usize) -> Result<f64, PictureError> {
-        let cell = self.rows[row].get(c).unwrap_or("").trim();
-        if cell.is_empty() {
-            return Ok(f64::NAN);
-        }
-        cell.parse().map_err(|_| {
-            PictureError::format(
-                &self.path,
-                format!(
-                    "line {}: column {:?} holds {cell:?}, not a number",
-                    row + 2,
-                    self.headers[c]
-                ),
-            )
-        })
-    }
-
-    /// Column `c` against column `t`, every row.
-    fn points(&self, t: usize, c: usize) -> Result<Vec<(f64, f64)>, PictureError> {
-        (0..self.rows.len())
-            .map(|r| Ok((self.number(r, t)?, self.number(r, c)?)))
-            .collect()
-    }
-}
 
 /// Writes the plots of the series files in `dir` into `out_dir` (created when there is something
 /// to plot). Returns the paths written — empty when `dir` holds no series file with rows.
@@ -133,14 +55,14 @@ pub fn write_run_plots(dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, Pictu
 }
 
 fn body_figures(t: &Table) -> Result<Vec<(&'static str, Vec<LinePlot>)>, PictureError> {
-    if t.rows.is_empty() {
+    if t.is_empty() {
         return Ok(Vec::new());
     }
     let time = t.require("time")?;
     let body = t.require("body")?;
     let mut names: Vec<String> = Vec::new();
-    for r in &t.rows {
-        let name = r.get(body).unwrap_or("").to_string();
+    for r in 0..t.len() {
+        let name = t.text(r, body).to_string();
         if !names.contains(&name) {
             names.push(name);
         }
@@ -183,8 +105,8 @@ fn body_figures(t: &Table) -> Result<Vec<(&'static str, Vec<LinePlot>)>, Picture
             let mut plot = LinePlot::new(if k == 0 { title } else { "" }, "time [s]", *label);
             for name in &names {
                 let mut points = Vec::new();
-                for (r, row) in t.rows.iter().enumerate() {
-                    if row.get(body) == Some(name.as_str()) {
+                for r in 0..t.len() {
+                    if t.text(r, body) == name {
                         points.push((t.number(r, time)?, t.number(r, c)?));
                     }
                 }
@@ -200,20 +122,20 @@ fn body_figures(t: &Table) -> Result<Vec<(&'static str, Vec<LinePlot>)>, Picture
 }
 
 fn probe_figure(t: &Table) -> Result<Option<(&'static str, Vec<LinePlot>)>, PictureError> {
-    if t.rows.is_empty() || t.headers.len() < 2 {
+    if t.is_empty() || t.headers().len() < 2 {
         return Ok(None);
     }
     let time = t.require("time")?;
     let mut series = Vec::new();
     let mut big = 0.0f64;
-    for c in (0..t.headers.len()).filter(|&c| c != time) {
+    for c in (0..t.headers().len()).filter(|&c| c != time) {
         let points = t.points(time, c)?;
         big = points
             .iter()
             .map(|p| p.1.abs())
             .filter(|v| v.is_finite())
             .fold(big, f64::max);
-        series.push((t.headers[c].clone(), points));
+        series.push((t.headers()[c].clone(), points));
     }
     let (factor, unit) = if big >= 1e4 {
         (1e-3, "kPa")
@@ -233,7 +155,7 @@ fn probe_figure(t: &Table) -> Result<Option<(&'static str, Vec<LinePlot>)>, Pict
 }
 
 fn diagnostics_figure(t: &Table) -> Result<Option<(&'static str, Vec<LinePlot>)>, PictureError> {
-    if t.rows.is_empty() {
+    if t.is_empty() {
         return Ok(None);
     }
     let time = t.require("time")?;
@@ -282,8 +204,8 @@ fn diagnostics_figure(t: &Table) -> Result<Option<(&'static str, Vec<LinePlot>)>
             LinePlot::new("", "time [s]", "largest speed [m/s]").with(Series::line("max speed", v)),
         );
     }
-    let masses: Vec<usize> = (0..t.headers.len())
-        .filter(|&c| t.headers[c].starts_with("mass_"))
+    let masses: Vec<usize> = (0..t.headers().len())
+        .filter(|&c| t.headers()[c].starts_with("mass_"))
         .collect();
     if !masses.is_empty() {
         let mut plot = LinePlot::new("", "time [s]", "mass change (m − m₀)/m₀ [–]");
@@ -299,7 +221,10 @@ fn diagnostics_figure(t: &Table) -> Result<Option<(&'static str, Vec<LinePlot>)>
                 .into_iter()
                 .map(|(x, m)| (x, (m - m0) / m0))
                 .collect();
-            plot.push(Series::line(t.headers[c].trim_start_matches("mass_"), rel));
+            plot.push(Series::line(
+                t.headers()[c].trim_start_matches("mass_"),
+                rel,
+            ));
         }
         panels.push(plot);
     }

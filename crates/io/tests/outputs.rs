@@ -233,25 +233,24 @@ fn csv_snapshot_header_and_rows() {
     let sim = tiny_sim();
     let path = dir.join("snap.csv");
     write_csv_snapshot(&path, &sim).unwrap();
-    let mut r = csv::Reader::from_path(&path).unwrap();
-    assert_eq!(
-        r.headers().unwrap().iter().collect::<Vec<_>>().join(","),
-        "x,y,vx,vy,rho,p,fluid"
-    );
-    let rows: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
-    assert_eq!(rows.len(), NF);
+    let text = fs::read_to_string(&path).unwrap();
+    assert_eq!(text.lines().next().unwrap(), "x,y,vx,vy,rho,p,fluid");
+    // Read back by column name.
+    let mut snap = snapshot_read::Snapshot::default();
+    snapshot_read::SnapshotReader::new()
+        .read(&path, 0.0, &mut snap)
+        .unwrap();
+    assert_eq!(snap.len(), NF);
     let order = sim.id_order();
-    for (j, row) in rows.iter().enumerate() {
+    for j in 0..NF {
         let i = order[j] as usize;
-        let num = |k: usize| row[k].parse::<f64>().unwrap();
-        assert_eq!(num(0), sim.particles.pos[i].x);
-        assert_eq!(num(1), sim.particles.pos[i].y);
-        assert_eq!(num(3), sim.particles.vel[i].y);
-        assert_eq!(num(4), sim.particles.rho[i]);
-        assert_eq!(num(5), sim.gauge_pressure(i));
+        assert_eq!(snap.pos[j], sim.particles.pos[i]);
+        assert_eq!(snap.vel[j].y, sim.particles.vel[i].y);
+        assert_eq!(snap.rho[j], sim.particles.rho[i]);
+        assert_eq!(snap.p[j], sim.gauge_pressure(i));
     }
-    assert_eq!(&rows[0][6], "water");
-    assert_eq!(&rows[NF - 1][6], "air");
+    let fluid = |j: usize| snap.fluid_names[snap.fluid[j] as usize].as_str();
+    assert_eq!((fluid(0), fluid(NF - 1)), ("water", "air"));
     fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -357,38 +356,33 @@ fn diagnostics_round_trip() {
          angular_momentum,crossings,mass_water,rho_min_water,rho_max_water,count_water,\
          mass_air,rho_min_air,rho_max_air,count_air"
     );
-    let row: Vec<f64> = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(|s| s.parse().unwrap())
-        .collect();
-    assert!(lines.next().is_none());
+    assert!(lines.next().is_some() && lines.next().is_none());
+    let back = read_diagnostics(&dir).unwrap();
+    assert_eq!(back.fluids, ["water", "air"]);
     let f = &d.fluids;
-    let expected = [
-        d.time,
-        d.step as f64,
-        d.dt,
-        d.kinetic_energy,
-        d.potential_energy,
-        d.internal_energy,
-        d.max_speed,
-        d.momentum.x,
-        d.momentum.y,
-        d.angular_momentum,
-        d.crossings as f64,
-        f[0].mass,
-        f[0].rho_min,
-        f[0].rho_max,
-        f[0].count as f64,
-        f[1].mass,
-        f[1].rho_min,
-        f[1].rho_max,
-        f[1].count as f64,
-    ];
-    assert_eq!(row, expected);
-    assert_eq!(row[1], 2.0);
-    assert_eq!(row[14], 25.0);
+    let fluid = |k: usize| FluidColumns {
+        mass: f[k].mass,
+        rho_min: f[k].rho_min,
+        rho_max: f[k].rho_max,
+        count: f[k].count as u64,
+    };
+    let expected = DiagnosticsRow {
+        time: d.time,
+        step: d.step,
+        dt: d.dt,
+        kinetic_energy: d.kinetic_energy,
+        potential_energy: d.potential_energy,
+        internal_energy: d.internal_energy,
+        max_speed: d.max_speed,
+        momentum_x: d.momentum.x,
+        momentum_y: d.momentum.y,
+        angular_momentum: d.angular_momentum,
+        crossings: d.crossings,
+        fluids: vec![fluid(0), fluid(1)],
+    };
+    assert_eq!(back.rows, [expected]);
+    assert_eq!(back.rows[0].step, 2);
+    assert_eq!(back.rows[0].fluids[0].count, 25);
     assert!(d.kinetic_energy > 0.0);
 
     // A row for another number of fluids is refused, naming the file.
@@ -408,6 +402,9 @@ fn probes_and_bodies() {
     assert!(p.row(1.5, &[None]).is_err());
     let text = fs::read_to_string(dir.join("probes.csv")).unwrap();
     assert_eq!(text, "time,p1,\"wall,left\"\n0.5,12.25,\n1,,-3\n");
+    let probes = read_probes(&dir).unwrap();
+    assert_eq!(probes.time, [0.5, 1.0]);
+    assert_eq!(probes.of("wall,left"), Some(&[None, Some(-3.0)][..]));
 
     let mut b = BodiesWriter::new(&dir).unwrap();
     let v = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.0 / 3.0];
@@ -418,10 +415,13 @@ fn probes_and_bodies() {
         lines.next().unwrap(),
         "time,body,x,y,theta,vx,vy,omega,ax,ay,fx,fy,torque"
     );
-    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(row[0], "0.25");
-    assert_eq!(row[1], "box");
-    let back: Vec<f64> = row[2..].iter().map(|s| s.parse().unwrap()).collect();
+    assert!(lines.next().is_some() && lines.next().is_none());
+    let rows = read_bodies(&dir).unwrap();
+    let r = &rows[0];
+    assert_eq!((rows.len(), r.time, r.body.as_str()), (1, 0.25, "box"));
+    let back = [
+        r.x, r.y, r.theta, r.vx, r.vy, r.omega, r.ax, r.ay, r.fx, r.fy, r.torque,
+    ];
     assert_eq!(back, v);
     fs::remove_dir_all(&dir).unwrap();
 }
@@ -452,8 +452,7 @@ fn summary_json() {
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert_eq!(v["results"]["max_pressure"], 1234.5);
     assert_eq!(v["particles"], 27);
-    let back: Summary = serde_json::from_str(&text).unwrap();
-    assert_eq!(back, s);
+    assert_eq!(read_summary(&dir).unwrap(), s);
 
     let failed = Summary {
         status: Status::Failed,

@@ -2,7 +2,7 @@
 //! second moments (`⟨x²⟩ = a²/4` for a uniform ellipse), follows the exact ODE within 3 % up to its
 //! first maximum.
 
-use airwater_core::theory::elliptical_drop;
+use airwater_validate::theory::elliptical_drop;
 
 #[test]
 fn semi_axis_follows_the_exact_solution_to_its_first_maximum() {

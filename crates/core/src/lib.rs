@@ -4,7 +4,6 @@
 //! The core knows nothing of files or terminals: `airwater-case` builds a [`Simulation`], the outputs
 //! observe it, and the command-line tool wires them together.
 
-pub mod analysis;
 pub mod bodies;
 pub mod checkpoint;
 pub mod diagnostics;
@@ -17,7 +16,6 @@ pub mod particles;
 pub mod physics;
 pub mod relax;
 pub mod simulation;
-pub mod theory;
 pub mod timing;
 
 pub use checkpoint::{ParticleState, RestoreError, SimState};

@@ -19,7 +19,7 @@
 //! These are kept apart from [`crate::theory`] because they know nothing of the physics: they work on
 //! any series, the theory's as well as the solver's.
 
-use crate::math::{Real, Vector};
+use airwater_core::math::{Real, Vector};
 
 /// A least-squares polynomial `y = c0 + c1 t + c2 t²` (degree ≤ 2).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -7,9 +7,8 @@
 //!   `y_c ≈ y_0 + a0 t²/2`. This holds only while the bubble is still nearly round and slow: we fit over
 //!   `t ≤ 0.5 √(R/g)` (the bubble has then risen `a0 t²/2 ≈ R/8`). That is open water: in a tank the
 //!   walls add mass ([`added_mass_coefficient_in_tank`], potential flow): 8.9 % for the bubble case
-//!   as placed (R = 0.1 m, 0.3 m above the bottom of a 1 m square tank: 8.99 m/s², not 9.79; the
-//!   case has no settling, which lifted it 24 mm before t = 0, to 8.3 % and 9.04 m/s²). (Weakly
-//!   compressible water feels the walls only after sound has crossed to them and back: with
+//!   as placed (R = 0.1 m, 0.3 m above the bottom of a 1 m square tank: 8.99 m/s², not 9.79).
+//!   (Weakly compressible water feels the walls only after sound has crossed to them and back: with
 //!   c = 30 m/s, 13 ms for the bottom, 27 ms for the sides, against the 50 ms fit.)
 //! - **Later**: the bubble becomes a cap that rises steadily at the 2D Davies–Taylor speed
 //!   `U = ½ √(g R_c)`, `R_c` the radius of curvature of its nose. Davies & Taylor's (1950) argument in
@@ -18,7 +17,7 @@
 //!   `2 U² θ² = g R_c θ²/2`, hence `U = ½ √(g R_c)` (the same steps with a sphere, `q = (3/2) U sin θ`,
 //!   give their 3D `(2/3) √(g R_c)`).
 
-use crate::math::{Real, Vector};
+use airwater_core::math::{Real, Vector};
 
 /// Initial centroid acceleration `g (ρ_w − ρ_a)/(ρ_w + ρ_a)` [m/s²] of a 2D bubble of density `rho_air`
 /// [kg/m³] in water of density `rho_water` [kg/m³] under gravity `g` [m/s²], upward.
@@ -85,7 +84,7 @@ pub fn added_mass_coefficient_in_tank(
         (0..4)
             .flat_map(|s| {
                 let (p, q) = (corners[s], corners[(s + 1) % 4]);
-                let normal = -crate::math::perp((q - p).normalize());
+                let normal = -airwater_core::math::perp((q - p).normalize());
                 let len = (q - p).length() / n as Real;
                 (0..n).map(move |k| (p + (q - p) * ((k as Real + 0.5) / n as Real), normal, len))
             })
@@ -118,7 +117,7 @@ pub fn added_mass_coefficient_in_tank(
             *r = w * d.dot(*normal) / d.length_squared();
         }
     }
-    let q = crate::math::least_squares(&mut a, &mut b, rows, cols);
+    let q = super::least_squares(&mut a, &mut b, rows, cols);
     // The centroid's acceleration (per unit g), by the trapezoidal rule (spectral on a circle).
     let m = 512;
     let mut acc = 0.0;

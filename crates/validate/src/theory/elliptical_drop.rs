@@ -6,7 +6,7 @@
 //! semi-axes obey `ȧ = σ a`, `ḃ = −σ b`, `σ̇ = (σ² + Ω²)(b² − a²)/(a² + b²)`, with `a = b = R` and
 //! `σ = σ0` at t = 0. With R = σ0 = Ω = 1 the first maximum is `a ≈ 1.93` at `t ≈ 1.21`.
 
-use crate::math::Real;
+use airwater_core::math::Real;
 
 /// The elliptical drop (Monaghan & Rafiee 2013, appendix): a drop of radius R under a
 /// central force `−Ω² r` per unit mass, started with `v = σ0 (x, −y)`. Its semi-axes obey

@@ -23,7 +23,7 @@
 //!   `ω = c_a k` (a standing wave `cos(k y)`; for `m_air ≪ M` it gives back `ω² = γ P W/(M X)`).
 
 use super::{bisect, rk4_on_grid};
-use crate::math::{G, P_ATM, Real};
+use airwater_core::math::{G, P_ATM, Real};
 use std::f64::consts::PI;
 
 /// A piston on an adiabatic air column; `X` is the column length, positive upward.

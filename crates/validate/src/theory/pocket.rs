@@ -8,7 +8,7 @@
 //! neither leaks nor exchanges heat; a leak makes the pressure rise more slowly, n < γ).
 
 use crate::analysis::fit_polynomial;
-use crate::math::Real;
+use airwater_core::math::Real;
 
 /// The adiabatic pressure `p_0 (V_0/V)^γ` [Pa, absolute] at volume `v` [m²/m], from `p0` [Pa] at `v0`
 /// [m²/m], with the ratio of specific heats `gamma` [-].

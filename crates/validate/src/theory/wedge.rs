@@ -34,7 +34,7 @@
 //! Source: the momentum model (von Kármán 1929; Zhao, Faltinsen & Aarsnes 1997 for the
 //! drop test: β = 30°, B = 0.5 m, 241 kg/m, 6.15 m/s).
 
-use crate::math::Real;
+use airwater_core::math::Real;
 use std::f64::consts::PI;
 
 /// The two classical spreading laws of the wetted half-width, `c = k ζ`.
@@ -165,7 +165,7 @@ impl FreeFall {
             rho: 1000.0,
             mass: 241.0,
             v0: 6.15,
-            g: crate::math::G,
+            g: airwater_core::math::G,
             deadrise: 30.0_f64.to_radians(),
             breadth: 0.5,
         }

@@ -1,0 +1,54 @@
+//! The catamaran dropped onto calm water, with air (`catamaran`) or without: no particle across the
+//! hull or a wall, and with air the pocket under its wet deck against the adiabat ([`pocket`]).
+
+mod pocket;
+
+use super::PaperCase;
+use crate::run::{Analysis, BodySeries, Run};
+use airwater_io::plot::{LinePlot, Series};
+
+/// The catamaran, with air (`catamaran`) or without (`catamaran-no-air`).
+pub struct Catamaran(pub &'static str);
+
+impl PaperCase for Catamaran {
+    fn name(&self) -> &'static str {
+        self.0
+    }
+
+    fn quick_dx(&self) -> f64 {
+        0.02
+    }
+
+    fn analyse(&self, run: &Run) -> Analysis {
+        catamaran(run)
+    }
+}
+
+fn catamaran(run: &Run) -> Analysis {
+    let s = BodySeries::of(run)?;
+    let p = LinePlot::new(
+        format!("{}: vertical force", run.name),
+        "time [s]",
+        "force [kN/m]",
+    )
+    .with(Series::line(
+        "airwater",
+        s.t.iter().zip(&s.fy).map(|(&t, &f)| (t, f / 1e3)).collect(),
+    ));
+    let mut plots = vec![run.plot("force.png", p)?];
+    // Boundary crossings of the whole run (any fluid particle through the hull or a wall).
+    let crossings = run.crossings();
+    let mut checks = vec![run.check(
+        "particles across the hull or a wall",
+        crossings.map_or("— (no summary.json)".into(), |n| n.to_string()),
+        "0".into(),
+        "0",
+        crossings == Some(0),
+    )];
+    if run.case.fluids.iter().any(|f| f.name == "air") {
+        let (c, p) = pocket::air_pocket(run, &s)?;
+        checks.extend(c);
+        plots.extend(p);
+    }
+    Ok((checks, plots))
+}

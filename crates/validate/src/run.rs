@@ -1,0 +1,165 @@
+//! What a case run left for the comparisons ([`Run`]), and the helpers every case's analysis uses:
+//! `bodies.csv` as columns ([`BodySeries`]), a centred moving average, the still water level and
+//! the keel's contact time, a check and a plot of the run.
+
+use crate::check::{Check, Plot, percent};
+use airwater_io::Summary;
+use airwater_io::plot::LinePlot;
+use anyhow::{Result, bail};
+use std::path::PathBuf;
+
+/// What an analysis returns: its checks and the plots it wrote.
+pub type Analysis = Result<(Vec<Check>, Vec<Plot>)>;
+
+/// A case's run, finished (or stopped), in its directory.
+#[derive(Clone, Debug)]
+pub struct Run {
+    /// The case's name (one of [`crate::CASES`]).
+    pub name: String,
+    /// The run's output directory.
+    pub dir: PathBuf,
+    /// Its resolution [m].
+    pub dx: f64,
+    /// The case as run (with the overrides).
+    pub case: airwater_case::Case,
+    /// What every relative tolerance is multiplied by: 1, or with `--quick` [`crate::quick_widening`].
+    pub widen: f64,
+    /// Its `summary.json`, if it wrote one that reads.
+    pub summary: Option<Summary>,
+}
+
+impl Run {
+    /// The run of `case` (called `name`) in `dir`, its tolerances multiplied by `widen`; reads
+    /// `dir/summary.json` if there is one.
+    pub fn new(name: &str, dir: PathBuf, case: airwater_case::Case, widen: f64) -> Self {
+        Run {
+            name: name.to_string(),
+            summary: airwater_io::read_summary(&dir).ok(),
+            dx: case.resolution.dx,
+            dir,
+            case,
+            widen,
+        }
+    }
+
+    /// How it ended: `completed`, `STATUS: REASON`, or `no summary.json`.
+    pub fn status(&self) -> String {
+        let Some(s) = &self.summary else {
+            return "no summary.json".to_string();
+        };
+        let status = match s.status {
+            airwater_io::Status::Completed => return "completed".to_string(),
+            airwater_io::Status::Failed => "failed",
+            airwater_io::Status::Interrupted => "interrupted",
+        };
+        match &s.reason {
+            Some(r) => format!("{status}: {r}"),
+            None => status.to_string(),
+        }
+    }
+
+    /// Boundary crossings of the whole run (`summary.json`), if it wrote them.
+    pub fn crossings(&self) -> Option<u64> {
+        self.summary.as_ref()?.results.get("crossings")?.as_u64()
+    }
+
+    /// A relative tolerance `frac` for this run (widened with `--quick`) and its text, `±x %`.
+    pub fn tol(&self, frac: f64) -> (f64, String) {
+        let f = frac * self.widen;
+        (f, format!("±{} %", percent(f)))
+    }
+
+    /// A check of this run.
+    pub(crate) fn check(
+        &self,
+        quantity: &str,
+        measured: String,
+        theory: String,
+        tolerance: &str,
+        pass: bool,
+    ) -> Check {
+        Check {
+            case: self.name.clone(),
+            quantity: quantity.into(),
+            measured,
+            theory,
+            tolerance: tolerance.into(),
+            pass,
+        }
+    }
+
+    /// Writes `p` to `DIR/file` (900 × 560 px).
+    pub(crate) fn plot(&self, file: &str, p: LinePlot) -> Result<Plot> {
+        let path = self.dir.join(file);
+        p.write_png(&path, 900, 560)
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+        Ok(Plot {
+            case: self.name.clone(),
+            file: format!("{}/{}", self.name, file),
+        })
+    }
+
+    /// The water's still surface: the top of the first region [m].
+    pub(crate) fn still_water_level(&self) -> f64 {
+        self.case.regions[0]
+            .rectangle
+            .as_ref()
+            .map_or(1.0, |r| r.max[1])
+    }
+
+    /// When the keel, starting at the body's reference point and falling at `speed` [m/s], reaches
+    /// the still surface [s].
+    pub(crate) fn contact_time(&self, speed: f64) -> f64 {
+        (self.case.bodies[0].position[1] - self.still_water_level()) / speed
+    }
+}
+
+/// `bodies.csv` of a run as columns of its first body.
+pub(crate) struct BodySeries {
+    pub t: Vec<f64>,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub theta: Vec<f64>,
+    pub vy: Vec<f64>,
+    pub fy: Vec<f64>,
+}
+
+impl BodySeries {
+    /// The rows of the first body in `bodies.csv` of `run` (at least 3).
+    pub fn of(run: &Run) -> Result<BodySeries> {
+        let rows = airwater_io::read_bodies(&run.dir).map_err(|e| anyhow::anyhow!("{e}"))?;
+        let first = rows.first().map(|r| r.body.clone());
+        let rows: Vec<_> = rows
+            .into_iter()
+            .filter(|r| Some(&r.body) == first.as_ref())
+            .collect();
+        if rows.len() < 3 {
+            bail!("bodies.csv of {} has {} rows", run.name, rows.len());
+        }
+        let col = |f: fn(&airwater_io::BodyRow) -> f64| rows.iter().map(f).collect();
+        Ok(BodySeries {
+            t: col(|r| r.time),
+            x: col(|r| r.x),
+            y: col(|r| r.y),
+            theta: col(|r| r.theta),
+            vy: col(|r| r.vy),
+            fy: col(|r| r.fy),
+        })
+    }
+}
+
+/// Centred moving average over `width` [s].
+pub(crate) fn smooth(t: &[f64], y: &[f64], width: f64) -> Vec<f64> {
+    (0..t.len())
+        .map(|i| {
+            let (mut s, mut n) = (0.0, 0.0);
+            for j in 0..t.len() {
+                if (t[j] - t[i]).abs() <= 0.5 * width {
+                    s += y[j];
+                    n += 1.0;
+                }
+            }
+            s / n
+        })
+        .collect()
+}

@@ -58,8 +58,8 @@ pub fn write_file_atomically(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     write_atomically(path, |w| w.write_all(bytes))
 }
 
-/// Removes the temporary files [`write_atomically`] leaves in `dir` when the process dies mid-write
-/// (`.NAME.PID.tmp`); returns how many.
+/// Removes the temporary files [`write_file_atomically`] and the other whole-file writers leave in
+/// `dir` when the process dies mid-write (`.NAME.PID.tmp`); returns how many.
 pub fn remove_stale_temporaries(dir: &Path) -> usize {
     let Ok(list) = fs::read_dir(dir) else {
         return 0;

@@ -25,6 +25,7 @@ use airwater_core::math::{cross, distance_to_segment, perp};
 use airwater_core::particles::{BoundaryParticles, FluidParticles};
 use airwater_core::physics::PhysicsParams;
 use airwater_core::physics::body_force::BodyForce;
+use airwater_core::physics::boundary_force;
 use airwater_core::relax::RelaxReport;
 use airwater_core::{Real, Settings, Simulation, Vector};
 use std::collections::HashSet;
@@ -32,9 +33,8 @@ use std::collections::HashSet;
 /// Fluid lattice points closer than this to a wall line are left out [dx] (a lattice aligned with the
 /// wall has its first layer at 0.5 dx in front of the line, the wall's first row 0.5 dx behind it).
 const SETBACK: Real = 0.35;
-/// Depth of the band of boundary particles behind a wall line [dx]: three lattice layers, as far as
-/// the kernel support (3.2 dx) reaches from the first fluid layer.
-pub const WALL_DEPTH: Real = 3.0;
+/// Depth of the band of boundary particles behind a wall line [dx] ([`boundary_force::BAND_DEPTH`]).
+pub const WALL_DEPTH: Real = boundary_force::BAND_DEPTH;
 /// Fluid points farther than this from every wall are never set back [dx].
 const SETBACK_REACH: Real = 2.5;
 
@@ -309,12 +309,8 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
 
     // Setback from the walls, and the particles.
     let max_rho0 = fluids.iter().map(|f| f.rho0).fold(0.0, Real::max);
-    let boundary_volume = if case.physics.wall_pressure {
-        dx * dx
-    } else {
-        dx * step
-    };
-    let boundary_mass = max_rho0 * boundary_volume;
+    let boundary_volume = boundary_force::boundary_volume(dx, beta, case.physics.wall_pressure);
+    let boundary_mass = boundary_force::boundary_mass(max_rho0, boundary_volume);
     let index = SegmentIndex::new(segments, SETBACK_REACH * dx);
     let mut particles = FluidParticles::default();
     for c in candidates {
@@ -386,7 +382,7 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
         boundary_volume,
         boundary_mass,
         wall_pressure: case.physics.wall_pressure,
-        core_h: 0.45 * dx,
+        core_h: boundary_force::core_h(dx),
         pressure_reference: case.physics.pressure_reference,
         wall_interpolation: case.physics.wall_interpolation,
         density_diffusion: case.physics.density_diffusion(),

@@ -699,8 +699,9 @@ impl FluidSpec {
         };
         let c0 = f.c0();
         f.k_wall = self.wall_strength.unwrap_or(c0 * c0);
-        // Ten times c0²: at c0² a 20 m/s splash in the dam break went through a wall.
-        f.k_core = self.wall_core_strength.unwrap_or(10.0 * c0 * c0);
+        f.k_core = self
+            .wall_core_strength
+            .unwrap_or(airwater_core::physics::boundary_force::default_core_strength(c0));
         f
     }
 }
@@ -718,24 +719,13 @@ impl Case {
         })
     }
 
-    /// The default boundary-force strength K of a fluid [m²/s²] (ours, measured).
-    ///
-    /// Zero with the wall pressure model (`physics.wall_pressure`, default), which balances the fluid
-    /// beside a wall at any pressure by itself. Without it: walls are set half a dx behind the line that
-    /// bounds the fluid, so the first lattice layer lies 1.0 dx from the boundary particles, and K is
-    /// chosen so that the wall holds that layer there at the fluid's reference pressure `P_ref = P_bg + ρ0 |g| H` (H the height of its regions):
-    /// `K = ratio(1.0 dx) · (P_ref/ρ0) / (2 m_k/(m_a + m_k))`, `ratio` from
-    /// [`airwater_core::physics::boundary_force::balance_ratio`] (with the wall pressure term when it
-    /// is on). The usual choice `K = c²`; with h = 1.6 dx that holds air at 1.63 dx, off the lattice,
-    /// so the first air layer sat at 2.5 dx, was accelerated at 3.3e6 m/s² toward the wall, and the
-    /// still tank blew up (244 m/s within 5 ms). The hard core (`wall_core_strength`) keeps fluid out.
-    /// Where `P_ref` is zero (no gravity, no background) K falls back to `c0²`.
+    /// The default boundary-force strength K of a fluid [m²/s²]
+    /// ([`airwater_core::physics::boundary_force::default_wall_strength`]): zero with the wall
+    /// pressure model (`physics.wall_pressure`, default); without it the K that holds the first
+    /// lattice layer 1.0 dx from the wall at the fluid's reference pressure `P_bg + ρ0 |g| H`
+    /// (H the height of its regions).
     pub fn default_wall_strength(&self, f: &FluidSpec) -> Real {
-        use airwater_core::physics::boundary_force::{balance_ratio, mass_factor};
-        let beta = self.resolution.boundary_ratio;
-        let rho_max = self.fluids.iter().map(|f| f.rho0).fold(0.0, Real::max);
-        let dx2 = self.resolution.dx * self.resolution.dx;
-        let mf = mass_factor(f.rho0 * dx2, rho_max * dx2 / beta);
+        use airwater_core::physics::boundary_force::{WallSetting, default_wall_strength};
         let height = self
             .regions
             .iter()
@@ -746,27 +736,16 @@ impl Case {
             })
             .fold(0.0, Real::max);
         let g = self.physics.gravity[0].hypot(self.physics.gravity[1]);
-        let p_ref = self.background_pressure() + f.rho0 * g * height;
-        if self.physics.wall_pressure {
-            // The wall pressure model balances the fluid by itself (ratio ≈ 0).
-            return 0.0;
-        }
-        let h_over_dx = self.resolution.h_over_dx;
-        // This runs before validation: outside the ranges validation allows, the lattice sums of
-        // `balance_ratio` would run for ages (h/dx = 1e308 hung the fuzzer); validation then
-        // reports the key itself.
-        if !(h_over_dx > 0.0 && h_over_dx <= 10.0 && (1.0..=10.0).contains(&beta)) {
-            let c0 = f.to_fluid(0.0).c0();
-            return c0 * c0;
-        }
-        let ratio = balance_ratio(1.0, h_over_dx, beta, false);
-        let k = ratio * (p_ref / f.rho0) / mf;
-        if k.is_finite() && k > 0.0 {
-            k
-        } else {
-            let c0 = f.to_fluid(0.0).c0();
-            c0 * c0
-        }
+        default_wall_strength(&WallSetting {
+            wall_pressure: self.physics.wall_pressure,
+            dx: self.resolution.dx,
+            h_over_dx: self.resolution.h_over_dx,
+            beta: self.resolution.boundary_ratio,
+            rho0: f.rho0,
+            rho_max: self.fluids.iter().map(|f| f.rho0).fold(0.0, Real::max),
+            p_ref: self.background_pressure() + f.rho0 * g * height,
+            c0: f.to_fluid(0.0).c0(),
+        })
     }
 
     /// The case with every context-dependent default filled in (see the module doc).

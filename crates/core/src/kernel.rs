@@ -6,6 +6,7 @@
 
 use crate::math::{Real, Vector};
 use std::f64::consts::PI;
+use wide::f64x2;
 
 /// Wendland C2 kernel of smoothing length `h` in 2D.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -74,6 +75,15 @@ impl WendlandC2 {
     #[inline(always)]
     pub fn grad_shape(&self, r: Real) -> Real {
         let s = 1.0 - 0.5 * self.inv_h * r;
+        s * s * s
+    }
+
+    /// [`grad_shape`](Self::grad_shape) of two distances at once (the two lanes of an SSE2
+    /// register, for the pair loops), operation for operation, held at zero beyond the support: the
+    /// neighbour lists reach a skin beyond it, and those pairs get no term.
+    #[inline(always)]
+    pub fn grad_shape_x2(&self, r: f64x2) -> f64x2 {
+        let s = (f64x2::ONE - f64x2::splat(0.5 * self.inv_h) * r).fast_max(f64x2::ZERO);
         s * s * s
     }
 
@@ -156,6 +166,18 @@ mod tests {
         for r in [0.0, 0.001, 0.015, 0.029] {
             let split = k.grad_scale() * k.grad_shape(r);
             assert!((split - k.dw_dr_over_r(r)).abs() <= 1e-14 * k.dw_dr_over_r(r).abs());
+        }
+        // The two-lane shape is the scalar one bit for bit inside the support, zero beyond it.
+        for (r0, r1) in [(0.0, 0.001), (0.015, 0.0299), (0.029, 0.031), (0.05, 0.0)] {
+            let got = k.grad_shape_x2(f64x2::new([r0, r1])).to_array();
+            let want = [r0, r1].map(|r| {
+                if r < k.support() {
+                    k.grad_shape(r)
+                } else {
+                    0.0
+                }
+            });
+            assert_eq!(got, want, "{r0} {r1}");
         }
         assert_eq!(k.w(0.031), 0.0);
         assert_eq!(k.dw_dr(0.031), 0.0);

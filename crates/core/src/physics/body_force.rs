@@ -1,5 +1,9 @@
-//! External body forces per unit mass: gravity `g`, and optionally a central force `−Ω² (r − r_0)`
-//! (the elliptical-drop test of Monaghan & Rafiee 2013, appendix).
+//! External body forces per unit mass, added to every fluid particle's acceleration:
+//!
+//! `g_a = g − Ω² (r_a − r_0)`
+//!
+//! gravity `g` and optionally a central force (the elliptical-drop test of Monaghan & Rafiee 2013,
+//! appendix). Defaults: `physics.gravity = [0, −9.81]` m/s², no `physics.central_force`.
 
 use crate::math::{Real, Vector};
 
@@ -29,5 +33,38 @@ impl BodyForce {
             u += 0.5 * omega2 * (x - c).length_squared();
         }
         u
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The force is minus the gradient of the potential, with and without the central force.
+    #[test]
+    fn force_is_minus_the_gradient_of_the_potential() {
+        let g = Vector::new(0.3, -9.81);
+        for central in [None, Some((Vector::new(0.5, 0.2), 4.0))] {
+            let f = BodyForce {
+                gravity: g,
+                central,
+            };
+            let x = Vector::new(0.7, -0.4);
+            let e = 1e-6;
+            let grad = Vector::new(
+                f.potential(x + Vector::X * e) - f.potential(x - Vector::X * e),
+                f.potential(x + Vector::Y * e) - f.potential(x - Vector::Y * e),
+            ) / (2.0 * e);
+            assert!(
+                (f.at(x) + grad).length() < 1e-6,
+                "{:?} vs {grad:?}",
+                f.at(x)
+            );
+        }
+        let plain = BodyForce {
+            gravity: g,
+            central: None,
+        };
+        assert_eq!(plain.at(Vector::new(3.0, 4.0)), g);
     }
 }

@@ -1,81 +1,111 @@
-//! Boundary force particles (Monaghan & Kajtar 2009, eqs. 3.1–3.3).
+//! The boundary terms between fluid particle `a` and boundary particle `k` (`r_ak = x_a − x_k`,
+//! `r = |r_ak|`): the repulsive boundary force (Monaghan & Kajtar 2009, eqs. 3.1–3.3), its hard core
+//! and the wall band's pressure term (ours):
 //!
-//! Acceleration of fluid particle a due to boundary particle k, `r = |r_ak|`, `q = r/h`:
+//! `f_ak = μ_ak (r_ak/r²) [(K/β) Φ(r/h) + (K_core/β) Φ(r/h_c)] − (V_k/ρ_a)(P_a⁺ + P_k − 2 P_ref) ∇_a W_ak`
 //!
-//! `f_ak = (K/β) (r_ak/r²) Φ(q) · 2 m_k/(m_a + m_k)`,
-//! `Φ(q) = (1.77/32)(1 + 5q/2 + 2q²)(2 − q)⁵` for `q < 2` (a 1D Wendland C4 profile, `Φ(0) = 1.77`).
+//! with `μ_ak = 2 m_k/(m_a + m_k)` and `Φ(q) = (1.77/32)(1 + 5q/2 + 2q²)(2 − q)⁵` for `q < 2` (a 1D
+//! Wendland C4 profile). A body receives `F_k = −Σ_a m_a f_ak` ([`super::body_reaction_pass`]),
+//! along the line of centres: linear and angular momentum are conserved.
 //!
-//! The reaction `−m_a f_ak` acts on k: equal, opposite and along the line of centres, so linear and
-//! angular momentum are conserved and a body receives the exact reaction.
-//!
-//! **Wall pressure** (ours, `physics.wall_pressure`, default on): a wall is a band of boundary
-//! particles on the fluid lattice, three layers deep behind the wall line — for a wall along the
-//! lattice, the mirror image of the fluid. They enter the pressure term as fluid particles of volume
-//! `V_k = dx²` carrying the pressure and density of the fluid particle they act on plus the hydrostatic
-//! part of the mirror, `−Σ_k V_k (P_a + P_k)/ρ_a ∇_a W_ak` with `P_k = P_a + ρ_a g·(r_k − r_a)`, both clamped at zero, and the continuity
-//! equation with the mirror's relative velocity (see [`super::continuity`]). A particle beside a
-//! straight wall then sees a complete, symmetric support and the pressure term balances it at any
-//! pressure. With the repulsive force alone the balance holds for one layer at one pressure only: on a
-//! half lattice (h = 1.6 dx, β = 2) the next layer keeps 0.18 P/(ρ dx) of push toward the wall, which
-//! under a background P_bg = P_atm compressed the air beside the walls of the still tank to 1.6 ρ0.
-//!
-//! The band's term takes pressures relative to the reference pressure of
-//! `physics.pressure_reference` (default `P_bg`), `−Σ_k V_k (P_a⁺ + P_k − 2 P_ref)/ρ_a ∇_a W_ak`, as
-//! the fluid pairs do (see [`super::momentum`] for why: on absolute pressures at `P_bg = P_atm` the
-//! square lattice of the air is unstable to alternate columns sliding along each other, which walls
-//! seed). On `P − P_bg` the band then holds a fluid below the background by pulling it (down to
-//! `P = 0` absolute), as the atmosphere behind it would push it.
-//! Measured on the held piston (dx = 0.01, 4 ms): gauge pressures in the band term alone (fluid pairs
-//! absolute) blew the first column through the wall within 1.1 ms (233 m/s), the band term on
-//! absolute pressures projected on the wall normal within 1.2 ms (459 m/s): the instability is in the
-//! fluid's own lattice, not in the band.
-//!
-//! **Interpolated mirror images** (ours, `physics.wall_interpolation`, default off; see
-//! [`super::mirror_pass`]). The band gives each boundary particle the pressure and velocity of the
-//! fluid particle `a` that sees it, so `a`'s mirror neighbourhood moves rigidly with `a`: for a
-//! strain normal to the wall (the fluid compressed against it) the relative velocity of `a` and
-//! the mirror of a neighbour `b` is taken as `2 v_a` in place of `v_a + v_b`, and the pressure as
-//! `P_a` in place of `P_b`. The layers beside a wall are then too soft, and a closed box acts as if
-//! longer by about 0.34 dx per wall. Measured on the acoustic standing wave (crates/cli/tests/
-//! acoustic.rs, water, `P_bg = P_atm`, h = 1.6 dx, period error against `2L/c`): L = 40 dx +1.98 %,
-//! L = 80 dx +0.94 % (the same at L = 0.8 m, dx = 0.01 and L = 0.4 m, dx = 0.005), second mode at
-//! L = 40 dx +2.76 %: a wall part 1.72 % × (40 dx/L) and a lattice part 0.26 % × (k/k₁)² (the
-//! infinite lattice predicts 0.42 %); the settled box is exactly at ρ0 (no offset), α = 0.01 does
-//! not help (+2.24 %, and the wave decays to 0.08 in 50 periods), nor does a 2.5× smaller time
-//! step (+2.005 % over 20 periods). With the option each boundary particle with a mirror point
-//! (its reflection across the nearest point of its wall line or body outline, inside the fluid)
-//! takes the fluid's pressure and velocity interpolated there by linear moving least squares (after
-//! the fixed ghost particles of Marrone et al. 2011; velocity reflected, free slip), plus the
-//! hydrostatic difference: period +0.61 % on `"background"`, +0.615 % on `"minimum"`, L = 80 dx
-//! +0.45 %, second mode +1.30 %. Interpolating only the pressure gives −9.6 % (and growth), only the
-//! velocity −0.88 %: both must go together. Not the default: the pair terms are no longer exact
-//! conjugates, and the free piston (`"minimum"`, dx = 0.01, the piston flush with the tube walls)
-//! gains energy on it — turning points 0.4580 / 0.5383 m, then 0.4568 / 0.5460 m, half period
-//! 63.9 ms, and an air particle escaped past the piston at 0.26 s (on the tube walls alone:
-//! 0.4584 / 0.5411, period 131.8 ms against 124.8 without and 117.05 in theory). The still tank
-//! with air (dx = 0.025, 1 s, `"minimum"`): probes −2.34 / −1.03 / −0.62 % (−0.70 / −0.07 / −0.06
-//! without), max speed 0.32 m/s, 0 crossings.
-//!
-//! The same rigid neighbourhood misses a strain along a wall: with own values the band adds
-//! nothing to `∂v_t/∂t` (t along the wall), so on the lattice the first column beside a wall gets
-//! 0.73 of it, the second 0.971 (h = 1.6 dx). The free piston's air column (10 columns at dx =
-//! 0.01) should then take 94.0 % of its geometric compression into its density, 97.0 % at
-//! dx = 0.005; measured at the turning points (`"minimum"`): 93.4 % / 93.8 % and 96.2 % / 96.8 %.
-//! That softens the air by about 6 % (3 %) — half the piston's period excess, +6.6 % at dx = 0.01
-//! and +3.4 % at 0.005. The rest was the load the piston received: 93.9 % of `W (P − P_bg)` held
-//! over air at +10 kPa (96.5 % at dx = 0.005), lost at the corners where the piston meets the tube
-//! walls, whose bands took part of the air's vertical push; with those wall particles counted as
-//! the piston's (`Simulation::adopt_wall_particles`) 98.8 %, and the free piston's half period is
-//! +3.9 % (60.8 ms) at dx = 0.01.
-//!
-//! With the term on, the long-range repulsion is not needed (K = 0 by default). A **hard core** keeps
-//! fluid out of walls and bodies: the same profile with its own length `h_c = 0.45 dx` (range 0.9 dx,
-//! so it is zero at rest, where the first fluid layer lies 1.0 dx from the band's first row) and a
-//! stiff `K_core` (10 c0² by default: at c0² a 20 m/s splash in the dam break went through a wall):
-//! `f_core = (K_core/β)(r_ak/r²)Φ(r/h_c)·2m_k/(m_a+m_k)`.
+//! **The band** (`physics.wall_pressure`, default on): a wall or body is [`BAND_DEPTH`] lattice
+//! layers of boundary particles behind its line, each of volume `V_k = dx²` ([`boundary_volume`]),
+//! entering the pressure term as the mirror image of the fluid particle it acts on, with pressure
+//! `P_k = P_a⁺ + ρ_a g·(r_k − r_a)` ([`mirror_pressure`]; with `physics.wall_interpolation`,
+//! default off, the fluid's pressure interpolated at the mirror point, [`super::mirror_pass`]) and
+//! no term where `P_k ≤ 0` (beyond the continued free surface). A particle beside a straight wall
+//! then sees a complete support, balanced at any pressure; `P_ref` is the pressure term's reference
+//! ([`super::momentum`]). With the band `K = 0` by default ([`default_wall_strength`]) and the hard
+//! core keeps fluid out: `h_c = 0.45 dx` ([`core_h`]; range 0.9 dx, zero at rest, where the first
+//! fluid layer lies 1.0 dx from the band), `K_core = 10 c0²` ([`default_core_strength`]).
 
+use super::fluid_constants::FluidConstants;
+use super::params::{MirrorFields, PhysicsParams};
 use crate::kernel::WendlandC2;
 use crate::math::{Real, Vector};
+
+/// Depth of the band of boundary particles behind a wall line or inside a body outline [dx]: three
+/// lattice layers, as far as the kernel support (3.2 dx at h = 1.6 dx) reaches from the first fluid
+/// layer.
+pub const BAND_DEPTH: Real = 3.0;
+
+/// The hard core's smoothing length over the fluid spacing: range `2 h_c = 0.9 dx`, short of the
+/// 1.0 dx between the first fluid layer and the band at rest.
+pub const CORE_H_OVER_DX: Real = 0.45;
+
+/// The hard core's smoothing length `h_c` [m] at fluid spacing `dx`.
+pub fn core_h(dx: Real) -> Real {
+    CORE_H_OVER_DX * dx
+}
+
+/// The volume `V_k` of a boundary particle [m²] at fluid spacing `dx`, `beta` boundary particles per
+/// fluid spacing: `dx²` with the band (its particles lie on the fluid's lattice), else `dx · dx/β`.
+pub fn boundary_volume(dx: Real, beta: Real, wall_pressure: bool) -> Real {
+    if wall_pressure {
+        dx * dx
+    } else {
+        dx * (dx / beta)
+    }
+}
+
+/// The mass `m_k = ρ_max V_k` of a boundary particle [kg/m], `rho_max` the densest fluid's `ρ0`.
+pub fn boundary_mass(rho_max: Real, volume: Real) -> Real {
+    rho_max * volume
+}
+
+/// The default hard-core strength `K_core = 10 c0²` [m²/s²] of a fluid of sound speed `c0` (at `c0²`
+/// a 20 m/s splash in the dam break went through a wall).
+pub fn default_core_strength(c0: Real) -> Real {
+    10.0 * c0 * c0
+}
+
+/// What the default boundary-force strength `K` of a fluid depends on ([`default_wall_strength`]).
+#[derive(Clone, Copy, Debug)]
+pub struct WallSetting {
+    /// The band is on (`physics.wall_pressure`).
+    pub wall_pressure: bool,
+    /// Fluid spacing [m].
+    pub dx: Real,
+    /// `h/dx`.
+    pub h_over_dx: Real,
+    /// β: boundary particles per fluid spacing.
+    pub beta: Real,
+    /// The fluid's `ρ0` [kg/m³].
+    pub rho0: Real,
+    /// The densest fluid's `ρ0` [kg/m³] (the boundary particles' mass).
+    pub rho_max: Real,
+    /// The fluid's reference pressure `P_bg + ρ0 |g| H` [Pa], `H` the height of its regions.
+    pub p_ref: Real,
+    /// The fluid's sound speed [m/s].
+    pub c0: Real,
+}
+
+/// The default boundary-force strength `K` of a fluid [m²/s²] (ours, measured): zero with the band,
+/// which balances the fluid beside a wall at any pressure by itself. Without it the wall holds the
+/// first lattice layer at 1.0 dx from the boundary particles at `p_ref`: `K = ratio(1.0)
+/// (p_ref/ρ0) / μ`, `ratio` from [`balance_ratio`], `μ = 2 m_k/(m_a + m_k)` (the usual `K = c0²`
+/// holds air at 1.63 dx at h = 1.6 dx, off the lattice, and the still tank blew up). `c0²` where that
+/// is not positive and finite (no gravity, no background), or outside `0 < h/dx ≤ 10`,
+/// `1 ≤ β ≤ 10`, where the lattice sums would run for ages (validation reports those keys).
+pub fn default_wall_strength(s: &WallSetting) -> Real {
+    let (beta, dx2) = (s.beta, s.dx * s.dx);
+    let mf = mass_factor(s.rho0 * dx2, s.rho_max * dx2 / beta);
+    let fallback = s.c0 * s.c0;
+    if s.wall_pressure {
+        return 0.0;
+    }
+    let h_over_dx = s.h_over_dx;
+    if !(h_over_dx > 0.0 && h_over_dx <= 10.0 && (1.0..=10.0).contains(&beta)) {
+        return fallback;
+    }
+    let ratio = balance_ratio(1.0, h_over_dx, beta, false);
+    let k = ratio * (s.p_ref / s.rho0) / mf;
+    if k.is_finite() && k > 0.0 {
+        k
+    } else {
+        fallback
+    }
+}
 
 /// `Φ(q)`, zero for `q ≥ 2`.
 #[inline(always)]
@@ -99,6 +129,194 @@ pub fn shape(r_ak: Vector, r2: Real, inv_h: Real) -> Vector {
 #[inline(always)]
 pub fn mass_factor(m_a: Real, m_k: Real) -> Real {
     2.0 * m_k / (m_a + m_k)
+}
+
+/// The fluid particle `a` a boundary particle acts on, as the boundary terms see it.
+#[derive(Clone, Copy, Debug)]
+pub struct FluidSide {
+    /// `P_a⁺ = max(P_a, 0)` [Pa]: a wall pushes but never pulls in absolute terms.
+    pub p_pos: Real,
+    /// `ρ_a` [kg/m³].
+    pub rho: Real,
+    /// The body force at `a` [m/s²] (the image's hydrostatic difference).
+    pub g: Vector,
+    /// `2 P_ref` of the band's term [Pa].
+    pub offset2: Real,
+}
+
+/// The pressure sum `P_a⁺ + P_k − 2 P_ref` of the band's term for a fluid particle at `p_a_pos` ≥ 0
+/// and its image at `p_k` ([`mirror_pressure`]), `offset2 = 2 P_ref`: none where `P_k ≤ 0`, an image
+/// beyond the continued free surface, where no fluid continues.
+#[inline(always)]
+pub fn band_pressure(p_a_pos: Real, p_k: Real, offset2: Real) -> Real {
+    if p_k > 0.0 {
+        p_a_pos + p_k - offset2
+    } else {
+        0.0
+    }
+}
+
+/// The absolute pressure (not clamped: ≤ 0 beyond the continued free surface, see
+/// [`band_pressure`]) of boundary particle `k`'s mirror image as fluid particle `a` (at
+/// `x_k + r_ak`, pressure `p_a_pos` ≥ 0, density `rho_a`, body force `g_a`) sees it: the interpolated
+/// pressure at the mirror point ([`super::mirror_pass`]) or, without one, `a`'s own, plus the
+/// hydrostatic difference to the particle.
+#[inline(always)]
+pub fn mirror_pressure(
+    mirror: &MirrorFields,
+    k: usize,
+    p_a_pos: Real,
+    rho_a: Real,
+    g_a: Vector,
+    r_ak: Vector,
+) -> Real {
+    let p_m = mirror.p[k];
+    if p_m.is_nan() {
+        p_a_pos - rho_a * g_a.dot(r_ak)
+    } else {
+        p_m + rho_a * g_a.dot(mirror.r[k])
+    }
+}
+
+/// The boundary terms of one pass: the kernel, the ranges, the band's volume and the boundary
+/// particles' mass.
+#[derive(Clone, Copy, Debug)]
+pub struct BoundaryTerms {
+    kernel: WendlandC2,
+    /// `(2h)²`: pairs at `r² <` this have terms [m²].
+    pub support2: Real,
+    inv_h: Real,
+    /// `(2 h_c)²`, 0 without a hard core [m²].
+    core2: Real,
+    inv_core_h: Real,
+    /// `V_k` of the band's term: the boundary volume with the band, 0 without [m²].
+    band_volume: Real,
+    /// `m_k` [kg/m].
+    m_k: Real,
+}
+
+impl BoundaryTerms {
+    /// The terms with `kernel` and the case's `params`.
+    pub fn new(kernel: WendlandC2, params: &PhysicsParams) -> Self {
+        let (core2, inv_core_h) = if params.core_h > 0.0 {
+            (4.0 * params.core_h * params.core_h, 1.0 / params.core_h)
+        } else {
+            (0.0, 0.0)
+        };
+        Self {
+            kernel,
+            support2: kernel.support() * kernel.support(),
+            inv_h: 1.0 / kernel.h,
+            core2,
+            inv_core_h,
+            band_volume: if params.wall_pressure {
+                params.boundary_volume
+            } else {
+                0.0
+            },
+            m_k: params.boundary_mass,
+        }
+    }
+
+    /// The terms of boundary particle `k` on fluid particle `a` at `r_ak`, `r2 = |r_ak|²` below
+    /// [`Self::support2`], before the strengths ([`BoundaryStrength`]); `mirror` gives the image's
+    /// pressure ([`mirror_pressure`]).
+    #[inline(always)]
+    pub fn pair(
+        &self,
+        mirror: &MirrorFields,
+        k: usize,
+        r_ak: Vector,
+        r2: Real,
+        a: &FluidSide,
+    ) -> BoundaryPair {
+        let p_k = mirror_pressure(mirror, k, a.p_pos, a.rho, a.g, r_ak);
+        BoundaryPair {
+            repulsion: shape(r_ak, r2, self.inv_h),
+            core: (r2 < self.core2).then(|| shape(r_ak, r2, self.inv_core_h)),
+            band: band_pressure(a.p_pos, p_k, a.offset2),
+            grad: self.kernel.dw_dr_over_r(r2.sqrt()),
+        }
+    }
+
+    /// The strengths of the terms on a particle of mass `m_a` and density `rho_a` of fluid `consts`.
+    #[inline(always)]
+    pub fn strength(&self, consts: &FluidConstants, m_a: Real, rho_a: Real) -> BoundaryStrength {
+        BoundaryStrength {
+            mass_factor: mass_factor(m_a, self.m_k),
+            k_over_beta: consts.k_over_beta,
+            k_core_over_beta: consts.k_core_over_beta,
+            band_volume_over_rho: self.band_volume / rho_a,
+        }
+    }
+}
+
+/// The boundary terms of one pair before the strengths ([`BoundaryTerms::pair`]).
+#[derive(Clone, Copy, Debug)]
+pub struct BoundaryPair {
+    /// `(r_ak/r²) Φ(r/h)` [1/m].
+    pub repulsion: Vector,
+    /// `(r_ak/r²) Φ(r/h_c)` within the hard core's range `2 h_c` [1/m].
+    pub core: Option<Vector>,
+    /// `P_a⁺ + P_k − 2 P_ref` ([`band_pressure`]) [Pa].
+    pub band: Real,
+    /// `(1/r) dW/dr` [1/m⁴].
+    pub grad: Real,
+}
+
+/// The strengths of the boundary terms on one fluid particle ([`BoundaryTerms::strength`]).
+#[derive(Clone, Copy, Debug)]
+pub struct BoundaryStrength {
+    /// `μ_ak = 2 m_k/(m_a + m_k)`.
+    pub mass_factor: Real,
+    /// `K/β` [m²/s²].
+    pub k_over_beta: Real,
+    /// `K_core/β` [m²/s²].
+    pub k_core_over_beta: Real,
+    /// `V_k/ρ_a` of the band's term [m⁵/kg].
+    pub band_volume_over_rho: Real,
+}
+
+impl BoundaryPair {
+    /// `f_ak` [m/s²]: the acceleration of the fluid particle from this pair, the strengths applied
+    /// per pair (the body-reaction pass; the momentum pass sums the pairs first, [`BoundarySums`]).
+    #[inline(always)]
+    pub fn acceleration(&self, s: &BoundaryStrength, r_ak: Vector) -> Vector {
+        let mut repulsion = s.k_over_beta * self.repulsion;
+        if let Some(core) = self.core {
+            repulsion += s.k_core_over_beta * core;
+        }
+        let band = s.band_volume_over_rho * self.band * self.grad;
+        s.mass_factor * repulsion - band * r_ak
+    }
+}
+
+/// The sums of the boundary terms of one fluid particle over its boundary neighbours, the strengths
+/// factored out (the momentum pass: one multiplication per particle, not per pair).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct BoundarySums {
+    repulsion: Vector,
+    core: Vector,
+    band: Vector,
+}
+
+impl BoundarySums {
+    /// Adds pair `t` at `r_ak`.
+    #[inline(always)]
+    pub fn add(&mut self, t: &BoundaryPair, r_ak: Vector) {
+        self.repulsion += t.repulsion;
+        self.band += (t.band * t.grad) * r_ak;
+        if let Some(core) = t.core {
+            self.core += core;
+        }
+    }
+
+    /// `acc + Σ_k f_ak` [m/s²] with the strengths `s` (in this order of operations).
+    #[inline(always)]
+    pub fn add_to(&self, acc: Vector, s: &BoundaryStrength) -> Vector {
+        acc + s.mass_factor * (s.k_over_beta * self.repulsion + s.k_core_over_beta * self.core)
+            - s.band_volume_over_rho * self.band
+    }
 }
 
 /// `K_eq · 2m_k/(m_a+m_k) / (P/ρ)` that holds the first fluid layer at `gap = d/dx` from a straight

@@ -1,42 +1,27 @@
-//! Continuity equation weighted by volumes (Monaghan & Rafiee 2013; Yan et al. 2015, eq. 2.1):
+//! Continuity equation weighted by volumes (Monaghan & Rafiee 2013; Yan et al. 2015, eq. 2.1),
+//! with density diffusion:
 //!
-//! `dρ_a/dt = ρ_a Σ_b (m_b/ρ_b) (v_a − v_b)·∇_a W_ab`
+//! `dρ_a/dt = ρ_a Σ_b V_b (v_a − v_b)·∇_a W_ab + D_a`, `V_b = m_b/ρ_b`,
 //!
-//! The sum runs over all neighbours, boundary particles included (volume `dx²/β`, their own velocity),
-//! so a moving wall or body feeds its velocity into the divergence. Weighting by the neighbour's volume
-//! rather than its mass lets a water neighbour of an air particle count as the space it fills, which
-//! keeps the 1000:1 density jump sharp (summation density would smear it).
+//! over fluid and boundary neighbours (boundary particles with volume `V_k`
+//! ([`super::boundary_force::boundary_volume`]) and their own velocity, so a moving wall feeds its
+//! velocity into the divergence). The neighbour's volume, not its mass, keeps the 1000:1 density
+//! jump sharp. With the wall band ([`super::boundary_force`], `physics.wall_pressure`, default on)
+//! a boundary particle is the mirror image of the fluid particle, moving at `2 v_k − v_a`, so it
+//! counts with `v_a − v_mirror = 2 (v_a − v_k)`: the exact conjugate of the band's pressure term.
 //!
-//! With the wall pressure model (see [`super::boundary_force`]) a boundary particle counts twice: it
-//! stands for the mirror image of the fluid particle, moving at `2 v_k − v_a`, so `v_a − v_mirror =
-//! 2 (v_a − v_k)`; this makes the continuity and the wall pressure term an energy-conserving pair.
+//! Density diffusion (Molteni & Colagrossi 2009, with the hydrostatic correction of
+//! Fourtakas et al. 2019), over fluid neighbours of the same fluid only:
 //!
-//! **Density diffusion** (optional, `physics.density_diffusion` = δ; Molteni & Colagrossi 2009, with
-//! the hydrostatic correction of Fourtakas et al. 2019):
+//! `D_a = 2 δ h c0 Σ_b V_b (ρ_b − ρ_a − ρ0 g·(r_b − r_a)/c0²) (−(1/r) dW/dr)`.
 //!
-//! `D_a = 2 δ h c0 Σ_b V_b (ρ_b − ρ_a − ρ0 g·(r_b − r_a)/c0²) (−(1/r) dW/dr)`
-//!
-//! over the fluid neighbours `b` of the same fluid (across the interface the density jumps 1000:1 by
-//! design; boundary particles carry no density). It damps the density noise the pressure term is blind
-//! to (a pressure alternating from particle to particle exerts no force on a full support) and
-//! acoustic noise; the correction leaves the hydrostatic density gradient `ρ0 g/c0²` (the linearised
-//! equation of state) untouched, so a still column does not diffuse towards uniform density (which
-//! would pull a free surface down).
-//!
-//! Measured (ours): the still tank with air (dx = 0.025, 0.6 s of settling, 1 s): the alternating
-//! pressure of the water's first rows under the interface (−170 Pa, +825 Pa against 122 and 368
-//! hydrostatic) is gone, max speed 0.128 → 0.056 m/s; the acoustic standing wave keeps its period
-//! (+1.98 → +2.00 % of `2L/c`) and loses 85 % of its amplitude over 50 periods (18 % without); the
-//! free piston (`"minimum"`, dx = 0.01): period 121.7 → 122.1 ms, amplitude 99.9 → 99.7 % over the
-//! run. The sum does not conserve the particles' volume `Σ m/ρ` (it loses
-//! `∝ Σ V_a V_b (ρ_b − ρ_a)²/(ρ_a ρ_b)`, second order in the noise): in the still tank the air's
-//! volume shrinks 0.15 % (its pressure +215 Pa against +117 without diffusion). With
-//! `pressure_reference = "minimum"` nothing resists that drift (a uniform compression changes
-//! `P − P_min` by nothing) and the still tank's air compressed by 3 % (+4.4 kPa) in 1.6 s: there
-//! turn the diffusion off (`physics.density_diffusion = 0`).
+//! Default `physics.density_diffusion` δ = 0.1, and 0 on `pressure_reference = "minimum"` (which does
+//! not resist the slow compaction the diffusion causes).
 
+use super::lanes::VecX2;
 use crate::kernel::WendlandC2;
 use crate::math::{Real, Vector};
+use wide::f64x2;
 
 /// One neighbour's contribution to `dρ_a/dt / ρ_a`: `V_b (v_a − v_b)·∇_a W_ab` [1/s].
 #[inline(always)]
@@ -44,11 +29,70 @@ pub fn divergence_term(volume_b: Real, v_ab: Vector, grad_w: Vector) -> Real {
     volume_b * v_ab.dot(grad_w)
 }
 
+/// [`divergence_term`] of two fluid neighbours over `grad_scale`: `V_b grad_shape(r_ab) (v_ab·r_ab)`,
+/// with `vb_shape = V_b grad_shape(r_ab)`; held to the scalar form by a unit test.
+#[inline(always)]
+pub fn divergence_term_x2(vb_shape: f64x2, v_ab: VecX2, r_ab: VecX2) -> f64x2 {
+    vb_shape * v_ab.dot(r_ab)
+}
+
+/// `2` with the wall band, whose particles stand for the mirror image moving at `2 v_k − v_a`, else 1.
+pub fn mirror_factor(wall_pressure: bool) -> Real {
+    if wall_pressure { 2.0 } else { 1.0 }
+}
+
+/// One boundary particle's contribution to `dρ_a/dt / ρ_a` ([`divergence_term`] with `grad_w` =
+/// `∇_a W_ak`): of volume `mirror_factor · V_k` at the particle's velocity `v_k`, or, where the
+/// band's image has an interpolated velocity `image_v` ([`super::mirror_pass`]), of volume `V_k` at
+/// that velocity.
+#[inline(always)]
+pub fn boundary_term(
+    volume_k: Real,
+    mirror_factor: Real,
+    v_a: Vector,
+    v_k: Vector,
+    image_v: Option<Vector>,
+    grad_w: Vector,
+) -> Real {
+    match image_v {
+        None => divergence_term(mirror_factor * volume_k, v_a - v_k, grad_w),
+        Some(v_m) => divergence_term(volume_k, v_a - v_m, grad_w),
+    }
+}
+
+/// One same-fluid neighbour's term of the diffusion sum: `V_b (ρ_b − ρ_a − G·r_ba) grad_shape`,
+/// `G = ρ0 g/c0²`, `r_ba = r_b − r_a`, `shape = grad_shape(r_ba)`.
+#[inline(always)]
+pub fn diffusion_term(
+    vol_b: Real,
+    rho_a: Real,
+    rho_b: Real,
+    g: Vector,
+    r_ba: Vector,
+    shape: Real,
+) -> Real {
+    let jump = rho_b - rho_a - g.dot(r_ba);
+    vol_b * jump * shape
+}
+
+/// [`diffusion_term`] of two neighbours: `vb_shape ((ρ_b − ρ_a) + G·r_ab)` with `vb_shape = V_b
+/// grad_shape(r_ab)` (`r_ba = −r_ab`); held to the scalar form by a unit test.
+#[inline(always)]
+pub fn diffusion_term_x2(
+    vb_shape: f64x2,
+    rho_a: f64x2,
+    rho_b: f64x2,
+    g: VecX2,
+    r_ab: VecX2,
+) -> f64x2 {
+    vb_shape * ((rho_b - rho_a) + g.dot(r_ab))
+}
+
 /// `Σ_b V_b (ρ_b − ρ_a − G·(r_b − r_a)) grad_shape(r_ab)` over the neighbours `list` of particle `a`
 /// that belong to its fluid, with `G = ρ0 g/c0²` its hydrostatic density gradient; times
 /// `−2 δ h c0 · grad_scale` it is the density diffusion `D_a` (module doc). Fields as
-/// `(pos, rho, vol, fluid)`. The scalar statement of the formula; the continuity pass evaluates it
-/// in the same two-lane loop as the divergence, held to this by a unit test.
+/// `(pos, rho, vol, fluid)`. The scalar statement of the sum; the continuity pass evaluates it with
+/// [`diffusion_term_x2`] in the same two-lane loop as the divergence, held to this by a unit test.
 pub fn fluid_diffusion(
     kernel: WendlandC2,
     a: usize,
@@ -64,8 +108,8 @@ pub fn fluid_diffusion(
             continue;
         }
         let r_ba = pos[b] - x_a;
-        let jump = rho[b] - rho_a - hydrostatic_gradient.dot(r_ba);
-        sum += vol[b] * jump * kernel.grad_shape(r_ba.length());
+        let shape = kernel.grad_shape(r_ba.length());
+        sum += diffusion_term(vol[b], rho_a, rho[b], hydrostatic_gradient, r_ba, shape);
     }
     sum
 }
@@ -122,6 +166,63 @@ mod tests {
             1000.0 + if (i + j) % 2 == 0 { 1.0 } else { -1.0 }
         };
         assert!(diffusion_sum(40, checker, |_| 0, Vector::ZERO) < 0.0);
+    }
+
+    /// The two-lane divergence and diffusion terms are the scalar ones, lane by lane, to round-off.
+    #[test]
+    fn two_lane_terms_are_the_scalar_terms() {
+        let mut rnd = crate::math::uniform(11);
+        let kernel = WendlandC2::new(0.016);
+        for _ in 0..200 {
+            let r = [0, 1].map(|_| Vector::new(rnd() - 0.5, rnd() - 0.5) * 0.06);
+            let dv = [0, 1].map(|_| Vector::new(rnd() - 0.5, rnd() - 0.5));
+            let vol = [0, 1].map(|_| 1e-4 * (1.0 + rnd()));
+            let rho = [0, 1].map(|_| 1000.0 * (1.0 + 0.01 * rnd()));
+            let (rho_a, g) = (1000.0 * (1.0 + 0.01 * rnd()), Vector::new(0.3, -10.9));
+            let x2 = |f: &dyn Fn(usize) -> Real| f64x2::new([f(0), f(1)]);
+            let vec2 = |v: &[Vector; 2]| VecX2 {
+                x: x2(&|i| v[i].x),
+                y: x2(&|i| v[i].y),
+            };
+            let shape = kernel.grad_shape_x2(x2(&|i| r[i].length()));
+            let vb_shape = x2(&|i| vol[i]) * shape;
+            let div = divergence_term_x2(vb_shape, vec2(&dv), vec2(&r)).to_array();
+            let diff = diffusion_term_x2(
+                vb_shape,
+                f64x2::splat(rho_a),
+                x2(&|i| rho[i]),
+                VecX2::splat(g),
+                vec2(&r),
+            )
+            .to_array();
+            for i in 0..2 {
+                let inside = r[i].length() < kernel.support();
+                let grad = if inside {
+                    kernel.grad_w(r[i])
+                } else {
+                    Vector::ZERO
+                };
+                let want = divergence_term(vol[i], dv[i], grad) / kernel.grad_scale();
+                let s = if inside {
+                    kernel.grad_shape(r[i].length())
+                } else {
+                    0.0
+                };
+                let want_d = diffusion_term(vol[i], rho_a, rho[i], g, -r[i], s);
+                let scale = vol[i] * dv[i].length() * r[i].length();
+                assert!(
+                    (div[i] - want).abs() <= 1e-13 * scale,
+                    "{} vs {want}",
+                    div[i]
+                );
+                let scale_d = vol[i] * (rho[i] + rho_a + g.length() * r[i].length());
+                assert!(
+                    (diff[i] - want_d).abs() <= 1e-13 * scale_d,
+                    "{} vs {want_d}",
+                    diff[i]
+                );
+            }
+        }
     }
 
     #[test]

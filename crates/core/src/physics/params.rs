@@ -1,0 +1,82 @@
+//! What the passes read: the force parameters resolved from the case, and the state of one
+//! evaluation ([`PassInput`]).
+
+use super::body_force::BodyForce;
+use super::fluid_constants::FluidConstants;
+use super::momentum::PressureReference;
+use super::viscosity::ViscosityPairs;
+use crate::kernel::WendlandC2;
+use crate::math::{Real, Vector};
+use crate::neighbours::{CellGrid, NeighbourLists};
+use crate::particles::{BoundaryParticles, FluidParticles};
+
+/// Parameters of the force terms, resolved from the case.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PhysicsParams {
+    /// Artificial viscosity α.
+    pub alpha: Real,
+    /// The pairs α acts on.
+    pub viscosity_pairs: ViscosityPairs,
+    /// Interface coefficient ε.
+    pub epsilon: Real,
+    /// Gravity and other body forces.
+    pub body_force: BodyForce,
+    /// β: fluid spacing / boundary particle spacing.
+    pub beta: Real,
+    /// Volume of a boundary particle [m²] ([`super::boundary_force::boundary_volume`]).
+    pub boundary_volume: Real,
+    /// Mass of a boundary particle, `ρ_max V_k` [kg/m] ([`super::boundary_force::boundary_mass`]).
+    pub boundary_mass: Real,
+    /// Boundary particles also enter the pressure term (the band, see [`super::boundary_force`]).
+    pub wall_pressure: bool,
+    /// Smoothing length of the boundary force's hard core [m] (its range is twice this); 0 for none
+    /// ([`super::boundary_force::core_h`]).
+    pub core_h: Real,
+    /// The uniform pressure the pressure term (fluid pairs and the band) subtracts (see
+    /// [`super::momentum`]); only with `wall_pressure`, which holds fluid in tension beside a wall.
+    pub pressure_reference: PressureReference,
+    /// The band's mirror images carry the fluid's pressure and velocity interpolated at their
+    /// mirror points ([`super::mirror_pass`]), not those of the fluid particle that sees them; only
+    /// with `wall_pressure`.
+    pub wall_interpolation: bool,
+    /// Density diffusion δ ([`super::continuity`]); 0 for none.
+    pub density_diffusion: Real,
+}
+
+/// Everything a pass reads.
+pub struct PassInput<'a> {
+    /// The kernel.
+    pub kernel: WendlandC2,
+    /// Force parameters.
+    pub params: &'a PhysicsParams,
+    /// Per fluid.
+    pub fluids: &'a [FluidConstants],
+    /// The cell grid, sorted at positions within half the lists' skin of the current ones (see
+    /// [`crate::neighbours`]).
+    pub grid: &'a CellGrid,
+    /// Fluid particles (sorted by cell).
+    pub particles: &'a FluidParticles,
+    /// Volume `m/ρ` of every fluid particle at its current density [m²].
+    pub volume: &'a [Real],
+    /// The fluid neighbours of every fluid particle within the support plus the skin at the last
+    /// sort: a superset of the current neighbours (the loops give the pairs beyond the support no
+    /// term).
+    pub neighbours: &'a NeighbourLists,
+    /// Boundary particles.
+    pub boundary: &'a BoundaryParticles,
+    /// The fluid at each boundary particle's mirror image ([`super::mirror_pass`]).
+    pub mirror: &'a MirrorFields,
+}
+
+/// The fluid's pressure and velocity at the mirror image of every boundary particle (see
+/// [`super::mirror_pass`]); `p` is NaN where a particle has none (then the fluid particle's own are
+/// used).
+#[derive(Clone, Debug, Default)]
+pub struct MirrorFields {
+    /// Absolute pressure at the mirror point [Pa].
+    pub p: Vec<Real>,
+    /// The mirror image's velocity: the fluid's at the mirror point, reflected across the line [m/s].
+    pub v: Vec<Vector>,
+    /// From the mirror point to the boundary particle [m].
+    pub r: Vec<Vector>,
+}

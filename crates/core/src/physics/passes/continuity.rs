@@ -1,0 +1,271 @@
+//! The continuity pass: `dρ/dt` of every fluid particle ([`crate::physics::continuity`]) and the count of
+//! boundary-line crossings over the last drift.
+
+use crate::kernel::WendlandC2;
+use crate::math::{Real, Vector};
+use crate::neighbours::CHUNK;
+use crate::particles::BoundaryParticles;
+use crate::physics::continuity;
+use crate::physics::fluid_constants::FluidConstants;
+use crate::physics::lanes::{VecX2, for_lane_pairs, lanes};
+use crate::physics::params::PassInput;
+use rayon::prelude::*;
+use wide::f64x2;
+
+/// Continuity pass: writes `dρ/dt` of every fluid particle at the current positions and velocities.
+/// Also counts boundary-line crossings over the last drift of length `dt` (positions were
+/// `x − dt v` before it); `spacing` is the boundary-particle spacing.
+pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: Real) -> u64 {
+    let PassInput {
+        kernel,
+        grid,
+        particles: fp,
+        boundary: bp,
+        params,
+        mirror,
+        ..
+    } = *input;
+    let support2 = kernel.support() * kernel.support();
+    let vol_k = params.boundary_volume;
+    let mirror_factor = continuity::mirror_factor(params.wall_pressure);
+    let half = 0.5 * spacing;
+    let grad_scale = kernel.grad_scale();
+    let n = fp.len();
+    let (pos, vel, vol) = (&fp.pos[..n], &fp.vel[..n], &input.volume[..n]);
+    let diffusing = params.density_diffusion > 0.0;
+    // With one fluid the diffusion needs no fluid test per pair (−4.1 % of the bench's instructions).
+    let mixed = input.fluids.len() > 1;
+    let (rho, fluid) = (&fp.rho[..n], &fp.fluid[..n]);
+    let fields = DensityView {
+        pos,
+        vel,
+        vol,
+        rho,
+        fluid,
+    };
+    drho.par_chunks_mut(CHUNK)
+        .zip(input.neighbours.chunks().par_iter())
+        .enumerate()
+        .map(|(ci, (drho_chunk, list))| {
+            let mut chunk_crossings = 0;
+            for (i, drho_a) in drho_chunk.iter_mut().enumerate() {
+                let a = ci * CHUNK + i;
+                let x_a = pos[a];
+                let v_a = vel[a];
+                let cell = grid.fluid_cell[a];
+                let consts = &input.fluids[fluid[a] as usize];
+                let list = list.of(i);
+                let [fluid_div, diffusion] = match (diffusing, mixed) {
+                    (true, true) => {
+                        fluid_density_rate::<true, true>(kernel, a, list, &fields, consts)
+                    }
+                    (true, false) => {
+                        fluid_density_rate::<true, false>(kernel, a, list, &fields, consts)
+                    }
+                    (false, _) => {
+                        fluid_density_rate::<false, false>(kernel, a, list, &fields, consts)
+                    }
+                };
+                let mut div = grad_scale * fluid_div;
+                let mut crossings = 0;
+                let x_old = x_a - dt * v_a;
+                super::for_boundary_neighbours(grid, bp, cell, x_a, support2, |k, r_ak, r2| {
+                    let grad = r_ak * kernel.dw_dr_over_r(r2.sqrt());
+                    // The image's interpolated velocity, where it has one.
+                    let image_v = (!mirror.p[k].is_nan()).then(|| mirror.v[k]);
+                    let (v_k, watch) = (bp.vel[k], bp.watch[k]);
+                    div += continuity::boundary_term(vol_k, mirror_factor, v_a, v_k, image_v, grad);
+                    if watch && crosses(bp, k, x_old, r_ak, dt, half) {
+                        crossings += 1;
+                    }
+                });
+                // The diffusion sum times `−2 δ h c0 · grad_scale` is `D_a` ([`continuity`]).
+                *drho_a = fp.rho[a] * div - consts.diffusion * grad_scale * diffusion;
+                chunk_crossings += crossings;
+            }
+            chunk_crossings
+        })
+        .sum()
+}
+
+/// Whether a fluid particle now at `bp.pos[k] + r_ak`, at `x_old` before the last drift of length
+/// `dt`, crossed the line through boundary particle `k` within half a spacing (`half`) of it.
+#[inline]
+fn crosses(
+    bp: &BoundaryParticles,
+    k: usize,
+    x_old: Vector,
+    r_ak: Vector,
+    dt: Real,
+    half: Real,
+) -> bool {
+    let n = bp.normal[k];
+    let old = (x_old - (bp.pos[k] - dt * bp.vel[k])).dot(n);
+    let new = r_ak.dot(n);
+    (old > 0.0) != (new > 0.0) && crate::math::cross(n, r_ak).abs() <= half
+}
+
+/// The first (fluid particle, boundary particle) pair, in particle order, that the crossing count of
+/// [`continuity_pass`] counted over the last drift of length `dt`: the same test, serially. Only
+/// called to explain a failure.
+pub fn first_crossing(input: &PassInput, dt: Real, spacing: Real) -> Option<(usize, usize)> {
+    let PassInput {
+        kernel,
+        grid,
+        particles: fp,
+        boundary: bp,
+        ..
+    } = *input;
+    let support2 = kernel.support() * kernel.support();
+    let half = 0.5 * spacing;
+    (0..fp.len()).find_map(|a| {
+        let x_a = fp.pos[a];
+        let x_old = x_a - dt * fp.vel[a];
+        // The rows of the particle's cell, as the pass takes them.
+        let cell = grid.fluid_cell[a];
+        grid.boundary_rows(cell).into_iter().find_map(|range| {
+            grid.boundary_order[range].iter().find_map(|&k| {
+                let k = k as usize;
+                let r_ak = x_a - bp.pos[k];
+                (r_ak.length_squared() < support2
+                    && bp.watch[k]
+                    && crosses(bp, k, x_old, r_ak, dt, half))
+                .then_some((a, k))
+            })
+        })
+    })
+}
+
+/// The fluid particles' fields the continuity pass reads, all of the same length.
+struct DensityView<'a> {
+    pos: &'a [Vector],
+    vel: &'a [Vector],
+    vol: &'a [Real],
+    rho: &'a [Real],
+    fluid: &'a [u16],
+}
+
+/// Over the fluid neighbours `list` of particle `a`, over `grad_scale`: `[Σ_b V_b (v_a − v_b)·r_ab
+/// grad_shape(r_ab), the density diffusion sum]` — the first is its `dρ/dt / ρ_a` from the fluid
+/// ([`continuity::divergence_term_x2`]), the second [`continuity::fluid_diffusion`] when `DIFFUSE`
+/// (else 0; [`continuity::diffusion_term_x2`]), in the same loop (one square root per pair for
+/// both). Not inlined, like the momentum pass's fluid loop.
+#[inline(never)]
+fn fluid_density_rate<const DIFFUSE: bool, const MIXED: bool>(
+    kernel: WendlandC2,
+    a: usize,
+    list: &[u32],
+    f: &DensityView,
+    consts: &FluidConstants,
+) -> [Real; 2] {
+    let n = f.pos.len();
+    let (pos, vel, vol, rho, fluid) = (f.pos, &f.vel[..n], &f.vol[..n], &f.rho[..n], &f.fluid[..n]);
+    let (rho_a, f_a) = (rho[a], fluid[a]);
+    // Two neighbours per step (`for_lane_pairs!`; `a` itself is its own fluid with no density jump).
+    let (xa, va) = (VecX2::splat(pos[a]), VecX2::splat(vel[a]));
+    let (g, rhoa) = (
+        VecX2::splat(consts.hydrostatic_gradient),
+        f64x2::splat(rho_a),
+    );
+    let (mut div, mut diff) = (f64x2::ZERO, f64x2::ZERO);
+    for_lane_pairs!(list, a, |b0, b1| {
+        let r = xa - VecX2::gather(pos, b0, b1);
+        let dv = va - VecX2::gather(vel, b0, b1);
+        let w = lanes!(b0, b1, |b| vol[b]) * kernel.grad_shape_x2(r.dot(r).sqrt());
+        div += continuity::divergence_term_x2(w, dv, r);
+        if DIFFUSE {
+            let jump = continuity::diffusion_term_x2(w, rhoa, lanes!(b0, b1, |b| rho[b]), g, r);
+            if MIXED {
+                // Same-fluid pairs only.
+                diff += lanes!(b0, b1, |b| (fluid[b] == f_a) as u8 as Real) * jump;
+            } else {
+                // One fluid: every pair is of the same fluid.
+                diff += jump;
+            }
+        }
+    });
+    let (div, diff) = (div.to_array(), diff.to_array());
+    [div[0] + div[1], diff[0] + diff[1]]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fluid::Eos;
+    use crate::math::uniform;
+    use crate::physics::fluid_constants::test_constants as constants;
+
+    /// The fused two-lane continuity loop is the scalar divergence and the scalar diffusion sum
+    /// ([`continuity::fluid_diffusion`]), for odd and even neighbour counts and two fluids: agreement
+    /// to round-off; without diffusion its second sum is exactly 0.
+    #[test]
+    fn two_lane_continuity_loop_is_the_scalar_formula() {
+        let mut rnd = uniform(7);
+        let n = 40;
+        let kernel = WendlandC2::new(0.016);
+        let pos: Vec<Vector> = (0..n).map(|_| Vector::new(rnd(), rnd()) * 0.02).collect();
+        let vel: Vec<Vector> = (0..n).map(|_| Vector::new(rnd(), rnd()) - 0.5).collect();
+        let fluid: Vec<u16> = (0..n).map(|i| (i % 3 == 0) as u16).collect();
+        let rho: Vec<Real> = (0..n)
+            .map(|i| [1000.0, 1.2][fluid[i] as usize] * (1.0 + 0.01 * rnd()))
+            .collect();
+        let vol: Vec<Real> = (0..n).map(|_| 1e-4 * (1.0 + 0.1 * rnd())).collect();
+        let view = DensityView {
+            pos: &pos,
+            vel: &vel,
+            vol: &vol,
+            rho: &rho,
+            fluid: &fluid,
+        };
+        let water = Eos::Tait {
+            c0: 20.0,
+            gamma: 7.0,
+        };
+        let consts = FluidConstants {
+            diffusion: 1.0,
+            hydrostatic_gradient: Vector::new(0.3, -24.5),
+            ..constants(1000.0, water, 0.0)
+        };
+        for a in [1, 3] {
+            for count in [0, 1, 2, 7, 24, 39] {
+                let list: Vec<u32> = (0..count as u32).filter(|&b| b as usize != a).collect();
+                let div: Real = list
+                    .iter()
+                    .map(|&b| {
+                        let r = pos[a] - pos[b as usize];
+                        continuity::divergence_term(
+                            vol[b as usize],
+                            vel[a] - vel[b as usize],
+                            r * kernel.grad_shape(r.length()),
+                        )
+                    })
+                    .sum();
+                let diff = continuity::fluid_diffusion(
+                    kernel,
+                    a,
+                    &list,
+                    consts.hydrostatic_gradient,
+                    (&pos, &rho, &vol, &fluid),
+                );
+                let [d1, f1] = fluid_density_rate::<true, true>(kernel, a, &list, &view, &consts);
+                let [d0, f0] = fluid_density_rate::<false, false>(kernel, a, &list, &view, &consts);
+                // Over the neighbours of a's own fluid only, the one-fluid loop is the same sum.
+                let own: Vec<u32> = list
+                    .iter()
+                    .copied()
+                    .filter(|&b| fluid[b as usize] == fluid[a])
+                    .collect();
+                let [_, fm] = fluid_density_rate::<true, true>(kernel, a, &own, &view, &consts);
+                let [_, f1s] = fluid_density_rate::<true, false>(kernel, a, &own, &view, &consts);
+                assert_eq!(fm, f1s, "{a} {count}");
+                let close = |x: Real, y: Real| (x - y).abs() <= 1e-12 * (1.0 + y.abs());
+                assert!(
+                    close(d1, div) && close(d0, div),
+                    "{a} {count}: {d1} {d0} {div}"
+                );
+                assert!(close(f1, diff), "{a} {count}: {f1} vs {diff}");
+                assert_eq!(f0, 0.0);
+            }
+        }
+    }
+}

@@ -1,0 +1,165 @@
+//! Action and reaction of the boundary terms: the load the body-reaction pass puts on the boundary
+//! particles is minus the boundary part of the fluid's acceleration (from the momentum pass) times
+//! the mass, in force and in torque, to round-off — with the repulsion, the hard core and the
+//! wall band (own and interpolated images, with and without a background pressure) all acting.
+
+use airwater_core::math::{Real, Vector, cross};
+use airwater_core::particles::{BoundaryParticles, FluidParticles};
+use airwater_core::physics::body_force::BodyForce;
+use airwater_core::physics::momentum::PressureReference;
+use airwater_core::physics::viscosity::ViscosityPairs;
+use airwater_core::physics::{
+    FluidConstants, PassInput, PhysicsParams, Reacting, body_reaction_pass, momentum_pass,
+};
+use airwater_core::{Eos, Fluid, Settings, Simulation};
+
+const DX: Real = 0.01;
+
+/// Water (and a layer of air on top) over a wall band three rows deep, jittered so that some
+/// particles reach into the hard core; densities off ρ0 so that the band pushes and pulls.
+fn tank(p_bg: Real, interpolate: bool) -> Simulation {
+    let fluid = |name: &str, rho0, eos| Fluid {
+        name: name.into(),
+        rho0,
+        eos,
+        p_bg,
+        k_wall: 400.0,
+        k_core: 4000.0,
+    };
+    let tait = Eos::Tait {
+        c0: 20.0,
+        gamma: 7.0,
+    };
+    let gas = Eos::Adiabatic {
+        p_ref: p_bg.max(1e4),
+        gamma: 1.4,
+    };
+    let fluids = vec![fluid("water", 1000.0, tait), fluid("air", 1.2, gas)];
+    let mut s = 3u64;
+    let mut rnd = || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (s >> 11) as Real / (1u64 << 53) as Real - 0.5
+    };
+    let mut p = FluidParticles::default();
+    for i in 0..20 {
+        for j in 0..12 {
+            let f = usize::from(j >= 9);
+            let x = Vector::new((i as Real + 0.5) * DX, (j as Real + 0.5) * DX)
+                + 0.4 * DX * Vector::new(rnd(), rnd());
+            let rho = fluids[f].rho0 * (1.0 + 0.004 * rnd());
+            p.push(
+                x,
+                Vector::new(rnd(), rnd()),
+                rho,
+                fluids[f].rho0 * DX * DX,
+                f as u16,
+            );
+        }
+    }
+    let mut b = BoundaryParticles::default();
+    for row in 0..3 {
+        let depth = (row as Real + 0.5) * DX;
+        for i in -4..24 {
+            let k = b.len();
+            b.push_wall(
+                Vector::new((i as Real + 0.5) * DX, -depth),
+                Vector::Y,
+                row == 0,
+            );
+            b.set_mirror(k, Vector::new(0.0, 2.0 * depth));
+        }
+    }
+    let params = PhysicsParams {
+        alpha: 0.05,
+        viscosity_pairs: ViscosityPairs::All,
+        epsilon: 0.04,
+        body_force: BodyForce {
+            gravity: Vector::new(0.0, -9.81),
+            central: None,
+        },
+        beta: 1.0,
+        boundary_volume: DX * DX,
+        boundary_mass: 1000.0 * DX * DX,
+        wall_pressure: true,
+        core_h: 0.45 * DX,
+        pressure_reference: PressureReference::Background,
+        wall_interpolation: interpolate,
+        density_diffusion: 0.0,
+    };
+    let settings = Settings {
+        dx: DX,
+        h_over_dx: 1.6,
+        cfl: 0.25,
+        domain_min: Vector::new(-0.1, -0.1),
+        domain_max: Vector::new(0.3, 0.3),
+        settle_time: 0.0,
+        settle_damping: 0.0,
+        dt_floor_fraction: 1e-6,
+    };
+    Simulation::new(fluids, p, b, params, settings).unwrap()
+}
+
+#[test]
+fn body_reaction_is_minus_the_fluids_boundary_acceleration_times_mass() {
+    for (p_bg, interpolate) in [(0.0, false), (0.0, true), (1e5, false), (1e5, true)] {
+        let sim = tank(p_bg, interpolate);
+        let input = sim.input();
+        let n = sim.len();
+        let mut acc = vec![Vector::ZERO; n];
+        momentum_pass(&input, sim.sound_speeds(), &mut acc);
+        // The same pass with the boundary terms' strengths and the band's volume at zero: the fluid
+        // pairs and the body force alone.
+        let params = PhysicsParams {
+            boundary_volume: 0.0,
+            ..sim.params.clone()
+        };
+        let fluids: Vec<FluidConstants> = input
+            .fluids
+            .iter()
+            .map(|f| FluidConstants {
+                k_over_beta: 0.0,
+                k_core_over_beta: 0.0,
+                ..*f
+            })
+            .collect();
+        let without = PassInput {
+            params: &params,
+            fluids: &fluids,
+            ..sim.input()
+        };
+        let mut acc0 = vec![Vector::ZERO; n];
+        momentum_pass(&without, sim.sound_speeds(), &mut acc0);
+        let mut loads = vec![Vector::ZERO; sim.boundary.len()];
+        body_reaction_pass(&input, Reacting::Range(0), &mut loads);
+
+        let fp = &sim.particles;
+        let (mut action, mut torque_a, mut scale) = (Vector::ZERO, 0.0, 0.0);
+        for a in 0..n {
+            let f = fp.mass[a] * (acc[a] - acc0[a]);
+            action += f;
+            torque_a += cross(fp.pos[a], f);
+            scale += fp.mass[a] * (acc[a].length() + acc0[a].length());
+        }
+        let reaction: Vector = loads.iter().sum();
+        let torque_r: Real = (0..loads.len())
+            .map(|k| cross(sim.boundary.pos[k], loads[k]))
+            .sum();
+        // Not vacuous: the boundary holds the fluid's weight and more.
+        let weight: Real = fp.mass.iter().sum::<Real>() * 9.81;
+        assert!(
+            action.y > 0.1 * weight,
+            "{p_bg} {interpolate}: {action:?} vs {weight}"
+        );
+        let tol = 1e-12 * scale;
+        assert!(
+            (action + reaction).length() < tol,
+            "{p_bg} {interpolate}: action {action:?}, reaction {reaction:?}, scale {scale}"
+        );
+        assert!(
+            (torque_a + torque_r).abs() < tol,
+            "{p_bg} {interpolate}: torques {torque_a} and {torque_r}, scale {scale}"
+        );
+    }
+}

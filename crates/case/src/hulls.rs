@@ -12,9 +12,9 @@
 //! layer by layer, a point closer than 0.4 dx to one made before it is dropped (no doubles where
 //! layers overlap; the first layer wins).
 
-use crate::build::WALL_DEPTH;
 use crate::schema::{BodySpec, CatamaranSpec};
 use airwater_core::math::{cross, distance_to_segment, perp};
+use airwater_core::physics::boundary_force::BAND_DEPTH as WALL_DEPTH;
 use airwater_core::{Real, Vector};
 use std::f64::consts::PI;
 

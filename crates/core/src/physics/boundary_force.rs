@@ -5,8 +5,9 @@
 //! `f_ak = μ_ak (r_ak/r²) [(K/β) Φ(r/h) + (K_core/β) Φ(r/h_c)] − (V_k/ρ_a)(P_a⁺ + P_k − 2 P_ref) ∇_a W_ak`
 //!
 //! with `μ_ak = 2 m_k/(m_a + m_k)` and `Φ(q) = (1.77/32)(1 + 5q/2 + 2q²)(2 − q)⁵` for `q < 2` (a 1D
-//! Wendland C4 profile). A body receives `F_k = −Σ_a m_a f_ak` ([`super::body_reaction_pass`]),
-//! along the line of centres: linear and angular momentum are conserved.
+//! Wendland C4 profile). A body receives `F_k = −Σ_a m_a f_ak` ([`super::body_reaction_pass`], the
+//! band's term there on gauge pressures, `P_ref = P_bg`), along the line of centres: linear and
+//! angular momentum are conserved (crates/core/tests/boundary_reaction.rs).
 //!
 //! **The band** (`physics.wall_pressure`, default on): a wall or body is [`BAND_DEPTH`] lattice
 //! layers of boundary particles behind its line, each of volume `V_k = dx²` ([`boundary_volume`]),

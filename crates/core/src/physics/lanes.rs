@@ -1,5 +1,5 @@
 //! Two neighbours per step in the two lanes of an SSE2 register (`wide::f64x2`), for the fluid pair
-//! loops: [`lanes!`] gathers a field of two neighbours, [`for_lane_pairs!`] walks a neighbour list
+//! loops: `lanes!` gathers a field of two neighbours, `for_lane_pairs!` walks a neighbour list
 //! two at a time, [`VecX2`] is a vector of two lanes. Each lane of a term's two-lane form is its
 //! scalar form operation for operation; only the sums are split in two.
 

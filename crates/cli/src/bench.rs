@@ -13,9 +13,12 @@
 //! by more than 2 %).
 
 use crate::{EXIT_BAD_INPUT, EXIT_FAILED};
-use airwater_core::{Diagnostics, PhaseTimes, Simulation};
-use anyhow::{Context, Result, bail};
+use airwater_core::{Diagnostics, PhaseTimes, Simulation, StepError};
+use airwater_io::driver::{Driver, End, Output, Plan, Schedule, Unmonitored};
+use airwater_io::{IoError, RunState};
+use std::cell::Cell;
 use std::process::ExitCode;
+use std::rc::Rc;
 use std::time::Instant;
 
 /// The default case and size.
@@ -62,15 +65,23 @@ pub struct BenchArgs {
 /// Runs `airwater bench`.
 pub fn main(args: BenchArgs) -> ExitCode {
     let threads = match args.threads {
-        Some(0) => {
-            eprintln!("error: --threads must be at least 1");
-            return ExitCode::from(EXIT_BAD_INPUT);
+        Some(n) => {
+            if let Err(m) = crate::check_threads(n) {
+                eprintln!("error: {m}");
+                return ExitCode::from(EXIT_BAD_INPUT);
+            }
+            n
         }
-        Some(n) => n,
         None => rayon::current_num_threads(),
     };
     if args.particles == Some(0) || args.steps == Some(0) {
         eprintln!("error: --particles and --steps must be at least 1");
+        return ExitCode::from(EXIT_BAD_INPUT);
+    }
+    if let Some(skin) = args.skin
+        && !(skin.is_finite() && skin >= 0.0)
+    {
+        eprintln!("error: --skin must be a number at least 0");
         return ExitCode::from(EXIT_BAD_INPUT);
     }
     let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
@@ -85,11 +96,21 @@ pub fn main(args: BenchArgs) -> ExitCode {
             report.print(args.json);
             ExitCode::SUCCESS
         }
-        Err(e) => {
+        Err(Failure::BadInput(e)) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(EXIT_BAD_INPUT)
+        }
+        Err(Failure::Run(e)) => {
             eprintln!("error: {e:#}");
             ExitCode::from(EXIT_FAILED)
         }
     }
+}
+
+/// Why a bench did not finish: its input (exit 2), or a step (exit 1).
+enum Failure {
+    BadInput(anyhow::Error),
+    Run(anyhow::Error),
 }
 
 struct Report {
@@ -112,13 +133,56 @@ struct Report {
     neighbour_builds: u64,
 }
 
-fn build(source: &str, sets: &[String]) -> Result<Simulation> {
-    let case = airwater_case::load(source, sets).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let built = case.build().map_err(|e| anyhow::anyhow!("{e}"))?;
+fn build(source: &str, sets: &[String]) -> Result<Simulation, Failure> {
+    let bad = |e: &dyn std::fmt::Display| Failure::BadInput(anyhow::anyhow!("{e}"));
+    let case = airwater_case::load(source, sets).map_err(|e| bad(&e))?;
+    let built = case.build().map_err(|e| bad(&e))?;
     Ok(built.simulation)
 }
 
-fn bench(args: &BenchArgs, threads: usize) -> Result<Report> {
+/// Diagnostics every K steps, timed as the output phase (into `seconds`).
+struct DiagnosticsEvery {
+    k: u64,
+    seconds: Rc<Cell<f64>>,
+}
+
+impl Output for DiagnosticsEvery {
+    fn name(&self) -> &'static str {
+        "diagnostics"
+    }
+
+    fn schedule(&self) -> Schedule {
+        Schedule::Steps(self.k)
+    }
+
+    fn write(&mut self, sim: &Simulation, _: &RunState) -> Result<(), IoError> {
+        let t = Instant::now();
+        std::hint::black_box(Diagnostics::of(sim));
+        self.seconds
+            .set(self.seconds.get() + t.elapsed().as_secs_f64());
+        Ok(())
+    }
+}
+
+/// Steps `sim` `steps` times through the run driver with `outputs`.
+fn steps(sim: &mut Simulation, steps: u64, outputs: Vec<Box<dyn Output>>) -> Result<(), StepError> {
+    let plan = Plan {
+        end_time: f64::INFINITY,
+        output_interval: f64::INFINITY,
+        body_interval: f64::INFINITY,
+        checkpoint_interval: f64::INFINITY,
+        max_steps: Some(steps),
+    };
+    match Driver::new(plan, outputs, None)
+        .run(sim, &mut Unmonitored)
+        .end
+    {
+        End::Failed(e) => Err(e),
+        _ => Ok(()),
+    }
+}
+
+fn bench(args: &BenchArgs, threads: usize) -> Result<Report, Failure> {
     let source = args.case.as_deref().unwrap_or(DEFAULT_CASE);
     let target = args
         .particles
@@ -143,49 +207,48 @@ fn bench(args: &BenchArgs, threads: usize) -> Result<Report> {
     if let Some(skin) = args.skin {
         sim = sim
             .with_neighbour_skin(skin)
-            .map_err(|e| anyhow::anyhow!("{e}"))?;
+            .map_err(|e| Failure::BadInput(anyhow::anyhow!("{e}")))?;
     }
     let setup_seconds = setup.elapsed().as_secs_f64();
     let n = sim.len();
-    let steps = args
+    let count = args
         .steps
         .unwrap_or_else(|| ((DEFAULT_WORK / n as f64).round() as u64).max(MIN_STEPS));
-    for _ in 0..args.warmup {
-        sim.step().context("a warm-up step failed")?;
-    }
+    steps(&mut sim, args.warmup, Vec::new())
+        .map_err(|e| Failure::Run(anyhow::anyhow!("a warm-up step failed: {e}")))?;
     let setup_peak = peak_rss();
     let reset = reset_peak_rss();
     sim.phase_times = Some(PhaseTimes::default());
     let evaluations = sim.force_evaluations;
     let builds = sim.neighbour_builds;
-    let t0 = sim.time;
+    let (t0, step0) = (sim.time, sim.step_count);
+    let output_seconds = Rc::new(Cell::new(0.0));
+    let outputs: Vec<Box<dyn Output>> = match args.output_every {
+        Some(k) if k > 0 => vec![Box::new(DiagnosticsEvery {
+            k,
+            seconds: output_seconds.clone(),
+        })],
+        _ => Vec::new(),
+    };
     let cpu0 = cpu_seconds();
     let start = Instant::now();
-    for s in 0..steps {
-        if let Err(e) = sim.step() {
-            bail!("step {s} of the timed loop failed: {e}");
-        }
-        if let Some(k) = args.output_every
-            && k > 0
-            && (s + 1) % k == 0
-        {
-            let t = Instant::now();
-            std::hint::black_box(Diagnostics::of(&sim));
-            if let Some(p) = &mut sim.phase_times {
-                p.output += t.elapsed().as_secs_f64();
-            }
-        }
-    }
+    steps(&mut sim, count, outputs).map_err(|e| {
+        Failure::Run(anyhow::anyhow!(
+            "step {} of the timed loop failed: {e}",
+            sim.step_count - step0
+        ))
+    })?;
     let seconds = start.elapsed().as_secs_f64();
     let cpu = cpu0.zip(cpu_seconds()).map(|(a, b)| b - a);
     let loop_peak = peak_rss();
-    let phases = sim.phase_times.take().unwrap_or_default();
+    let mut phases = sim.phase_times.take().unwrap_or_default();
+    phases.output += output_seconds.get();
     Ok(Report {
         case: source.to_owned(),
         dx: sim.settings.dx,
         particles: n,
         boundary_particles: sim.boundary.len(),
-        steps,
+        steps: count,
         threads,
         seconds,
         cpu_seconds: cpu,

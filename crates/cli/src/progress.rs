@@ -1,23 +1,37 @@
-//! Progress of a run: a bar on a terminal (simulated time of end time, steps/s, particle-steps/s,
-//! ETA); when stderr is not a terminal, a plain line every few seconds instead.
+//! Progress of a run: the settling phase and the run each with their own fraction, speed and ETA.
+//! On a terminal a bar; when stderr is not a terminal (a batch log) one line per 10 % of a phase or
+//! per minute: time, step, dt, particle-steps/s and ETA.
 
+use airwater_core::Simulation;
+use airwater_io::driver::Monitor;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::time::{Duration, Instant};
 
-/// Reports the progress of a run.
+/// A plain line at least this often when stderr is not a terminal.
+const LINE_EVERY: Duration = Duration::from_secs(60);
+
+/// Reports the progress of a run, and asks it to stop on a signal.
 pub struct Progress {
     bar: Option<ProgressBar>,
     quiet: bool,
-    start: Instant,
-    last_line: Instant,
     end_time: f64,
-    particles: u64,
+    settle_time: f64,
+    particles: f64,
+    /// The phase now (settling or not), its start (wall clock, the phase's clock, steps).
+    settling: Option<bool>,
+    phase_start: Instant,
+    phase_t0: f64,
+    phase_steps: u64,
+    /// The next tenth of the phase that gets a plain line, and the last line's time.
+    next_tenth: u32,
+    last_line: Instant,
 }
 
 impl Progress {
-    /// A reporter for a run to `end_time` [s] of `particles` particles.
-    pub fn new(end_time: f64, particles: usize, quiet: bool) -> Self {
+    /// A reporter for a run to `end_time` [s] after `settle_time` [s] of settling, of `particles`
+    /// particles.
+    pub fn new(end_time: f64, settle_time: f64, particles: usize, quiet: bool) -> Self {
         let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
             let bar =
                 ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::stderr_with_hz(4));
@@ -29,47 +43,63 @@ impl Progress {
         Self {
             bar,
             quiet,
-            start: Instant::now(),
-            last_line: Instant::now(),
             end_time,
-            particles: particles as u64,
+            settle_time,
+            particles: particles as f64,
+            settling: None,
+            phase_start: Instant::now(),
+            phase_t0: 0.0,
+            phase_steps: 0,
+            next_tenth: 1,
+            last_line: Instant::now(),
         }
     }
 
-    /// Updates the display at simulated time `t` after `steps` steps.
-    pub fn update(&mut self, t: f64, steps: u64, settling: bool) {
+    /// Updates the display after `steps` steps of this session.
+    pub fn update(&mut self, sim: &Simulation, steps: u64) {
         if self.quiet {
             return;
         }
+        let settling = sim.settling();
         let now = Instant::now();
-        let elapsed = now.duration_since(self.start).as_secs_f64().max(1e-9);
-        let sps = steps as f64 / elapsed;
-        let frac = if settling {
-            0.0
+        // The phase's own clock: settling runs from −settle_time to 0, the run from 0 to the end.
+        let (t, of) = if settling {
+            (sim.time + self.settle_time, self.settle_time)
         } else {
-            (t / self.end_time).clamp(0.0, 1.0)
+            (sim.time, self.end_time)
         };
-        let eta = if frac > 0.0 {
-            elapsed * (1.0 - frac) / frac
-        } else {
-            f64::NAN
-        };
-        let phase = if settling { "settling, " } else { "" };
+        if self.settling != Some(settling) {
+            self.settling = Some(settling);
+            self.phase_start = now;
+            self.phase_t0 = t;
+            self.phase_steps = steps;
+            self.next_tenth = 1;
+        }
+        let done = (t / of).clamp(0.0, 1.0);
+        let done = if done.is_finite() { done } else { 0.0 };
+        let elapsed = now.duration_since(self.phase_start).as_secs_f64().max(1e-9);
+        let eta = elapsed * (of - t).max(0.0) / (t - self.phase_t0);
+        let rate = (steps - self.phase_steps) as f64 * self.particles / elapsed;
         let msg = format!(
-            "{phase}t = {t:.4} of {:.4} s | {sps:.0} steps/s | {:.2} M particle-steps/s | ETA {}",
-            self.end_time,
-            sps * self.particles as f64 / 1e6,
+            "{}{t:.4} of {of:.4} s ({:.0} %) | step {} | dt = {:.2e} s | {:.2} M particle-steps/s | ETA {}",
+            if settling { "settling " } else { "t = " },
+            100.0 * done,
+            sim.step_count,
+            sim.dt,
+            rate / 1e6,
             format_eta(eta)
         );
         match &self.bar {
             Some(bar) => {
-                bar.set_position((frac * 1000.0) as u64);
+                bar.set_position((done * 1000.0) as u64);
                 bar.set_message(msg);
             }
             None => {
-                if now.duration_since(self.last_line) >= Duration::from_secs(5) {
+                let tenth = (done * 10.0 + 1e-9).floor() as u32;
+                if tenth >= self.next_tenth || now.duration_since(self.last_line) >= LINE_EVERY {
+                    self.next_tenth = tenth + 1;
                     self.last_line = now;
-                    eprintln!("{msg}");
+                    eprintln!("airwater: {msg}");
                 }
             }
         }
@@ -80,6 +110,16 @@ impl Progress {
         if let Some(bar) = &self.bar {
             bar.finish_and_clear();
         }
+    }
+}
+
+impl Monitor for Progress {
+    fn stop(&mut self) -> Option<i32> {
+        crate::signals::received()
+    }
+
+    fn progress(&mut self, sim: &Simulation, steps: u64) {
+        self.update(sim, steps);
     }
 }
 

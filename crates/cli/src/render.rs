@@ -3,12 +3,14 @@
 //! `run` makes at its end ([`after_run`]).
 
 use crate::{EXIT_BAD_INPUT, EXIT_FAILED};
+use airwater_core::Simulation;
 use airwater_core::Vector as DVec2;
-use airwater_io::PictureError;
 use airwater_io::animation::{AnimationOptions, write_animation};
+use airwater_io::driver::{End, Ending, Output, Schedule};
 use airwater_io::render::{Field, PictureOptions, Size, select_frames, write_pictures};
 use airwater_io::run_dir::RunDir;
 use airwater_io::run_plots::write_run_plots;
+use airwater_io::{IoError, PictureError};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -180,6 +182,40 @@ fn render(args: &RenderArgs) -> Result<(), PictureError> {
         }
     }
     Ok(())
+}
+
+/// The pictures and plots at the end of `run` as an output of the run ([`after_run`]); none after
+/// an output error (the directory is in trouble).
+pub struct Pictures {
+    dir: PathBuf,
+    quiet: bool,
+}
+
+impl Pictures {
+    /// The pictures of the run in `dir`; `quiet`: no line naming them.
+    pub fn new(dir: &Path, quiet: bool) -> Self {
+        Self {
+            dir: dir.to_path_buf(),
+            quiet,
+        }
+    }
+}
+
+impl Output for Pictures {
+    fn name(&self) -> &'static str {
+        "pictures"
+    }
+
+    fn schedule(&self) -> Schedule {
+        Schedule::End
+    }
+
+    fn finish(&mut self, _: &Simulation, ending: &Ending<'_>) -> Result<(), IoError> {
+        if !matches!(ending.end, End::Output(_)) {
+            after_run(&self.dir, self.quiet);
+        }
+        Ok(())
+    }
 }
 
 /// At the end of `run`: the picture of the last snapshot (`DIR/pictures/fluid_NNNNNN.png`) and the

@@ -1,37 +1,54 @@
-//! `airwater run`: load a case, build it, step it to the end time and write the outputs of the
-//! output contract (README.md, Outputs): `case.toml`, `diagnostics.csv`, `probes.csv`, snapshots,
-//! `summary.json` — and `checkpoint.bin`, from which `airwater run --resume DIR` continues a run
-//! that was interrupted, killed or stopped, bit for bit as if it had never stopped.
+//! `airwater run`: load a case, build it, step it to the end time through the run driver
+//! ([`airwater_io::driver`]) and write the outputs of the output contract (README.md, Outputs):
+//! `case.toml`, `diagnostics.csv`, `probes.csv`, snapshots, `summary.json` — and `checkpoint.bin`,
+//! from which `airwater run --resume DIR` continues a run that was interrupted, killed or stopped,
+//! bit for bit as if it had never stopped.
+//!
+//! **Before the build** the output directory is checked: one that holds another run's files is
+//! refused (exit 2) unless `--force`, which removes those files and only those after the build; one
+//! that cannot be created or written, or has no room for the first snapshot, is exit 3.
 //!
 //! **Checkpoints** go to `DIR/checkpoint.bin` every `run.checkpoint_interval` of simulated time
 //! (0, the default: at every output time), at the end, on SIGINT/SIGTERM and on a failure. A
 //! checkpoint holds the resolved case, the simulation state and the loop's state (the next output
 //! index, the snapshot list and the byte length of every series file). A resume rebuilds the
-//! simulation from the stored case, restores the state, cuts every series back to its recorded
-//! length (rows written after the checkpoint are dropped and written again, identically) and goes
-//! on. Only `run.end_time`, `run.checkpoint_interval` and `run.stop_on_crossing` may be changed on
-//! resume: they do not change the state.
+//! simulation from the stored case, restores the state, checks every series against its recorded
+//! length, then cuts them back to it (rows written after the checkpoint are dropped and written
+//! again, identically) and goes on; a resume refused changes no file. Only `run.end_time`,
+//! `run.checkpoint_interval` and `run.stop_on_crossing` may be changed on resume: they do not
+//! change the state.
 //!
-//! **Ends** and exit codes ([`crate::EXIT_FAILED`] and the others): completed 0; failed 1 (NaN, a
-//! particle left the domain, the time step fell below its floor, a crossing of a boundary line
-//! with `run.stop_on_crossing`; the last row and snapshot, a checkpoint and `summary.json` with
-//! status `failed` are written); an output that cannot be written 3 (at the start, or mid-run
-//! with the same best-effort summary); interrupted `128 + signal` (130 SIGINT, 143 SIGTERM).
+//! **Ends** and exit codes ([`EXIT_CODES`]): completed 0; failed 1 (NaN, a particle left the
+//! domain, the time step fell below its floor, a crossing of a boundary line with
+//! `run.stop_on_crossing`; the last row and snapshot, a checkpoint and `summary.json` with status
+//! `failed` are written); bad input 2; an output that cannot be written 3 (before the build, or
+//! mid-run with the same best-effort summary); interrupted `128 + signal` (130 SIGINT, 143 SIGTERM).
 
 use crate::progress::Progress;
 use crate::signals;
 use crate::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OUTPUT};
 use airwater_case::Case;
 use airwater_core::relax::RelaxReport;
-use airwater_core::{Diagnostics, Simulation, StepError, Vector};
-use airwater_io::{
-    BodiesWriter, Checkpoint, DiagnosticsWriter, Failure, IoError, ProbesWriter, RunState,
-    SeriesMark, SnapshotFormat, SnapshotWriter, Status, Summary, read_checkpoint,
-    snapshots::TIMES_FILE, write_checkpoint, write_file_atomically,
+use airwater_core::{Simulation, Vector};
+use airwater_io::driver::out_dir::{
+    SNAPSHOT_BYTES_PER_PARTICLE, check_writable, clear_previous_run, previous_run,
 };
+use airwater_io::driver::outputs::STANDARD;
+use airwater_io::driver::{self, Driver, End, Plan, Report, Setup};
+use airwater_io::summary::Status;
+use airwater_io::{RunState, SnapshotFormat, read_checkpoint};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Instant;
+
+/// The exit codes of `airwater run`, as `run --help` lists them.
+pub const EXIT_CODES: &str = "Exit codes:
+  0        completed
+  1        the run failed (NaN, left the domain, time step, crossing): outputs kept, summary.json says why
+  2        bad input: case file, --set, arguments, an --out holding another run's files (without
+           --force), or a checkpoint that cannot be resumed
+  3        an output cannot be written (unwritable directory, full disk), before the build or mid-run
+  130/143  interrupted by SIGINT/SIGTERM (128 + signal): checkpoint written, resume with --resume DIR
+           (during the set-up: nothing written)";
 
 /// Arguments of `airwater run`.
 #[derive(clap::Args, Debug)]
@@ -39,9 +56,14 @@ pub struct RunArgs {
     /// A built-in case name (see `airwater cases`) or a TOML case file [default: dam-break].
     #[arg(conflicts_with = "resume")]
     pub case: Option<String>,
-    /// Output directory (default `out/<case name>`).
+    /// Output directory (default `out/<case name>`). One holding another run's files is refused
+    /// without --force.
     #[arg(long, conflicts_with = "resume")]
     pub out: Option<PathBuf>,
+    /// Replace the files of an earlier run in --out (case.toml, the series, particles/, pictures/,
+    /// plots/, summary.json, checkpoint.bin; nothing else).
+    #[arg(long, conflicts_with = "resume")]
+    pub force: bool,
     /// Continue the run in DIR from DIR/checkpoint.bin, appending to its outputs. Only
     /// `--set run.end_time=…`, `run.checkpoint_interval=…` and `run.stop_on_crossing=…` may go with it.
     #[arg(long, value_name = "DIR")]
@@ -49,7 +71,7 @@ pub struct RunArgs {
     /// Override a case key by its dotted path, e.g. `--set run.end_time=0.05` (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
-    /// Number of threads (default: all cores).
+    /// Number of threads (default: all cores; at most 4 × the cores).
     #[arg(long)]
     pub threads: Option<usize>,
     /// Print nothing but errors.
@@ -69,9 +91,13 @@ pub const RESUME_KEYS: [&str; 3] = [
 
 /// Runs `airwater run`.
 pub fn main(args: RunArgs) -> ExitCode {
+    // First: a signal during the set-up exits at once.
+    if let Err(e) = signals::install() {
+        eprintln!("warning: cannot catch SIGINT/SIGTERM ({e}); an interrupt will not checkpoint");
+    }
     if let Some(n) = args.threads {
-        if n == 0 {
-            eprintln!("error: --threads must be at least 1");
+        if let Err(m) = crate::check_threads(n) {
+            eprintln!("error: {m}");
             return ExitCode::from(EXIT_BAD_INPUT);
         }
         if let Err(e) = rayon::ThreadPoolBuilder::new()
@@ -82,21 +108,14 @@ pub fn main(args: RunArgs) -> ExitCode {
             return ExitCode::from(EXIT_FAILED);
         }
     }
-    if let Err(e) = signals::install() {
-        eprintln!("warning: cannot catch SIGINT/SIGTERM ({e}); an interrupt will not checkpoint");
-    }
     let start = match &args.resume {
         None => fresh(&args),
         Some(dir) => resume(dir, &args.set),
     };
     match start {
-        Ok(start) => {
-            let dir = start.dir.clone();
-            let code = execute(start, args.quiet);
-            if !args.no_pictures {
-                crate::render::after_run(&dir, args.quiet);
-            }
-            code
+        Ok(mut start) => {
+            start.pictures = !args.no_pictures;
+            execute(start, args.quiet)
         }
         Err((code, message)) => {
             eprintln!("error: {message}");
@@ -111,47 +130,90 @@ pub(crate) struct Start {
     sim: Simulation,
     probes: Vec<(String, Vector)>,
     dir: PathBuf,
-    /// The loop's state: default for a fresh run, the checkpoint's for a resume.
-    run: RunState,
-    resumed: bool,
+    /// The checkpoint's loop state, for a resume.
+    resume: Option<RunState>,
     /// What the relaxed start did (printed with the run's first line).
     relaxed: RelaxReport,
+    /// Remove an earlier run's files from `dir` first.
+    force: bool,
+    /// Draw the last snapshot and plot the series at the end.
+    pictures: bool,
 }
 
 type StartError = (u8, String);
 
 impl Start {
-    /// A fresh run of a built case into `dir` (for `validate`).
+    /// A fresh run of a built case into `dir`, replacing an earlier run there (for `validate`,
+    /// which owns its directories).
     pub(crate) fn fresh(case: Case, built: airwater_case::Built, dir: PathBuf) -> Self {
         Start {
             case,
             sim: built.simulation,
             probes: built.probes,
             dir,
-            run: RunState::default(),
-            resumed: false,
+            resume: None,
             relaxed: built.relaxed,
+            force: true,
+            pictures: false,
         }
     }
+}
+
+/// Refuses (exit 2) a `dir` that holds another run's files without `force`, and (exit 3) one that
+/// cannot take the run's first snapshot.
+fn check_out_dir(dir: &Path, case: &Case, force: bool) -> Result<(), StartError> {
+    let earlier = previous_run(dir);
+    if !earlier.is_empty() && !force {
+        let names: Vec<String> = earlier
+            .iter()
+            .take(4)
+            .map(|p| p.strip_prefix(dir).unwrap_or(p).display().to_string())
+            .collect();
+        return Err((
+            EXIT_BAD_INPUT,
+            format!(
+                "{} holds the files of another run ({}{}); choose another --out, or add --force \
+                 to replace them (only a run's files are removed)",
+                dir.display(),
+                names.join(", "),
+                if earlier.len() > names.len() {
+                    ", …"
+                } else {
+                    ""
+                }
+            ),
+        ));
+    }
+    let e = case.estimate();
+    let particles = e.fluid_particles + e.boundary_particles;
+    let bytes = if case.output.snapshots == airwater_case::Snapshots::None || !particles.is_finite()
+    {
+        0
+    } else {
+        (particles as u64).saturating_mul(SNAPSHOT_BYTES_PER_PARTICLE)
+    };
+    check_writable(dir, bytes).map_err(|e| (EXIT_OUTPUT, e.to_string()))
 }
 
 fn fresh(args: &RunArgs) -> Result<Start, StartError> {
     let source = args.case.as_deref().unwrap_or("dam-break");
     let case =
         airwater_case::load(source, &args.set).map_err(|e| (EXIT_BAD_INPUT, e.to_string()))?;
-    let built = case.build().map_err(|e| (EXIT_BAD_INPUT, e.to_string()))?;
     let dir = args
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&case.name));
+    check_out_dir(&dir, &case, args.force)?;
+    let built = case.build().map_err(|e| (EXIT_BAD_INPUT, e.to_string()))?;
     Ok(Start {
         case,
         sim: built.simulation,
         probes: built.probes,
         dir,
-        run: RunState::default(),
-        resumed: false,
+        resume: None,
         relaxed: built.relaxed,
+        force: args.force,
+        pictures: true,
     })
 }
 
@@ -184,151 +246,11 @@ fn resume(dir: &Path, sets: &[String]) -> Result<Start, StartError> {
         sim,
         probes: built.probes,
         dir: dir.to_path_buf(),
-        run: checkpoint.run,
-        resumed: true,
+        resume: Some(checkpoint.run),
         relaxed: RelaxReport::default(),
+        force: false,
+        pictures: true,
     })
-}
-
-/// The output files of a run.
-struct Outputs {
-    dir: PathBuf,
-    diagnostics: DiagnosticsWriter,
-    probes: Option<ProbesWriter>,
-    snapshots: SnapshotWriter,
-    probe_points: Vec<(String, Vector)>,
-    bodies: Option<BodiesWriter>,
-}
-
-impl Outputs {
-    fn create(start: &Start) -> Result<Self, IoError> {
-        let dir = &start.dir;
-        let fluid_names: Vec<&str> = start.sim.fluids.iter().map(|f| f.name.as_str()).collect();
-        let probe_names: Vec<&str> = start.probes.iter().map(|(n, _)| n.as_str()).collect();
-        let format = snapshot_format(start.case.output.snapshots);
-        if !start.resumed {
-            return Ok(Self {
-                dir: dir.clone(),
-                diagnostics: DiagnosticsWriter::new(dir, &fluid_names)?,
-                probes: if probe_names.is_empty() {
-                    None
-                } else {
-                    Some(ProbesWriter::new(dir, &probe_names)?)
-                },
-                snapshots: SnapshotWriter::new(dir, format)?,
-                probe_points: start.probes.clone(),
-                bodies: if start.sim.bodies.is_empty() {
-                    None
-                } else {
-                    Some(BodiesWriter::new(dir)?)
-                },
-            });
-        }
-        // A resume: every series back to its length at the checkpoint, and no half-written
-        // temporary file of the stopped process left over.
-        for d in [dir.clone(), dir.join("particles")] {
-            airwater_io::remove_stale_temporaries(&d);
-        }
-        let run = &start.run;
-        let len = |file: &str| {
-            run.series_len(file).ok_or_else(|| {
-                IoError::new(
-                    "resume",
-                    &dir.join(file),
-                    std::io::Error::new(
-                        std::io::ErrorKind::InvalidData,
-                        "the checkpoint records no length for it",
-                    ),
-                )
-            })
-        };
-        let times = format!("particles/{TIMES_FILE}");
-        Ok(Self {
-            dir: dir.clone(),
-            diagnostics: DiagnosticsWriter::resume(
-                dir,
-                &fluid_names,
-                len(DiagnosticsWriter::FILE)?,
-            )?,
-            probes: if probe_names.is_empty() {
-                None
-            } else {
-                Some(ProbesWriter::resume(
-                    dir,
-                    &probe_names,
-                    len(ProbesWriter::FILE)?,
-                )?)
-            },
-            snapshots: SnapshotWriter::resume(
-                dir,
-                format,
-                run.snapshots.clone(),
-                if format == SnapshotFormat::None {
-                    0
-                } else {
-                    len(&times)?
-                },
-            )?,
-            probe_points: start.probes.clone(),
-            bodies: if start.sim.bodies.is_empty() {
-                None
-            } else {
-                Some(BodiesWriter::resume(dir, len(BodiesWriter::FILE)?)?)
-            },
-        })
-    }
-
-    /// One row of every series and a snapshot.
-    fn write(&mut self, sim: &Simulation) -> Result<(), IoError> {
-        self.diagnostics.row(&Diagnostics::of(sim))?;
-        if let Some(p) = &mut self.probes {
-            let values: Vec<Option<f64>> = self
-                .probe_points
-                .iter()
-                .map(|(_, x)| sim.probe_gauge_pressure(*x))
-                .collect();
-            p.row(sim.time, &values)?;
-        }
-        self.snapshots.write(sim)?;
-        Ok(())
-    }
-
-    /// One row of `bodies.csv` per body.
-    fn write_bodies(&mut self, sim: &Simulation) -> Result<(), IoError> {
-        if let Some(w) = &mut self.bodies {
-            for b in &sim.bodies {
-                w.row(sim.time, &b.name, &b.row())?;
-            }
-        }
-        Ok(())
-    }
-
-    /// The length of every series file now.
-    fn marks(&self) -> Vec<SeriesMark> {
-        let mut marks = vec![SeriesMark {
-            file: DiagnosticsWriter::FILE.into(),
-            len: self.diagnostics.len(),
-        }];
-        if let Some(p) = &self.probes {
-            marks.push(SeriesMark {
-                file: ProbesWriter::FILE.into(),
-                len: p.len(),
-            });
-        }
-        if let Some(b) = &self.bodies {
-            marks.push(SeriesMark {
-                file: BodiesWriter::FILE.into(),
-                len: b.len(),
-            });
-        }
-        if self.snapshots.format() != SnapshotFormat::None {
-            marks.push(SeriesMark {
-                file: format!("particles/{TIMES_FILE}"),
-                len: self.snapshots.times_len(),
-            });
-        }
-        marks
-    }
 }
 
 fn snapshot_format(s: airwater_case::Snapshots) -> SnapshotFormat {
@@ -340,252 +262,130 @@ fn snapshot_format(s: airwater_case::Snapshots) -> SnapshotFormat {
     }
 }
 
-/// How a run ended.
-enum End {
-    /// Reached the end time.
-    Completed,
-    /// A step failed.
-    Failed(StepError),
-    /// A signal asked it to stop.
-    Interrupted(i32),
-    /// An output could not be written.
-    Output(IoError),
-}
-
-/// The loop's own state, saved in every checkpoint.
-struct Clock {
-    output_index: u64,
-    body_index: u64,
-    next_checkpoint: f64,
-    wall_before: f64,
-    resumes: u32,
-    session: Instant,
-}
-
-impl Clock {
-    fn run_state(&self, out: &Outputs) -> RunState {
-        RunState {
-            output_index: self.output_index,
-            body_index: self.body_index,
-            next_checkpoint: self.next_checkpoint,
-            snapshots: out.snapshots.entries().to_vec(),
-            series: out.marks(),
-            wall_seconds: self.wall_before + self.session.elapsed().as_secs_f64(),
-            resumes: self.resumes,
-        }
+/// The driver's clocks of `case`.
+pub(crate) fn plan(case: &Case) -> Plan {
+    Plan {
+        end_time: case.run.end_time,
+        output_interval: case.run.output_interval,
+        body_interval: case
+            .output
+            .body_interval
+            .unwrap_or(case.run.output_interval),
+        checkpoint_interval: case.run.checkpoint_interval,
+        max_steps: None,
     }
 }
 
-fn checkpoint(
-    case_toml: &str,
-    sim: &Simulation,
-    clock: &Clock,
-    out: &Outputs,
-) -> Result<(), IoError> {
-    write_checkpoint(
-        &out.dir,
-        &Checkpoint {
-            writer: format!("airwater {}", env!("CARGO_PKG_VERSION")),
-            case_toml: case_toml.to_owned(),
-            sim: sim.state(),
-            run: clock.run_state(out),
-        },
-    )
+/// Opens the outputs of `start` into a driver, ready to run. A resume whose outputs do not fit
+/// its checkpoint is bad input (2), and has changed nothing; any other failure is exit 3.
+fn prepare(start: &Start, case_toml: &str, quiet: bool) -> Result<Driver, StartError> {
+    let dir = &start.dir;
+    let output = |e: &dyn std::fmt::Display| (EXIT_OUTPUT, e.to_string());
+    std::fs::create_dir_all(dir).map_err(|e| {
+        output(&format!(
+            "cannot create the output directory {}: {e}",
+            dir.display()
+        ))
+    })?;
+    if start.resume.is_none() && start.force {
+        clear_previous_run(dir).map_err(|e| output(&e))?;
+    }
+    let setup = Setup {
+        dir,
+        sim: &start.sim,
+        case_name: &start.case.name,
+        case_toml,
+        probes: &start.probes,
+        snapshots: snapshot_format(start.case.output.snapshots),
+        resume: start.resume.as_ref(),
+    };
+    let refused = |e: airwater_io::IoError| match start.resume {
+        Some(_) => (
+            EXIT_BAD_INPUT,
+            format!("cannot resume from {}: {e}", dir.display()),
+        ),
+        None => output(&e),
+    };
+    let mut outputs = driver::open(&setup, &STANDARD).map_err(refused)?;
+    if start.pictures {
+        outputs.push(Box::new(crate::render::Pictures::new(dir, quiet)));
+    }
+    let mut driver = Driver::new(plan(&start.case), outputs, start.resume.as_ref());
+    driver.start().map_err(refused)?;
+    Ok(driver)
+}
+
+/// The run's first lines.
+fn announce(start: &Start) {
+    let (case, sim, relaxed) = (&start.case, &start.sim, &start.relaxed);
+    eprintln!(
+        "airwater: case `{}`: {} fluid and {} boundary particles, dx = {} m, settling {} s, to t = {} s -> {}{}",
+        case.name,
+        sim.len(),
+        sim.boundary.len(),
+        sim.settings.dx,
+        sim.settings.settle_time,
+        case.run.end_time,
+        start.dir.display(),
+        if start.resume.is_some() {
+            format!(
+                " (resumed at t = {:.6} s, step {})",
+                sim.time, sim.step_count
+            )
+        } else {
+            String::new()
+        }
+    );
+    if relaxed.moved > 0 {
+        eprintln!(
+            "airwater: {} gas particles relaxed off the lattice ({} iterations; mean shift {:.2} dx, largest {:.2} dx; rms residual h|ΣV∇W| {:.1e} -> {:.1e})",
+            relaxed.moved,
+            relaxed.iterations,
+            relaxed.shift.0,
+            relaxed.shift.1,
+            relaxed.residual_start.1,
+            relaxed.residual_end.1
+        );
+    }
 }
 
 /// Runs from `start` to the end time, a failure or a signal, and returns the exit code.
 pub(crate) fn execute(start: Start, quiet: bool) -> ExitCode {
-    let dir = start.dir.clone();
-    let output_error = |e: &dyn std::fmt::Display| {
-        eprintln!("error: {e}");
-        ExitCode::from(EXIT_OUTPUT)
-    };
-    if let Err(e) = std::fs::create_dir_all(&dir) {
-        return output_error(&format!(
-            "cannot create the output directory {}: {e}",
-            dir.display()
-        ));
-    }
     let case_toml = start.case.to_toml();
-    if let Err(e) = write_file_atomically(&dir.join("case.toml"), case_toml.as_bytes()) {
-        return output_error(&e);
-    }
-    let mut out = match Outputs::create(&start) {
-        Ok(o) => o,
-        Err(e) if start.resumed => {
-            eprintln!("error: cannot resume from {}: {e}", dir.display());
-            return ExitCode::from(EXIT_BAD_INPUT);
+    let driver = match prepare(&start, &case_toml, quiet) {
+        Ok(d) => d,
+        Err((code, message)) => {
+            eprintln!("error: {message}");
+            return ExitCode::from(code);
         }
-        Err(e) => return output_error(&e),
     };
-    let Start {
-        case,
-        mut sim,
-        run,
-        resumed,
-        relaxed,
-        ..
-    } = start;
-    let end = case.run.end_time;
-    let interval = case.run.output_interval;
-    let every = case.run.checkpoint_interval;
-    let body_interval = case.output.body_interval.unwrap_or(interval);
-    let mut clock = Clock {
-        output_index: run.output_index,
-        body_index: run.body_index,
-        next_checkpoint: run.next_checkpoint,
-        wall_before: run.wall_seconds,
-        resumes: run.resumes + u32::from(resumed),
-        session: Instant::now(),
-    };
-    let steps_at_start = sim.step_count;
-    let mut progress = Progress::new(end, sim.len(), quiet);
     if !quiet {
-        eprintln!(
-            "airwater: case `{}`: {} fluid and {} boundary particles, dx = {} m, settling {} s, to t = {} s -> {}{}",
-            case.name,
-            sim.len(),
-            sim.boundary.len(),
-            sim.settings.dx,
-            sim.settings.settle_time,
-            end,
-            dir.display(),
-            if resumed {
-                format!(
-                    " (resumed at t = {:.6} s, step {})",
-                    sim.time, sim.step_count
-                )
-            } else {
-                String::new()
-            }
-        );
-        if relaxed.moved > 0 {
-            eprintln!(
-                "airwater: {} gas particles relaxed off the lattice ({} iterations; mean shift {:.2} dx, largest {:.2} dx; rms residual h|ΣV∇W| {:.1e} -> {:.1e})",
-                relaxed.moved,
-                relaxed.iterations,
-                relaxed.shift.0,
-                relaxed.shift.1,
-                relaxed.residual_start.1,
-                relaxed.residual_end.1
-            );
-        }
+        announce(&start);
     }
-    let mut evaluations_at_start = sim.force_evaluations;
-    let mut timed_from = Instant::now();
-    let ended = loop {
-        if !sim.settling() && sim.time >= clock.output_index as f64 * interval - 1e-12 {
-            if clock.output_index == 0 {
-                // Speed is measured from t = 0 (the settling phase is reported apart).
-                evaluations_at_start = sim.force_evaluations;
-                timed_from = Instant::now();
-            }
-            if let Err(e) = out.write(&sim) {
-                break End::Output(e);
-            }
-            clock.output_index += 1;
-            if every == 0.0 {
-                clock.next_checkpoint = sim.time;
-            }
-        }
-        if !sim.settling() && sim.time >= clock.body_index as f64 * body_interval - 1e-12 {
-            if let Err(e) = out.write_bodies(&sim) {
-                break End::Output(e);
-            }
-            clock.body_index += 1;
-        }
-        if sim.time >= end - 1e-12 {
-            break End::Completed;
-        }
-        if !sim.settling() && sim.time >= clock.next_checkpoint - 1e-12 {
-            clock.next_checkpoint = if every > 0.0 {
-                ((sim.time / every).floor() + 1.0) * every
-            } else {
-                f64::INFINITY
-            };
-            if let Err(e) = checkpoint(&case_toml, &sim, &clock, &out) {
-                break End::Output(e);
-            }
-        }
-        if let Some(sig) = signals::received() {
-            break End::Interrupted(sig);
-        }
-        if let Err(e) = sim.step() {
-            // Keep what the run reached: one last row and snapshot at the failure.
-            if let Err(io) = out.write(&sim).and_then(|()| out.write_bodies(&sim)) {
-                eprintln!("warning: {io}");
-            }
-            break End::Failed(e);
-        }
-        progress.update(sim.time, sim.step_count - steps_at_start, sim.settling());
-    };
+    let Start {
+        case, mut sim, dir, ..
+    } = start;
+    let mut progress = Progress::new(
+        case.run.end_time,
+        sim.settings.settle_time,
+        sim.len(),
+        quiet,
+    );
+    signals::set_up_done();
+    let report = driver.run(&mut sim, &mut progress);
     progress.finish();
+    conclude(&report, &sim, &dir, quiet)
+}
 
-    // The final checkpoint: what a resume (or a post-mortem) starts from. After an output error
-    // the series may be a row ahead of the loop: the last good checkpoint stays.
-    let saved = match &ended {
-        End::Output(_) => false,
-        _ => match checkpoint(&case_toml, &sim, &clock, &out) {
-            Ok(()) => true,
-            Err(e) => {
-                eprintln!("error: {e}");
-                false
-            }
-        },
-    };
-    let (status, reason, failure) = match &ended {
-        End::Completed => (Status::Completed, None, None),
-        End::Failed(e) => (Status::Failed, Some(e.to_string()), Some(failure_of(e))),
-        End::Interrupted(sig) => (
-            Status::Interrupted,
-            Some(format!(
-                "interrupted by {} at t = {:.6} s (step {}); continue with `airwater run --resume {}`",
-                signals::name(*sig),
-                sim.time,
-                sim.step_count,
-                dir.display()
-            )),
-            Some(Failure {
-                kind: "signal".into(),
-                time: sim.time,
-                step: sim.step_count,
-                ..Default::default()
-            }),
-        ),
-        End::Output(e) => (
-            Status::Failed,
-            Some(format!("an output could not be written: {e}")),
-            Some(Failure {
-                kind: "output".into(),
-                time: sim.time,
-                step: sim.step_count,
-                ..Default::default()
-            }),
-        ),
-    };
-    let seconds = timed_from.elapsed().as_secs_f64();
-    let evaluations = sim.force_evaluations - evaluations_at_start;
-    let summary = Summary {
-        case: case.name.clone(),
-        status,
-        reason: reason.clone(),
-        failure,
-        particles: sim.len(),
-        boundary_particles: sim.boundary.len(),
-        steps: sim.step_count,
-        simulated_time: sim.time.max(0.0),
-        wall_seconds: clock.wall_before + clock.session.elapsed().as_secs_f64(),
-        particle_steps_per_second: if seconds > 0.0 {
-            evaluations as f64 / seconds
-        } else {
-            0.0
-        },
-        results: results(&sim, &out.probe_points),
-    };
-    let summary_written = summary.write(&out.dir);
-    if let Err(e) = &summary_written {
+/// The last lines of a run and its exit code.
+fn conclude(report: &Report, sim: &Simulation, dir: &Path, quiet: bool) -> ExitCode {
+    for w in &report.warnings {
+        eprintln!("warning: {w}");
+    }
+    for (_, e) in &report.errors {
         eprintln!("error: {e}");
     }
+    let status = report.end.status();
     if !quiet {
         eprintln!(
             "airwater: {} after {} steps, t = {:.6} s, {:.1} s wall, {:.2} M particle-steps/s",
@@ -596,23 +396,24 @@ pub(crate) fn execute(start: Start, quiet: bool) -> ExitCode {
             },
             sim.step_count,
             sim.time,
-            summary.wall_seconds,
-            summary.particle_steps_per_second / 1e6
+            report.wall_seconds,
+            report.particle_steps_per_second / 1e6
         );
     }
-    match ended {
-        End::Completed if saved && summary_written.is_ok() => ExitCode::SUCCESS,
+    match &report.end {
+        End::Completed if report.errors.is_empty() => ExitCode::SUCCESS,
         End::Completed => ExitCode::from(EXIT_OUTPUT),
         End::Failed(_) => {
-            eprintln!("error: the run failed: {}", reason.unwrap_or_default());
+            let reason = report.end.reason(sim, dir).unwrap_or_default();
+            eprintln!("error: the run failed: {reason}");
             eprintln!("outputs so far are in {}", dir.display());
             ExitCode::from(EXIT_FAILED)
         }
         End::Interrupted(sig) => {
-            if saved {
+            if !report.failed("checkpoint") {
                 eprintln!(
                     "airwater: interrupted by {}; continue with `airwater run --resume {}`",
-                    signals::name(sig),
+                    driver::signal_name(*sig),
                     dir.display()
                 );
             }
@@ -626,82 +427,16 @@ pub(crate) fn execute(start: Start, quiet: bool) -> ExitCode {
     }
 }
 
-/// The structured form of a step error.
-fn failure_of(e: &StepError) -> Failure {
-    let at = |kind: &str, time: f64, step: u64| Failure {
-        kind: kind.into(),
-        time,
-        step,
-        ..Default::default()
-    };
-    match e {
-        StepError::LeftDomain {
-            time,
-            step,
-            what,
-            x,
-            y,
-        } => Failure {
-            particle: Some(what.clone()),
-            position: Some([*x, *y]),
-            ..at("left_domain", *time, *step)
-        },
-        StepError::NonFinite { time, step, .. } => at("non_finite", *time, *step),
-        StepError::TimeStepTooSmall { time, step, .. } => at("time_step", *time, *step),
-        StepError::Crossed {
-            time,
-            step,
-            what,
-            x,
-            y,
-            ..
-        } => Failure {
-            particle: Some(what.clone()),
-            position: Some([*x, *y]),
-            ..at("crossing", *time, *step)
-        },
-        StepError::BodyOverlap {
-            time,
-            step,
-            what,
-            x,
-            y,
-        } => Failure {
-            particle: Some(what.clone()),
-            position: Some([*x, *y]),
-            ..at("body_overlap", *time, *step)
-        },
+/// Whether `dir` holds a run `validate --reuse` can compare (its `summary.json`); the error says
+/// what to do instead.
+pub(crate) fn reusable(dir: &Path) -> Result<(), String> {
+    if dir.join("summary.json").is_file() {
+        Ok(())
+    } else {
+        Err(format!(
+            "--reuse: {} holds no run to reuse (no summary.json); run `airwater validate` \
+             with the same options without --reuse first",
+            dir.display()
+        ))
     }
-}
-
-/// The key results of `summary.json`.
-fn results(
-    sim: &Simulation,
-    probes: &[(String, Vector)],
-) -> serde_json::Map<String, serde_json::Value> {
-    let diag = Diagnostics::of(sim);
-    let mut results = serde_json::Map::new();
-    results.insert("max_speed".into(), diag.max_speed.into());
-    results.insert("crossings".into(), diag.crossings.into());
-    results.insert("kinetic_energy".into(), diag.kinetic_energy.into());
-    for (f, d) in sim.fluids.iter().zip(&diag.fluids) {
-        let f = &f.name;
-        results.insert(format!("mass_{f}"), d.mass.into());
-        results.insert(format!("rho_min_{f}"), d.rho_min.into());
-        results.insert(format!("rho_max_{f}"), d.rho_max.into());
-    }
-    for (name, x) in probes {
-        if let Some(p) = sim.probe_gauge_pressure(*x) {
-            results.insert(format!("probe_{name}"), p.into());
-        }
-    }
-    for b in &sim.bodies {
-        let n = &b.name;
-        results.insert(format!("body_{n}_x"), b.pos.x.into());
-        results.insert(format!("body_{n}_y"), b.pos.y.into());
-        results.insert(format!("body_{n}_theta"), b.theta.into());
-        results.insert(format!("body_{n}_vy"), b.vel.y.into());
-        results.insert(format!("body_{n}_fy"), b.force.y.into());
-    }
-    results
 }

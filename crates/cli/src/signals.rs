@@ -1,19 +1,23 @@
-//! SIGINT and SIGTERM: the first asks the run to stop at the end of the current step (checkpoint,
-//! outputs flushed, `summary.json` with status `interrupted`, exit `128 + signal`); a second one
-//! exits at once with that code. Series rows are flushed as they are written and whole files are
-//! renamed into place, so even the abrupt exit leaves every file whole.
+//! SIGINT and SIGTERM. During the set-up (parsing, building, the gas relaxation, opening the
+//! outputs: nothing of the run is written yet) either exits at once with `128 + signal`. In the
+//! time loop the first asks the run to stop at the end of the current step (checkpoint, outputs
+//! flushed, `summary.json` with status `interrupted`, exit `128 + signal`); a second one exits at
+//! once with that code. Series rows are flushed as they are written and whole files are renamed
+//! into place, so even the abrupt exit leaves every file whole.
 
 use signal_hook::consts::{SIGINT, SIGTERM};
 use signal_hook::flag;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
+static SETTING_UP: AtomicBool = AtomicBool::new(true);
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 static SIGNAL: AtomicUsize = AtomicUsize::new(0);
 
-/// Installs the handlers (once per process).
+/// Installs the handlers (once per process), first thing: a signal during the set-up exits.
 pub fn install() -> std::io::Result<()> {
     for sig in [SIGINT, SIGTERM] {
-        // Order matters: the shutdown checks the flag before the flag is set.
+        // Order matters: each shutdown checks its flag before the flag is set.
+        flag::register_conditional_shutdown(sig, 128 + sig, &SETTING_UP)?;
         flag::register_conditional_shutdown(sig, 128 + sig, &INTERRUPTED)?;
         flag::register_usize(sig, &SIGNAL, sig as usize)?;
         flag::register(sig, &INTERRUPTED)?;
@@ -21,18 +25,14 @@ pub fn install() -> std::io::Result<()> {
     Ok(())
 }
 
+/// The set-up is over: from now a signal asks the time loop to stop.
+pub fn set_up_done() {
+    SETTING_UP.store(false, Ordering::SeqCst);
+}
+
 /// The signal that asked the run to stop, if one did.
 pub fn received() -> Option<i32> {
     INTERRUPTED
         .load(Ordering::SeqCst)
         .then(|| SIGNAL.load(Ordering::SeqCst) as i32)
-}
-
-/// The signal's name.
-pub fn name(sig: i32) -> &'static str {
-    match sig {
-        SIGINT => "SIGINT",
-        SIGTERM => "SIGTERM",
-        _ => "a signal",
-    }
 }

@@ -192,7 +192,9 @@ fn validate(args: &ValidateArgs) -> Result<bool> {
             );
         }
         let started = Instant::now();
-        if !args.reuse {
+        if args.reuse {
+            crate::run::reusable(&dir).map_err(anyhow::Error::msg)?;
+        } else {
             let _ = execute(Start::fresh(case.clone(), built, dir.clone()), true);
         }
         let summary: serde_json::Value = std::fs::read_to_string(dir.join("summary.json"))

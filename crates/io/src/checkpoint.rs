@@ -22,8 +22,9 @@
 //! never trusts a length prefix for an allocation (serde's vectors grow as elements arrive), so a
 //! damaged or foreign file is an error that says so, never a panic or a huge allocation.
 //!
-//! Bump [`FORMAT_VERSION`] whenever [`Checkpoint`], [`RunState`] or `SimState` change shape (the
-//! rigid bodies will): postcard is not self-describing, an old file would not decode.
+//! Bump [`FORMAT_VERSION`] whenever [`Checkpoint`], [`RunState`] or `SimState` change shape:
+//! postcard is not self-describing, an old file would not decode (version 4: [`RunState`] records
+//! the time of the last output).
 
 use crate::error::IoError;
 use crate::fsutil::write_atomically;
@@ -35,7 +36,7 @@ use std::path::Path;
 /// First bytes of a checkpoint file.
 pub const MAGIC: [u8; 8] = *b"AIRWCKPT";
 /// The checkpoint format this build writes and reads.
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 /// The file name inside the output directory.
 pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
 
@@ -68,6 +69,11 @@ pub struct RunState {
     pub wall_seconds: f64,
     /// How many times the run was resumed before.
     pub resumes: u32,
+    /// Simulated time of the last series row and snapshot written [s] (`None` before the first):
+    /// the end time that is not on the output grid gets its row once, not again on a resume.
+    pub last_output: Option<f64>,
+    /// Simulated time of the last `bodies.csv` rows written [s].
+    pub last_body: Option<f64>,
 }
 
 impl RunState {

@@ -8,6 +8,7 @@
 //! - [`series`]: `diagnostics.csv`, `probes.csv`, `bodies.csv`, flushed row by row;
 //! - [`summary`]: `summary.json` at the end of a run;
 //! - [`checkpoint`]: `checkpoint.bin`, the state to resume a run from;
+//! - [`driver`]: the time loop of a run, which hands the simulation to every output on its clock;
 //! - [`error`]: [`IoError`], which names the operation and the path, and [`PictureError`].
 //!
 //! Pictures and plots of a finished (or running) run, read back from its directory:
@@ -29,6 +30,7 @@ pub mod animation;
 pub mod checkpoint;
 pub mod colour;
 pub mod csv_snapshot;
+pub mod driver;
 pub mod error;
 mod fsutil;
 pub mod image;

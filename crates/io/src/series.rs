@@ -52,6 +52,14 @@ impl Series {
     /// Reopens `path` to append after its first `len` bytes, which must start with `header` and a
     /// newline; anything after them is cut off.
     fn resume(path: PathBuf, header: &str, len: u64) -> Result<Self, IoError> {
+        let mut s = Self::reopen(path, header, len)?;
+        s.cut()?;
+        Ok(s)
+    }
+
+    /// [`Series::resume`] without the cut: checks the file and keeps it as it is until [`Series::cut`],
+    /// so that a resume refused later leaves it untouched.
+    fn reopen(path: PathBuf, header: &str, len: u64) -> Result<Self, IoError> {
         let file = open_to_resume(&path, len)?;
         let mut first = String::new();
         BufReader::new((&file).take(header.len() as u64 + 1))
@@ -63,13 +71,23 @@ impl Series {
                 format!("its first line is not the header this run writes ({header})"),
             ));
         }
-        let w = append_at(file, &path, len)?;
         Ok(Self {
-            w,
+            w: BufWriter::new(file),
             path,
             line: String::with_capacity(256),
             len,
         })
+    }
+
+    /// Cuts the file back to `len` bytes and appends from there.
+    fn cut(&mut self) -> Result<(), IoError> {
+        let file = self
+            .w
+            .get_ref()
+            .try_clone()
+            .map_err(|e| IoError::new("open", &self.path, e))?;
+        self.w = append_at(file, &self.path, self.len)?;
+        Ok(())
     }
 
     /// Writes `self.line` plus a newline, flushes, and empties the line.
@@ -153,6 +171,24 @@ impl DiagnosticsWriter {
             series: Series::resume(dir.join(Self::FILE), &header, len)?,
             fluids,
         })
+    }
+
+    /// Checks `dir/diagnostics.csv` for a resume like `resume`, but cuts nothing until [`Self::cut`].
+    pub(crate) fn reopen<I, S>(dir: &Path, fluid_names: I, len: u64) -> Result<Self, IoError>
+    where
+        I: IntoIterator<Item = S>,
+        S: AsRef<str>,
+    {
+        let (header, fluids) = Self::header(fluid_names);
+        Ok(Self {
+            series: Series::reopen(dir.join(Self::FILE), &header, len)?,
+            fluids,
+        })
+    }
+
+    /// Cuts the file back to its length at the checkpoint (after [`Self::reopen`]).
+    pub(crate) fn cut(&mut self) -> Result<(), IoError> {
+        self.series.cut()
     }
 
     /// The file's path.
@@ -257,6 +293,24 @@ impl ProbesWriter {
         })
     }
 
+    /// Checks `dir/probes.csv` for a resume like `resume`, but cuts nothing until [`Self::cut`].
+    pub(crate) fn reopen<I, S>(dir: &Path, probe_names: I, len: u64) -> Result<Self, IoError>
+    where
+        I: IntoIterator<Item = S>,
+        S: AsRef<str>,
+    {
+        let (header, probes) = Self::header(probe_names);
+        Ok(Self {
+            series: Series::reopen(dir.join(Self::FILE), &header, len)?,
+            probes,
+        })
+    }
+
+    /// Cuts the file back to its length at the checkpoint (after [`Self::reopen`]).
+    pub(crate) fn cut(&mut self) -> Result<(), IoError> {
+        self.series.cut()
+    }
+
     /// The file's path.
     pub fn path(&self) -> &Path {
         &self.series.path
@@ -318,6 +372,18 @@ impl BodiesWriter {
         Ok(Self {
             series: Series::resume(dir.join(Self::FILE), BODIES_HEADER, len)?,
         })
+    }
+
+    /// Checks `dir/bodies.csv` for a resume like `resume`, but cuts nothing until [`Self::cut`].
+    pub(crate) fn reopen(dir: &Path, len: u64) -> Result<Self, IoError> {
+        Ok(Self {
+            series: Series::reopen(dir.join(Self::FILE), BODIES_HEADER, len)?,
+        })
+    }
+
+    /// Cuts the file back to its length at the checkpoint (after [`Self::reopen`]).
+    pub(crate) fn cut(&mut self) -> Result<(), IoError> {
+        self.series.cut()
     }
 
     /// The file's path.

@@ -128,7 +128,20 @@ impl SnapshotWriter {
         entries: Vec<(f64, String)>,
         times_len: u64,
     ) -> Result<Self, IoError> {
-        let Some(ext) = format.extension() else {
+        let mut w = Self::reopen(dir, format, entries, times_len)?;
+        w.cut()?;
+        Ok(w)
+    }
+
+    /// [`Self::resume`] without changing anything: checks `times.csv` against the checkpoint and
+    /// keeps it open; [`Self::cut`] then does the rest.
+    pub(crate) fn reopen(
+        dir: &Path,
+        format: SnapshotFormat,
+        entries: Vec<(f64, String)>,
+        times_len: u64,
+    ) -> Result<Self, IoError> {
+        if format == SnapshotFormat::None {
             return Ok(Self {
                 dir: dir.to_path_buf(),
                 format,
@@ -136,9 +149,8 @@ impl SnapshotWriter {
                 times_len: 0,
                 entries,
             });
-        };
-        let particles = dir.join("particles");
-        let path = particles.join(TIMES_FILE);
+        }
+        let path = dir.join("particles").join(TIMES_FILE);
         let file = fsutil::open_to_resume(&path, times_len)?;
         let rows = BufReader::new((&file).take(times_len))
             .lines()
@@ -153,8 +165,29 @@ impl SnapshotWriter {
                 ),
             ));
         }
-        let w = fsutil::append_at(file, &path, times_len)?;
-        // Snapshots written after the checkpoint are written again; drop them so none is stale.
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            format,
+            times: Some((BufWriter::new(file), path)),
+            times_len,
+            entries,
+        })
+    }
+
+    /// After [`Self::reopen`]: cuts `times.csv` back to its length at the checkpoint, removes the
+    /// snapshot files numbered from the checkpoint's count on (they are written again) and rewrites
+    /// `particles.pvd` (VTU).
+    pub(crate) fn cut(&mut self) -> Result<(), IoError> {
+        let (Some(ext), Some((times, path))) = (self.format.extension(), self.times.as_mut())
+        else {
+            return Ok(());
+        };
+        let file = times
+            .get_ref()
+            .try_clone()
+            .map_err(|e| IoError::new("open", path, e))?;
+        *times = fsutil::append_at(file, path, self.times_len)?;
+        let particles = self.dir.join("particles");
         if let Ok(list) = std::fs::read_dir(&particles) {
             for e in list.flatten() {
                 let name = e.file_name();
@@ -166,22 +199,16 @@ impl SnapshotWriter {
                 else {
                     continue;
                 };
-                if index >= entries.len() {
+                if index >= self.entries.len() {
                     std::fs::remove_file(e.path())
                         .map_err(|err| IoError::new("remove", &e.path(), err))?;
                 }
             }
         }
-        if format == SnapshotFormat::Vtu {
-            write_pvd(&dir.join("particles.pvd"), &entries)?;
+        if self.format == SnapshotFormat::Vtu {
+            write_pvd(&self.dir.join("particles.pvd"), &self.entries)?;
         }
-        Ok(Self {
-            dir: dir.to_path_buf(),
-            format,
-            times: Some((w, path)),
-            times_len,
-            entries,
-        })
+        Ok(())
     }
 
     /// The snapshots written so far: (time \[s\], path relative to the output directory).

@@ -693,3 +693,92 @@ fn checkpoint_file_round_trips() {
     );
     fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Stops a run after `after` steps, as SIGINT would.
+struct StopAfter {
+    after: u64,
+    seen: u64,
+}
+
+impl driver::Monitor for StopAfter {
+    fn progress(&mut self, _: &Simulation, steps: u64) {
+        self.seen = steps;
+    }
+
+    fn stop(&mut self) -> Option<i32> {
+        (self.seen >= self.after).then_some(2)
+    }
+}
+
+/// Runs `sim` (fresh, or resumed from `dir`'s checkpoint) with the standard outputs into `dir`.
+fn drive(dir: &Path, mut sim: Simulation, monitor: &mut dyn driver::Monitor) -> driver::Report {
+    let resume = read_checkpoint(dir).ok().map(|c| {
+        sim.restore(c.sim).unwrap();
+        c.run
+    });
+    let probes = vec![("p".to_string(), Vector::new(0.5, 0.3))];
+    let setup = driver::Setup {
+        dir,
+        sim: &sim,
+        case_name: "tiny",
+        case_toml: "version = 1\n",
+        probes: &probes,
+        snapshots: SnapshotFormat::Csv,
+        resume: resume.as_ref(),
+    };
+    let outputs = driver::open(&setup, &driver::outputs::STANDARD).unwrap();
+    let plan = driver::Plan {
+        end_time: 0.01,
+        output_interval: 0.003,
+        body_interval: 0.003,
+        checkpoint_interval: 0.0,
+        max_steps: None,
+    };
+    let mut d = driver::Driver::new(plan, outputs, resume.as_ref());
+    d.start().unwrap();
+    d.run(&mut sim, monitor)
+}
+
+#[test]
+fn the_driver_writes_on_its_clocks_and_an_interrupted_run_resumes_exactly() {
+    let whole = scratch("driver-whole");
+    let r = drive(&whole, tiny_sim(), &mut driver::Unmonitored);
+    assert!(
+        matches!(r.end, driver::End::Completed) && r.errors.is_empty(),
+        "{r:?}"
+    );
+    let rows = fs::read_to_string(whole.join("diagnostics.csv")).unwrap();
+    let times: Vec<f64> = rows
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(
+        times.len(),
+        5,
+        "0, 0.003, 0.006, 0.009 and the end: {times:?}"
+    );
+    assert!(times[4] >= 0.01 && times[3] < 0.01, "{times:?}");
+    for f in ["probes.csv", "summary.json", "checkpoint.bin", "case.toml"] {
+        assert!(whole.join(f).exists(), "no {f}");
+    }
+    // Stopped after 7 steps, then resumed: the same files.
+    let parts = scratch("driver-parts");
+    let r = drive(&parts, tiny_sim(), &mut StopAfter { after: 7, seen: 0 });
+    assert!(matches!(r.end, driver::End::Interrupted(2)), "{r:?}");
+    let summary = fs::read_to_string(parts.join("summary.json")).unwrap();
+    assert!(
+        summary.contains("interrupted") && summary.contains("SIGINT"),
+        "{summary}"
+    );
+    let r = drive(&parts, tiny_sim(), &mut driver::Unmonitored);
+    assert!(matches!(r.end, driver::End::Completed), "{r:?}");
+    for f in ["diagnostics.csv", "probes.csv", "particles/times.csv"] {
+        assert!(
+            fs::read(whole.join(f)).unwrap() == fs::read(parts.join(f)).unwrap(),
+            "{f} differs"
+        );
+    }
+    let _ = fs::remove_dir_all(&whole);
+    let _ = fs::remove_dir_all(&parts);
+}

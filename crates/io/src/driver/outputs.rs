@@ -1,0 +1,305 @@
+//! The standard outputs of a run, each an [`Output`] opened by one [`Open`] function of
+//! [`STANDARD`]: `case.toml`, `diagnostics.csv`, `probes.csv`, the snapshots (`particles/`),
+//! `bodies.csv`, `checkpoint.bin` and `summary.json` (in `summary_output.rs`).
+
+use super::summary_output::open_summary;
+use super::{End, Ending, Open, Output, Schedule, Setup};
+use crate::checkpoint::{Checkpoint, RunState, SeriesMark, write_checkpoint};
+use crate::error::IoError;
+use crate::fsutil::{remove_stale_temporaries, write_file_atomically};
+use crate::series::{BodiesWriter, DiagnosticsWriter, ProbesWriter};
+use crate::snapshots::{SnapshotFormat, SnapshotWriter, TIMES_FILE};
+use airwater_core::{Diagnostics, Simulation, Vector};
+use std::io;
+use std::path::{Path, PathBuf};
+
+/// The outputs of every run, in the order they are written at one time.
+pub const STANDARD: [Open; 7] = [
+    open_case_file,
+    open_diagnostics,
+    open_probes,
+    open_snapshots,
+    open_bodies,
+    open_checkpoint,
+    open_summary,
+];
+
+/// The length of series `file` the checkpoint recorded.
+fn recorded(dir: &Path, state: &RunState, file: &str) -> Result<u64, IoError> {
+    state.series_len(file).ok_or_else(|| {
+        IoError::new(
+            "resume",
+            &dir.join(file),
+            io::Error::new(
+                io::ErrorKind::InvalidData,
+                "the checkpoint records no length for it",
+            ),
+        )
+    })
+}
+
+/// `case.toml`: the resolved case, written when the run starts (again on a resume, with the end
+/// time it now has).
+struct CaseFile {
+    path: PathBuf,
+    toml: String,
+    resumed: bool,
+}
+
+fn open_case_file(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
+    Ok(Some(Box::new(CaseFile {
+        path: s.dir.join("case.toml"),
+        toml: s.case_toml.to_owned(),
+        resumed: s.resume.is_some(),
+    })))
+}
+
+impl Output for CaseFile {
+    fn name(&self) -> &'static str {
+        "case.toml"
+    }
+
+    fn schedule(&self) -> Schedule {
+        Schedule::End
+    }
+
+    fn start(&mut self) -> Result<(), IoError> {
+        if self.resumed {
+            // No half-written temporary file of the stopped process left over.
+            let dir = self.path.parent().unwrap_or(Path::new("."));
+            for d in [dir.to_path_buf(), dir.join("particles")] {
+                remove_stale_temporaries(&d);
+            }
+        }
+        write_file_atomically(&self.path, self.toml.as_bytes())
+    }
+}
+
+/// `diagnostics.csv`: one row of [`Diagnostics`] per output time.
+struct DiagnosticsFile(DiagnosticsWriter, bool);
+
+fn open_diagnostics(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
+    let names: Vec<&str> = s.sim.fluids.iter().map(|f| f.name.as_str()).collect();
+    let w = match s.resume {
+        None => DiagnosticsWriter::new(s.dir, &names)?,
+        Some(r) => {
+            DiagnosticsWriter::reopen(s.dir, &names, recorded(s.dir, r, DiagnosticsWriter::FILE)?)?
+        }
+    };
+    Ok(Some(Box::new(DiagnosticsFile(w, s.resume.is_some()))))
+}
+
+impl Output for DiagnosticsFile {
+    fn name(&self) -> &'static str {
+        DiagnosticsWriter::FILE
+    }
+
+    fn schedule(&self) -> Schedule {
+        Schedule::Output
+    }
+
+    fn start(&mut self) -> Result<(), IoError> {
+        if self.1 { self.0.cut() } else { Ok(()) }
+    }
+
+    fn write(&mut self, sim: &Simulation, _: &RunState) -> Result<(), IoError> {
+        self.0.row(&Diagnostics::of(sim))
+    }
+
+    fn mark(&self, state: &mut RunState) {
+        state.series.push(SeriesMark {
+            file: DiagnosticsWriter::FILE.into(),
+            len: self.0.len(),
+        });
+    }
+}
+
+/// `probes.csv`: gauge pressure at the probes per output time (a run without probes has none).
+struct ProbesFile {
+    w: ProbesWriter,
+    points: Vec<Vector>,
+    resumed: bool,
+}
+
+fn open_probes(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
+    if s.probes.is_empty() {
+        return Ok(None);
+    }
+    let names: Vec<&str> = s.probes.iter().map(|(n, _)| n.as_str()).collect();
+    let w = match s.resume {
+        None => ProbesWriter::new(s.dir, &names)?,
+        Some(r) => ProbesWriter::reopen(s.dir, &names, recorded(s.dir, r, ProbesWriter::FILE)?)?,
+    };
+    Ok(Some(Box::new(ProbesFile {
+        w,
+        points: s.probes.iter().map(|(_, x)| *x).collect(),
+        resumed: s.resume.is_some(),
+    })))
+}
+
+impl Output for ProbesFile {
+    fn name(&self) -> &'static str {
+        ProbesWriter::FILE
+    }
+
+    fn schedule(&self) -> Schedule {
+        Schedule::Output
+    }
+
+    fn start(&mut self) -> Result<(), IoError> {
+        if self.resumed { self.w.cut() } else { Ok(()) }
+    }
+
+    fn write(&mut self, sim: &Simulation, _: &RunState) -> Result<(), IoError> {
+        let values: Vec<Option<f64>> = self
+            .points
+            .iter()
+            .map(|x| sim.probe_gauge_pressure(*x))
+            .collect();
+        self.w.row(sim.time, &values)
+    }
+
+    fn mark(&self, state: &mut RunState) {
+        state.series.push(SeriesMark {
+            file: ProbesWriter::FILE.into(),
+            len: self.w.len(),
+        });
+    }
+}
+
+/// The snapshots in `particles/` with `times.csv` (and `particles.pvd`), per output time.
+struct Snapshots(SnapshotWriter, bool);
+
+fn open_snapshots(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
+    if s.snapshots == SnapshotFormat::None {
+        return Ok(None);
+    }
+    let times = format!("particles/{TIMES_FILE}");
+    let w = match s.resume {
+        None => SnapshotWriter::new(s.dir, s.snapshots)?,
+        Some(r) => SnapshotWriter::reopen(
+            s.dir,
+            s.snapshots,
+            r.snapshots.clone(),
+            recorded(s.dir, r, &times)?,
+        )?,
+    };
+    Ok(Some(Box::new(Snapshots(w, s.resume.is_some()))))
+}
+
+impl Output for Snapshots {
+    fn name(&self) -> &'static str {
+        "snapshots"
+    }
+
+    fn schedule(&self) -> Schedule {
+        Schedule::Output
+    }
+
+    fn start(&mut self) -> Result<(), IoError> {
+        if self.1 { self.0.cut() } else { Ok(()) }
+    }
+
+    fn write(&mut self, sim: &Simulation, _: &RunState) -> Result<(), IoError> {
+        self.0.write(sim).map(|_| ())
+    }
+
+    fn mark(&self, state: &mut RunState) {
+        state.series.push(SeriesMark {
+            file: format!("particles/{TIMES_FILE}"),
+            len: self.0.times_len(),
+        });
+        state.snapshots = self.0.entries().to_vec();
+    }
+}
+
+/// `bodies.csv`: one row per body per body time (a run without bodies has none).
+struct BodiesFile(BodiesWriter, bool);
+
+fn open_bodies(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
+    if s.sim.bodies.is_empty() {
+        return Ok(None);
+    }
+    let w = match s.resume {
+        None => BodiesWriter::new(s.dir)?,
+        Some(r) => BodiesWriter::reopen(s.dir, recorded(s.dir, r, BodiesWriter::FILE)?)?,
+    };
+    Ok(Some(Box::new(BodiesFile(w, s.resume.is_some()))))
+}
+
+impl Output for BodiesFile {
+    fn name(&self) -> &'static str {
+        BodiesWriter::FILE
+    }
+
+    fn schedule(&self) -> Schedule {
+        Schedule::Bodies
+    }
+
+    fn start(&mut self) -> Result<(), IoError> {
+        if self.1 { self.0.cut() } else { Ok(()) }
+    }
+
+    fn write(&mut self, sim: &Simulation, _: &RunState) -> Result<(), IoError> {
+        for b in &sim.bodies {
+            self.0.row(sim.time, &b.name, &b.row())?;
+        }
+        Ok(())
+    }
+
+    fn mark(&self, state: &mut RunState) {
+        state.series.push(SeriesMark {
+            file: BodiesWriter::FILE.into(),
+            len: self.0.len(),
+        });
+    }
+}
+
+/// `checkpoint.bin` on the checkpoint clock and at the end (not after an output error: the series
+/// may be a row ahead of the loop, the last good checkpoint stays).
+struct CheckpointFile {
+    dir: PathBuf,
+    case_toml: String,
+}
+
+fn open_checkpoint(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
+    Ok(Some(Box::new(CheckpointFile {
+        dir: s.dir.to_path_buf(),
+        case_toml: s.case_toml.to_owned(),
+    })))
+}
+
+impl CheckpointFile {
+    fn save(&self, sim: &Simulation, state: &RunState) -> Result<(), IoError> {
+        write_checkpoint(
+            &self.dir,
+            &Checkpoint {
+                writer: format!("airwater {}", env!("CARGO_PKG_VERSION")),
+                case_toml: self.case_toml.clone(),
+                sim: sim.state(),
+                run: state.clone(),
+            },
+        )
+    }
+}
+
+impl Output for CheckpointFile {
+    fn name(&self) -> &'static str {
+        "checkpoint"
+    }
+
+    fn schedule(&self) -> Schedule {
+        Schedule::Checkpoint
+    }
+
+    fn write(&mut self, sim: &Simulation, state: &RunState) -> Result<(), IoError> {
+        self.save(sim, state)
+    }
+
+    fn finish(&mut self, sim: &Simulation, ending: &Ending<'_>) -> Result<(), IoError> {
+        match ending.end {
+            End::Output(_) => Ok(()),
+            _ => self.save(sim, ending.state),
+        }
+    }
+}

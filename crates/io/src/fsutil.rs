@@ -58,7 +58,7 @@ pub fn write_file_atomically(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     write_atomically(path, |w| w.write_all(bytes))
 }
 
-/// Removes the temporary files [`write_atomically`] leaves in `dir` when the process dies mid-write
+/// Removes the temporary files [`write_file_atomically`] leaves in `dir` when the process dies mid-write
 /// (`.NAME.PID.tmp`); returns how many.
 pub fn remove_stale_temporaries(dir: &Path) -> usize {
     let Ok(list) = fs::read_dir(dir) else {

@@ -264,7 +264,7 @@ impl Driver {
         for o in outputs.iter_mut() {
             if let Schedule::Steps(k) = o.schedule()
                 && k > 0
-                && steps % k == 0
+                && steps.is_multiple_of(k)
             {
                 o.write(sim, state)?;
             }

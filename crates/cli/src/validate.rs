@@ -113,7 +113,9 @@ fn validate(args: &ValidateArgs) -> Result<bool> {
             );
         }
         let started = Instant::now();
-        if !args.reuse {
+        if args.reuse {
+            crate::run::reusable(&dir).map_err(anyhow::Error::msg)?;
+        } else {
             let _ = execute(Start::fresh(case.clone(), built, dir.clone()), true);
         }
         let run = Run::new(name, dir, case, widen);

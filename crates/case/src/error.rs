@@ -53,6 +53,48 @@ impl fmt::Display for CaseError {
 
 impl std::error::Error for CaseError {}
 
+/// A serde message in the case's words: the kinds of TOML value, not Rust's types (`expected f64`
+/// → `expected a number`, `expected struct Run` → `expected a table`, `invalid type: map` →
+/// `invalid type: a table`).
+pub(crate) fn plain_words(message: &str) -> String {
+    // Rust type names that follow a word and end at the first character not in an identifier.
+    let mut out = message.to_owned();
+    for (word, plain) in [
+        ("struct ", "a table"),
+        ("enum ", "a string (one of the allowed words)"),
+    ] {
+        let pattern = format!("expected {word}");
+        while let Some(at) = out.find(&pattern) {
+            let name_start = at + pattern.len();
+            let name_end = out[name_start..]
+                .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+                .map_or(out.len(), |n| name_start + n);
+            out.replace_range(at..name_end, &format!("expected {plain}"));
+        }
+    }
+    const WORDS: &[(&str, &str)] = &[
+        ("expected f64", "expected a number"),
+        ("expected f32", "expected a number"),
+        ("expected i64", "expected a whole number"),
+        ("expected u64", "expected a whole number"),
+        ("expected u32", "expected a whole number"),
+        ("expected usize", "expected a whole number"),
+        ("expected a sequence", "expected an array"),
+        ("expected a map", "expected a table"),
+        ("expected a boolean", "expected true or false"),
+        ("invalid type: map", "invalid type: a table"),
+        ("invalid type: sequence", "invalid type: an array"),
+        ("invalid type: floating point", "invalid type: the number"),
+        ("invalid type: integer", "invalid type: the whole number"),
+        ("invalid type: string", "invalid type: the string"),
+        ("invalid type: boolean", "invalid type:"),
+    ];
+    for (from, to) in WORDS {
+        out = out.replace(from, to);
+    }
+    out
+}
+
 /// 1-based line and column of byte `offset` in `text`.
 pub(crate) fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let mut offset = offset.min(text.len());
@@ -78,5 +120,38 @@ mod tests {
         );
         assert_eq!(line_column("a = 1\nbc = é2", 12), (2, 6));
         assert_eq!(line_column("", 5), (1, 1));
+    }
+
+    #[test]
+    fn serde_messages_name_the_kind_of_value_in_plain_words() {
+        let cases = [
+            (
+                "invalid type: string \"fine\", expected f64",
+                "invalid type: the string \"fine\", expected a number",
+            ),
+            (
+                "invalid type: integer `3`, expected struct Run",
+                "invalid type: the whole number `3`, expected a table",
+            ),
+            (
+                "invalid type: map, expected a sequence",
+                "invalid type: a table, expected an array",
+            ),
+            (
+                "invalid type: floating point `1.5`, expected enum EosKind",
+                "invalid type: the number `1.5`, expected a string (one of the allowed words)",
+            ),
+            (
+                "invalid type: boolean `true`, expected i64",
+                "invalid type: `true`, expected a whole number",
+            ),
+            (
+                "unknown field `x`, expected one of `a`, `b`",
+                "unknown field `x`, expected one of `a`, `b`",
+            ),
+        ];
+        for (serde, plain) in cases {
+            assert_eq!(plain_words(serde), plain);
+        }
     }
 }

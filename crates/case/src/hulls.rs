@@ -12,8 +12,8 @@
 //! layer by layer, a point closer than 0.4 dx to one made before it is dropped (no doubles where
 //! layers overlap; the first layer wins).
 
-use crate::build::WALL_DEPTH;
-use crate::schema::{BodySpec, CatamaranSpec};
+use crate::body::{BodyShape, BodySpec, CatamaranSpec};
+use crate::limits::WALL_DEPTH;
 use airwater_core::math::{cross, distance_to_segment, perp};
 use airwater_core::{Real, Vector};
 use std::f64::consts::PI;
@@ -67,6 +67,37 @@ impl CatamaranFrame {
     }
 }
 
+/// A catamaran's outline in its body frame, from the keel of the port hull round [m].
+fn catamaran_outline(c: &CatamaranSpec) -> Vec<Vector> {
+    let CatamaranFrame {
+        half,
+        inner,
+        keel,
+        rise,
+        deck,
+        apex,
+        top,
+    } = CatamaranFrame::of(c);
+    let mut pts = vec![
+        Vector::new(-keel, 0.0),
+        Vector::new(-inner, rise),
+        Vector::new(-inner, deck),
+    ];
+    if apex > deck {
+        pts.push(Vector::new(0.0, apex));
+    }
+    pts.extend([
+        Vector::new(inner, deck),
+        Vector::new(inner, rise),
+        Vector::new(keel, 0.0),
+        Vector::new(half, rise),
+        Vector::new(half, top),
+        Vector::new(-half, top),
+        Vector::new(-half, rise),
+    ]);
+    pts
+}
+
 /// The air pocket of a catamaran in its body frame: between the inner faces of the side hulls
 /// (`|x| < half_width`) and below the wet deck, however deep: air pushed down below the keels' line
 /// is still enclosed until it passes under a keel, which takes it outside the inner faces.
@@ -85,7 +116,10 @@ pub struct Pocket {
 impl Pocket {
     /// The pocket of a catamaran body; `None` for any other shape.
     pub fn of(spec: &BodySpec) -> Option<Self> {
-        let f = CatamaranFrame::of(spec.catamaran.as_ref()?);
+        let BodyShape::Catamaran(c) = &spec.shape else {
+            return None;
+        };
+        let f = CatamaranFrame::of(c);
         Some(Self {
             half_width: f.inner,
             deck: f.deck,
@@ -163,56 +197,30 @@ impl Outline {
             }
             Outline::Polygon(pts)
         };
-        if let Some(c) = &spec.circle {
-            Outline::Circle(c.radius)
-        } else if let Some(r) = &spec.rectangle {
-            let (w, h) = (0.5 * r.width, 0.5 * r.height);
-            poly(vec![
-                Vector::new(-w, -h),
-                Vector::new(w, -h),
-                Vector::new(w, h),
-                Vector::new(-w, h),
-            ])
-        } else if let Some(w) = &spec.wedge {
-            let half = 0.5 * w.breadth;
-            let chine = half * w.deadrise_deg.to_radians().tan();
-            let mut pts = vec![Vector::ZERO, Vector::new(half, chine)];
-            if w.height > chine {
-                pts.push(Vector::new(half, w.height));
-                pts.push(Vector::new(-half, w.height));
+        match &spec.shape {
+            BodyShape::Circle(c) => Outline::Circle(c.radius),
+            BodyShape::Rectangle(r) => {
+                let (w, h) = (0.5 * r.width, 0.5 * r.height);
+                poly(vec![
+                    Vector::new(-w, -h),
+                    Vector::new(w, -h),
+                    Vector::new(w, h),
+                    Vector::new(-w, h),
+                ])
             }
-            pts.push(Vector::new(-half, chine));
-            poly(pts)
-        } else if let Some(c) = &spec.catamaran {
-            let CatamaranFrame {
-                half,
-                inner,
-                keel,
-                rise,
-                deck,
-                apex,
-                top,
-            } = CatamaranFrame::of(c);
-            let mut pts = vec![
-                Vector::new(-keel, 0.0),
-                Vector::new(-inner, rise),
-                Vector::new(-inner, deck),
-            ];
-            if apex > deck {
-                pts.push(Vector::new(0.0, apex));
+            BodyShape::Wedge(w) => {
+                let half = 0.5 * w.breadth;
+                let chine = half * w.deadrise_deg.to_radians().tan();
+                let mut pts = vec![Vector::ZERO, Vector::new(half, chine)];
+                if w.height > chine {
+                    pts.push(Vector::new(half, w.height));
+                    pts.push(Vector::new(-half, w.height));
+                }
+                pts.push(Vector::new(-half, chine));
+                poly(pts)
             }
-            pts.extend([
-                Vector::new(inner, deck),
-                Vector::new(inner, rise),
-                Vector::new(keel, 0.0),
-                Vector::new(half, rise),
-                Vector::new(half, top),
-                Vector::new(-half, top),
-                Vector::new(-half, rise),
-            ]);
-            poly(pts)
-        } else {
-            poly(spec.polygon.iter().flatten().map(|&p| v(p)).collect())
+            BodyShape::Catamaran(c) => poly(catamaran_outline(c)),
+            BodyShape::Polygon(p) => poly(p.iter().map(|&p| v(p)).collect()),
         }
     }
 
@@ -427,16 +435,12 @@ fn signed_area(pts: &[Vector]) -> Real {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::schema::{CatamaranSpec, MotionSpec, WedgeSpec};
+    use crate::body::{CatamaranSpec, MotionSpec, WedgeSpec};
 
     pub(super) fn spec() -> BodySpec {
         BodySpec {
             name: "b".into(),
-            polygon: None,
-            circle: None,
-            rectangle: None,
-            wedge: None,
-            catamaran: None,
+            shape: BodyShape::Circle(crate::body::BodyCircle { radius: 1.0 }),
             position: [0.0, 0.0],
             angle_deg: 0.0,
             mass: Some(1.0),
@@ -492,7 +496,7 @@ pub(crate) mod tests {
     #[test]
     fn wedge_band_is_layered_without_holes_or_doubles() {
         let mut s = spec();
-        s.wedge = Some(WedgeSpec {
+        s.shape = BodyShape::Wedge(WedgeSpec {
             deadrise_deg: 30.0,
             breadth: 0.5,
             height: 0.29,
@@ -523,7 +527,7 @@ pub(crate) mod tests {
     #[test]
     fn catamaran_band_fills_the_reflex_corners() {
         let mut s = spec();
-        s.catamaran = Some(CatamaranSpec {
+        s.shape = BodyShape::Catamaran(CatamaranSpec {
             beam: 0.6,
             hull_depth: 0.1,
             hull_width: 0.1,
@@ -538,7 +542,7 @@ pub(crate) mod tests {
     #[test]
     fn catamaran_pocket_lies_between_the_hulls_under_the_deck() {
         let mut s = spec();
-        s.catamaran = Some(CatamaranSpec {
+        s.shape = BodyShape::Catamaran(CatamaranSpec {
             beam: 0.6,
             hull_depth: 0.1,
             hull_width: 0.1,
@@ -574,7 +578,7 @@ pub(crate) mod tests {
             assert!(!p.contains(Vector::new(q.0, q.1)), "{q:?}");
         }
         // A V-shaped deck, 10° each side: its underside at the centre is 0.2 tan 10° higher.
-        if let Some(c) = s.catamaran.as_mut() {
+        if let BodyShape::Catamaran(c) = &mut s.shape {
             c.deck_deadrise_deg = 10.0;
         }
         let p = Pocket::of(&s).unwrap();
@@ -584,14 +588,14 @@ pub(crate) mod tests {
         let o = Outline::of(&s);
         assert!(o.distance(Vector::new(-0.1, p.deck_at(-0.1))) < 1e-15);
         assert!(p.contains(Vector::new(0.0, 0.1 + 0.9 * rise)));
-        s.catamaran = None;
+        s.shape = BodyShape::Circle(crate::body::BodyCircle { radius: 1.0 });
         assert_eq!(Pocket::of(&s), None);
     }
 
     #[test]
     fn body_frame_maps_the_world_to_the_body_and_back() {
         let mut s = spec();
-        s.rectangle = Some(crate::schema::BodyRectangle {
+        s.shape = BodyShape::Rectangle(crate::body::BodyRectangle {
             width: 2.0,
             height: 1.0,
         });
@@ -614,7 +618,7 @@ pub(crate) mod tests {
     #[test]
     fn circle_band_and_mass_properties() {
         let mut s = spec();
-        s.circle = Some(crate::schema::BodyCircle { radius: 0.1 });
+        s.shape = BodyShape::Circle(crate::body::BodyCircle { radius: 0.1 });
         let o = Outline::of(&s);
         check_band(&o, 0.01, 0.5, 0.8);
         let (a, c, j) = o.mass_properties();

@@ -9,52 +9,91 @@
 
 #![warn(missing_docs)]
 
+mod body;
 mod build;
 mod builtins;
+mod contact;
+mod defaults;
 mod error;
 pub mod hulls;
+mod limits;
 pub mod memory;
 mod overrides;
 mod schema;
 pub mod shapes;
 mod validate;
 
+pub use body::{
+    BodyCircle, BodyRectangle, BodyShape, BodySpec, CatamaranSpec, DofMode, DofMotion, MotionSpec,
+    Prescribed, Sine, WedgeSpec,
+};
 pub use build::Built;
 pub use builtins::{Builtin, builtin, builtins};
 pub use error::CaseError;
+pub use limits::{
+    MAX_CASE_BYTES, MAX_CELLS, MAX_DESCRIPTION_BYTES, MAX_NAME_CHARS, MAX_OVERRIDE_BYTES,
+    MAX_PARTICLES, MAX_SPAN, MAX_STEPS,
+};
 pub use memory::{Estimate, available_memory};
 pub use schema::{
     Case, CentralForce, Circle, Domain, EosKind, FluidSpec, Output, Paraboloid, Physics, Probe,
     Rect, Region, Resolution, Run, Snapshots, VERSION, ViscosityPairs, Wall, default_settling,
 };
-pub use validate::{MAX_CELLS, MAX_PARTICLES, MAX_SPAN, MAX_STEPS};
 
 use error::line_column;
 use std::path::Path;
 
-/// Loads a case: `source` is a built-in case name or a path to a TOML file; `overrides` are
-/// `dotted.path=value` strings (`--set`).
+/// Loads a case: `source` is a built-in case name or a path to a TOML file (a regular file of at
+/// most [`MAX_CASE_BYTES`]); `overrides` are `dotted.path=value` strings (`--set`).
 pub fn load(source: &str, overrides: &[String]) -> Result<Case, CaseError> {
     if let Some(b) = builtin(source) {
         return parse(b.toml, &format!("built-in case \"{}\"", b.name), overrides);
     }
-    match std::fs::read_to_string(Path::new(source)) {
-        Ok(text) => parse(&text, source, overrides),
+    let text = read_case_file(Path::new(source)).map_err(|m| CaseError::whole(source, m))?;
+    parse(&text, source, overrides)
+}
+
+/// The text of a case file: a regular file (not a stream such as a FIFO or `/dev/zero`), read up to
+/// [`MAX_CASE_BYTES`] and refused beyond.
+fn read_case_file(path: &Path) -> Result<String, String> {
+    use std::io::Read;
+    let meta = match std::fs::metadata(path) {
+        Ok(m) => m,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
             let names: Vec<_> = builtins().iter().map(|b| b.name).collect();
-            Err(CaseError::whole(
-                source,
-                format!(
-                    "no built-in case of this name and no such file; the built-in cases are: {}",
-                    names.join(", ")
-                ),
-            ))
+            return Err(format!(
+                "no built-in case of this name and no such file; the built-in cases are: {}",
+                names.join(", ")
+            ));
         }
-        Err(e) => Err(CaseError::whole(
-            source,
-            format!("cannot read the case file: {e}"),
-        )),
+        Err(e) => return Err(format!("cannot read the case file: {e}")),
+    };
+    if !meta.is_file() {
+        return Err(
+            "not a regular file: a case file is read only from a regular file (not a directory, device, FIFO or socket)"
+                .to_owned(),
+        );
     }
+    let too_big = || {
+        format!(
+            "the case file is larger than {} MiB ({MAX_CASE_BYTES} bytes), the most a case file may be",
+            MAX_CASE_BYTES >> 20
+        )
+    };
+    if meta.len() > MAX_CASE_BYTES {
+        return Err(too_big());
+    }
+    let file = std::fs::File::open(path).map_err(|e| format!("cannot read the case file: {e}"))?;
+    // The file may grow after the check: read one byte past the limit at most.
+    let mut bytes = Vec::new();
+    file.take(MAX_CASE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| format!("cannot read the case file: {e}"))?;
+    if bytes.len() as u64 > MAX_CASE_BYTES {
+        return Err(too_big());
+    }
+    String::from_utf8(bytes)
+        .map_err(|e| format!("cannot read the case file: it is not UTF-8 text ({e})"))
 }
 
 /// A field of the case whose default depends on other keys (see [`Case::resolved`]).
@@ -154,7 +193,7 @@ fn de_error(
 ) -> CaseError {
     let path = e.path().to_string();
     let inner = e.inner();
-    let mut message = inner.message().to_owned();
+    let mut message = error::plain_words(inner.message());
     let mut key = if path == "." { None } else { Some(path) };
     // Name the missing key itself: `resolution.dx`, not `resolution`.
     if let Some(field) = message
@@ -236,6 +275,16 @@ pub fn parse(text: &str, origin: &str, overrides: &[String]) -> Result<Case, Cas
         return Ok(case);
     }
 
+    if let Some(ov) = overrides.iter().find(|o| o.len() > MAX_OVERRIDE_BYTES) {
+        let head: String = ov.chars().take(40).collect();
+        return Err(CaseError::whole(
+            origin,
+            format!(
+                "--set {head}…: the override is {} bytes long; at most {MAX_OVERRIDE_BYTES}",
+                ov.len()
+            ),
+        ));
+    }
     let origin = format!("{origin} (with --set {})", overrides.join(", --set "));
     let mut table = toml::Table::try_from(&case)
         .map_err(|e| CaseError::whole(&origin, format!("cannot apply the overrides: {e}")))?;

@@ -65,20 +65,7 @@ impl Shape {
                 p.x >= min.x && p.y >= min.y && p.x <= max.x && p.y <= max.y
             }
             Shape::Circle { center, radius } => (p - *center).length_squared() <= radius * radius,
-            Shape::Polygon(pts) => {
-                let mut inside = false;
-                let n = pts.len();
-                for k in 0..n {
-                    let (a, b) = (pts[k], pts[(k + 1) % n]);
-                    if (a.y > p.y) != (b.y > p.y) {
-                        let x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
-                        if p.x < x {
-                            inside = !inside;
-                        }
-                    }
-                }
-                inside
-            }
+            Shape::Polygon(pts) => polygon_contains(pts, p),
         }
     }
 
@@ -166,7 +153,22 @@ impl Shape {
     }
 }
 
-/// Length of a polyline [m].
+/// Whether `p` lies in the polygon `pts` by the even-odd rule.
+pub(crate) fn polygon_contains(pts: &[Vector], p: Vector) -> bool {
+    let mut inside = false;
+    let n = pts.len();
+    for k in 0..n {
+        let (a, b) = (pts[k], pts[(k + 1) % n]);
+        if (a.y > p.y) != (b.y > p.y) {
+            let x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
+            if p.x < x {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
 /// Total length of a polyline [m].
 pub fn polyline_length(points: &[[Real; 2]]) -> Real {
     points
@@ -222,30 +224,54 @@ pub fn wall_particles(points: &[[Real; 2]], spacing: Real) -> Vec<(Vector, Vecto
     out
 }
 
-/// Whether a closed polygon (last point may repeat the first) has two non-adjacent edges that
-/// touch or cross.
+/// The points with repeated consecutive ones dropped.
+fn distinct(points: &[[Real; 2]]) -> Vec<Vector> {
+    let mut p: Vec<Vector> = Vec::with_capacity(points.len());
+    for &q in points {
+        if p.last() != Some(&v(q)) {
+            p.push(v(q));
+        }
+    }
+    p
+}
+
+/// Whether segments `ab` and `cd` touch or cross.
+fn segments_meet(a: Vector, b: Vector, c: Vector, d: Vector) -> bool {
+    let orient = |a: Vector, b: Vector, c: Vector| airwater_core::math::cross(b - a, c - a);
+    let (d1, d2) = (orient(c, d, a), orient(c, d, b));
+    let (d3, d4) = (orient(a, b, c), orient(a, b, d));
+    let boxes = a.min(b).cmple(c.max(d)).all() && c.min(d).cmple(a.max(b)).all();
+    boxes && (d1 * d2 <= 0.0) && (d3 * d4 <= 0.0)
+}
+
+/// Whether a closed polygon (last point may repeat the first; repeated consecutive points are one)
+/// has two non-adjacent edges that touch or cross.
 pub fn polygon_self_intersects(points: &[[Real; 2]]) -> bool {
-    let mut p: Vec<Vector> = points.iter().map(|&q| v(q)).collect();
+    let mut p = distinct(points);
     if p.len() > 1 && p[0] == p[p.len() - 1] {
         p.pop();
     }
     let n = p.len();
-    let orient = |a: Vector, b: Vector, c: Vector| airwater_core::math::cross(b - a, c - a);
-    let crosses = |a: Vector, b: Vector, c: Vector, d: Vector| {
-        let (d1, d2) = (orient(c, d, a), orient(c, d, b));
-        let (d3, d4) = (orient(a, b, c), orient(a, b, d));
-        let boxes = a.min(b).cmple(c.max(d)).all() && c.min(d).cmple(a.max(b)).all();
-        boxes && (d1 * d2 <= 0.0) && (d3 * d4 <= 0.0)
-    };
     for i in 0..n {
         for j in i + 1..n {
             let adjacent = j == i + 1 || (i == 0 && j == n - 1);
-            if !adjacent && crosses(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]) {
+            if !adjacent && segments_meet(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]) {
                 return true;
             }
         }
     }
     false
+}
+
+/// Whether a wall polyline (closed when its last point equals its first; repeated consecutive
+/// points are one) has two non-adjacent segments that touch or cross.
+pub fn polyline_self_intersects(points: &[[Real; 2]]) -> bool {
+    let p = distinct(points);
+    if p.len() >= 4 && p[0] == p[p.len() - 1] {
+        return polygon_self_intersects(points);
+    }
+    let n = p.len().saturating_sub(1);
+    (0..n).any(|i| (i + 2..n).any(|j| segments_meet(p[i], p[i + 1], p[j], p[j + 1])))
 }
 
 /// Adds particles to `acc`, dropping any within `tol` of one already there; where two coincide with

@@ -5,24 +5,11 @@ use airwater_core::Vector;
 use airwater_core::math::{G, distance_to_segment};
 use airwater_core::physics::boundary_force::{balance_gap, mass_factor};
 
+mod common;
+
+use common::{base, edited};
+
 const ORIGIN: &str = "cases/x.toml";
-
-/// The still tank without its comment lines (so edits hit keys, not comments).
-fn base() -> String {
-    let text = builtin("still-tank").unwrap().toml;
-    text.lines()
-        .filter(|l| !l.starts_with('#'))
-        .collect::<Vec<_>>()
-        .join("\n")
-        + "\n"
-}
-
-/// The still tank with `from` replaced by `to` (which must occur).
-fn edited(from: &str, to: &str) -> String {
-    let b = base();
-    assert!(b.contains(from), "`{from}` not in the base case");
-    b.replacen(from, to, 1)
-}
 
 fn parse_err(text: &str) -> CaseError {
     match parse(text, ORIGIN, &[]) {

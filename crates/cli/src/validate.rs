@@ -493,7 +493,10 @@ fn free_fall(run: &CaseRun) -> Analysis {
 fn piston(run: &CaseRun) -> Analysis {
     let s = body_series(run)?;
     let spec = &run.case.bodies[0];
-    let half = spec.rectangle.as_ref().map_or(0.025, |r| 0.5 * r.height);
+    let half = match &spec.shape {
+        airwater_case::BodyShape::Rectangle(r) => 0.5 * r.height,
+        _ => 0.025,
+    };
     let x: Vec<f64> = s.y.iter().map(|y| y - half).collect();
     let theory = Piston::new(
         spec.mass.unwrap_or(10.0),

@@ -1,0 +1,343 @@
+//! `[[body]]`: a rigid body's shape in its body frame ([`BodyShape`]), its pose, mass properties
+//! and a motion per degree of freedom. In the file the shape is one key of the body's table
+//! (`wedge = { ... }`); exactly one must be given.
+
+use airwater_core::Real;
+use serde::{Deserialize, Serialize};
+
+/// The shape keys of a `[[body]]` table, in the order they are written.
+const SHAPE_KEYS: [&str; 5] = ["polygon", "circle", "rectangle", "wedge", "catamaran"];
+
+/// `[[body]]`: a rigid body of boundary particles moved by the fluids. Exactly one shape key; the
+/// shape is given in the body frame, whose origin (the reference point) is placed at `position` and
+/// turned by `angle_deg`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "BodyTable", into = "BodyTable")]
+pub struct BodySpec {
+    /// Name, in `bodies.csv` and messages.
+    pub name: String,
+    /// The shape, in the body frame.
+    pub shape: BodyShape,
+    /// Where the reference point starts [m].
+    pub position: [Real; 2],
+    /// Initial angle, counter-clockwise [degrees].
+    pub angle_deg: Real,
+    /// Mass per metre [kg/m] (or give `density`).
+    pub mass: Option<Real>,
+    /// Density [kg/m³]: mass = density × area (or give `mass`).
+    pub density: Option<Real>,
+    /// Centre of mass in the body frame [m] (default: the shape's centroid).
+    pub center_of_mass: Option<[Real; 2]>,
+    /// Moment of inertia about the centre of mass [kg m²/m] (default: uniform density).
+    pub inertia: Option<Real>,
+    /// Initial velocity of the centre of mass on free degrees of freedom [m/s].
+    pub velocity: [Real; 2],
+    /// Initial angular velocity when the rotation is free [rad/s].
+    pub angular_velocity: Real,
+    /// Motion of each degree of freedom.
+    pub motion: MotionSpec,
+}
+
+/// A body's shape in its body frame: the key of the `[[body]]` table that gives it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BodyShape {
+    /// `polygon`: a closed polygon, vertices in the body frame [m] (the last may repeat the first).
+    Polygon(Vec<[Real; 2]>),
+    /// `circle`: a circle centred on the reference point.
+    Circle(BodyCircle),
+    /// `rectangle`: a rectangle centred on the reference point.
+    Rectangle(BodyRectangle),
+    /// `wedge`: a symmetric wedge, keel on the reference point, pointing down.
+    Wedge(WedgeSpec),
+    /// `catamaran`: a catamaran section, the reference point midway between the keels at keel level.
+    Catamaran(CatamaranSpec),
+}
+
+impl BodyShape {
+    /// The key that gives the shape (`"wedge"`).
+    pub fn key(&self) -> &'static str {
+        let i = match self {
+            BodyShape::Polygon(_) => 0,
+            BodyShape::Circle(_) => 1,
+            BodyShape::Rectangle(_) => 2,
+            BodyShape::Wedge(_) => 3,
+            BodyShape::Catamaran(_) => 4,
+        };
+        SHAPE_KEYS[i]
+    }
+}
+
+/// A `[[body]]` table as written: the shape one of five optional keys.
+#[derive(Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BodyTable {
+    name: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    polygon: Option<Vec<[Real; 2]>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    circle: Option<BodyCircle>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    rectangle: Option<BodyRectangle>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    wedge: Option<WedgeSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    catamaran: Option<CatamaranSpec>,
+    position: [Real; 2],
+    #[serde(default)]
+    angle_deg: Real,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    mass: Option<Real>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    density: Option<Real>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    center_of_mass: Option<[Real; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    inertia: Option<Real>,
+    #[serde(default)]
+    velocity: [Real; 2],
+    #[serde(default)]
+    angular_velocity: Real,
+    #[serde(default)]
+    motion: MotionSpec,
+}
+
+impl TryFrom<BodyTable> for BodySpec {
+    type Error = String;
+
+    fn try_from(t: BodyTable) -> Result<Self, String> {
+        let mut shapes = Vec::new();
+        if let Some(p) = t.polygon {
+            shapes.push(BodyShape::Polygon(p));
+        }
+        if let Some(c) = t.circle {
+            shapes.push(BodyShape::Circle(c));
+        }
+        if let Some(r) = t.rectangle {
+            shapes.push(BodyShape::Rectangle(r));
+        }
+        if let Some(w) = t.wedge {
+            shapes.push(BodyShape::Wedge(w));
+        }
+        if let Some(c) = t.catamaran {
+            shapes.push(BodyShape::Catamaran(c));
+        }
+        let keys: Vec<String> = shapes.iter().map(|s| format!("`{}`", s.key())).collect();
+        let one_of =
+            "give exactly one shape: `polygon`, `circle`, `rectangle`, `wedge` or `catamaran`";
+        let shape = match shapes.len() {
+            0 => return Err(format!("{one_of}; the body has none")),
+            1 => shapes.remove(0),
+            _ => return Err(format!("{one_of}; the body has {}", keys.join(" and "))),
+        };
+        Ok(BodySpec {
+            name: t.name,
+            shape,
+            position: t.position,
+            angle_deg: t.angle_deg,
+            mass: t.mass,
+            density: t.density,
+            center_of_mass: t.center_of_mass,
+            inertia: t.inertia,
+            velocity: t.velocity,
+            angular_velocity: t.angular_velocity,
+            motion: t.motion,
+        })
+    }
+}
+
+impl From<BodySpec> for BodyTable {
+    fn from(b: BodySpec) -> Self {
+        let mut t = BodyTable {
+            name: b.name,
+            polygon: None,
+            circle: None,
+            rectangle: None,
+            wedge: None,
+            catamaran: None,
+            position: b.position,
+            angle_deg: b.angle_deg,
+            mass: b.mass,
+            density: b.density,
+            center_of_mass: b.center_of_mass,
+            inertia: b.inertia,
+            velocity: b.velocity,
+            angular_velocity: b.angular_velocity,
+            motion: b.motion,
+        };
+        match b.shape {
+            BodyShape::Polygon(p) => t.polygon = Some(p),
+            BodyShape::Circle(c) => t.circle = Some(c),
+            BodyShape::Rectangle(r) => t.rectangle = Some(r),
+            BodyShape::Wedge(w) => t.wedge = Some(w),
+            BodyShape::Catamaran(c) => t.catamaran = Some(c),
+        }
+        t
+    }
+}
+
+/// `body.circle`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyCircle {
+    /// Radius [m].
+    pub radius: Real,
+}
+
+/// `body.rectangle`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyRectangle {
+    /// Width [m].
+    pub width: Real,
+    /// Height [m].
+    pub height: Real,
+}
+
+/// `body.wedge`: faces rising at the deadrise angle from the keel to the chines at `±breadth/2`,
+/// vertical sides above them up to `height`, a flat top.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WedgeSpec {
+    /// Deadrise angle β, the faces' angle to the horizontal [degrees].
+    pub deadrise_deg: Real,
+    /// Breadth between the chines [m].
+    pub breadth: Real,
+    /// Height from the keel to the top [m].
+    pub height: Real,
+}
+
+/// `body.catamaran`: two side hulls (V bottoms with a keel each) joined by a wet deck (flat, or a
+/// shallow V), a deck structure above it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CatamaranSpec {
+    /// Overall breadth [m].
+    pub beam: Real,
+    /// Depth of the side hulls below the wet deck: keel to wet deck [m].
+    pub hull_depth: Real,
+    /// Width of each side hull [m].
+    pub hull_width: Real,
+    /// Height of the structure above the wet deck [m].
+    pub deck_height: Real,
+    /// Deadrise of the side hulls' bottoms [degrees].
+    #[serde(default = "default_hull_deadrise")]
+    pub hull_deadrise_deg: Real,
+    /// Deadrise of the wet deck (0: flat; a shallow V peaks at the centre) [degrees].
+    #[serde(default)]
+    pub deck_deadrise_deg: Real,
+}
+
+fn default_hull_deadrise() -> Real {
+    30.0
+}
+
+/// `body.motion`: `"free"`, `"fixed"`, or a prescribed velocity table for each of `x`, `y` and
+/// `rotation`: `{ velocity = v }`, `{ sine = { amplitude, omega, phase } }` (`A sin(ωt + φ)`), or
+/// `{ table = [[t, v], ...] }` (linear in between, constant beyond); rad/s for the rotation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotionSpec {
+    /// Horizontal motion of the centre of mass.
+    #[serde(default)]
+    pub x: DofMotion,
+    /// Vertical motion of the centre of mass.
+    #[serde(default)]
+    pub y: DofMotion,
+    /// Rotation about the centre of mass.
+    #[serde(default)]
+    pub rotation: DofMotion,
+}
+
+impl Default for MotionSpec {
+    fn default() -> Self {
+        Self {
+            x: DofMotion::Mode(DofMode::Free),
+            y: DofMotion::Mode(DofMode::Free),
+            rotation: DofMotion::Mode(DofMode::Free),
+        }
+    }
+}
+
+/// One degree of freedom's motion.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum DofMotion {
+    /// `"free"` or `"fixed"`.
+    Mode(DofMode),
+    /// A prescribed velocity.
+    Prescribed(Prescribed),
+}
+
+impl Default for DofMotion {
+    fn default() -> Self {
+        Self::Mode(DofMode::Free)
+    }
+}
+
+/// `"free"` or `"fixed"`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DofMode {
+    /// Moved by the fluids and gravity.
+    Free,
+    /// Held.
+    Fixed,
+}
+
+/// A prescribed velocity: exactly one key.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Prescribed {
+    /// A constant velocity [m/s or rad/s].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<Real>,
+    /// `A sin(ωt + φ)`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sine: Option<Sine>,
+    /// `(t, v)` pairs [s, m/s or rad/s].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub table: Option<Vec<[Real; 2]>>,
+}
+
+/// `{ amplitude, omega, phase }`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sine {
+    /// Amplitude [m/s or rad/s].
+    pub amplitude: Real,
+    /// Angular frequency [rad/s].
+    pub omega: Real,
+    /// Phase [rad].
+    #[serde(default)]
+    pub phase: Real,
+}
+
+impl<'de> Deserialize<'de> for DofMotion {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = DofMotion;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(
+                    "\"free\", \"fixed\", or a prescribed velocity { velocity = v }, \
+                     { sine = { amplitude, omega, phase } } or { table = [[t, v], ...] }",
+                )
+            }
+            fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<DofMotion, E> {
+                match s {
+                    "free" => Ok(DofMotion::Mode(DofMode::Free)),
+                    "fixed" => Ok(DofMotion::Mode(DofMode::Fixed)),
+                    other => Err(E::invalid_value(serde::de::Unexpected::Str(other), &self)),
+                }
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<DofMotion, A::Error> {
+                Prescribed::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(DofMotion::Prescribed)
+            }
+        }
+        d.deserialize_any(V)
+    }
+}

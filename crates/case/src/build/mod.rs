@@ -1,0 +1,267 @@
+//! From a case to a [`Simulation`].
+//!
+//! - **Lattice** (`lattice.rs`): candidate points `domain.min + (i + ½, j + ½) dx`; each takes the
+//!   fluid of the last region containing it (later regions override earlier ones), points in no
+//!   region stay empty.
+//! - **Hydrostatic start**: down each lattice column from its top, the first filled point after
+//!   an empty gap (or the top) has gauge pressure `ρ0 |g_y| dx/2`, each next one adds
+//!   `|g_y| dx (ρ0_upper + ρ0_lower)/2` (gravity pointing up walks the columns upward). A region with a
+//!   `pressure_paraboloid` uses `peak (1 − r²/R²)` instead. Density from the inverted EOS, mass
+//!   `ρ dx²`, so every particle starts with the lattice volume dx².
+//! - **Walls** (`walls.rs`): boundary particles at spacing `dx/β` ([`crate::shapes::wall_particles`]) on the case's
+//!   polyline moved half a dx away from the side the fluid is on (ours): the boundary particles then
+//!   stand where a lattice layer beyond the fluid's edge would, the fluid fills the geometry up to the
+//!   given line, and a lattice aligned with the wall has its first layer at 1.0 dx from the particles —
+//!   the gap at which the default wall strength balances it (`Case::default_wall_strength`). A
+//!   segment with fluid on both sides (a baffle) or none stays where it is.
+//! - **Bodies** (`bodies.rs`): each body's band after the walls', at its initial pose.
+//! - **Setback**: lattice points closer than 1.0 dx to a boundary-particle line are left out.
+
+mod bodies;
+mod lattice;
+mod walls;
+
+use crate::error::CaseError;
+use crate::schema::{Case, EosKind, Relax};
+use airwater_core::particles::{BoundaryParticles, FluidParticles};
+use airwater_core::physics::PhysicsParams;
+use airwater_core::physics::body_force::BodyForce;
+use airwater_core::relax::RelaxReport;
+use airwater_core::{Real, Settings, Simulation, Vector};
+
+/// Iterations of the relaxed start ([`airwater_core::relax`]).
+const RELAX_ITERATIONS: usize = 1_000;
+
+/// A built case: the simulation and the probes `(name, position [m])`.
+#[derive(Debug)]
+pub struct Built {
+    /// The simulation at its start (initial forces evaluated).
+    pub simulation: Simulation,
+    /// Pressure probes: name and position [m].
+    pub probes: Vec<(String, Vector)>,
+    /// What the relaxed start did (`resolution.relax`).
+    pub relaxed: RelaxReport,
+}
+
+fn v(p: [Real; 2]) -> Vector {
+    Vector::new(p[0], p[1])
+}
+
+impl Case {
+    /// Builds the simulation: lattice, hydrostatic start, walls, setback, and the core's initial
+    /// force evaluation. Validates first, so any case value is safe here.
+    /// Refuses a case that would need more memory than is available
+    /// ([`crate::memory::available_memory`]) before allocating anything.
+    pub fn build(&self) -> Result<Built, CaseError> {
+        self.build_within(crate::memory::available_memory())
+    }
+
+    /// [`Case::build`] within `memory` bytes: refuses the case, naming its estimate, when its
+    /// [`Case::estimate`] exceeds them.
+    pub fn build_within(&self, memory: u64) -> Result<Built, CaseError> {
+        let origin = format!("case \"{}\"", self.name);
+        let case = self.resolved();
+        case.validate(&origin)?;
+        case.check_memory(memory, &origin)?;
+        build_resolved(&case, &origin)
+    }
+}
+
+/// The boundary particles' volume and mass.
+fn boundary_volume_and_mass(case: &Case, fluids: &[airwater_core::Fluid]) -> (Real, Real) {
+    let dx = case.resolution.dx;
+    let step = dx / case.resolution.boundary_ratio;
+    let max_rho0 = fluids.iter().map(|f| f.rho0).fold(0.0, Real::max);
+    let boundary_volume = if case.physics.wall_pressure {
+        dx * dx
+    } else {
+        dx * step
+    };
+    let boundary_mass = max_rho0 * boundary_volume;
+    (boundary_volume, boundary_mass)
+}
+
+fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
+    let p_bg = case.background_pressure();
+    let fluids: Vec<_> = case.fluids.iter().map(|f| f.to_fluid(p_bg)).collect();
+    let regions = lattice::Regions::of(case);
+    let (mut boundary, segments) = walls::wall_boundary(case, &regions.shapes);
+    let placed = bodies::place_bodies(case, &mut boundary);
+    bodies::check_clearance(case, &boundary, origin)?;
+    let candidates = lattice::candidates(case, &regions, &fluids, origin)?;
+    let (boundary_volume, boundary_mass) = boundary_volume_and_mass(case, &fluids);
+    let mut particles = lattice::particles(case, candidates, &fluids, segments, &placed);
+    let relaxed = relax(case, &mut particles, &boundary, boundary_volume);
+    check_finite(&particles, origin)?;
+    let params = physics_params(case, boundary_volume, boundary_mass);
+    let settings = settings(case);
+    let bodies = placed.into_iter().map(|p| p.body).collect();
+    let mut simulation = Simulation::new(fluids, particles, boundary, params, settings)
+        .and_then(|s| s.with_bodies(bodies))
+        .map_err(|e| CaseError::whole(origin, format!("cannot build the simulation: {e}")))?;
+    simulation.stop_on_crossing = case.run.stop_on_crossing;
+    let probes = case
+        .probes
+        .iter()
+        .map(|p| (p.name.clone(), v(p.position)))
+        .collect();
+    Ok(Built {
+        simulation,
+        probes,
+        relaxed,
+    })
+}
+
+/// The relaxed start: the chosen fluids' interiors off the lattice, the boundary particles held.
+fn relax(
+    case: &Case,
+    particles: &mut FluidParticles,
+    boundary: &BoundaryParticles,
+    boundary_volume: Real,
+) -> RelaxReport {
+    let dx = case.resolution.dx;
+    let moves: Vec<bool> = case
+        .fluids
+        .iter()
+        .map(|f| match case.resolution.relax {
+            Relax::Nothing => false,
+            Relax::Gas => f.eos == EosKind::Adiabatic,
+        })
+        .collect();
+    if case.physics.wall_pressure {
+        let volume: Vec<Real> = (0..particles.len())
+            .map(|a| particles.mass[a] / particles.rho[a])
+            .collect();
+        airwater_core::relax::relax(
+            &mut particles.pos,
+            &particles.fluid,
+            &moves,
+            &volume,
+            &boundary.pos,
+            boundary_volume,
+            dx,
+            case.resolution.h_over_dx * dx,
+            RELAX_ITERATIONS,
+        )
+    } else {
+        RelaxReport::default()
+    }
+}
+
+fn physics_params(case: &Case, boundary_volume: Real, boundary_mass: Real) -> PhysicsParams {
+    let dx = case.resolution.dx;
+    PhysicsParams {
+        alpha: case.physics.viscosity_alpha,
+        viscosity_pairs: case.physics.viscosity_pairs.into(),
+        epsilon: case.physics.interface_epsilon,
+        body_force: BodyForce {
+            gravity: v(case.physics.gravity),
+            central: case
+                .physics
+                .central_force
+                .as_ref()
+                .map(|cf| (v(cf.center), cf.omega * cf.omega)),
+        },
+        beta: case.resolution.boundary_ratio,
+        boundary_volume,
+        boundary_mass,
+        wall_pressure: case.physics.wall_pressure,
+        core_h: 0.45 * dx,
+        pressure_reference: case.physics.pressure_reference,
+        wall_interpolation: case.physics.wall_interpolation,
+        density_diffusion: case.physics.density_diffusion(),
+    }
+}
+
+fn settings(case: &Case) -> Settings {
+    let (settle_time, settle_damping) = crate::schema::default_settling(case);
+    Settings {
+        dx: case.resolution.dx,
+        h_over_dx: case.resolution.h_over_dx,
+        cfl: case.run.cfl,
+        domain_min: v(case.domain.min),
+        domain_max: v(case.domain.max),
+        settle_time: case.run.settle_time.unwrap_or(settle_time),
+        settle_damping: case.run.settle_damping.unwrap_or(settle_damping),
+        dt_floor_fraction: case.run.dt_floor_fraction,
+    }
+}
+
+/// Finite inputs can still overflow: a hydrostatic column under a huge gravity, a paraboloid's
+/// peak beyond what the EOS inverts, a velocity gradient over a large domain.
+fn check_finite(particles: &FluidParticles, origin: &str) -> Result<(), CaseError> {
+    if let Some(i) = (0..particles.len()).find(|&i| {
+        let (rho, m, vel) = (particles.rho[i], particles.mass[i], particles.vel[i]);
+        !(rho.is_finite() && rho > 0.0 && m.is_finite() && m > 0.0 && vel.is_finite())
+    }) {
+        return Err(CaseError::whole(
+            origin,
+            format!(
+                "the initial state of the fluid particle at ({}, {}) m is not finite: density {} kg/m³, mass {} kg/m, velocity ({}, {}) m/s (check the gravity, the pressure paraboloids, the velocities and the EOS)",
+                particles.pos[i].x,
+                particles.pos[i].y,
+                particles.rho[i],
+                particles.mass[i],
+                particles.vel[i].x,
+                particles.vel[i].y
+            ),
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::parse;
+    use airwater_core::Vector;
+
+    #[test]
+    fn a_box_wall_is_the_mirror_band_of_the_fluid_lattice() {
+        let text = r#"
+version = 1
+name = "box"
+[domain]
+min = [0.0, 0.0]
+max = [0.2, 0.2]
+[resolution]
+dx = 0.02
+[run]
+end_time = 0.1
+output_interval = 0.1
+settle_time = 0.0
+[[fluid]]
+name = "water"
+eos = "tait"
+rho0 = 1000.0
+sound_speed = 20.0
+[[region]]
+fluid = "water"
+rectangle = { min = [0.0, 0.0], max = [0.2, 0.2] }
+[[wall]]
+box = { min = [0.0, 0.0], max = [0.2, 0.2] }
+"#;
+        let sim = parse(text, "test", &[])
+            .unwrap()
+            .build()
+            .unwrap()
+            .simulation;
+        // 10 × 10 fluid particles, all kept (the first layer 0.5 dx from the wall line).
+        assert_eq!(sim.len(), 100);
+        // Three lattice layers all round, on the lattice, outside the box: 16² − 10² points less the
+        // four outermost corner points, 3.5 dx from the wall (and beyond any fluid particle's support).
+        let b = &sim.boundary;
+        assert_eq!(b.len(), 16 * 16 - 10 * 10 - 4);
+        for &p in &b.pos {
+            let q = (p / 0.02) - Vector::splat(0.5);
+            assert!((q - q.round()).length() < 1e-9, "{p:?} off the lattice");
+            let outside = p.x < 0.0 || p.y < 0.0 || p.x > 0.2 || p.y > 0.2;
+            assert!(
+                outside && p.x > -0.06 && p.y > -0.06 && p.x < 0.26 && p.y < 0.26,
+                "{p:?}"
+            );
+        }
+        // Crossings are watched on the first layer only, away from the corners' diagonal.
+        let watched = b.watch.iter().filter(|&&w| w).count();
+        assert_eq!(watched, 4 * 10 + 4);
+    }
+}

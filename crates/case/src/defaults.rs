@@ -1,0 +1,150 @@
+//! The defaults that depend on other keys ([`Case::resolved`]) and the core's fluids from the case's.
+
+use crate::schema::{Case, EosKind, FluidSpec, default_settling};
+use airwater_core::math::P_ATM;
+use airwater_core::{Eos, Fluid, Real};
+
+impl FluidSpec {
+    /// The resolved EOS exponent γ.
+    pub fn gamma(&self) -> Real {
+        self.gamma.unwrap_or(match self.eos {
+            EosKind::Tait => 7.0,
+            EosKind::Adiabatic => 1.4,
+        })
+    }
+
+    /// The core equation of state (NaN sound speed when a Tait fluid lacks one).
+    pub fn core_eos(&self) -> Eos {
+        match self.eos {
+            EosKind::Tait => Eos::Tait {
+                c0: self.sound_speed.unwrap_or(Real::NAN),
+                gamma: self.gamma(),
+            },
+            EosKind::Adiabatic => Eos::Adiabatic {
+                p_ref: self.reference_pressure.unwrap_or(P_ATM),
+                gamma: self.gamma(),
+            },
+        }
+    }
+
+    /// The core fluid with background pressure `p_bg` [Pa].
+    pub fn to_fluid(&self, p_bg: Real) -> Fluid {
+        let mut f = Fluid {
+            name: self.name.clone(),
+            rho0: self.rho0,
+            eos: self.core_eos(),
+            p_bg,
+            k_wall: 0.0,
+            k_core: 0.0,
+        };
+        let c0 = f.c0();
+        f.k_wall = self.wall_strength.unwrap_or(c0 * c0);
+        // Ten times c0²: at c0² a 20 m/s splash in the dam break went through a wall.
+        f.k_core = self.wall_core_strength.unwrap_or(10.0 * c0 * c0);
+        f
+    }
+}
+
+impl Case {
+    /// The background pressure [Pa]: the given number, or for `"auto"` [`P_ATM`] when any fluid is
+    /// adiabatic and 0 otherwise.
+    pub fn background_pressure(&self) -> Real {
+        self.physics.background_pressure.unwrap_or_else(|| {
+            if self.fluids.iter().any(|f| f.eos == EosKind::Adiabatic) {
+                P_ATM
+            } else {
+                0.0
+            }
+        })
+    }
+
+    /// The default boundary-force strength K of a fluid [m²/s²] (ours, measured).
+    ///
+    /// Zero with the wall pressure model (`physics.wall_pressure`, default), which balances the fluid
+    /// beside a wall at any pressure by itself. Without it: walls are set half a dx behind the line that
+    /// bounds the fluid, so the first lattice layer lies 1.0 dx from the boundary particles, and K is
+    /// chosen so that the wall holds that layer there at the fluid's reference pressure `P_ref = P_bg + ρ0 |g| H` (H the height of its regions):
+    /// `K = ratio(1.0 dx) · (P_ref/ρ0) / (2 m_k/(m_a + m_k))`, `ratio` from
+    /// [`airwater_core::physics::boundary_force::balance_ratio`] (with the wall pressure term when it
+    /// is on). The usual choice `K = c²`; with h = 1.6 dx that holds air at 1.63 dx, off the lattice,
+    /// so the first air layer sat at 2.5 dx, was accelerated at 3.3e6 m/s² toward the wall, and the
+    /// still tank blew up (244 m/s within 5 ms). The hard core (`wall_core_strength`) keeps fluid out.
+    /// Where `P_ref` is zero (no gravity, no background) K falls back to `c0²`.
+    pub fn default_wall_strength(&self, f: &FluidSpec) -> Real {
+        use airwater_core::physics::boundary_force::{balance_ratio, mass_factor};
+        let beta = self.resolution.boundary_ratio;
+        let rho_max = self.fluids.iter().map(|f| f.rho0).fold(0.0, Real::max);
+        let dx2 = self.resolution.dx * self.resolution.dx;
+        let mf = mass_factor(f.rho0 * dx2, rho_max * dx2 / beta);
+        let height = self
+            .regions
+            .iter()
+            .filter(|r| r.fluid == f.name)
+            .map(|r| {
+                let (lo, hi) = crate::shapes::Shape::of(r).bbox();
+                hi.y - lo.y
+            })
+            .fold(0.0, Real::max);
+        let g = self.physics.gravity[0].hypot(self.physics.gravity[1]);
+        let p_ref = self.background_pressure() + f.rho0 * g * height;
+        if self.physics.wall_pressure {
+            // The wall pressure model balances the fluid by itself (ratio ≈ 0).
+            return 0.0;
+        }
+        let h_over_dx = self.resolution.h_over_dx;
+        // This runs before validation: outside the ranges validation allows, the lattice sums of
+        // `balance_ratio` would run for ages (h/dx = 1e308 hung the fuzzer); validation then
+        // reports the key itself.
+        if !(h_over_dx > 0.0 && h_over_dx <= 10.0 && (1.0..=10.0).contains(&beta)) {
+            let c0 = f.to_fluid(0.0).c0();
+            return c0 * c0;
+        }
+        let ratio = balance_ratio(1.0, h_over_dx, beta, false);
+        let k = ratio * (p_ref / f.rho0) / mf;
+        if k.is_finite() && k > 0.0 {
+            k
+        } else {
+            let c0 = f.to_fluid(0.0).c0();
+            c0 * c0
+        }
+    }
+
+    /// The case with every context-dependent default filled in (see the module doc).
+    pub fn resolved(&self) -> Case {
+        let mut c = self.clone();
+        c.physics.background_pressure = Some(self.background_pressure());
+        c.physics.density_diffusion = Some(self.physics.density_diffusion());
+        for f in &mut c.fluids {
+            f.gamma = Some(f.gamma());
+            if f.eos == EosKind::Adiabatic && f.reference_pressure.is_none() {
+                f.reference_pressure = Some(P_ATM);
+            }
+            // A Tait fluid without a sound speed is reported by validation; leave K open then.
+            if f.eos == EosKind::Adiabatic || f.sound_speed.is_some() {
+                if f.wall_strength.is_none() {
+                    f.wall_strength = Some(self.default_wall_strength(f));
+                }
+                if f.wall_core_strength.is_none() {
+                    f.wall_core_strength = Some(f.to_fluid(0.0).k_core);
+                }
+            }
+        }
+        let (time, damping) = default_settling(self);
+        c.run.settle_time = Some(self.run.settle_time.unwrap_or(time));
+        c.run.settle_damping = Some(self.run.settle_damping.unwrap_or(damping));
+        c
+    }
+
+    /// The resolved case as TOML with every default filled in; it parses back to an identical case.
+    pub fn to_toml(&self) -> String {
+        let body = toml::to_string(&self.resolved())
+            .unwrap_or_else(|e| format!("# this case could not be written as TOML: {e}\n"));
+        format!(
+            "# The case `{}` with every default filled in, as airwater ran it.\n# Run it again with `airwater run case.toml`.\n{body}",
+            self.name
+                .chars()
+                .filter(|c| !c.is_control())
+                .collect::<String>()
+        )
+    }
+}

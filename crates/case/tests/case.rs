@@ -1,36 +1,13 @@
 //! Case files: parsing, errors with key paths, `--set`, round trips, and what a build produces.
 
-use airwater_case::{Case, CaseError, builtin, builtins, load, parse};
+use airwater_case::{Case, builtin, builtins, load, parse};
 use airwater_core::Vector;
 use airwater_core::math::{G, distance_to_segment};
 use airwater_core::physics::boundary_force::{balance_gap, mass_factor};
 
 mod common;
 
-use common::{base, edited};
-
-const ORIGIN: &str = "cases/x.toml";
-
-fn parse_err(text: &str) -> CaseError {
-    match parse(text, ORIGIN, &[]) {
-        Ok(_) => panic!("accepted:\n{text}"),
-        Err(e) => e,
-    }
-}
-
-fn assert_error(text: &str, key: &str, words: &[&str]) {
-    let e = parse_err(text);
-    let msg = e.to_string();
-    assert!(msg.starts_with(ORIGIN), "no origin: {msg}");
-    assert!(
-        msg.contains(&format!("key `{key}`")),
-        "no key `{key}`: {msg}"
-    );
-    for w in words {
-        assert!(msg.contains(w), "no `{w}`: {msg}");
-    }
-    assert!(!msg.contains('\n'), "not one paragraph: {msg}");
-}
+use common::{ORIGIN, assert_error, base, edited, parse_err};
 
 fn sets(s: &[&str]) -> Vec<String> {
     s.iter().map(|s| s.to_string()).collect()

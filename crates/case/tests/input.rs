@@ -3,33 +3,11 @@
 //! self-crossing shapes, bodies across walls or each other, a body with no shape or two, and
 //! serde's messages in the case's words.
 
-use airwater_case::{BodyShape, CaseError, MAX_CASE_BYTES, MAX_NAME_CHARS, load, parse};
+use airwater_case::{BodyShape, MAX_CASE_BYTES, MAX_NAME_CHARS, load, parse};
 
 mod common;
 
-use common::{base, edited};
-
-const ORIGIN: &str = "cases/x.toml";
-
-fn refused(text: &str) -> CaseError {
-    match parse(text, ORIGIN, &[]) {
-        Ok(_) => panic!("accepted:\n{text}"),
-        Err(e) => e,
-    }
-}
-
-/// `text` is refused at `key` with all of `words` in one paragraph.
-fn assert_refused(text: &str, key: &str, words: &[&str]) {
-    let msg = refused(text).to_string();
-    assert!(
-        msg.contains(&format!("key `{key}`")),
-        "no key `{key}`: {msg}"
-    );
-    for w in words {
-        assert!(msg.contains(w), "no `{w}`: {msg}");
-    }
-    assert!(!msg.contains('\n'), "not one paragraph: {msg}");
-}
+use common::{ORIGIN, assert_error as assert_refused, base, edited};
 
 fn temp_dir(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("airwater-input-{}-{name}", std::process::id()));

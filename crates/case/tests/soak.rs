@@ -233,3 +233,54 @@ proptest! {
         soak(&s)?;
     }
 }
+
+/// Found by the soak: the relaxed air beside a tilted block near the top of a closed tank once
+/// took a particle 0.04 dx past the top wall, out of the domain, and the case did not build.
+#[test]
+fn a_relaxed_start_leaves_every_particle_in_the_domain() {
+    let text = r#"version = 1
+name = "soak"
+[domain]
+min = [0.0, 0.0]
+max = [1.1799224077579453, 0.7053965686533623]
+[resolution]
+dx = 0.031338784782471804
+[run]
+end_time = 1.0
+output_interval = 0.1
+settle_time = 0
+[[fluid]]
+name = "water"
+eos = "tait"
+rho0 = 1000.0
+sound_speed = 15
+[[fluid]]
+name = "air"
+eos = "adiabatic"
+rho0 = 1.2
+[[region]]
+fluid = "air"
+rectangle = { min = [0.0, 0.0], max = [1.1799224077579453, 0.7053965686533623] }
+[[region]]
+fluid = "water"
+rectangle = { min = [0.0, 0.0], max = [1.1799224077579453, 0.30858464750593106] }
+[[wall]]
+box = { min = [0.0, 0.0], max = [1.1799224077579453, 0.7053965686533623] }
+[[body]]
+name = "body0"
+rectangle = { width = 0.2375, height = 0.1357 }
+position = [0.2950, 0.5199]
+angle_deg = -27.08
+density = 500.0
+"#;
+    let case = parse(text, "soak.toml", &[]).unwrap();
+    let built = case.build().unwrap_or_else(|e| panic!("{e}"));
+    assert!(built.relaxed.moved > 0);
+    let (lo, hi) = (case.domain.min, case.domain.max);
+    for p in &built.simulation.particles.pos {
+        assert!(
+            p.x >= lo[0] && p.y >= lo[1] && p.x <= hi[0] && p.y <= hi[1],
+            "{p:?}"
+        );
+    }
+}

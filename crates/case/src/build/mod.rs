@@ -128,24 +128,34 @@ fn relax(
             Relax::Gas => f.eos == EosKind::Adiabatic,
         })
         .collect();
-    if case.physics.wall_pressure {
-        let volume: Vec<Real> = (0..particles.len())
-            .map(|a| particles.mass[a] / particles.rho[a])
-            .collect();
-        airwater_core::relax::relax(
-            &mut particles.pos,
-            &particles.fluid,
-            &moves,
-            &volume,
-            &boundary.pos,
-            boundary_volume,
-            dx,
-            case.resolution.h_over_dx * dx,
-            RELAX_ITERATIONS,
-        )
-    } else {
-        RelaxReport::default()
+    if !case.physics.wall_pressure {
+        return RelaxReport::default();
     }
+    let volume: Vec<Real> = (0..particles.len())
+        .map(|a| particles.mass[a] / particles.rho[a])
+        .collect();
+    let lattice = particles.pos.clone();
+    let report = airwater_core::relax::relax(
+        &mut particles.pos,
+        &particles.fluid,
+        &moves,
+        &volume,
+        &boundary.pos,
+        boundary_volume,
+        dx,
+        case.resolution.h_over_dx * dx,
+        RELAX_ITERATIONS,
+    );
+    // The relaxation keeps 0.9 dx from the boundary particles, so where a wall lies on the domain's
+    // edge it may take a particle up to 0.4 dx past it: such a particle goes back to its lattice
+    // point, inside the domain (a random case with a body near the top of a closed tank did this).
+    let (lo, hi) = (v(case.domain.min), v(case.domain.max));
+    for (p, &q) in particles.pos.iter_mut().zip(&lattice) {
+        if !(p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y) {
+            *p = q;
+        }
+    }
+    report
 }
 
 fn physics_params(case: &Case, boundary_volume: Real, boundary_mass: Real) -> PhysicsParams {

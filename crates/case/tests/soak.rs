@@ -73,22 +73,16 @@ fn spec() -> impl Strategy<Value = Spec> {
 /// in the air `lift` (0 at the surface, 1 near the top) and angle.
 fn body_toml(s: &Spec, i: usize, n: usize, b: &(Shape, f64, f64, f64)) -> String {
     let (shape, size, lift, angle) = b;
-    // Slots side by side across the tank, clear of the baffle at mid-width.
-    let slot = s.width / (2 * n) as f64;
-    let half = 0.3 * slot * size;
-    let x = slot * (2 * i + 1) as f64 * 0.5
-        + if s.baffle.is_some() {
-            slot * 0.25 * (1.0 - 2.0 * (i % 2) as f64)
-        } else {
-            0.0
-        };
-    let x = if n == 1 && s.baffle.is_some() {
-        0.25 * s.width
-    } else {
-        x
-    };
+    // Slots side by side across the tank; with a baffle at mid-width, one slot a half. A body
+    // reaches at most 1.3 `half` from its reference point: clear of the walls, the baffle, the
+    // other body, the top and (at the start) the water.
+    let slots = if s.baffle.is_some() { 2 } else { n };
+    let slot = s.width / (2 * slots) as f64;
+    let x = slot * (2 * i + 1) as f64;
     let surface = s.height * s.depth;
-    let y = surface + (s.height - surface) * (0.25 + 0.5 * lift);
+    let room = s.height - surface;
+    let half = size * (0.3 * slot).min(0.19 * room);
+    let y = surface + room * (0.25 + 0.5 * lift);
     let angle = if matches!(shape, Shape::Circle) {
         0.0
     } else {

@@ -1,49 +1,13 @@
 //! Case files: parsing, errors with key paths, `--set`, round trips, and what a build produces.
 
-use airwater_case::{Case, CaseError, builtin, builtins, load, parse};
+use airwater_case::{Case, builtin, builtins, load, parse};
 use airwater_core::Vector;
 use airwater_core::math::{G, distance_to_segment};
 use airwater_core::physics::boundary_force::{balance_gap, mass_factor};
 
-const ORIGIN: &str = "cases/x.toml";
+mod common;
 
-/// The still tank without its comment lines (so edits hit keys, not comments).
-fn base() -> String {
-    let text = builtin("still-tank").unwrap().toml;
-    text.lines()
-        .filter(|l| !l.starts_with('#'))
-        .collect::<Vec<_>>()
-        .join("\n")
-        + "\n"
-}
-
-/// The still tank with `from` replaced by `to` (which must occur).
-fn edited(from: &str, to: &str) -> String {
-    let b = base();
-    assert!(b.contains(from), "`{from}` not in the base case");
-    b.replacen(from, to, 1)
-}
-
-fn parse_err(text: &str) -> CaseError {
-    match parse(text, ORIGIN, &[]) {
-        Ok(_) => panic!("accepted:\n{text}"),
-        Err(e) => e,
-    }
-}
-
-fn assert_error(text: &str, key: &str, words: &[&str]) {
-    let e = parse_err(text);
-    let msg = e.to_string();
-    assert!(msg.starts_with(ORIGIN), "no origin: {msg}");
-    assert!(
-        msg.contains(&format!("key `{key}`")),
-        "no key `{key}`: {msg}"
-    );
-    for w in words {
-        assert!(msg.contains(w), "no `{w}`: {msg}");
-    }
-    assert!(!msg.contains('\n'), "not one paragraph: {msg}");
-}
+use common::{ORIGIN, assert_error, base, edited, parse_err};
 
 fn sets(s: &[&str]) -> Vec<String> {
     s.iter().map(|s| s.to_string()).collect()

@@ -9,6 +9,7 @@
 
 #![warn(missing_docs)]
 
+pub mod balance;
 mod build;
 mod builtins;
 mod error;

@@ -12,6 +12,7 @@
 pub mod balance;
 mod build;
 mod builtins;
+pub mod coarse;
 mod error;
 pub mod hulls;
 pub mod memory;

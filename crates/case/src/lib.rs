@@ -9,9 +9,11 @@
 
 #![warn(missing_docs)]
 
+pub mod balance;
 mod body;
 mod build;
 mod builtins;
+pub mod coarse;
 mod contact;
 mod defaults;
 mod error;

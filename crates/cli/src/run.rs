@@ -204,6 +204,11 @@ fn fresh(args: &RunArgs) -> Result<Start, StartError> {
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&case.name));
     check_out_dir(&dir, &case, args.force)?;
+    if !args.quiet {
+        for line in airwater_case::coarse::coarse_features(&case) {
+            eprintln!("warning: {line}");
+        }
+    }
     let built = case.build().map_err(|e| (EXIT_BAD_INPUT, e.to_string()))?;
     Ok(Start {
         case,

@@ -279,3 +279,29 @@ fn validate_writes_its_report_and_exits_1_on_a_failed_comparison() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("no-such-case"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A resolution too coarse for a feature is named before the run: the still tank at dx = 0.05 m
+/// has 8 particles across its air layer.
+#[test]
+fn a_coarse_resolution_is_named_before_the_run() {
+    let dir = scratch("coarse");
+    let out = airwater()
+        .args([
+            "run",
+            "still-tank",
+            "--no-pictures",
+            "--set",
+            "resolution.dx=0.05",
+        ])
+        .args(["--set", "run.settle_time=0", "--set", "run.end_time=1e-4"])
+        .arg("--out")
+        .arg(dir.join("run"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(
+        stderr.contains("warning: resolution.dx = 0.05 m puts 8.0 particles across region[1] (air"),
+        "{stderr}"
+    );
+}

@@ -266,7 +266,7 @@ fn bench(args: &BenchArgs, threads: usize) -> Result<Report, Failure> {
     })
 }
 
-/// CPU time of all the threads of this process so far [s] (the run time in `/proc/self/task/*/schedstat`,
+/// CPU time of all the threads of this process so far \[s\] (the run time in `/proc/self/task/*/schedstat`,
 /// nanoseconds), where /proc is there. On a machine shared with other work the time loop's CPU time
 /// moves far less than its wall-clock time.
 fn cpu_seconds() -> Option<f64> {
@@ -278,7 +278,7 @@ fn cpu_seconds() -> Option<f64> {
     Some(ns as f64 * 1e-9)
 }
 
-/// `VmHWM` (peak resident set) of this process [bytes], where /proc is there.
+/// `VmHWM` (peak resident set) of this process \[bytes\], where /proc is there.
 fn peak_rss() -> Option<u64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
     let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;

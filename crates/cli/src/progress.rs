@@ -29,7 +29,7 @@ pub struct Progress {
 }
 
 impl Progress {
-    /// A reporter for a run to `end_time` [s] after `settle_time` [s] of settling, of `particles`
+    /// A reporter for a run to `end_time` \[s\] after `settle_time` \[s\] of settling, of `particles`
     /// particles.
     pub fn new(end_time: f64, settle_time: f64, particles: usize, quiet: bool) -> Self {
         let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {

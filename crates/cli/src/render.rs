@@ -23,7 +23,7 @@ pub struct RenderArgs {
     /// What colours the particles: fluid, pressure (gauge), speed or density.
     #[arg(long, default_value = "fluid", value_parser = parse_field)]
     pub field: Field,
-    /// Draw the snapshots nearest to these times [s] (comma separated) instead of spreading them.
+    /// Draw the snapshots nearest to these times \[s\] (comma separated) instead of spreading them.
     #[arg(long, value_delimiter = ',', value_name = "T,...")]
     pub times: Vec<f64>,
     /// Number of pictures spread over the run, first and last included (without --times).

@@ -55,7 +55,7 @@ pub fn main(args: ValidateArgs) -> ExitCode {
     }
 }
 
-/// What a case run left for the report: the run, its fluid particles and its wall time [s].
+/// What a case run left for the report: the run, its fluid particles and its wall time \[s\].
 struct CaseRun {
     run: Run,
     particles: usize,

@@ -35,13 +35,13 @@ pub struct PolyFit {
 }
 
 impl PolyFit {
-    /// The fitted value [y] at time `t` [s].
+    /// The fitted value \[y\] at time `t` \[s\].
     pub fn eval(&self, t: Real) -> Real {
         let [c0, c1, c2] = self.coeffs;
         c0 + t * (c1 + t * c2)
     }
 
-    /// The fitted slope `dy/dt` [y/s] at time `t` [s].
+    /// The fitted slope `dy/dt` [y/s] at time `t` \[s\].
     pub fn slope(&self, t: Real) -> Real {
         self.coeffs[1] + 2.0 * self.coeffs[2] * t
     }
@@ -136,7 +136,7 @@ pub fn fit_polynomial(t: &[Real], y: &[Real], degree: usize) -> Option<PolyFit> 
     Some(fit)
 }
 
-/// [`fit_polynomial`] over the samples with `t_start ≤ t ≤ t_end` [s].
+/// [`fit_polynomial`] over the samples with `t_start ≤ t ≤ t_end` \[s\].
 pub fn fit_polynomial_in_window(
     t: &[Real],
     y: &[Real],
@@ -148,7 +148,7 @@ pub fn fit_polynomial_in_window(
     fit_polynomial(&tw, &yw, degree)
 }
 
-/// The samples `(t, y)` with `t_start ≤ t ≤ t_end` [s].
+/// The samples `(t, y)` with `t_start ≤ t ≤ t_end` \[s\].
 pub fn window(t: &[Real], y: &[Real], t_start: Real, t_end: Real) -> (Vec<Real>, Vec<Real>) {
     t.iter()
         .zip(y)
@@ -157,7 +157,7 @@ pub fn window(t: &[Real], y: &[Real], t_start: Real, t_end: Real) -> (Vec<Real>,
         .unzip()
 }
 
-/// The series `(t, y)` (t ascending) linearly interpolated at `at` [s]; `None` outside `[t[0], t[n−1]]`.
+/// The series `(t, y)` (t ascending) linearly interpolated at `at` \[s\]; `None` outside `[t[0], t[n−1]]`.
 pub fn interpolate(t: &[Real], y: &[Real], at: Real) -> Option<Real> {
     let n = t.len().min(y.len());
     if n == 0 || !(t[0]..=t[n - 1]).contains(&at) {
@@ -173,7 +173,7 @@ pub fn interpolate(t: &[Real], y: &[Real], at: Real) -> Option<Real> {
     Some(y[i - 1] + w * (y[i] - y[i - 1]))
 }
 
-/// The time average `(1/(t_n − t_0)) ∫ y dt` [y] of a series by the trapezoidal rule; the plain mean for
+/// The time average `(1/(t_n − t_0)) ∫ y dt` \[y\] of a series by the trapezoidal rule; the plain mean for
 /// a single sample, `None` for none.
 pub fn time_mean(t: &[Real], y: &[Real]) -> Option<Real> {
     let n = t.len().min(y.len());
@@ -193,7 +193,7 @@ pub fn time_mean(t: &[Real], y: &[Real]) -> Option<Real> {
     }
 }
 
-/// The times [s] at which `y` crosses `level` upward, linearly interpolated between the two samples
+/// The times \[s\] at which `y` crosses `level` upward, linearly interpolated between the two samples
 /// that straddle it. With `hysteresis` > 0 a crossing counts only once `y` has been below
 /// `level − hysteresis` since the last one, so noise about the level does not add crossings.
 pub fn upward_crossings(t: &[Real], y: &[Real], level: Real, hysteresis: Real) -> Vec<Real> {
@@ -213,7 +213,7 @@ pub fn upward_crossings(t: &[Real], y: &[Real], level: Real, hysteresis: Real) -
     out
 }
 
-/// The extreme value near sample `i` [y], refined by the parabola through samples `i − 1, i, i + 1`.
+/// The extreme value near sample `i` \[y\], refined by the parabola through samples `i − 1, i, i + 1`.
 fn refined_extremum(t: &[Real], y: &[Real], i: usize) -> Real {
     if i == 0 || i + 1 >= t.len().min(y.len()) {
         return y[i];
@@ -234,13 +234,13 @@ fn refined_extremum(t: &[Real], y: &[Real], i: usize) -> Real {
 /// An oscillating series, measured cycle by cycle between upward crossings of a level.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Oscillation {
-    /// The level the crossings are taken at (the time mean for [`oscillation`]) [y].
+    /// The level the crossings are taken at (the time mean for [`oscillation`]) \[y\].
     pub level: Real,
-    /// Upward crossing times [s].
+    /// Upward crossing times \[s\].
     pub crossings: Vec<Real>,
-    /// Mean interval between successive crossings [s].
+    /// Mean interval between successive crossings \[s\].
     pub period: Real,
-    /// Half the peak-to-peak of each full cycle, between successive crossings [y].
+    /// Half the peak-to-peak of each full cycle, between successive crossings \[y\].
     pub amplitudes: Vec<Real>,
 }
 
@@ -266,7 +266,7 @@ impl Oscillation {
     }
 }
 
-/// The oscillation of `y(t)` about `level` [y]: crossings, period and amplitudes (see
+/// The oscillation of `y(t)` about `level` \[y\]: crossings, period and amplitudes (see
 /// [`upward_crossings`] for `hysteresis`); `None` with fewer than two upward crossings.
 pub fn oscillation_about(
     t: &[Real],
@@ -304,7 +304,7 @@ pub fn oscillation(t: &[Real], y: &[Real], hysteresis: Real) -> Option<Oscillati
     oscillation_about(t, y, time_mean(t, y)?, hysteresis)
 }
 
-/// The mean period [s] of `y(t)` from its upward crossings of the time mean; `None` with fewer than two.
+/// The mean period \[s\] of `y(t)` from its upward crossings of the time mean; `None` with fewer than two.
 pub fn mean_period(t: &[Real], y: &[Real]) -> Option<Real> {
     oscillation(t, y, 0.0).map(|o| o.period)
 }
@@ -317,15 +317,15 @@ pub fn amplitude_decay(t: &[Real], y: &[Real], n_periods: usize) -> Option<Real>
 /// A circle fitted to points.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Circle {
-    /// Centre [m].
+    /// Centre \[m\].
     pub center: Vector,
-    /// Radius [m].
+    /// Radius \[m\].
     pub radius: Real,
-    /// Root-mean-square distance of the points from the circle [m].
+    /// Root-mean-square distance of the points from the circle \[m\].
     pub rms_residual: Real,
 }
 
-/// The algebraic (Kåsa 1976) least-squares circle through `points` [m]; `None` with fewer than three
+/// The algebraic (Kåsa 1976) least-squares circle through `points` \[m\]; `None` with fewer than three
 /// points or when they are collinear.
 pub fn fit_circle(points: &[Vector]) -> Option<Circle> {
     if points.len() < 3 {
@@ -408,7 +408,7 @@ fn lagrange3_derivative(xs: [Real; 3], ys: [Real; 3], x: Real) -> Real {
         .sum()
 }
 
-/// The connected groups of `points`: two points belong together when closer than `link` [m]
+/// The connected groups of `points`: two points belong together when closer than `link` \[m\]
 /// (directly or through others). Returns a group label per point, labels numbered from 0 in order
 /// of decreasing group size (ties by first point), so label 0 is the largest group.
 pub fn clusters(points: &[Vector], link: Real) -> Vec<usize> {

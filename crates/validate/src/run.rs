@@ -18,7 +18,7 @@ pub struct Run {
     pub name: String,
     /// The run's output directory.
     pub dir: PathBuf,
-    /// Its resolution [m].
+    /// Its resolution \[m\].
     pub dx: f64,
     /// The case as run (with the overrides).
     pub case: airwater_case::Case,
@@ -99,7 +99,7 @@ impl Run {
         })
     }
 
-    /// The water's still surface: the top of the first region [m].
+    /// The water's still surface: the top of the first region \[m\].
     pub(crate) fn still_water_level(&self) -> f64 {
         self.case.regions[0]
             .rectangle
@@ -108,7 +108,7 @@ impl Run {
     }
 
     /// When the keel, starting at the body's reference point and falling at `speed` [m/s], reaches
-    /// the still surface [s].
+    /// the still surface \[s\].
     pub(crate) fn contact_time(&self, speed: f64) -> f64 {
         (self.case.bodies[0].position[1] - self.still_water_level()) / speed
     }
@@ -148,7 +148,7 @@ impl BodySeries {
     }
 }
 
-/// Centred moving average over `width` [s].
+/// Centred moving average over `width` \[s\].
 pub(crate) fn smooth(t: &[f64], y: &[f64], width: f64) -> Vec<f64> {
     (0..t.len())
         .map(|i| {

@@ -22,7 +22,7 @@ use crate::run::{Analysis, Run};
 pub trait PaperCase {
     /// The built-in case's name.
     fn name(&self) -> &'static str;
-    /// The `--quick` resolution [m].
+    /// The `--quick` resolution \[m\].
     fn quick_dx(&self) -> f64;
     /// The checks of `run` and the plots written into its directory.
     fn analyse(&self, run: &Run) -> Analysis;

@@ -25,20 +25,20 @@ pub fn initial_acceleration(rho_water: Real, rho_air: Real, g: Real) -> Real {
     g * (rho_water - rho_air) / (rho_water + rho_air)
 }
 
-/// Early centroid height `y_0 + a0 t²/2` [m] at time `t` [s], from `y0` [m] with acceleration `a0`
+/// Early centroid height `y_0 + a0 t²/2` \[m\] at time `t` \[s\], from `y0` \[m\] with acceleration `a0`
 /// [m/s²].
 pub fn early_height(y0: Real, a0: Real, t: Real) -> Real {
     y0 + 0.5 * a0 * t * t
 }
 
-/// End of the window over which the `t²` law is fitted, `0.5 √(R/g)` [s], for a bubble of radius `radius`
-/// [m] under gravity `g` [m/s²].
+/// End of the window over which the `t²` law is fitted, `0.5 √(R/g)` \[s\], for a bubble of radius `radius`
+/// \[m\] under gravity `g` [m/s²].
 pub fn fit_window(radius: Real, g: Real) -> Real {
     0.5 * (radius / g).sqrt()
 }
 
 /// The 2D Davies–Taylor rise speed of a cap bubble `½ √(g R_c)` [m/s], for a nose of radius of curvature
-/// `nose_radius` [m] under gravity `g` [m/s²].
+/// `nose_radius` \[m\] under gravity `g` [m/s²].
 pub fn cap_rise_speed(nose_radius: Real, g: Real) -> Real {
     0.5 * (g * nose_radius).sqrt()
 }

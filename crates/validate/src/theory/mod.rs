@@ -1,7 +1,7 @@
 //! Analytic and semi-analytic results the simulations are compared with, one file
 //! per test:
 //!
-//! - [`elliptical_drop`]: the elliptical drop of Monaghan & Rafiee (2013);
+//! - [`elliptical_drop`](mod@elliptical_drop): the elliptical drop of Monaghan & Rafiee (2013);
 //! - [`bubble`]: the rising bubble's added-mass acceleration and Davies–Taylor cap speed;
 //! - [`piston`]: the piston on an adiabatic air column, its equilibrium, period and trajectory;
 //! - [`wedge`]: von Kármán and Wagner at constant speed, and the momentum model of a free fall;

@@ -1,6 +1,6 @@
 //! A piston bouncing on a column of air.
 //!
-//! A piston of mass M [kg/m] closes a tube of width W [m] over an air column of length X [m]; the air
+//! A piston of mass M [kg/m] closes a tube of width W \[m\] over an air column of length X \[m\]; the air
 //! outside is at `P_atm`, gravity acts on the piston. The air is compressed adiabatically from its initial
 //! state (length `X_0`, absolute pressure `p_0`, usually `P_atm`):
 //!
@@ -31,15 +31,15 @@ use std::f64::consts::PI;
 pub struct Piston {
     /// Piston mass [kg/m].
     pub mass: Real,
-    /// Tube width [m].
+    /// Tube width \[m\].
     pub width: Real,
-    /// Initial column length [m].
+    /// Initial column length \[m\].
     pub x0: Real,
     /// Initial velocity `dX/dt` [m/s]: negative when the piston is thrown down.
     pub v0: Real,
-    /// Initial absolute air pressure [Pa].
+    /// Initial absolute air pressure \[Pa\].
     pub p0: Real,
-    /// Absolute pressure outside, above the piston [Pa].
+    /// Absolute pressure outside, above the piston \[Pa\].
     pub p_atm: Real,
     /// Ratio of specific heats of the air [-].
     pub gamma: Real,
@@ -50,16 +50,16 @@ pub struct Piston {
 /// The piston's state at one time.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PistonState {
-    /// Time [s].
+    /// Time \[s\].
     pub t: Real,
-    /// Column length [m].
+    /// Column length \[m\].
     pub x: Real,
     /// Velocity `dX/dt` [m/s].
     pub v: Real,
 }
 
 impl Piston {
-    /// A piston of mass `mass` [kg/m] in a tube of width `width` [m] over `x0` [m] of air at `P_atm`,
+    /// A piston of mass `mass` [kg/m] in a tube of width `width` \[m\] over `x0` \[m\] of air at `P_atm`,
     /// started with velocity `v0` [m/s] (`dX/dt`), γ = 1.4, g = 9.81 m/s².
     pub fn new(mass: Real, width: Real, x0: Real, v0: Real) -> Self {
         Piston {
@@ -80,17 +80,17 @@ impl Piston {
         Piston::new(10.0, 0.1, 0.5, -2.0)
     }
 
-    /// Absolute air pressure `p_0 (X_0/X)^γ` [Pa] at column length `x` [m].
+    /// Absolute air pressure `p_0 (X_0/X)^γ` \[Pa\] at column length `x` \[m\].
     pub fn air_pressure(&self, x: Real) -> Real {
         self.p0 * (self.x0 / x).powf(self.gamma)
     }
 
-    /// Net upward force `W (P_abs − P_atm) − M g` on the piston [N/m] at column length `x` [m].
+    /// Net upward force `W (P_abs − P_atm) − M g` on the piston [N/m] at column length `x` \[m\].
     pub fn force(&self, x: Real) -> Real {
         self.width * (self.air_pressure(x) - self.p_atm) - self.mass * self.g
     }
 
-    /// The potential `U(X) = W p_0 X_0^γ X^{1−γ}/(γ−1) + (W P_atm + M g) X` [J/m] at `x` [m].
+    /// The potential `U(X) = W p_0 X_0^γ X^{1−γ}/(γ−1) + (W P_atm + M g) X` [J/m] at `x` \[m\].
     pub fn potential(&self, x: Real) -> Real {
         let gm1 = self.gamma - 1.0;
         self.width * self.p0 * self.x0.powf(self.gamma) * x.powf(-gm1) / gm1
@@ -102,7 +102,7 @@ impl Piston {
         0.5 * self.mass * self.v0 * self.v0 + self.potential(self.x0)
     }
 
-    /// The kinetic energy `E − U(X)` [J/m] at `x` [m], computed without cancelling `U(X_0)` against
+    /// The kinetic energy `E − U(X)` [J/m] at `x` \[m\], computed without cancelling `U(X_0)` against
     /// `U(X)` (which are about a thousand times the kinetic energy).
     pub fn kinetic_energy_at(&self, x: Real) -> Real {
         let gm1 = self.gamma - 1.0;
@@ -113,12 +113,12 @@ impl Piston {
         0.5 * self.mass * self.v0 * self.v0 - du
     }
 
-    /// The equilibrium absolute air pressure `P_e = P_atm + M g/W` [Pa].
+    /// The equilibrium absolute air pressure `P_e = P_atm + M g/W` \[Pa\].
     pub fn equilibrium_pressure(&self) -> Real {
         self.p_atm + self.mass * self.g / self.width
     }
 
-    /// The equilibrium column length `X_e = X_0 (p_0/P_e)^{1/γ}` [m].
+    /// The equilibrium column length `X_e = X_0 (p_0/P_e)^{1/γ}` \[m\].
     pub fn equilibrium(&self) -> Real {
         self.x0 * (self.p0 / self.equilibrium_pressure()).powf(1.0 / self.gamma)
     }
@@ -129,12 +129,12 @@ impl Piston {
             .sqrt()
     }
 
-    /// The small-oscillation period `2π/ω` [s].
+    /// The small-oscillation period `2π/ω` \[s\].
     pub fn small_amplitude_period(&self) -> Real {
         2.0 * PI / self.small_amplitude_omega()
     }
 
-    /// The turning points `(X_min, X_max)` [m], where `U(X) = E`.
+    /// The turning points `(X_min, X_max)` \[m\], where `U(X) = E`.
     pub fn turning_points(&self) -> (Real, Real) {
         let xe = self.equilibrium();
         let k = |x: Real| self.kinetic_energy_at(x);
@@ -189,7 +189,7 @@ impl Piston {
         b - a <= 1e-9 * self.equilibrium()
     }
 
-    /// The period of the large oscillation `2 ∫ dX/|Ẋ|` between the turning points [s].
+    /// The period of the large oscillation `2 ∫ dX/|Ẋ|` between the turning points \[s\].
     pub fn period(&self) -> Real {
         if self.is_tiny() {
             return self.small_amplitude_period();
@@ -197,7 +197,7 @@ impl Piston {
         self.over_one_period(|_| 1.0)
     }
 
-    /// The time-averaged column length over one period, `(1/T) ∮ X dt` [m] (above `X_e`: the air
+    /// The time-averaged column length over one period, `(1/T) ∮ X dt` \[m\] (above `X_e`: the air
     /// spring is stiffer in compression).
     pub fn mean_position(&self) -> Real {
         if self.is_tiny() {
@@ -216,7 +216,7 @@ impl Piston {
         heavy_air_omega(self.mass, rho_e * self.width * xe, xe, c_e)
     }
 
-    /// `X(t)`, `Ẋ(t)` [m, m/s] at the given ascending times [s] (from `X_0`, `V_0` at `times[0]`), by RK4
+    /// `X(t)`, `Ẋ(t)` [m, m/s] at the given ascending times \[s\] (from `X_0`, `V_0` at `times[0]`), by RK4
     /// with steps of at most 1/2000 of the small-oscillation period.
     pub fn trajectory(&self, times: &[Real]) -> Vec<PistonState> {
         let max_dt = self.small_amplitude_period() / 2000.0;
@@ -243,7 +243,7 @@ pub fn column_mode_root(mass_ratio: Real) -> Real {
     bisect(|z| z * z.tan() - mass_ratio, 0.0, hi)
 }
 
-/// The lowest angular frequency `ω = c_a k` [rad/s] of an air column of length `length` [m], mass
+/// The lowest angular frequency `ω = c_a k` [rad/s] of an air column of length `length` \[m\], mass
 /// `air_mass` [kg/m] and sound speed `sound_speed` [m/s] closed at the bottom and loaded by a piston of
 /// mass `mass` [kg/m]: `(k X) tan(k X) = m_air/M`.
 pub fn heavy_air_omega(mass: Real, air_mass: Real, length: Real, sound_speed: Real) -> Real {

@@ -1,8 +1,8 @@
 //! A 2D wedge entering calm water: von Kármán (1929) and Wagner (1932) at constant
 //! speed, and the momentum (added-mass) model of a free fall.
 //!
-//! Deadrise β is the angle of each face to the undisturbed water [rad], B the breadth between the chines
-//! [m], ρ the water density [kg/m³], and everything is per metre of span. Velocities and the penetration
+//! Deadrise β is the angle of each face to the undisturbed water \[rad\], B the breadth between the chines
+//! \[m\], ρ the water density [kg/m³], and everything is per metre of span. Velocities and the penetration
 //! ζ are positive downward; forces are the vertical force the water exerts on the wedge, positive upward
 //! (the `fy` of `bodies.csv`), both faces together.
 //!
@@ -58,7 +58,7 @@ impl EntryModel {
         }
     }
 
-    /// The spreading factor `k = c/ζ` [-] for deadrise `deadrise` [rad].
+    /// The spreading factor `k = c/ζ` [-] for deadrise `deadrise` \[rad\].
     pub fn spread_factor(self, deadrise: Real) -> Real {
         let cot = 1.0 / deadrise.tan();
         match self {
@@ -67,52 +67,52 @@ impl EntryModel {
         }
     }
 
-    /// The constant-speed force coefficient `F/(ρ V³ t) = π k²` [-] for deadrise `deadrise` [rad]
+    /// The constant-speed force coefficient `F/(ρ V³ t) = π k²` [-] for deadrise `deadrise` \[rad\]
     /// (9.425 for von Kármán and 23.255 for Wagner at 30°).
     pub fn force_coefficient(self, deadrise: Real) -> Real {
         let k = self.spread_factor(deadrise);
         PI * k * k
     }
 
-    /// The vertical force [N/m] on a wedge of deadrise `deadrise` [rad] entering water of density `rho`
-    /// [kg/m³] at constant speed `v` [m/s], a time `t` [s] after the keel touched: `π ρ k² V³ t`.
+    /// The vertical force [N/m] on a wedge of deadrise `deadrise` \[rad\] entering water of density `rho`
+    /// [kg/m³] at constant speed `v` [m/s], a time `t` \[s\] after the keel touched: `π ρ k² V³ t`.
     pub fn constant_speed_force(self, rho: Real, v: Real, t: Real, deadrise: Real) -> Real {
         self.force_coefficient(deadrise) * rho * v.powi(3) * t
     }
 
-    /// The wetted half-width `c = k V t` [m] at constant speed `v` [m/s] at time `t` [s], deadrise
-    /// `deadrise` [rad].
+    /// The wetted half-width `c = k V t` \[m\] at constant speed `v` [m/s] at time `t` \[s\], deadrise
+    /// `deadrise` \[rad\].
     pub fn half_width(self, v: Real, t: Real, deadrise: Real) -> Real {
         self.spread_factor(deadrise) * v * t
     }
 
-    /// The time [s] at which the chines of a wedge of breadth `breadth` [m] wet at constant speed `v`
-    /// [m/s] (`c = B/2`), deadrise `deadrise` [rad].
+    /// The time \[s\] at which the chines of a wedge of breadth `breadth` \[m\] wet at constant speed `v`
+    /// [m/s] (`c = B/2`), deadrise `deadrise` \[rad\].
     pub fn chine_wetting_time(self, v: Real, breadth: Real, deadrise: Real) -> Real {
         0.5 * breadth / (self.spread_factor(deadrise) * v)
     }
 }
 
-/// von Kármán's force [N/m] at constant speed `v` [m/s], time `t` [s], density `rho` [kg/m³] and
-/// deadrise `deadrise` [rad]: `F = π ρ V³ t cot²β`.
+/// von Kármán's force [N/m] at constant speed `v` [m/s], time `t` \[s\], density `rho` [kg/m³] and
+/// deadrise `deadrise` \[rad\]: `F = π ρ V³ t cot²β`.
 pub fn von_karman_force(rho: Real, v: Real, t: Real, deadrise: Real) -> Real {
     EntryModel::VonKarman.constant_speed_force(rho, v, t, deadrise)
 }
 
-/// Wagner's force [N/m] at constant speed `v` [m/s], time `t` [s], density `rho` [kg/m³] and deadrise
-/// `deadrise` [rad]: `F = (π³/4) ρ V³ t cot²β`.
+/// Wagner's force [N/m] at constant speed `v` [m/s], time `t` \[s\], density `rho` [kg/m³] and deadrise
+/// `deadrise` \[rad\]: `F = (π³/4) ρ V³ t cot²β`.
 pub fn wagner_force(rho: Real, v: Real, t: Real, deadrise: Real) -> Real {
     EntryModel::Wagner.constant_speed_force(rho, v, t, deadrise)
 }
 
-/// Wagner's wetted half-width [m] at constant speed `v` [m/s], time `t` [s], deadrise `deadrise` [rad]:
+/// Wagner's wetted half-width \[m\] at constant speed `v` [m/s], time `t` \[s\], deadrise `deadrise` \[rad\]:
 /// `c = (π/2) V t cot β`.
 pub fn wagner_half_width(v: Real, t: Real, deadrise: Real) -> Real {
     EntryModel::Wagner.half_width(v, t, deadrise)
 }
 
-/// Wagner's peak pressure [Pa] (gauge) at constant speed `v` [m/s], density `rho` [kg/m³], deadrise
-/// `deadrise` [rad]: `½ ρ V² (π²/4) cot²β`; constant in time.
+/// Wagner's peak pressure \[Pa\] (gauge) at constant speed `v` [m/s], density `rho` [kg/m³], deadrise
+/// `deadrise` \[rad\]: `½ ρ V² (π²/4) cot²β`; constant in time.
 pub fn wagner_peak_pressure(rho: Real, v: Real, deadrise: Real) -> Real {
     let cot = 1.0 / deadrise.tan();
     0.5 * rho * v * v * PI * PI / 4.0 * cot * cot
@@ -131,18 +131,18 @@ pub struct FreeFall {
     pub v0: Real,
     /// Gravitational acceleration, positive downward [m/s²]; 0 for the model without gravity.
     pub g: Real,
-    /// Deadrise angle β [rad].
+    /// Deadrise angle β \[rad\].
     pub deadrise: Real,
-    /// Breadth between the chines [m].
+    /// Breadth between the chines \[m\].
     pub breadth: Real,
 }
 
 /// The free-fall model's state at one time.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FreeFallState {
-    /// Time since the keel touched [s].
+    /// Time since the keel touched \[s\].
     pub t: Real,
-    /// Penetration of the keel below the undisturbed surface [m].
+    /// Penetration of the keel below the undisturbed surface \[m\].
     pub zeta: Real,
     /// Downward velocity [m/s].
     pub v: Real,
@@ -150,7 +150,7 @@ pub struct FreeFallState {
     pub accel: Real,
     /// Vertical force of the water on the wedge, upward [N/m].
     pub force: Real,
-    /// Wetted half-width `c = k ζ` [m].
+    /// Wetted half-width `c = k ζ` \[m\].
     pub half_width: Real,
     /// Added mass `(π/2) ρ c²` [kg/m].
     pub added_mass: Real,
@@ -177,17 +177,17 @@ impl FreeFall {
         0.5 * PI * self.rho * k * k
     }
 
-    /// The added mass `(π/2) ρ (k ζ)²` [kg/m] at penetration `zeta` [m].
+    /// The added mass `(π/2) ρ (k ζ)²` [kg/m] at penetration `zeta` \[m\].
     pub fn added_mass(&self, zeta: Real) -> Real {
         self.added_mass_coefficient() * zeta * zeta
     }
 
-    /// The penetration [m] at which the chines wet: `ζ = B/(2k)`.
+    /// The penetration \[m\] at which the chines wet: `ζ = B/(2k)`.
     pub fn chine_penetration(&self) -> Real {
         0.5 * self.breadth / self.model.spread_factor(self.deadrise)
     }
 
-    /// The time [s] at which the chines wet, from `M ζ + a ζ³/3 = M (V0 t + g t²/2)` at `ζ = B/(2k)`.
+    /// The time \[s\] at which the chines wet, from `M ζ + a ζ³/3 = M (V0 t + g t²/2)` at `ζ = B/(2k)`.
     pub fn chine_wetting_time(&self) -> Real {
         let z = self.chine_penetration();
         let s = z + self.added_mass_coefficient() * z.powi(3) / (3.0 * self.mass);
@@ -199,7 +199,7 @@ impl FreeFall {
         }
     }
 
-    /// The penetration ζ(t) [m] at time `t` [s]: the real root of `M ζ + a ζ³/3 = M (V0 t + g t²/2)`.
+    /// The penetration ζ(t) \[m\] at time `t` \[s\]: the real root of `M ζ + a ζ³/3 = M (V0 t + g t²/2)`.
     pub fn penetration(&self, t: Real) -> Real {
         let m = self.mass;
         let a = self.added_mass_coefficient();
@@ -222,7 +222,7 @@ impl FreeFall {
         z
     }
 
-    /// The full state [SI] at time `t` [s] since the keel touched (the model continues past the chine
+    /// The full state \[SI\] at time `t` \[s\] since the keel touched (the model continues past the chine
     /// wetting as if the faces went on; see [`FreeFall::chine_wetting_time`]).
     pub fn state(&self, t: Real) -> FreeFallState {
         let m = self.mass;
@@ -243,7 +243,7 @@ impl FreeFall {
         }
     }
 
-    /// The states at the given times [s], keeping only those up to the chine wetting.
+    /// The states at the given times \[s\], keeping only those up to the chine wetting.
     pub fn series(&self, times: &[Real]) -> Vec<FreeFallState> {
         let t_chine = self.chine_wetting_time();
         times
@@ -253,7 +253,7 @@ impl FreeFall {
             .collect()
     }
 
-    /// The states on `n + 1` equally spaced times from 0 to the chine wetting [SI].
+    /// The states on `n + 1` equally spaced times from 0 to the chine wetting \[SI\].
     pub fn series_to_chine_wetting(&self, n: usize) -> Vec<FreeFallState> {
         let t_chine = self.chine_wetting_time();
         (0..=n)
@@ -261,7 +261,7 @@ impl FreeFall {
             .collect()
     }
 
-    /// The state at which the force is largest between entry and chine wetting [SI] (the chine wetting
+    /// The state at which the force is largest between entry and chine wetting \[SI\] (the chine wetting
     /// itself when the force still grows there).
     pub fn peak_force(&self) -> FreeFallState {
         let t_chine = self.chine_wetting_time();

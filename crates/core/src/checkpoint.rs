@@ -121,6 +121,56 @@ impl Simulation {
     /// Checks that it fits (counts, lengths, fluid indices, ids a permutation, positions inside the
     /// domain) and leaves `self` unchanged when it does not.
     pub fn restore(&mut self, state: SimState) -> Result<(), RestoreError> {
+        self.check_fits(&state)?;
+        let err = |m: String| Err(RestoreError(m));
+        let before = (
+            std::mem::take(&mut self.particles),
+            std::mem::take(&mut self.c),
+            std::mem::take(&mut self.boundary.pos),
+            std::mem::take(&mut self.boundary.vel),
+            std::mem::take(&mut self.build_pos),
+        );
+        let ps = state.particles;
+        let fp = &mut self.particles;
+        fp.pos = ps.pos;
+        fp.vel = ps.vel;
+        fp.rho = ps.rho;
+        fp.mass = ps.mass;
+        fp.fluid = ps.fluid;
+        fp.id = ps.id;
+        fp.acc = ps.acc;
+        fp.p = ps.p;
+        fp.drho = ps.drho;
+        self.c = ps.c;
+        self.build_pos = ps.build_pos;
+        self.boundary.pos = state.boundary_pos;
+        self.boundary.vel = state.boundary_vel;
+        if let Err(e) = self.sort_at_build() {
+            (
+                self.particles,
+                self.c,
+                self.boundary.pos,
+                self.boundary.vel,
+                self.build_pos,
+            ) = before;
+            // Bin the old state again so the simulation stays usable.
+            let _ = self.sort_at_build();
+            return err(format!("{e}"));
+        }
+        self.follow_sort_permutation();
+        self.boundary.normal = state.boundary_normal;
+        self.bodies = state.bodies;
+        self.time = state.time;
+        self.step_count = state.step_count;
+        self.force_evaluations = state.force_evaluations;
+        self.dt = state.dt;
+        self.crossings = state.crossings;
+        self.dt_floor = state.dt_floor;
+        Ok(())
+    }
+
+    /// Checks that `state` fits this simulation (see [`Simulation::restore`]).
+    fn check_fits(&self, state: &SimState) -> Result<(), RestoreError> {
         let err = |m: String| Err(RestoreError(m));
         let n = self.len();
         let ps = &state.particles;
@@ -185,41 +235,11 @@ impl Simulation {
                 state.boundary_pos.len()
             ));
         }
+        Ok(())
+    }
 
-        let before = (
-            std::mem::take(&mut self.particles),
-            std::mem::take(&mut self.c),
-            std::mem::take(&mut self.boundary.pos),
-            std::mem::take(&mut self.boundary.vel),
-            std::mem::take(&mut self.build_pos),
-        );
-        let ps = state.particles;
-        let fp = &mut self.particles;
-        fp.pos = ps.pos;
-        fp.vel = ps.vel;
-        fp.rho = ps.rho;
-        fp.mass = ps.mass;
-        fp.fluid = ps.fluid;
-        fp.id = ps.id;
-        fp.acc = ps.acc;
-        fp.p = ps.p;
-        fp.drho = ps.drho;
-        self.c = ps.c;
-        self.build_pos = ps.build_pos;
-        self.boundary.pos = state.boundary_pos;
-        self.boundary.vel = state.boundary_vel;
-        if let Err(e) = self.sort_at_build() {
-            (
-                self.particles,
-                self.c,
-                self.boundary.pos,
-                self.boundary.vel,
-                self.build_pos,
-            ) = before;
-            // Bin the old state again so the simulation stays usable.
-            let _ = self.sort_at_build();
-            return err(format!("{e}"));
-        }
+    /// After the sort of a restore: the fields the sort does not move follow its permutation.
+    fn follow_sort_permutation(&mut self) {
         // The stored order was sorted, so the sort is the identity and moved nothing. Were it not,
         // the fields the sort does not move follow the same permutation.
         let perm = &self.grid.perm;
@@ -232,15 +252,6 @@ impl Simulation {
             let acc = &self.particles.acc;
             self.particles.acc = perm.iter().map(|&j| acc[j as usize]).collect();
         }
-        self.boundary.normal = state.boundary_normal;
-        self.bodies = state.bodies;
-        self.time = state.time;
-        self.step_count = state.step_count;
-        self.force_evaluations = state.force_evaluations;
-        self.dt = state.dt;
-        self.crossings = state.crossings;
-        self.dt_floor = state.dt_floor;
-        Ok(())
     }
 }
 

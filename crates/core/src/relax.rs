@@ -95,38 +95,27 @@ pub fn relax(
 ) -> RelaxReport {
     let n = pos.len();
     let kernel = WendlandC2::new(h);
-    let s2 = kernel.support() * kernel.support();
     if n == 0 || iterations == 0 || !moves.contains(&true) {
         return RelaxReport::default();
     }
-    let all = Bins::new(pos, kernel.support());
-    // A particle stays where another fluid is in its support (the interface keeps the lattice's
-    // alignment with it: relaxed against a uniform pressure, the air beside water is out of
-    // balance with the water's hydrostatic pressure) or where its support is not full (a free
-    // surface, which the descent would spread).
     let fixed_bins = (!fixed.is_empty()).then(|| Bins::new(fixed, kernel.support()));
-    let complete = FULL_SUPPORT * lattice_sum(&kernel, dx);
-    let full = |a: usize| {
-        let p = pos[a];
-        let inside = all.kernel_sum(p, pos, |b| volume[b], &kernel);
-        let beside = fixed_bins
-            .as_ref()
-            .map_or(0.0, |f| f.kernel_sum(p, fixed, |_| fixed_volume, &kernel));
-        inside + beside >= complete
-    };
     let gap2 = (WALL_GAP * dx).powi(2);
     let near_wall = |p: Vector| {
         fixed_bins
             .as_ref()
             .is_some_and(|f| f.any_within(p, fixed, gap2, |_| true))
     };
-    let ids: Vec<usize> = (0..n)
-        .filter(|&a| {
-            moves[fluid[a] as usize]
-                && !all.any_within(pos[a], pos, s2, |b| fluid[b] != fluid[a])
-                && full(a)
-        })
-        .collect();
+    let ids = interior(
+        pos,
+        fluid,
+        moves,
+        volume,
+        fixed,
+        fixed_volume,
+        fixed_bins.as_ref(),
+        dx,
+        &kernel,
+    );
     if ids.is_empty() {
         return RelaxReport::default();
     }
@@ -144,53 +133,15 @@ pub fn relax(
         .copied()
         .chain(std::iter::repeat_n(fixed_volume, fixed.len()))
         .collect();
-    let mut grid = Bins::new(&points, kernel.support());
-    let mut u = vec![Vector::ZERO; ids.len()];
-    let mut force = vec![Vector::ZERO; ids.len()];
-    let sum = |grid: &Bins, points: &[Vector], force: &mut [Vector]| {
-        force.par_iter_mut().enumerate().for_each(|(k, f)| {
-            let a = ids[k];
-            *f = grid.gradient_sum(a, points, &vols, &kernel);
-        });
+    let descent = Descent {
+        ids: &ids,
+        origin: &origin,
+        vols: &vols,
+        kernel: &kernel,
+        dx,
+        h,
     };
-    let residual = |force: &[Vector]| {
-        let (mut max, mut sq) = (0.0 as Real, 0.0);
-        for f in force {
-            let r = f.length() * h;
-            max = max.max(r);
-            sq += r * r;
-        }
-        (max, (sq / force.len() as Real).sqrt())
-    };
-    sum(&grid, &points, &mut force);
-    let residual_start = residual(&force);
-    let step = KAPPA * h * h;
-    let cap = STEP_CAP * dx;
-    for it in 0..iterations {
-        if it > 0 {
-            grid.rebin(&points);
-            sum(&grid, &points, &mut force);
-        }
-        for (k, &a) in ids.iter().enumerate() {
-            let mut du = MU * u[k] - step * force[k];
-            if du.length() > cap {
-                du *= cap / du.length();
-            }
-            let mut p = points[a] + du;
-            let off = p - origin[k];
-            if off.length() > MAX_SHIFT * dx {
-                p = origin[k] + off * (MAX_SHIFT * dx / off.length());
-            }
-            if near_wall(p) {
-                p = points[a];
-            }
-            u[k] = p - points[a];
-            points[a] = p;
-        }
-    }
-    grid.rebin(&points);
-    sum(&grid, &points, &mut force);
-    let residual_end = residual(&force);
+    let (residual_start, residual_end) = descent.run(&mut points, iterations, near_wall);
     let (mut mean, mut max) = (0.0, 0.0 as Real);
     for (k, &a) in ids.iter().enumerate() {
         pos[a] = points[a];
@@ -204,6 +155,116 @@ pub fn relax(
         residual_start,
         residual_end,
         shift: (mean / ids.len() as Real, max),
+    }
+}
+
+/// The particles that move: those of a moving fluid with no other fluid in their support and a
+/// full support (fluid and fixed particles together).
+#[allow(clippy::too_many_arguments)]
+fn interior(
+    pos: &[Vector],
+    fluid: &[u16],
+    moves: &[bool],
+    volume: &[Real],
+    fixed: &[Vector],
+    fixed_volume: Real,
+    fixed_bins: Option<&Bins>,
+    dx: Real,
+    kernel: &WendlandC2,
+) -> Vec<usize> {
+    let s2 = kernel.support() * kernel.support();
+    let all = Bins::new(pos, kernel.support());
+    // A particle stays where another fluid is in its support (the interface keeps the lattice's
+    // alignment with it: relaxed against a uniform pressure, the air beside water is out of
+    // balance with the water's hydrostatic pressure) or where its support is not full (a free
+    // surface, which the descent would spread).
+    let complete = FULL_SUPPORT * lattice_sum(kernel, dx);
+    let full = |a: usize| {
+        let p = pos[a];
+        let inside = all.kernel_sum(p, pos, |b| volume[b], kernel);
+        let beside = fixed_bins.map_or(0.0, |f| f.kernel_sum(p, fixed, |_| fixed_volume, kernel));
+        inside + beside >= complete
+    };
+    (0..pos.len())
+        .filter(|&a| {
+            moves[fluid[a] as usize]
+                && !all.any_within(pos[a], pos, s2, |b| fluid[b] != fluid[a])
+                && full(a)
+        })
+        .collect()
+}
+
+/// The descent of the moving particles `ids` (lattice points `origin`) among all the points (of
+/// volumes `vols`).
+struct Descent<'a> {
+    ids: &'a [usize],
+    origin: &'a [Vector],
+    vols: &'a [Real],
+    kernel: &'a WendlandC2,
+    dx: Real,
+    h: Real,
+}
+
+impl Descent<'_> {
+    /// The gradient sum on every moving particle.
+    fn sum(&self, grid: &Bins, points: &[Vector], force: &mut [Vector]) {
+        force.par_iter_mut().enumerate().for_each(|(k, f)| {
+            let a = self.ids[k];
+            *f = grid.gradient_sum(a, points, self.vols, self.kernel);
+        });
+    }
+
+    /// The largest and the rms of `h |force|`.
+    fn residual(&self, force: &[Vector]) -> (Real, Real) {
+        let (mut max, mut sq) = (0.0 as Real, 0.0);
+        for f in force {
+            let r = f.length() * self.h;
+            max = max.max(r);
+            sq += r * r;
+        }
+        (max, (sq / force.len() as Real).sqrt())
+    }
+
+    /// Runs `iterations` iterations on `points`; the residuals before and after.
+    fn run(
+        &self,
+        points: &mut [Vector],
+        iterations: usize,
+        near_wall: impl Fn(Vector) -> bool,
+    ) -> ((Real, Real), (Real, Real)) {
+        let (ids, origin, dx, h) = (self.ids, self.origin, self.dx, self.h);
+        let mut grid = Bins::new(points, self.kernel.support());
+        let mut u = vec![Vector::ZERO; ids.len()];
+        let mut force = vec![Vector::ZERO; ids.len()];
+        self.sum(&grid, points, &mut force);
+        let residual_start = self.residual(&force);
+        let step = KAPPA * h * h;
+        let cap = STEP_CAP * dx;
+        for it in 0..iterations {
+            if it > 0 {
+                grid.rebin(points);
+                self.sum(&grid, points, &mut force);
+            }
+            for (k, &a) in ids.iter().enumerate() {
+                let mut du = MU * u[k] - step * force[k];
+                if du.length() > cap {
+                    du *= cap / du.length();
+                }
+                let mut p = points[a] + du;
+                let off = p - origin[k];
+                if off.length() > MAX_SHIFT * dx {
+                    p = origin[k] + off * (MAX_SHIFT * dx / off.length());
+                }
+                if near_wall(p) {
+                    p = points[a];
+                }
+                u[k] = p - points[a];
+                points[a] = p;
+            }
+        }
+        grid.rebin(points);
+        self.sum(&grid, points, &mut force);
+        (residual_start, self.residual(&force))
     }
 }
 

@@ -6,16 +6,24 @@
 //! settling step lands on `t = 0` exactly, and there all velocities are set to zero. Outputs start at
 //! `t = 0`.
 
+mod errors;
+mod placement;
+mod probes;
+mod sort;
+#[cfg(test)]
+mod tests;
+
+pub use errors::StepError;
+
 use crate::bodies::Body;
 use crate::fluid::Fluid;
 use crate::integrator;
 use crate::kernel::WendlandC2;
 use crate::math::{Real, Vector, cross};
-use crate::neighbours::{self, CellGrid, NeighbourLists, permute};
+use crate::neighbours::{self, CellGrid, NeighbourLists};
 use crate::particles::{BoundaryParticles, FluidParticles};
 use crate::physics::{self, FluidConstants, MirrorFields, PassInput, PhysicsParams};
 use crate::timing::{Lap, PhaseTimes};
-use rayon::prelude::*;
 
 /// Numerical settings of a simulation.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -36,99 +44,6 @@ pub struct Settings {
     pub settle_damping: Real,
     /// A time step below this fraction of the first one stops the run.
     pub dt_floor_fraction: Real,
-}
-
-/// Why a step failed.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum StepError {
-    /// A particle left the domain.
-    #[error("at t = {time:.6} s (step {step}) {what} left the domain at ({x:.4}, {y:.4}) m")]
-    LeftDomain {
-        /// Time [s].
-        time: Real,
-        /// Step.
-        step: u64,
-        /// Which particle ("fluid particle 12 (water)").
-        what: String,
-        /// Where [m].
-        x: Real,
-        /// Where [m].
-        y: Real,
-    },
-    /// A velocity or density became NaN, infinite or non-positive.
-    #[error("at t = {time:.6} s (step {step}) {what}")]
-    NonFinite {
-        /// Time [s].
-        time: Real,
-        /// Step.
-        step: u64,
-        /// What and where.
-        what: String,
-    },
-    /// The time step fell below its floor.
-    #[error(
-        "at t = {time:.6} s (step {step}) the time step {dt:.3e} s fell below the floor {floor:.3e} s ({why})"
-    )]
-    TimeStepTooSmall {
-        /// Time [s].
-        time: Real,
-        /// Step.
-        step: u64,
-        /// The step [s].
-        dt: Real,
-        /// The floor [s].
-        floor: Real,
-        /// The particle that limits it.
-        why: String,
-    },
-    /// A fluid particle crossed a boundary line while [`Simulation::stop_on_crossing`] is set (the
-    /// step is complete: the state is consistent).
-    #[error(
-        "at t = {time:.6} s (step {step}) {what} crossed a boundary line at ({x:.4}, {y:.4}) m (the line through {boundary}; {crossings} crossing(s) in this step; set run.stop_on_crossing = false to count them only)"
-    )]
-    Crossed {
-        /// Time [s] (after the step).
-        time: Real,
-        /// Step (after the step).
-        step: u64,
-        /// Which particle ("fluid particle 12 (water)").
-        what: String,
-        /// Which boundary particle's line ("boundary particle 345 at (1.2000, 0.5000) m").
-        boundary: String,
-        /// Where the fluid particle is [m].
-        x: Real,
-        /// Where [m].
-        y: Real,
-        /// Crossings counted in the step.
-        crossings: u64,
-    },
-    /// A body overlaps a wall or another body.
-    #[error("at t = {time:.6} s (step {step}) {what} at ({x:.4}, {y:.4}) m")]
-    BodyOverlap {
-        /// Time [s].
-        time: Real,
-        /// Step.
-        step: u64,
-        /// Which body and what it hit.
-        what: String,
-        /// Where [m].
-        x: Real,
-        /// Where [m].
-        y: Real,
-    },
-}
-
-impl StepError {
-    /// A body came too close to a wall or another body.
-    fn overlap(time: Real, step: u64, what: String, at: Vector) -> Self {
-        Self::BodyOverlap {
-            time,
-            step,
-            what,
-            x: at.x,
-            y: at.y,
-        }
-    }
 }
 
 /// Why a simulation could not be built.
@@ -433,99 +348,6 @@ impl Simulation {
         self.mirror = mirror;
     }
 
-    /// Keeps the cell sort and the neighbour lists valid for the current positions (see
-    /// [`crate::neighbours`], "Verlet lists"): checks that every fluid particle is inside the domain,
-    /// sorts the fluid by cell again (reordering every field) and lists the neighbours within the
-    /// support plus the skin when a particle has moved more than half the skin since the last sort,
-    /// updates the volumes and bins the boundary particles at their current positions.
-    pub(crate) fn sort(&mut self) -> Result<(), StepError> {
-        self.update_neighbours(false)
-    }
-
-    /// As [`Simulation::sort`], but always sorts, by the positions of the last sort
-    /// (`build_pos`, which a restored state brings): the grid and the lists are then those the
-    /// saved run had.
-    pub(crate) fn sort_at_build(&mut self) -> Result<(), StepError> {
-        self.update_neighbours(true)
-    }
-
-    fn update_neighbours(&mut self, at_build: bool) -> Result<(), StepError> {
-        let moved2 = match self.grid.check_fluid(&self.particles.pos, &self.build_pos) {
-            Ok(d2) => d2,
-            Err(e) => {
-                let fp = &self.particles;
-                let fluid = &self.fluids[fp.fluid[e.index] as usize].name;
-                return Err(StepError::LeftDomain {
-                    time: self.time,
-                    step: self.step_count,
-                    what: format!("fluid particle {} ({fluid})", fp.id[e.index]),
-                    x: e.pos.x,
-                    y: e.pos.y,
-                });
-            }
-        };
-        // Half the skin, a millionth less for the round-off of the distances.
-        let half_skin = 0.5 * self.skin * (1.0 - 1e-6);
-        // Build positions that do not cover the current ones (none, or a state not saved by a run)
-        // are not sorted by: the sort starts afresh.
-        let at_build = at_build && moved2 <= half_skin * half_skin;
-        if at_build || moved2 > half_skin * half_skin {
-            let key = if at_build {
-                &self.build_pos
-            } else {
-                &self.particles.pos
-            };
-            // Inside the domain, checked above: the sort cannot fail.
-            let sorted = self.grid.sort_fluid(key);
-            debug_assert!(sorted.is_ok());
-            let perm = &self.grid.perm;
-            let fp = &mut self.particles;
-            if at_build {
-                // The only sort outside a step (a restore): it may allocate.
-                let mut scratch = Vec::new();
-                permute(&mut self.build_pos, perm, &mut scratch);
-                permute(&mut fp.pos, perm, &mut scratch);
-                permute(&mut fp.vel, perm, &mut scratch);
-            } else {
-                // The last build's positions are spent: their buffer is the scratch.
-                permute(&mut fp.pos, perm, &mut self.build_pos);
-                permute(&mut fp.vel, perm, &mut self.build_pos);
-                self.build_pos.clear();
-                self.build_pos.extend_from_slice(&fp.pos);
-            }
-            permute(&mut fp.rho, perm, &mut self.scratch_real);
-            permute(&mut fp.mass, perm, &mut self.scratch_real);
-            permute(&mut fp.fluid, perm, &mut self.scratch_u16);
-            permute(&mut fp.id, perm, &mut self.scratch_u32);
-            self.neighbours.build(
-                &self.grid,
-                &self.build_pos,
-                self.kernel.support() + self.skin,
-            );
-            self.neighbour_builds += 1;
-        }
-        // What the sort set before the lists were kept: the equation of state keeps the volumes too,
-        // but a restored state or a quiet start's end must not depend on that.
-        let (mass, rho) = (&self.particles.mass, &self.particles.rho);
-        self.volume
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, v)| *v = mass[i] / rho[i]);
-        if let Err(e) = self.grid.bin_boundary(&self.boundary.pos) {
-            return Err(StepError::LeftDomain {
-                time: self.time,
-                step: self.step_count,
-                what: match self.bodies.get(self.boundary.owner[e.index] as usize) {
-                    Some(b) => format!("body \"{}\" (its boundary particle {})", b.name, e.index),
-                    None => format!("boundary particle {}", e.index),
-                },
-                x: e.pos.x,
-                y: e.pos.y,
-            });
-        }
-        Ok(())
-    }
-
     /// Pressure, sound speed, volume and acceleration at the current state; the loads on the bodies
     /// and their accelerations at time `t`.
     fn evaluate_forces(&mut self, t: Real) {
@@ -576,134 +398,6 @@ impl Simulation {
             self.adopted_loads = adopted_loads;
         }
     }
-
-    /// Finds the wall particles whose wall-line point (half way to their mirror image) lies on a
-    /// body's outline: within 0.75 dx of one of the body's first-layer particles (which lie 0.5 dx
-    /// inside the outline, at most dx apart, so a point of the outline is within 0.71 dx of one and
-    /// a point a lattice row off it 1.1 dx or more away). Where a body meets a wall — a piston
-    /// flush in its tube — the wall's band continues beyond the contact, and a fluid particle in
-    /// the corner is pushed by the wall's particles there across the body's face, not the wall's:
-    /// their reaction is the body's. Without this the piston held over air at +10 kPa felt 93.9 %
-    /// of its gauge load at dx = 0.01 (96.5 % at 0.005: about 0.3 dx of width lost per corner).
-    fn adopt_wall_particles(&mut self) {
-        self.adopted.clear();
-        self.adopted_body.clear();
-        let dx = self.settings.dx;
-        let reach2 = (0.75 * dx) * (0.75 * dx);
-        let bp = &self.boundary;
-        for (b, body) in self.bodies.iter().enumerate() {
-            let first_layer = || (body.first..body.last).filter(|&k| bp.watch[k]);
-            let (lo, hi) = first_layer().fold(
-                (
-                    Vector::splat(Real::INFINITY),
-                    Vector::splat(Real::NEG_INFINITY),
-                ),
-                |(lo, hi), k| (lo.min(bp.pos[k]), hi.max(bp.pos[k])),
-            );
-            let (lo, hi) = (lo - Vector::splat(dx), hi + Vector::splat(dx));
-            for k in 0..bp.len() {
-                if bp.owner[k] != crate::particles::WALL {
-                    continue;
-                }
-                let s = bp.pos[k] + 0.5 * bp.mirror(k);
-                if s.x < lo.x || s.y < lo.y || s.x > hi.x || s.y > hi.y {
-                    continue;
-                }
-                if first_layer().any(|j| (bp.pos[j] - s).length_squared() <= reach2) {
-                    self.adopted.push(k as u32);
-                    self.adopted_body.push(b as u32);
-                }
-            }
-        }
-    }
-
-    /// Adds rigid bodies whose boundary particles are already in `boundary` (their `first..last`),
-    /// places them at their initial pose and evaluates the initial forces again.
-    pub fn with_bodies(mut self, bodies: Vec<Body>) -> Result<Self, SetupError> {
-        let mut next = bodies.first().map_or(0, |b| b.first);
-        for (i, b) in bodies.iter().enumerate() {
-            let owned = (b.first..b.last).all(|k| self.boundary.owner[k] == i as u32);
-            if b.first != next || b.last > self.boundary.len() || !owned {
-                return Err(SetupError::Invalid(format!(
-                    "body {} ({}): its boundary particles must follow the previous body's",
-                    i, b.name
-                )));
-            }
-            if !(b.mass > 0.0 && b.mass.is_finite() && b.inertia >= 0.0) {
-                return Err(SetupError::Invalid(format!(
-                    "body {} ({}): mass {} and inertia {} must be positive",
-                    i, b.name, b.mass, b.inertia
-                )));
-            }
-            next = b.last;
-        }
-        if !bodies.is_empty() && next != self.boundary.len() {
-            return Err(SetupError::Invalid(
-                "the bodies' boundary particles must come last".into(),
-            ));
-        }
-        self.bodies = bodies;
-        if self.time >= 0.0 {
-            self.bodies.iter_mut().for_each(Body::start);
-        }
-        for i in 0..self.bodies.len() {
-            let (v, w) = (self.bodies[i].vel, self.bodies[i].omega);
-            self.place_body(i, v, w);
-        }
-        self.sort()
-            .map_err(|e| SetupError::Outside(format!("{e}")))?;
-        self.check_bodies()
-            .map_err(|e| SetupError::Outside(format!("{e}")))?;
-        self.evaluate_forces(self.time);
-        self.dt = self.stable_dt();
-        self.dt_floor = self.dt * self.settings.dt_floor_fraction;
-        Ok(self)
-    }
-
-    /// Places body `i`'s boundary particles from its pose, moving with `vel` and `omega`.
-    fn place_body(&mut self, i: usize, vel: Vector, omega: Real) {
-        let body = &self.bodies[i];
-        let bp = &mut self.boundary;
-        let rot = Vector::from_angle(body.theta);
-        for k in body.first..body.last {
-            let r = body.place(bp.offset[k]);
-            bp.pos[k] = r;
-            bp.vel[k] = body.point_velocity(r, vel, omega);
-            bp.normal[k] = rot.rotate(bp.local_normal[k]);
-        }
-    }
-
-    /// A body closer than 0.75 dx to a wall or another body: its band has entered theirs (a body
-    /// touching a wall line has its first row 1.0 dx from the wall's).
-    fn check_bodies(&self) -> Result<(), StepError> {
-        let limit2 = (0.75 * self.settings.dx).powi(2);
-        let bp = &self.boundary;
-        for (i, body) in self.bodies.iter().enumerate() {
-            for k in (body.first..body.last).filter(|&k| bp.watch[k]) {
-                let x = bp.pos[k];
-                for range in self.grid.boundary_ranges(x) {
-                    for &j in &self.grid.boundary_order[range] {
-                        let j = j as usize;
-                        let owner = bp.owner[j];
-                        if owner != i as u32 && (bp.pos[j] - x).length_squared() < limit2 {
-                            let other = match self.bodies.get(owner as usize) {
-                                Some(b) => format!("body \"{}\"", b.name),
-                                None => "a wall".to_string(),
-                            };
-                            return Err(StepError::overlap(
-                                self.time,
-                                self.step_count,
-                                format!("body \"{}\" overlaps {other}", body.name),
-                                x,
-                            ));
-                        }
-                    }
-                }
-            }
-        }
-        Ok(())
-    }
-
     /// Advances by one time step.
     pub fn step(&mut self) -> Result<(), StepError> {
         let mut lap = Lap::new(self.phase_times.is_some());
@@ -812,38 +506,6 @@ impl Simulation {
         }
         Ok(())
     }
-
-    fn crossed(&self, found: Option<(usize, usize)>, crossings: u64) -> StepError {
-        let fp = &self.particles;
-        let (what, boundary, x) = match found {
-            Some((a, k)) => (
-                format!(
-                    "fluid particle {} ({})",
-                    fp.id[a], self.fluids[fp.fluid[a] as usize].name
-                ),
-                format!(
-                    "boundary particle {k} at ({:.4}, {:.4}) m",
-                    self.boundary.pos[k].x, self.boundary.pos[k].y
-                ),
-                fp.pos[a],
-            ),
-            None => (
-                "a fluid particle".to_owned(),
-                "a boundary particle".to_owned(),
-                Vector::NAN,
-            ),
-        };
-        StepError::Crossed {
-            time: self.time,
-            step: self.step_count,
-            what,
-            boundary,
-            x: x.x,
-            y: x.y,
-            crossings,
-        }
-    }
-
     /// Spacing of the boundary particles along a line [m]: `dx` in the wall band of the wall
     /// pressure model, `dx/β` for a row of boundary force particles.
     pub fn boundary_spacing(&self) -> Real {
@@ -851,131 +513,6 @@ impl Simulation {
             self.settings.dx
         } else {
             self.settings.dx / self.params.beta
-        }
-    }
-
-    fn non_finite(&self, what: &str) -> StepError {
-        let fp = &self.particles;
-        let bad = (0..fp.len())
-            .find(|&i| !(fp.vel[i].is_finite() && fp.rho[i].is_finite() && fp.rho[i] > 0.0));
-        let whereabouts = match bad {
-            Some(i) => format!(
-                ": fluid particle {} ({}) at ({:.4}, {:.4}) m, ρ = {:.4e}, v = ({:.3e}, {:.3e})",
-                fp.id[i],
-                self.fluids[fp.fluid[i] as usize].name,
-                fp.pos[i].x,
-                fp.pos[i].y,
-                fp.rho[i],
-                fp.vel[i].x,
-                fp.vel[i].y
-            ),
-            None => String::new(),
-        };
-        StepError::NonFinite {
-            time: self.time,
-            step: self.step_count,
-            what: format!("{what}{whereabouts}"),
-        }
-    }
-
-    fn describe_fastest(&self) -> String {
-        let fp = &self.particles;
-        if fp.is_empty() {
-            return "no fluid particles".into();
-        }
-        let i = (0..fp.len())
-            .max_by(|&a, &b| {
-                fp.acc[a]
-                    .length_squared()
-                    .total_cmp(&fp.acc[b].length_squared())
-            })
-            .unwrap_or(0);
-        format!(
-            "largest acceleration {:.3e} m/s² on fluid particle {} ({}) at ({:.4}, {:.4}) m",
-            fp.acc[i].length(),
-            fp.id[i],
-            self.fluids[fp.fluid[i] as usize].name,
-            fp.pos[i].x,
-            fp.pos[i].y
-        )
-    }
-
-    /// Gauge pressure `P − P_bg` at a point by Shepard-normalised SPH interpolation [Pa], or `None`
-    /// when no fluid particle is within the kernel support or the point is outside the domain.
-    pub fn probe_gauge_pressure(&self, x: Vector) -> Option<Real> {
-        self.grid.coords(x)?;
-        let fp = &self.particles;
-        let (mut num, mut den) = (0.0, 0.0);
-        for range in self.grid.fluid_ranges(x) {
-            for b in range {
-                let w = self.kernel.w((x - fp.pos[b]).length());
-                if w > 0.0 {
-                    let vol = fp.mass[b] / fp.rho[b];
-                    num += vol * w * (fp.p[b] - self.fluids[fp.fluid[b] as usize].p_bg);
-                    den += vol * w;
-                }
-            }
-        }
-        (den > 0.0).then(|| num / den)
-    }
-
-    /// Mean number of fluid and of boundary neighbours per fluid particle within the kernel support
-    /// (the particle itself excluded), at the current positions. Counted on demand, off the step.
-    pub fn mean_neighbours(&self) -> (Real, Real) {
-        let fp = &self.particles;
-        let bp = &self.boundary;
-        let support2 = self.kernel.support() * self.kernel.support();
-        let (mut fluid, mut boundary) = (0usize, 0usize);
-        for (a, &x_a) in fp.pos.iter().enumerate() {
-            for range in self.grid.fluid_ranges(x_a) {
-                fluid += range
-                    .filter(|&b| b != a && (x_a - fp.pos[b]).length_squared() < support2)
-                    .count();
-            }
-            for range in self.grid.boundary_ranges(x_a) {
-                boundary += self.grid.boundary_order[range]
-                    .iter()
-                    .filter(|&&k| (x_a - bp.pos[k as usize]).length_squared() < support2)
-                    .count();
-            }
-        }
-        let n = fp.len().max(1) as Real;
-        (fluid as Real / n, boundary as Real / n)
-    }
-
-    /// Gauge pressure of particle `i` [Pa].
-    pub fn gauge_pressure(&self, i: usize) -> Real {
-        self.particles.p[i] - self.fluids[self.particles.fluid[i] as usize].p_bg
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use crate::checkpoint::tests::sim;
-
-    /// Lists kept over several steps with a skin give the run of lists built every step, within
-    /// round-off (the pairs come in another order; those beyond the support add exactly zero). The
-    /// swirl moves about 0.1 h per step: a skin of h keeps the lists for a few steps.
-    #[test]
-    fn kept_neighbour_lists_agree_with_lists_built_every_step() {
-        let mut kept = sim().with_neighbour_skin(1.0).unwrap();
-        let mut every = sim().with_neighbour_skin(0.0).unwrap();
-        let (kept0, every0) = (kept.neighbour_builds, every.neighbour_builds);
-        for _ in 0..60 {
-            kept.step().unwrap();
-            every.step().unwrap();
-        }
-        assert_eq!(every.neighbour_builds - every0, 60);
-        let builds = kept.neighbour_builds - kept0;
-        assert!(builds > 1 && builds < 30, "{builds} builds");
-        assert_eq!(kept.time.to_bits(), every.time.to_bits());
-        let (ka, ea) = (kept.id_order(), every.id_order());
-        for (&i, &j) in ka.iter().zip(&ea) {
-            let (i, j) = (i as usize, j as usize);
-            let (pk, pe) = (&kept.particles, &every.particles);
-            assert!((pk.pos[i] - pe.pos[j]).length() < 1e-12, "{i}");
-            assert!((pk.rho[i] - pe.rho[j]).abs() < 1e-9 * pe.rho[j], "{i}");
-            assert!((pk.acc[i] - pe.acc[j]).length() < 1e-9 * (1.0 + pe.acc[j].length()));
         }
     }
 }

@@ -1,0 +1,135 @@
+//! Rigid bodies in a simulation: adding them, placing their boundary particles from their pose,
+//! checking their clearance and adopting the wall particles on their outline.
+
+use super::{SetupError, Simulation, StepError};
+use crate::bodies::Body;
+use crate::math::{Real, Vector};
+
+impl Simulation {
+    /// Finds the wall particles whose wall-line point (half way to their mirror image) lies on a
+    /// body's outline: within 0.75 dx of one of the body's first-layer particles (which lie 0.5 dx
+    /// inside the outline, at most dx apart, so a point of the outline is within 0.71 dx of one and
+    /// a point a lattice row off it 1.1 dx or more away). Where a body meets a wall — a piston
+    /// flush in its tube — the wall's band continues beyond the contact, and a fluid particle in
+    /// the corner is pushed by the wall's particles there across the body's face, not the wall's:
+    /// their reaction is the body's. Without this the piston held over air at +10 kPa felt 93.9 %
+    /// of its gauge load at dx = 0.01 (96.5 % at 0.005: about 0.3 dx of width lost per corner).
+    pub(super) fn adopt_wall_particles(&mut self) {
+        self.adopted.clear();
+        self.adopted_body.clear();
+        let dx = self.settings.dx;
+        let reach2 = (0.75 * dx) * (0.75 * dx);
+        let bp = &self.boundary;
+        for (b, body) in self.bodies.iter().enumerate() {
+            let first_layer = || (body.first..body.last).filter(|&k| bp.watch[k]);
+            let (lo, hi) = first_layer().fold(
+                (
+                    Vector::splat(Real::INFINITY),
+                    Vector::splat(Real::NEG_INFINITY),
+                ),
+                |(lo, hi), k| (lo.min(bp.pos[k]), hi.max(bp.pos[k])),
+            );
+            let (lo, hi) = (lo - Vector::splat(dx), hi + Vector::splat(dx));
+            for k in 0..bp.len() {
+                if bp.owner[k] != crate::particles::WALL {
+                    continue;
+                }
+                let s = bp.pos[k] + 0.5 * bp.mirror(k);
+                if s.x < lo.x || s.y < lo.y || s.x > hi.x || s.y > hi.y {
+                    continue;
+                }
+                if first_layer().any(|j| (bp.pos[j] - s).length_squared() <= reach2) {
+                    self.adopted.push(k as u32);
+                    self.adopted_body.push(b as u32);
+                }
+            }
+        }
+    }
+
+    /// Adds rigid bodies whose boundary particles are already in `boundary` (their `first..last`),
+    /// places them at their initial pose and evaluates the initial forces again.
+    pub fn with_bodies(mut self, bodies: Vec<Body>) -> Result<Self, SetupError> {
+        let mut next = bodies.first().map_or(0, |b| b.first);
+        for (i, b) in bodies.iter().enumerate() {
+            let owned = (b.first..b.last).all(|k| self.boundary.owner[k] == i as u32);
+            if b.first != next || b.last > self.boundary.len() || !owned {
+                return Err(SetupError::Invalid(format!(
+                    "body {} ({}): its boundary particles must follow the previous body's",
+                    i, b.name
+                )));
+            }
+            if !(b.mass > 0.0 && b.mass.is_finite() && b.inertia >= 0.0) {
+                return Err(SetupError::Invalid(format!(
+                    "body {} ({}): mass {} and inertia {} must be positive",
+                    i, b.name, b.mass, b.inertia
+                )));
+            }
+            next = b.last;
+        }
+        if !bodies.is_empty() && next != self.boundary.len() {
+            return Err(SetupError::Invalid(
+                "the bodies' boundary particles must come last".into(),
+            ));
+        }
+        self.bodies = bodies;
+        if self.time >= 0.0 {
+            self.bodies.iter_mut().for_each(Body::start);
+        }
+        for i in 0..self.bodies.len() {
+            let (v, w) = (self.bodies[i].vel, self.bodies[i].omega);
+            self.place_body(i, v, w);
+        }
+        self.sort()
+            .map_err(|e| SetupError::Outside(format!("{e}")))?;
+        self.check_bodies()
+            .map_err(|e| SetupError::Outside(format!("{e}")))?;
+        self.evaluate_forces(self.time);
+        self.dt = self.stable_dt();
+        self.dt_floor = self.dt * self.settings.dt_floor_fraction;
+        Ok(self)
+    }
+
+    /// Places body `i`'s boundary particles from its pose, moving with `vel` and `omega`.
+    pub(super) fn place_body(&mut self, i: usize, vel: Vector, omega: Real) {
+        let body = &self.bodies[i];
+        let bp = &mut self.boundary;
+        let rot = Vector::from_angle(body.theta);
+        for k in body.first..body.last {
+            let r = body.place(bp.offset[k]);
+            bp.pos[k] = r;
+            bp.vel[k] = body.point_velocity(r, vel, omega);
+            bp.normal[k] = rot.rotate(bp.local_normal[k]);
+        }
+    }
+
+    /// A body closer than 0.75 dx to a wall or another body: its band has entered theirs (a body
+    /// touching a wall line has its first row 1.0 dx from the wall's).
+    pub(super) fn check_bodies(&self) -> Result<(), StepError> {
+        let limit2 = (0.75 * self.settings.dx).powi(2);
+        let bp = &self.boundary;
+        for (i, body) in self.bodies.iter().enumerate() {
+            for k in (body.first..body.last).filter(|&k| bp.watch[k]) {
+                let x = bp.pos[k];
+                for range in self.grid.boundary_ranges(x) {
+                    for &j in &self.grid.boundary_order[range] {
+                        let j = j as usize;
+                        let owner = bp.owner[j];
+                        if owner != i as u32 && (bp.pos[j] - x).length_squared() < limit2 {
+                            let other = match self.bodies.get(owner as usize) {
+                                Some(b) => format!("body \"{}\"", b.name),
+                                None => "a wall".to_string(),
+                            };
+                            return Err(StepError::overlap(
+                                self.time,
+                                self.step_count,
+                                format!("body \"{}\" overlaps {other}", body.name),
+                                x,
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}

@@ -24,13 +24,13 @@ use serde::{Deserialize, Serialize};
 pub enum VelocityLaw {
     /// `v(t) = v0` [m/s or rad/s].
     Constant(Real),
-    /// `v(t) = A sin(ω t + φ)`: amplitude `A`, angular frequency `ω` [rad/s], phase `φ` [rad].
+    /// `v(t) = A sin(ω t + φ)`: amplitude `A`, angular frequency `ω` [rad/s], phase `φ` \[rad\].
     Sine {
         /// Amplitude A [m/s or rad/s].
         amplitude: Real,
         /// Angular frequency ω [rad/s].
         omega: Real,
-        /// Phase φ [rad].
+        /// Phase φ \[rad\].
         phase: Real,
     },
     /// `(t, v)` pairs, linear in between, constant beyond the ends (times increasing).
@@ -148,17 +148,17 @@ pub struct Body {
     pub inertia: Real,
     /// Motion of x, y and the rotation.
     pub motion: [Motion; 3],
-    /// Centre of mass at t = 0 [m].
+    /// Centre of mass at t = 0 \[m\].
     pub pos0: Vector,
-    /// Angle at t = 0 [rad].
+    /// Angle at t = 0 \[rad\].
     pub theta0: Real,
     /// Velocity given to the free degrees of freedom at t = 0 [m/s].
     pub vel0: Vector,
     /// Angular velocity given at t = 0 when the rotation is free [rad/s].
     pub omega0: Real,
-    /// Centre of mass [m].
+    /// Centre of mass \[m\].
     pub pos: Vector,
-    /// Angle [rad].
+    /// Angle \[rad\].
     pub theta: Real,
     /// Velocity of the centre of mass [m/s].
     pub vel: Vector,
@@ -304,7 +304,7 @@ impl Body {
         }
     }
 
-    /// Position of a body-frame offset `s` [m].
+    /// Position of a body-frame offset `s` \[m\].
     #[inline]
     pub fn place(&self, s: Vector) -> Vector {
         self.pos + Vector::from_angle(self.theta).rotate(s)
@@ -346,7 +346,7 @@ impl Body {
     }
 }
 
-/// Area [m²], centroid [m] and polar moment of area about the centroid [m⁴] of a simple polygon
+/// Area \[m²\], centroid \[m\] and polar moment of area about the centroid \[m⁴\] of a simple polygon
 /// (either orientation).
 pub fn polygon_mass_properties(points: &[Vector]) -> (Real, Vector, Real) {
     let n = points.len();

@@ -26,7 +26,7 @@ use serde::{Deserialize, Serialize};
 /// Every field of the fluid particles, in their current (cell-sorted) order.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ParticleState {
-    /// Position [m].
+    /// Position \[m\].
     pub pos: Vec<Vector>,
     /// Velocity [m/s].
     pub vel: Vec<Vector>,
@@ -40,13 +40,13 @@ pub struct ParticleState {
     pub id: Vec<u32>,
     /// Acceleration of the last force evaluation [m/s²].
     pub acc: Vec<Vector>,
-    /// Absolute pressure of the last force evaluation [Pa].
+    /// Absolute pressure of the last force evaluation \[Pa\].
     pub p: Vec<Real>,
     /// Density rate of the last continuity pass [kg/m³/s].
     pub drho: Vec<Real>,
     /// Sound speed of the last force evaluation [m/s].
     pub c: Vec<Real>,
-    /// Position at the last cell sort [m]: the neighbour lists are kept over several steps (see
+    /// Position at the last cell sort \[m\]: the neighbour lists are kept over several steps (see
     /// [`crate::neighbours`]), and a restored run sorts and lists by these, as the saved run did.
     pub build_pos: Vec<Vector>,
 }
@@ -54,23 +54,23 @@ pub struct ParticleState {
 /// The dynamic state of a simulation (see the module doc).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct SimState {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub time: Real,
     /// Steps taken.
     pub step_count: u64,
     /// Force evaluations since the start.
     pub force_evaluations: u64,
-    /// Last time step [s].
+    /// Last time step \[s\].
     pub dt: Real,
     /// Boundary-line crossings since the start.
     pub crossings: u64,
-    /// Time-step floor [s] (from the first step of the original start).
+    /// Time-step floor \[s\] (from the first step of the original start).
     pub dt_floor: Real,
     /// Number of fluids (a check against the rebuilt simulation).
     pub fluids: u32,
     /// The fluid particles.
     pub particles: ParticleState,
-    /// Boundary particle positions [m].
+    /// Boundary particle positions \[m\].
     pub boundary_pos: Vec<Vector>,
     /// Boundary particle velocities [m/s].
     pub boundary_vel: Vec<Vector>,

@@ -20,11 +20,11 @@ pub struct FluidDiagnostics {
 /// A snapshot of the global state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Diagnostics {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub time: Real,
     /// Steps taken.
     pub step: u64,
-    /// Last time step [s].
+    /// Last time step \[s\].
     pub dt: Real,
     /// `½ Σ m v²` of the fluids, plus `½ M V² + ½ I Ω²` of the bodies [J/m].
     pub kinetic_energy: Real,

@@ -29,7 +29,7 @@ pub enum Eos {
     },
     /// Adiabatic ideal gas: the stiffness is the reference absolute pressure `p_ref`.
     Adiabatic {
-        /// Absolute pressure at ρ0 [Pa] (P_atm for air).
+        /// Absolute pressure at ρ0 \[Pa\] (P_atm for air).
         p_ref: Real,
         /// Ratio of specific heats γ (1.4 for air).
         gamma: Real,
@@ -45,7 +45,7 @@ pub struct Fluid {
     pub rho0: Real,
     /// Equation of state.
     pub eos: Eos,
-    /// Background pressure P_bg [Pa].
+    /// Background pressure P_bg \[Pa\].
     pub p_bg: Real,
     /// Boundary-force strength K [m²/s²] of this fluid's particles.
     pub k_wall: Real,
@@ -55,7 +55,7 @@ pub struct Fluid {
 }
 
 impl Fluid {
-    /// The EOS stiffness: `B = ρ0 c0²/γ` (Tait) or `p_ref` (gas) [Pa].
+    /// The EOS stiffness: `B = ρ0 c0²/γ` (Tait) or `p_ref` (gas) \[Pa\].
     #[inline]
     pub fn stiffness(&self) -> Real {
         match self.eos {
@@ -82,7 +82,7 @@ impl Fluid {
         (self.gamma() * self.stiffness() / self.rho0).sqrt()
     }
 
-    /// Absolute pressure (including P_bg) at density ρ [Pa], never below zero.
+    /// Absolute pressure (including P_bg) at density ρ \[Pa\], never below zero.
     #[inline]
     pub fn pressure(&self, rho: Real) -> Real {
         (self.p_bg + self.stiffness() * ((rho / self.rho0).powf(self.gamma()) - 1.0)).max(0.0)

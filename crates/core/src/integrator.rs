@@ -17,7 +17,7 @@
 use crate::math::{Real, Vector};
 use rayon::prelude::*;
 
-/// The largest stable time step for the current sound speeds, velocities and accelerations [s].
+/// The largest stable time step for the current sound speeds, velocities and accelerations \[s\].
 pub fn stable_dt(h: Real, cfl: Real, c: &[Real], vel: &[Vector], acc: &[Vector]) -> Real {
     let (wave, force) = c
         .par_iter()

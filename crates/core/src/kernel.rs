@@ -11,7 +11,7 @@ use wide::f64x2;
 /// Wendland C2 kernel of smoothing length `h` in 2D.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WendlandC2 {
-    /// Smoothing length [m].
+    /// Smoothing length \[m\].
     pub h: Real,
     inv_h: Real,
     /// 7/(4π h²) [1/m²].
@@ -19,7 +19,7 @@ pub struct WendlandC2 {
 }
 
 impl WendlandC2 {
-    /// A kernel of smoothing length `h` [m].
+    /// A kernel of smoothing length `h` \[m\].
     pub fn new(h: Real) -> Self {
         Self {
             h,
@@ -28,7 +28,7 @@ impl WendlandC2 {
         }
     }
 
-    /// Support radius `2h` [m].
+    /// Support radius `2h` \[m\].
     #[inline]
     pub fn support(&self) -> Real {
         2.0 * self.h

@@ -7,7 +7,7 @@ pub type Vector = glam::DVec2;
 
 /// Standard gravity [m/s²].
 pub const G: Real = 9.81;
-/// Standard atmospheric pressure [Pa].
+/// Standard atmospheric pressure \[Pa\].
 pub const P_ATM: Real = 101_325.0;
 
 /// The z component of the 2D cross product `a × b`.
@@ -22,7 +22,7 @@ pub fn perp(a: Vector) -> Vector {
     Vector::new(-a.y, a.x)
 }
 
-/// Distance from point `p` to the segment `[a, b]` [m].
+/// Distance from point `p` to the segment `[a, b]` \[m\].
 pub fn distance_to_segment(p: Vector, a: Vector, b: Vector) -> Real {
     let ab = b - a;
     let len2 = ab.length_squared();

@@ -84,11 +84,11 @@ pub const ROWS: usize = 2 * REACH + 1;
 /// particles set just outside the domain are binned too.
 #[derive(Clone, Debug)]
 pub struct CellGrid {
-    /// The domain fluid particles must stay in [m].
+    /// The domain fluid particles must stay in \[m\].
     domain: (Vector, Vector),
-    /// Lower corner of the grid, guard cells included [m].
+    /// Lower corner of the grid, guard cells included \[m\].
     pub min: Vector,
-    /// Cell side [m].
+    /// Cell side \[m\].
     pub cell: Real,
     inv_cell: Real,
     /// Number of cells along x (including `REACH` guard cells on each side).
@@ -116,11 +116,11 @@ pub struct CellGrid {
 pub struct OutOfGrid {
     /// Index of the offending particle (in the order before sorting).
     pub index: usize,
-    /// Its position [m].
+    /// Its position \[m\].
     pub pos: Vector,
 }
 
-/// Number of cells along an axis of length `length` [m] for a kernel support `support` [m]: what
+/// Number of cells along an axis of length `length` \[m\] for a kernel support `support` \[m\]: what
 /// [`CellGrid::new`] allocates (case validation uses it to bound the memory).
 pub fn cells_along(length: Real, support: Real) -> usize {
     let (cell, _) = cell_side(support);
@@ -135,7 +135,7 @@ fn cell_side(support: Real) -> (Real, Real) {
 }
 
 impl CellGrid {
-    /// A grid covering `[min, max]` for a kernel of support `support` [m].
+    /// A grid covering `[min, max]` for a kernel of support `support` \[m\].
     pub fn new(domain_min: Vector, domain_max: Vector, support: Real) -> Self {
         Self::covering(domain_min, domain_max, domain_min, domain_max, support)
     }
@@ -417,7 +417,7 @@ impl ChunkNeighbours {
 }
 
 impl NeighbourLists {
-    /// Lists the neighbours closer than `support` [m] of every particle of `pos`, sorted by `grid`.
+    /// Lists the neighbours closer than `support` \[m\] of every particle of `pos`, sorted by `grid`.
     pub fn build(&mut self, grid: &CellGrid, pos: &[Vector], support: Real) {
         let n = pos.len();
         self.len = n;

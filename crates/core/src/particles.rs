@@ -11,7 +11,7 @@ use crate::math::{Real, Vector};
 /// Fluid particles: state, derived fields and rates, one entry per particle.
 #[derive(Clone, Debug, Default)]
 pub struct FluidParticles {
-    /// Position [m].
+    /// Position \[m\].
     pub pos: Vec<Vector>,
     /// Velocity [m/s].
     pub vel: Vec<Vector>,
@@ -25,7 +25,7 @@ pub struct FluidParticles {
     pub id: Vec<u32>,
     /// Acceleration from the last force evaluation [m/s²].
     pub acc: Vec<Vector>,
-    /// Absolute pressure from the last force evaluation [Pa].
+    /// Absolute pressure from the last force evaluation \[Pa\].
     pub p: Vec<Real>,
     /// Density rate from the last continuity pass [kg/m³/s].
     pub drho: Vec<Real>,
@@ -62,7 +62,7 @@ pub const WALL: u32 = u32::MAX;
 /// Boundary force particles of walls and bodies.
 #[derive(Clone, Debug, Default)]
 pub struct BoundaryParticles {
-    /// Position [m].
+    /// Position \[m\].
     pub pos: Vec<Vector>,
     /// Velocity [m/s] (zero on walls).
     pub vel: Vec<Vector>,
@@ -73,12 +73,12 @@ pub struct BoundaryParticles {
     pub watch: Vec<bool>,
     /// [`WALL`] or the index of the owning body.
     pub owner: Vec<u32>,
-    /// Position in the owner's body frame, relative to its centre of mass [m] (walls: the position).
+    /// Position in the owner's body frame, relative to its centre of mass \[m\] (walls: the position).
     pub offset: Vec<Vector>,
     /// Normal in the owner's body frame (walls: the normal).
     pub local_normal: Vec<Vector>,
     /// From the particle to its mirror image across the boundary line, in the owner's body frame
-    /// [m]: twice the vector to the nearest point of the line (zero: no image, e.g. a row on the line).
+    /// \[m\]: twice the vector to the nearest point of the line (zero: no image, e.g. a row on the line).
     pub local_mirror: Vec<Vector>,
 }
 
@@ -125,12 +125,12 @@ impl BoundaryParticles {
         self.local_mirror.push(Vector::ZERO);
     }
 
-    /// Sets the vector from particle `k` to its mirror image, in the owner's body frame [m].
+    /// Sets the vector from particle `k` to its mirror image, in the owner's body frame \[m\].
     pub fn set_mirror(&mut self, k: usize, local: Vector) {
         self.local_mirror[k] = local;
     }
 
-    /// The vector from particle `k` to its mirror image in the world frame [m]: `local_mirror`
+    /// The vector from particle `k` to its mirror image in the world frame \[m\]: `local_mirror`
     /// turned as the owner has turned `local_normal` into `normal`.
     #[inline]
     pub fn mirror(&self, k: usize) -> Vector {

@@ -41,22 +41,22 @@ use crate::kernel::WendlandC2;
 use crate::math::{Real, Vector};
 use rayon::prelude::*;
 
-/// Largest initial displacement of a moving particle [dx].
+/// Largest initial displacement of a moving particle \[dx\].
 pub const JITTER: Real = 0.1;
 /// Step of the descent over `h²` (see the module doc).
 pub const KAPPA: Real = 0.3;
 /// Momentum of the descent.
 pub const MU: Real = 0.8;
-/// Largest move of one iteration [dx].
+/// Largest move of one iteration \[dx\].
 pub const STEP_CAP: Real = 0.1;
-/// Largest distance from the lattice point [dx].
+/// Largest distance from the lattice point \[dx\].
 pub const MAX_SHIFT: Real = 3.0;
 /// A particle whose Shepard sum `Σ_b V_b W_ab` (itself and the boundary particles included) is
 /// below this fraction of a complete lattice's has an incomplete support and stays: below a flat
 /// free surface the fraction is 0.732, 0.971, 1.000 in the first three layers at h = 1.6 dx,
 /// 0.786, 0.995, 1.000 at 1.3 dx, 0.649, 0.873, 0.975, 0.9986 at 2.5 dx.
 pub const FULL_SUPPORT: Real = 0.999;
-/// No move brings a particle nearer than this to a boundary particle [dx]: the walls' hard core
+/// No move brings a particle nearer than this to a boundary particle \[dx\]: the walls' hard core
 /// reaches 0.9 dx ([`crate::physics::boundary_force`]), and the lattice's first layer stands
 /// 1.0 dx from the band.
 pub const WALL_GAP: Real = 0.9;
@@ -73,7 +73,7 @@ pub struct RelaxReport {
     pub residual_start: (Real, Real),
     /// The same after the last iteration.
     pub residual_end: (Real, Real),
-    /// Mean and largest distance moved from the lattice point [dx].
+    /// Mean and largest distance moved from the lattice point \[dx\].
     pub shift: (Real, Real),
 }
 

@@ -8,22 +8,22 @@ use std::time::Instant;
 /// Seconds spent in each phase of the step since the accumulator was switched on.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PhaseTimes {
-    /// Neighbour search: binning, counting sort and the reordering of every field [s].
+    /// Neighbour search: binning, counting sort and the reordering of every field \[s\].
     pub neighbours: f64,
-    /// The continuity pass (fluid and boundary neighbours, crossings) [s].
+    /// The continuity pass (fluid and boundary neighbours, crossings) \[s\].
     pub continuity: f64,
-    /// Equation of state and the momentum pass [s].
+    /// Equation of state and the momentum pass \[s\].
     pub momentum: f64,
-    /// Time-step limit, kicks, drift, density update, settling damping [s].
+    /// Time-step limit, kicks, drift, density update, settling damping \[s\].
     pub integration: f64,
-    /// Rigid bodies: poses, boundary-particle placement, reaction forces [s].
+    /// Rigid bodies: poses, boundary-particle placement, reaction forces \[s\].
     pub bodies: f64,
-    /// Outputs, added by the caller that writes them [s].
+    /// Outputs, added by the caller that writes them \[s\].
     pub output: f64,
 }
 
 impl PhaseTimes {
-    /// The sum of every phase [s].
+    /// The sum of every phase \[s\].
     pub fn total(&self) -> f64 {
         self.neighbours
             + self.continuity

@@ -12,7 +12,7 @@ use crate::math::{Real, Vector};
 pub struct BodyForce {
     /// Gravity [m/s²].
     pub gravity: Vector,
-    /// Optional central force: centre [m] and Ω² [1/s²].
+    /// Optional central force: centre \[m\] and Ω² [1/s²].
     pub central: Option<(Vector, Real)>,
 }
 

@@ -25,7 +25,7 @@ use super::params::{MirrorFields, PhysicsParams};
 use crate::kernel::WendlandC2;
 use crate::math::{Real, Vector};
 
-/// Depth of the band of boundary particles behind a wall line or inside a body outline [dx]: three
+/// Depth of the band of boundary particles behind a wall line or inside a body outline \[dx\]: three
 /// lattice layers, as far as the kernel support (3.2 dx at h = 1.6 dx) reaches from the first fluid
 /// layer.
 pub const BAND_DEPTH: Real = 3.0;
@@ -34,12 +34,12 @@ pub const BAND_DEPTH: Real = 3.0;
 /// 1.0 dx between the first fluid layer and the band at rest.
 pub const CORE_H_OVER_DX: Real = 0.45;
 
-/// The hard core's smoothing length `h_c` [m] at fluid spacing `dx`.
+/// The hard core's smoothing length `h_c` \[m\] at fluid spacing `dx`.
 pub fn core_h(dx: Real) -> Real {
     CORE_H_OVER_DX * dx
 }
 
-/// The volume `V_k` of a boundary particle [m²] at fluid spacing `dx`, `beta` boundary particles per
+/// The volume `V_k` of a boundary particle \[m²\] at fluid spacing `dx`, `beta` boundary particles per
 /// fluid spacing: `dx²` with the band (its particles lie on the fluid's lattice), else `dx · dx/β`.
 pub fn boundary_volume(dx: Real, beta: Real, wall_pressure: bool) -> Real {
     if wall_pressure {
@@ -65,7 +65,7 @@ pub fn default_core_strength(c0: Real) -> Real {
 pub struct WallSetting {
     /// The band is on (`physics.wall_pressure`).
     pub wall_pressure: bool,
-    /// Fluid spacing [m].
+    /// Fluid spacing \[m\].
     pub dx: Real,
     /// `h/dx`.
     pub h_over_dx: Real,
@@ -75,7 +75,7 @@ pub struct WallSetting {
     pub rho0: Real,
     /// The densest fluid's `ρ0` [kg/m³] (the boundary particles' mass).
     pub rho_max: Real,
-    /// The fluid's reference pressure `P_bg + ρ0 |g| H` [Pa], `H` the height of its regions.
+    /// The fluid's reference pressure `P_bg + ρ0 |g| H` \[Pa\], `H` the height of its regions.
     pub p_ref: Real,
     /// The fluid's sound speed [m/s].
     pub c0: Real,
@@ -135,13 +135,13 @@ pub fn mass_factor(m_a: Real, m_k: Real) -> Real {
 /// The fluid particle `a` a boundary particle acts on, as the boundary terms see it.
 #[derive(Clone, Copy, Debug)]
 pub struct FluidSide {
-    /// `P_a⁺ = max(P_a, 0)` [Pa]: a wall pushes but never pulls in absolute terms.
+    /// `P_a⁺ = max(P_a, 0)` \[Pa\]: a wall pushes but never pulls in absolute terms.
     pub p_pos: Real,
     /// `ρ_a` [kg/m³].
     pub rho: Real,
     /// The body force at `a` [m/s²] (the image's hydrostatic difference).
     pub g: Vector,
-    /// `2 P_ref` of the band's term [Pa].
+    /// `2 P_ref` of the band's term \[Pa\].
     pub offset2: Real,
 }
 
@@ -184,13 +184,13 @@ pub fn mirror_pressure(
 #[derive(Clone, Copy, Debug)]
 pub struct BoundaryTerms {
     kernel: WendlandC2,
-    /// `(2h)²`: pairs at `r² <` this have terms [m²].
+    /// `(2h)²`: pairs at `r² <` this have terms \[m²\].
     pub support2: Real,
     inv_h: Real,
-    /// `(2 h_c)²`, 0 without a hard core [m²].
+    /// `(2 h_c)²`, 0 without a hard core \[m²\].
     core2: Real,
     inv_core_h: Real,
-    /// `V_k` of the band's term: the boundary volume with the band, 0 without [m²].
+    /// `V_k` of the band's term: the boundary volume with the band, 0 without \[m²\].
     band_volume: Real,
     /// `m_k` [kg/m].
     m_k: Real,
@@ -259,7 +259,7 @@ pub struct BoundaryPair {
     pub repulsion: Vector,
     /// `(r_ak/r²) Φ(r/h_c)` within the hard core's range `2 h_c` [1/m].
     pub core: Option<Vector>,
-    /// `P_a⁺ + P_k − 2 P_ref` ([`band_pressure`]) [Pa].
+    /// `P_a⁺ + P_k − 2 P_ref` ([`band_pressure`]) \[Pa\].
     pub band: Real,
     /// `(1/r) dW/dr` [1/m⁴].
     pub grad: Real,

@@ -8,7 +8,7 @@ use crate::math::{Real, Vector};
 pub struct FluidConstants {
     /// EOS constants.
     pub eos: EosConstants,
-    /// Background pressure [Pa].
+    /// Background pressure \[Pa\].
     pub p_bg: Real,
     /// K/β [m²/s²].
     pub k_over_beta: Real,

@@ -51,7 +51,7 @@ pub enum PressureReference {
     BackgroundOrGasMean,
 }
 
-/// The uniform pressure the pressure term subtracts [Pa] at this evaluation, by `reference` (see
+/// The uniform pressure the pressure term subtracts \[Pa\] at this evaluation, by `reference` (see
 /// the module doc): 0 for `Absolute` or without the wall band (`wall_pressure`); for `Background`
 /// the largest `P_bg` of the fluids (a case gives every fluid the same background); for `Minimum`
 /// the least absolute pressure `p` of all fluid particles, clamped at 0; for

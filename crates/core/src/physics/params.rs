@@ -23,13 +23,13 @@ pub struct PhysicsParams {
     pub body_force: BodyForce,
     /// β: fluid spacing / boundary particle spacing.
     pub beta: Real,
-    /// Volume of a boundary particle [m²] ([`super::boundary_force::boundary_volume`]).
+    /// Volume of a boundary particle \[m²\] ([`super::boundary_force::boundary_volume`]).
     pub boundary_volume: Real,
     /// Mass of a boundary particle, `ρ_max V_k` [kg/m] ([`super::boundary_force::boundary_mass`]).
     pub boundary_mass: Real,
     /// Boundary particles also enter the pressure term (the band, see [`super::boundary_force`]).
     pub wall_pressure: bool,
-    /// Smoothing length of the boundary force's hard core [m] (its range is twice this); 0 for none
+    /// Smoothing length of the boundary force's hard core \[m\] (its range is twice this); 0 for none
     /// ([`super::boundary_force::core_h`]).
     pub core_h: Real,
     /// The uniform pressure the pressure term (fluid pairs and the band) subtracts (see
@@ -56,7 +56,7 @@ pub struct PassInput<'a> {
     pub grid: &'a CellGrid,
     /// Fluid particles (sorted by cell).
     pub particles: &'a FluidParticles,
-    /// Volume `m/ρ` of every fluid particle at its current density [m²].
+    /// Volume `m/ρ` of every fluid particle at its current density \[m²\].
     pub volume: &'a [Real],
     /// The fluid neighbours of every fluid particle within the support plus the skin at the last
     /// sort: a superset of the current neighbours (the loops give the pairs beyond the support no
@@ -73,10 +73,10 @@ pub struct PassInput<'a> {
 /// used).
 #[derive(Clone, Debug, Default)]
 pub struct MirrorFields {
-    /// Absolute pressure at the mirror point [Pa].
+    /// Absolute pressure at the mirror point \[Pa\].
     pub p: Vec<Real>,
     /// The mirror image's velocity: the fluid's at the mirror point, reflected across the line [m/s].
     pub v: Vec<Vector>,
-    /// From the mirror point to the boundary particle [m].
+    /// From the mirror point to the boundary particle \[m\].
     pub r: Vec<Vector>,
 }

@@ -10,21 +10,21 @@ pub enum StepError {
     /// A particle left the domain.
     #[error("at t = {time:.6} s (step {step}) {what} left the domain at ({x:.4}, {y:.4}) m")]
     LeftDomain {
-        /// Time [s].
+        /// Time \[s\].
         time: Real,
         /// Step.
         step: u64,
         /// Which particle ("fluid particle 12 (water)").
         what: String,
-        /// Where [m].
+        /// Where \[m\].
         x: Real,
-        /// Where [m].
+        /// Where \[m\].
         y: Real,
     },
     /// A velocity or density became NaN, infinite or non-positive.
     #[error("at t = {time:.6} s (step {step}) {what}")]
     NonFinite {
-        /// Time [s].
+        /// Time \[s\].
         time: Real,
         /// Step.
         step: u64,
@@ -36,13 +36,13 @@ pub enum StepError {
         "at t = {time:.6} s (step {step}) the time step {dt:.3e} s fell below the floor {floor:.3e} s ({why})"
     )]
     TimeStepTooSmall {
-        /// Time [s].
+        /// Time \[s\].
         time: Real,
         /// Step.
         step: u64,
-        /// The step [s].
+        /// The step \[s\].
         dt: Real,
-        /// The floor [s].
+        /// The floor \[s\].
         floor: Real,
         /// The particle that limits it.
         why: String,
@@ -53,7 +53,7 @@ pub enum StepError {
         "at t = {time:.6} s (step {step}) {what} crossed a boundary line at ({x:.4}, {y:.4}) m (the line through {boundary}; {crossings} crossing(s) in this step; set run.stop_on_crossing = false to count them only)"
     )]
     Crossed {
-        /// Time [s] (after the step).
+        /// Time \[s\] (after the step).
         time: Real,
         /// Step (after the step).
         step: u64,
@@ -61,9 +61,9 @@ pub enum StepError {
         what: String,
         /// Which boundary particle's line ("boundary particle 345 at (1.2000, 0.5000) m").
         boundary: String,
-        /// Where the fluid particle is [m].
+        /// Where the fluid particle is \[m\].
         x: Real,
-        /// Where [m].
+        /// Where \[m\].
         y: Real,
         /// Crossings counted in the step.
         crossings: u64,
@@ -71,15 +71,15 @@ pub enum StepError {
     /// A body overlaps a wall or another body.
     #[error("at t = {time:.6} s (step {step}) {what} at ({x:.4}, {y:.4}) m")]
     BodyOverlap {
-        /// Time [s].
+        /// Time \[s\].
         time: Real,
         /// Step.
         step: u64,
         /// Which body and what it hit.
         what: String,
-        /// Where [m].
+        /// Where \[m\].
         x: Real,
-        /// Where [m].
+        /// Where \[m\].
         y: Real,
     },
 }

@@ -28,17 +28,17 @@ use crate::timing::{Lap, PhaseTimes};
 /// Numerical settings of a simulation.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Settings {
-    /// Fluid lattice spacing [m].
+    /// Fluid lattice spacing \[m\].
     pub dx: Real,
     /// Smoothing length over spacing.
     pub h_over_dx: Real,
     /// Courant number.
     pub cfl: Real,
-    /// Lower corner of the domain [m].
+    /// Lower corner of the domain \[m\].
     pub domain_min: Vector,
-    /// Upper corner of the domain [m].
+    /// Upper corner of the domain \[m\].
     pub domain_max: Vector,
-    /// Duration of the damped settling phase before t = 0 [s].
+    /// Duration of the damped settling phase before t = 0 \[s\].
     pub settle_time: Real,
     /// Damping rate γ during settling [1/s].
     pub settle_damping: Real,
@@ -75,7 +75,7 @@ pub struct Simulation {
     pub settings: Settings,
     /// The kernel.
     pub kernel: WendlandC2,
-    /// Simulated time [s] (negative while settling).
+    /// Simulated time \[s\] (negative while settling).
     pub time: Real,
     /// Steps taken.
     pub step_count: u64,
@@ -84,11 +84,11 @@ pub struct Simulation {
     /// Cell sorts and neighbour-list builds since this simulation was built (not restored by a
     /// checkpoint: a count for the benchmark).
     pub neighbour_builds: u64,
-    /// Last time step [s].
+    /// Last time step \[s\].
     pub dt: Real,
     /// Boundary-line crossings since the start.
     pub crossings: u64,
-    /// Time-step floor [s].
+    /// Time-step floor \[s\].
     pub dt_floor: Real,
     /// Rigid bodies; their boundary particles are `boundary[first..last]`, after the walls'.
     pub bodies: Vec<Body>,
@@ -113,7 +113,7 @@ pub struct Simulation {
     rho_floor: Vec<Real>,
     /// Sound speed of each particle at the last force evaluation [m/s].
     pub(crate) c: Vec<Real>,
-    /// Volume `m/ρ` of each particle at its current density [m²] (set by [`Simulation::sort`] and
+    /// Volume `m/ρ` of each particle at its current density \[m²\] (set by [`Simulation::sort`] and
     /// the equation of state).
     volume: Vec<Real>,
     /// The fluid at the boundary particles' mirror images (see [`physics::mirror_pass`]).
@@ -121,7 +121,7 @@ pub struct Simulation {
     /// The fluid positions at the last sort, in the sorted order (the scratch of the sort's
     /// permutation of positions and velocities).
     pub(crate) build_pos: Vec<Vector>,
-    /// The skin of the neighbour lists [m] ([`crate::neighbours::SKIN_OVER_H`] times h).
+    /// The skin of the neighbour lists \[m\] ([`crate::neighbours::SKIN_OVER_H`] times h).
     skin: Real,
     scratch_real: Vec<Real>,
     scratch_u16: Vec<u16>,
@@ -231,7 +231,7 @@ impl Simulation {
         Ok(())
     }
 
-    /// The cell grid for neighbours within `radius` [m] (the support and the lists' skin).
+    /// The cell grid for neighbours within `radius` \[m\] (the support and the lists' skin).
     fn grid(settings: &Settings, boundary: &BoundaryParticles, radius: Real) -> CellGrid {
         // A fluid particle may run half a dx past the domain's edge: a wall there has its first row of
         // particles that far behind the line, and a fast jet reaches the line itself.
@@ -506,7 +506,7 @@ impl Simulation {
         }
         Ok(())
     }
-    /// Spacing of the boundary particles along a line [m]: `dx` in the wall band of the wall
+    /// Spacing of the boundary particles along a line \[m\]: `dx` in the wall band of the wall
     /// pressure model, `dx/β` for a row of boundary force particles.
     pub fn boundary_spacing(&self) -> Real {
         if self.params.wall_pressure {

@@ -5,7 +5,7 @@ use super::Simulation;
 use crate::math::{Real, Vector};
 
 impl Simulation {
-    /// Gauge pressure `P − P_bg` at a point by Shepard-normalised SPH interpolation [Pa], or `None`
+    /// Gauge pressure `P − P_bg` at a point by Shepard-normalised SPH interpolation \[Pa\], or `None`
     /// when no fluid particle is within the kernel support or the point is outside the domain.
     pub fn probe_gauge_pressure(&self, x: Vector) -> Option<Real> {
         self.grid.coords(x)?;
@@ -48,7 +48,7 @@ impl Simulation {
         (fluid as Real / n, boundary as Real / n)
     }
 
-    /// Gauge pressure of particle `i` [Pa].
+    /// Gauge pressure of particle `i` \[Pa\].
     pub fn gauge_pressure(&self, i: usize) -> Real {
         self.particles.p[i] - self.fluids[self.particles.fluid[i] as usize].p_bg
     }

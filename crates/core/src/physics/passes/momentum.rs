@@ -46,13 +46,13 @@ impl<'a> FluidView<'a> {
 /// The constants of the fluid–fluid momentum terms.
 struct PairConstants<'a> {
     kernel: WendlandC2,
-    /// α h [m].
+    /// α h \[m\].
     alpha_h: Real,
-    /// 0.01 h² [m²].
+    /// 0.01 h² \[m²\].
     eta2: Real,
     /// Interface coefficient ε.
     eps: Real,
-    /// Subtracted from every absolute pressure in the pressure term [Pa] ([`momentum::pressure_offset`]).
+    /// Subtracted from every absolute pressure in the pressure term \[Pa\] ([`momentum::pressure_offset`]).
     p_offset: Real,
     fluids: &'a [FluidConstants],
 }

@@ -146,46 +146,7 @@ impl SnapshotReader {
             .and_then(|v| std::str::from_utf8(v).ok()?.trim().parse::<usize>().ok())
             .ok_or_else(|| bad("<Piece> without a NumberOfPoints".into()))?;
 
-        // Field data (before the piece): the time and the fluid names.
-        let mut at = 0;
-        while let Some(start) = find(&text[..piece], b"<", at) {
-            let tag = tag_at(text, start);
-            at = start + tag.len().max(1);
-            let is_array = tag.starts_with(b"<DataArray") || tag.starts_with(b"<Array");
-            if !is_array {
-                continue;
-            }
-            let content = element_content(text, start, tag)
-                .ok_or_else(|| bad("an unterminated field data array".into()))?;
-            match attribute(tag, b"Name") {
-                Some(b"TimeValue") => {
-                    snap.time = std::str::from_utf8(content)
-                        .ok()
-                        .and_then(|s| s.split_whitespace().next()?.parse().ok())
-                        .ok_or_else(|| bad("TimeValue is not a number".into()))?;
-                }
-                Some(b"fluid_names") => {
-                    let mut name = Vec::new();
-                    for word in content.split(|b| b.is_ascii_whitespace()) {
-                        if word.is_empty() {
-                            continue;
-                        }
-                        let b: u8 = std::str::from_utf8(word)
-                            .ok()
-                            .and_then(|s| s.parse().ok())
-                            .ok_or_else(|| bad("fluid_names is not a list of bytes".into()))?;
-                        if b == 0 {
-                            snap.fluid_names
-                                .push(String::from_utf8_lossy(&name).into_owned());
-                            name.clear();
-                        } else {
-                            name.push(b);
-                        }
-                    }
-                }
-                _ => {}
-            }
-        }
+        read_field_data(text, piece, path, snap)?;
 
         // Point data and points.
         let mut have_points = false;
@@ -251,39 +212,95 @@ impl SnapshotReader {
         if !have_points {
             return Err(bad("no Points array".into()));
         }
-        if snap.vel.is_empty() {
-            snap.vel.resize(n, DVec2::ZERO);
+        fill_missing(snap, n, have_kind, have_body);
+        Ok(())
+    }
+}
+
+/// Reads the field data before the piece (at `piece`): the time and the fluid names.
+fn read_field_data(
+    text: &[u8],
+    piece: usize,
+    path: &Path,
+    snap: &mut Snapshot,
+) -> Result<(), PictureError> {
+    let bad = |what: String| PictureError::format(path, what);
+    let mut at = 0;
+    while let Some(start) = find(&text[..piece], b"<", at) {
+        let tag = tag_at(text, start);
+        at = start + tag.len().max(1);
+        let is_array = tag.starts_with(b"<DataArray") || tag.starts_with(b"<Array");
+        if !is_array {
+            continue;
         }
-        if snap.rho.is_empty() {
-            snap.rho.resize(n, f64::NAN);
-        }
-        if snap.p.is_empty() {
-            snap.p.resize(n, f64::NAN);
-        }
-        if snap.mass.is_empty() {
-            snap.mass.resize(n, f64::NAN);
-        }
-        if snap.fluid.is_empty() {
-            snap.fluid.resize(n, 0);
-        }
-        if !have_kind {
-            snap.kind.extend(
-                snap.fluid
-                    .iter()
-                    .map(|&f| if f < 0 { Kind::Wall } else { Kind::Fluid }),
-            );
-        }
-        if !have_body {
-            snap.body.resize(n, -1);
-        } else {
-            // A body index marks a body particle even where `kind` is older than bodies.
-            for (k, &b) in snap.kind.iter_mut().zip(&snap.body) {
-                if b >= 0 && *k == Kind::Wall {
-                    *k = Kind::Body;
+        let content = element_content(text, start, tag)
+            .ok_or_else(|| bad("an unterminated field data array".into()))?;
+        match attribute(tag, b"Name") {
+            Some(b"TimeValue") => {
+                snap.time = std::str::from_utf8(content)
+                    .ok()
+                    .and_then(|s| s.split_whitespace().next()?.parse().ok())
+                    .ok_or_else(|| bad("TimeValue is not a number".into()))?;
+            }
+            Some(b"fluid_names") => {
+                let mut name = Vec::new();
+                for word in content.split(|b| b.is_ascii_whitespace()) {
+                    if word.is_empty() {
+                        continue;
+                    }
+                    let b: u8 = std::str::from_utf8(word)
+                        .ok()
+                        .and_then(|s| s.parse().ok())
+                        .ok_or_else(|| bad("fluid_names is not a list of bytes".into()))?;
+                    if b == 0 {
+                        snap.fluid_names
+                            .push(String::from_utf8_lossy(&name).into_owned());
+                        name.clear();
+                    } else {
+                        name.push(b);
+                    }
                 }
             }
+            _ => {}
         }
-        Ok(())
+    }
+    Ok(())
+}
+
+/// Fills the arrays the file lacks (`n` points): zero velocity, NaN density, pressure and mass,
+/// fluid 0, a kind from the fluid index, no body; marks body particles by their body index.
+fn fill_missing(snap: &mut Snapshot, n: usize, have_kind: bool, have_body: bool) {
+    if snap.vel.is_empty() {
+        snap.vel.resize(n, DVec2::ZERO);
+    }
+    if snap.rho.is_empty() {
+        snap.rho.resize(n, f64::NAN);
+    }
+    if snap.p.is_empty() {
+        snap.p.resize(n, f64::NAN);
+    }
+    if snap.mass.is_empty() {
+        snap.mass.resize(n, f64::NAN);
+    }
+    if snap.fluid.is_empty() {
+        snap.fluid.resize(n, 0);
+    }
+    if !have_kind {
+        snap.kind.extend(
+            snap.fluid
+                .iter()
+                .map(|&f| if f < 0 { Kind::Wall } else { Kind::Fluid }),
+        );
+    }
+    if !have_body {
+        snap.body.resize(n, -1);
+    } else {
+        // A body index marks a body particle even where `kind` is older than bodies.
+        for (k, &b) in snap.kind.iter_mut().zip(&snap.body) {
+            if b >= 0 && *k == Kind::Wall {
+                *k = Kind::Body;
+            }
+        }
     }
 }
 

@@ -42,13 +42,24 @@ pub fn write_vtu(path: &Path, sim: &Simulation) -> Result<(), IoError> {
 
 /// Writes the `.vtu` document of `sim` to `w`.
 pub fn write_vtu_to<W: Write>(w: &mut W, sim: &Simulation) -> io::Result<()> {
-    let fp = &sim.particles;
-    let bp = &sim.boundary;
     let order = sim.id_order();
-    let nf = order.len();
-    let n = nf + bp.len();
-    let rho_boundary = sim.fluids.iter().map(|f| f.rho0).fold(0.0, f64::max);
+    let n = order.len() + sim.boundary.len();
+    write_header(w, sim, n)?;
+    // One buffer, sized for the largest array (three f64 per point), reused for every array.
+    let mut buf = Vec::with_capacity(8 + 24 * n);
+    write_point_data(w, &mut buf, sim, &order)?;
+    write_points_and_cells(w, &mut buf, sim, &order)?;
+    writeln!(w, "    </Piece>")?;
+    writeln!(w, "  </UnstructuredGrid>")?;
+    writeln!(w, "</VTKFile>")?;
+    Ok(())
+}
 
+/// The XML declaration, the comment, the field data (time and fluid names) and the opening
+/// `<Piece>` of `n` points.
+fn write_header<W: Write>(w: &mut W, sim: &Simulation, n: usize) -> io::Result<()> {
+    let bp = &sim.boundary;
+    let nf = n - bp.len();
     writeln!(w, "<?xml version=\"1.0\"?>")?;
     let names: Vec<&str> = sim.fluids.iter().map(|f| f.name.as_str()).collect();
     // "--" may not appear inside an XML comment.
@@ -93,15 +104,26 @@ pub fn write_vtu_to<W: Write>(w: &mut W, sim: &Simulation) -> io::Result<()> {
         w,
         "    <Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">"
     )?;
+    Ok(())
+}
 
-    // One buffer, sized for the largest array (three f64 per point), reused for every array.
-    let mut buf = Vec::with_capacity(8 + 24 * n);
+/// The `<PointData>`: fluid particles in `order`, then the boundary particles.
+fn write_point_data<W: Write>(
+    w: &mut W,
+    buf: &mut Vec<u8>,
+    sim: &Simulation,
+    order: &[u32],
+) -> io::Result<()> {
+    let fp = &sim.particles;
+    let bp = &sim.boundary;
+    let nf = order.len();
+    let rho_boundary = sim.fluids.iter().map(|f| f.rho0).fold(0.0, f64::max);
     writeln!(
         w,
         "      <PointData Scalars=\"density\" Vectors=\"velocity\">"
     )?;
-    binary_array(w, &mut buf, "Float64", Some("velocity"), 3, |b| {
-        for &i in &order {
+    binary_array(w, buf, "Float64", Some("velocity"), 3, |b| {
+        for &i in order {
             let v = fp.vel[i as usize];
             put_f64s(b, [v.x, v.y, 0.0]);
         }
@@ -109,39 +131,39 @@ pub fn write_vtu_to<W: Write>(w: &mut W, sim: &Simulation) -> io::Result<()> {
             put_f64s(b, [v.x, v.y, 0.0]);
         }
     })?;
-    binary_array(w, &mut buf, "Float64", Some("density"), 1, |b| {
-        for &i in &order {
+    binary_array(w, buf, "Float64", Some("density"), 1, |b| {
+        for &i in order {
             put_f64s(b, [fp.rho[i as usize]]);
         }
         for _ in 0..bp.len() {
             put_f64s(b, [rho_boundary]);
         }
     })?;
-    binary_array(w, &mut buf, "Float64", Some("pressure"), 1, |b| {
-        for &i in &order {
+    binary_array(w, buf, "Float64", Some("pressure"), 1, |b| {
+        for &i in order {
             put_f64s(b, [sim.gauge_pressure(i as usize)]);
         }
         for _ in 0..bp.len() {
             put_f64s(b, [0.0]);
         }
     })?;
-    binary_array(w, &mut buf, "Float64", Some("mass"), 1, |b| {
-        for &i in &order {
+    binary_array(w, buf, "Float64", Some("mass"), 1, |b| {
+        for &i in order {
             put_f64s(b, [fp.mass[i as usize]]);
         }
         for _ in 0..bp.len() {
             put_f64s(b, [sim.params.boundary_mass]);
         }
     })?;
-    binary_array(w, &mut buf, "Int32", Some("fluid"), 1, |b| {
-        for &i in &order {
+    binary_array(w, buf, "Int32", Some("fluid"), 1, |b| {
+        for &i in order {
             put_i32(b, i32::from(fp.fluid[i as usize]));
         }
         for _ in 0..bp.len() {
             put_i32(b, -1);
         }
     })?;
-    binary_array(w, &mut buf, "Int32", Some("kind"), 1, |b| {
+    binary_array(w, buf, "Int32", Some("kind"), 1, |b| {
         for _ in 0..nf {
             put_i32(b, 0);
         }
@@ -149,7 +171,7 @@ pub fn write_vtu_to<W: Write>(w: &mut W, sim: &Simulation) -> io::Result<()> {
             put_i32(b, if owner == WALL { 1 } else { 2 });
         }
     })?;
-    binary_array(w, &mut buf, "Int32", Some("body"), 1, |b| {
+    binary_array(w, buf, "Int32", Some("body"), 1, |b| {
         for _ in 0..nf {
             put_i32(b, -1);
         }
@@ -157,8 +179,8 @@ pub fn write_vtu_to<W: Write>(w: &mut W, sim: &Simulation) -> io::Result<()> {
             put_i32(b, if owner == WALL { -1 } else { owner as i32 });
         }
     })?;
-    binary_array(w, &mut buf, "Int32", Some("id"), 1, |b| {
-        for &i in &order {
+    binary_array(w, buf, "Int32", Some("id"), 1, |b| {
+        for &i in order {
             put_i32(b, fp.id[i as usize] as i32);
         }
         for k in 0..bp.len() {
@@ -166,10 +188,23 @@ pub fn write_vtu_to<W: Write>(w: &mut W, sim: &Simulation) -> io::Result<()> {
         }
     })?;
     writeln!(w, "      </PointData>")?;
+    Ok(())
+}
 
+/// The `<Points>` (fluid particles in `order`, then the boundary particles) and the `<Cells>`,
+/// one `VTK_VERTEX` per point.
+fn write_points_and_cells<W: Write>(
+    w: &mut W,
+    buf: &mut Vec<u8>,
+    sim: &Simulation,
+    order: &[u32],
+) -> io::Result<()> {
+    let fp = &sim.particles;
+    let bp = &sim.boundary;
+    let n = order.len() + bp.len();
     writeln!(w, "      <Points>")?;
-    binary_array(w, &mut buf, "Float64", Some("Points"), 3, |b| {
-        for &i in &order {
+    binary_array(w, buf, "Float64", Some("Points"), 3, |b| {
+        for &i in order {
             let x = fp.pos[i as usize];
             put_f64s(b, [x.x, x.y, 0.0]);
         }
@@ -180,23 +215,20 @@ pub fn write_vtu_to<W: Write>(w: &mut W, sim: &Simulation) -> io::Result<()> {
     writeln!(w, "      </Points>")?;
 
     writeln!(w, "      <Cells>")?;
-    binary_array(w, &mut buf, "Int64", Some("connectivity"), 1, |b| {
+    binary_array(w, buf, "Int64", Some("connectivity"), 1, |b| {
         for c in 0..n as i64 {
             b.extend_from_slice(&c.to_le_bytes());
         }
     })?;
-    binary_array(w, &mut buf, "Int64", Some("offsets"), 1, |b| {
+    binary_array(w, buf, "Int64", Some("offsets"), 1, |b| {
         for c in 1..=n as i64 {
             b.extend_from_slice(&c.to_le_bytes());
         }
     })?;
-    binary_array(w, &mut buf, "UInt8", Some("types"), 1, |b| {
+    binary_array(w, buf, "UInt8", Some("types"), 1, |b| {
         b.resize(b.len() + n, VTK_VERTEX);
     })?;
     writeln!(w, "      </Cells>")?;
-    writeln!(w, "    </Piece>")?;
-    writeln!(w, "  </UnstructuredGrid>")?;
-    writeln!(w, "</VTKFile>")?;
     Ok(())
 }
 

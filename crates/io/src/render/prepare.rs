@@ -48,6 +48,100 @@ impl Renderer {
         if frames.is_empty() {
             return Err(no_snapshots(run));
         }
+        let (mut survey, density_fluid) = Survey::sample(run, options, frames, reader, snap)?;
+        if survey.all_min.x > survey.all_max.x {
+            return Err(PictureError::missing(
+                &run.dir,
+                "the snapshots hold no particle with a finite position",
+            ));
+        }
+        let dx = run.dx.unwrap_or_else(|| {
+            let e = (survey.all_max - survey.all_min).max(DVec2::splat(1e-9));
+            (e.x * e.y / survey.fluid_count.max(1) as f64).sqrt()
+        });
+        let (view_min, view_max) = survey.view(run, options, dx);
+
+        let names: Vec<String> = if survey.fluid_names.is_empty() {
+            run.fluids.iter().map(|f| f.name.clone()).collect()
+        } else {
+            survey.fluid_names.clone()
+        };
+        let fluid_colours = fluid_colours(run, &names, survey.rho_sum.len());
+        let fluid_name = |i: usize| {
+            names
+                .get(i)
+                .cloned()
+                .unwrap_or_else(|| format!("fluid {i}"))
+        };
+        let legend = survey.legend(run, &fluid_colours, &fluid_name);
+
+        let scale = match options.field {
+            Field::Fluid => None,
+            field => {
+                let (lo, hi) = options.range.unwrap_or((survey.lo, survey.hi));
+                let name = density_fluid.map_or_else(|| "fluid".to_string(), fluid_name);
+                Some(FieldScale::new(field, lo, hi, &name))
+            }
+        };
+        let band = |font: f64| match &scale {
+            None => legend_width(&legend, font),
+            Some(s) => colour_bar_width(s, font),
+        };
+        let layout = Layout::new(view_min, view_max, options.size, band);
+        let time_decimals = run.snapshot_interval().map_or(3, |dt| {
+            ((-dt.log10() - 1e-9).ceil().max(0.0) as usize).min(9)
+        });
+        Ok(Self {
+            field: options.field,
+            layout,
+            dx,
+            scale,
+            density_fluid,
+            fluid_colours,
+            body_names: run.body_names.clone(),
+            legend,
+            time_decimals,
+            title: title(run, options.field),
+        })
+    }
+}
+
+/// The colour of each fluid index: by name and reference density where the case lists the fluid.
+fn fluid_colours(run: &RunDir, names: &[String], present: usize) -> Vec<Rgb> {
+    let fluid_count = names.len().max(present);
+    (0..fluid_count)
+        .map(|i| {
+            let name = names.get(i).map(String::as_str).unwrap_or("");
+            let rho0 = run
+                .fluids
+                .iter()
+                .find(|f| f.name == name)
+                .map_or(f64::NAN, |f| f.rho0);
+            fluid_colour(i, name, rho0)
+        })
+        .collect()
+}
+
+/// The title at the top right: the case and the field (no field for fluid pictures).
+fn title(run: &RunDir, field: Field) -> String {
+    match (&run.case_name, field) {
+        (Some(case), Field::Fluid) => case.clone(),
+        (Some(case), f) => format!("{case} · {f}"),
+        (None, Field::Fluid) => String::new(),
+        (None, f) => f.to_string(),
+    }
+}
+
+impl Survey {
+    /// Reads up to [`SAMPLES`] of `frames` (one at a time, into `snap`) and surveys them; also
+    /// returns the fluid coloured by density (the densest by the first sample's mean density).
+    fn sample(
+        run: &RunDir,
+        options: &PictureOptions,
+        frames: &[usize],
+        reader: &mut SnapshotReader,
+        snap: &mut Snapshot,
+    ) -> Result<(Self, Option<usize>), PictureError> {
         let mut survey = Survey {
             boundary_min: DVec2::INFINITY,
             boundary_max: DVec2::NEG_INFINITY,
@@ -86,62 +180,43 @@ impl Renderer {
                 }
             }
         }
-        if survey.all_min.x > survey.all_max.x {
-            return Err(PictureError::missing(
-                &run.dir,
-                "the snapshots hold no particle with a finite position",
-            ));
-        }
-        let dx = run.dx.unwrap_or_else(|| {
-            let e = (survey.all_max - survey.all_min).max(DVec2::splat(1e-9));
-            (e.x * e.y / survey.fluid_count.max(1) as f64).sqrt()
-        });
+        Ok((survey, density_fluid))
+    }
+
+    /// The view: the case's domain (else every particle seen) and every boundary particle, with
+    /// a margin of `dx`; `options.view` where given.
+    fn view(&self, run: &RunDir, options: &PictureOptions, dx: f64) -> (DVec2, DVec2) {
         let (mut view_min, mut view_max) = match run.domain {
             Some((min, max)) => (min, max),
-            None => (survey.all_min, survey.all_max),
+            None => (self.all_min, self.all_max),
         };
-        if survey.boundary_min.x <= survey.boundary_max.x {
-            view_min = view_min.min(survey.boundary_min);
-            view_max = view_max.max(survey.boundary_max);
+        if self.boundary_min.x <= self.boundary_max.x {
+            view_min = view_min.min(self.boundary_min);
+            view_max = view_max.max(self.boundary_max);
         }
         view_min -= DVec2::splat(dx);
         view_max += DVec2::splat(dx);
         if let Some(view) = options.view {
             (view_min, view_max) = view;
         }
+        (view_min, view_max)
+    }
 
-        let names: Vec<String> = if survey.fluid_names.is_empty() {
-            run.fluids.iter().map(|f| f.name.clone()).collect()
-        } else {
-            survey.fluid_names.clone()
-        };
-        let fluid_count = names.len().max(survey.rho_sum.len());
-        let fluid_colours: Vec<Rgb> = (0..fluid_count)
-            .map(|i| {
-                let name = names.get(i).map(String::as_str).unwrap_or("");
-                let rho0 = run
-                    .fluids
-                    .iter()
-                    .find(|f| f.name == name)
-                    .map_or(f64::NAN, |f| f.rho0);
-                fluid_colour(i, name, rho0)
-            })
-            .collect();
-        let fluid_name = |i: usize| {
-            names
-                .get(i)
-                .cloned()
-                .unwrap_or_else(|| format!("fluid {i}"))
-        };
+    /// The legend: the fluids present, the wall, the bodies (sorted by index).
+    fn legend(
+        &mut self,
+        run: &RunDir,
+        fluid_colours: &[Rgb],
+        fluid_name: &dyn Fn(usize) -> String,
+    ) -> Vec<LegendEntry> {
         let body_name = |b: i32| {
             run.body_names
                 .get(b as usize)
                 .cloned()
                 .unwrap_or_else(|| format!("body {b}"))
         };
-
         let mut legend = Vec::new();
-        for (i, (_, n)) in survey.rho_sum.iter().enumerate() {
+        for (i, (_, n)) in self.rho_sum.iter().enumerate() {
             if *n > 0 {
                 legend.push(LegendEntry {
                     colour: fluid_colours[i],
@@ -149,58 +224,22 @@ impl Renderer {
                 });
             }
         }
-        if survey.has_wall {
+        if self.has_wall {
             legend.push(LegendEntry {
                 colour: WALL,
                 label: "wall".into(),
             });
         }
-        survey.bodies.sort_unstable();
-        for &b in &survey.bodies {
+        self.bodies.sort_unstable();
+        for &b in &self.bodies {
             legend.push(LegendEntry {
                 colour: body_colour(b),
                 label: body_name(b),
             });
         }
-
-        let scale = match options.field {
-            Field::Fluid => None,
-            field => {
-                let (lo, hi) = options.range.unwrap_or((survey.lo, survey.hi));
-                let name = density_fluid.map_or_else(|| "fluid".to_string(), fluid_name);
-                Some(FieldScale::new(field, lo, hi, &name))
-            }
-        };
-        let band = |font: f64| match &scale {
-            None => legend_width(&legend, font),
-            Some(s) => colour_bar_width(s, font),
-        };
-        let layout = Layout::new(view_min, view_max, options.size, band);
-        let time_decimals = run.snapshot_interval().map_or(3, |dt| {
-            ((-dt.log10() - 1e-9).ceil().max(0.0) as usize).min(9)
-        });
-        let title = match (&run.case_name, options.field) {
-            (Some(case), Field::Fluid) => case.clone(),
-            (Some(case), f) => format!("{case} · {f}"),
-            (None, Field::Fluid) => String::new(),
-            (None, f) => f.to_string(),
-        };
-        Ok(Self {
-            field: options.field,
-            layout,
-            dx,
-            scale,
-            density_fluid,
-            fluid_colours,
-            body_names: run.body_names.clone(),
-            legend,
-            time_decimals,
-            title,
-        })
+        legend
     }
-}
 
-impl Survey {
     fn look(&mut self, snap: &Snapshot) {
         if self.fluid_names.is_empty() {
             self.fluid_names = snap.fluid_names.clone();

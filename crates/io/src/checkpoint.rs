@@ -59,7 +59,7 @@ pub struct RunState {
     pub output_index: u64,
     /// Index of the next `bodies.csv` row; its time is `index × output.body_interval`.
     pub body_index: u64,
-    /// Simulated time of the next periodic checkpoint [s].
+    /// Simulated time of the next periodic checkpoint \[s\].
     pub next_checkpoint: f64,
     /// The snapshots written so far: (time \[s\], path relative to the output directory).
     pub snapshots: Vec<(f64, String)>,
@@ -69,10 +69,10 @@ pub struct RunState {
     pub wall_seconds: f64,
     /// How many times the run was resumed before.
     pub resumes: u32,
-    /// Simulated time of the last series row and snapshot written [s] (`None` before the first):
+    /// Simulated time of the last series row and snapshot written \[s\] (`None` before the first):
     /// the end time that is not on the output grid gets its row once, not again on a resume.
     pub last_output: Option<f64>,
-    /// Simulated time of the last `bodies.csv` rows written [s].
+    /// Simulated time of the last `bodies.csv` rows written \[s\].
     pub last_body: Option<f64>,
 }
 

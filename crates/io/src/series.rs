@@ -196,7 +196,7 @@ impl DiagnosticsWriter {
         &self.series.path
     }
 
-    /// The file's length so far [bytes].
+    /// The file's length so far \[bytes\].
     pub fn len(&self) -> u64 {
         self.series.len
     }
@@ -316,7 +316,7 @@ impl ProbesWriter {
         &self.series.path
     }
 
-    /// The file's length so far [bytes].
+    /// The file's length so far \[bytes\].
     pub fn len(&self) -> u64 {
         self.series.len
     }
@@ -391,7 +391,7 @@ impl BodiesWriter {
         &self.series.path
     }
 
-    /// The file's length so far [bytes].
+    /// The file's length so far \[bytes\].
     pub fn len(&self) -> u64 {
         self.series.len
     }

@@ -216,7 +216,7 @@ impl SnapshotWriter {
         &self.entries
     }
 
-    /// Length of `particles/times.csv` so far [bytes] (0 without snapshots).
+    /// Length of `particles/times.csv` so far \[bytes\] (0 without snapshots).
     pub fn times_len(&self) -> u64 {
         self.times_len
     }

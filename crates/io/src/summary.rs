@@ -27,14 +27,14 @@ pub struct Failure {
     /// `non_finite`, `left_domain`, `time_step`, `crossing`, `body_overlap`, `output` (a file could
     /// not be written) or `signal` (interrupted).
     pub kind: String,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub time: f64,
     /// Step.
     pub step: u64,
     /// The particle concerned ("fluid particle 12 (water)"), when there is one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub particle: Option<String>,
-    /// Its position [m], when known.
+    /// Its position \[m\], when known.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub position: Option<[f64; 2]>,
 }

@@ -34,13 +34,13 @@ const SLACK: f64 = 1e-12;
 /// When and how long a run goes: the case's `run` and `output` clocks.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Plan {
-    /// Simulated end time [s] (`f64::INFINITY`: until `max_steps`).
+    /// Simulated end time \[s\] (`f64::INFINITY`: until `max_steps`).
     pub end_time: f64,
-    /// Series rows and snapshots every this much simulated time [s].
+    /// Series rows and snapshots every this much simulated time \[s\].
     pub output_interval: f64,
-    /// `bodies.csv` rows every this much simulated time [s].
+    /// `bodies.csv` rows every this much simulated time \[s\].
     pub body_interval: f64,
-    /// A checkpoint every this much simulated time [s]; 0: at every output time.
+    /// A checkpoint every this much simulated time \[s\]; 0: at every output time.
     pub checkpoint_interval: f64,
     /// Stop (completed) after this many steps of this session.
     pub max_steps: Option<u64>,

@@ -18,7 +18,7 @@ pub struct BodySpec {
     pub name: String,
     /// The shape, in the body frame.
     pub shape: BodyShape,
-    /// Where the reference point starts [m].
+    /// Where the reference point starts \[m\].
     pub position: [Real; 2],
     /// Initial angle, counter-clockwise [degrees].
     pub angle_deg: Real,
@@ -26,7 +26,7 @@ pub struct BodySpec {
     pub mass: Option<Real>,
     /// Density [kg/m³]: mass = density × area (or give `mass`).
     pub density: Option<Real>,
-    /// Centre of mass in the body frame [m] (default: the shape's centroid).
+    /// Centre of mass in the body frame \[m\] (default: the shape's centroid).
     pub center_of_mass: Option<[Real; 2]>,
     /// Moment of inertia about the centre of mass [kg m²/m] (default: uniform density).
     pub inertia: Option<Real>,
@@ -41,7 +41,7 @@ pub struct BodySpec {
 /// A body's shape in its body frame: the key of the `[[body]]` table that gives it.
 #[derive(Clone, Debug, PartialEq)]
 pub enum BodyShape {
-    /// `polygon`: a closed polygon, vertices in the body frame [m] (the last may repeat the first).
+    /// `polygon`: a closed polygon, vertices in the body frame \[m\] (the last may repeat the first).
     Polygon(Vec<[Real; 2]>),
     /// `circle`: a circle centred on the reference point.
     Circle(BodyCircle),
@@ -179,7 +179,7 @@ impl From<BodySpec> for BodyTable {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BodyCircle {
-    /// Radius [m].
+    /// Radius \[m\].
     pub radius: Real,
 }
 
@@ -187,9 +187,9 @@ pub struct BodyCircle {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BodyRectangle {
-    /// Width [m].
+    /// Width \[m\].
     pub width: Real,
-    /// Height [m].
+    /// Height \[m\].
     pub height: Real,
 }
 
@@ -200,9 +200,9 @@ pub struct BodyRectangle {
 pub struct WedgeSpec {
     /// Deadrise angle β, the faces' angle to the horizontal [degrees].
     pub deadrise_deg: Real,
-    /// Breadth between the chines [m].
+    /// Breadth between the chines \[m\].
     pub breadth: Real,
-    /// Height from the keel to the top [m].
+    /// Height from the keel to the top \[m\].
     pub height: Real,
 }
 
@@ -211,13 +211,13 @@ pub struct WedgeSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CatamaranSpec {
-    /// Overall breadth [m].
+    /// Overall breadth \[m\].
     pub beam: Real,
-    /// Depth of the side hulls below the wet deck: keel to wet deck [m].
+    /// Depth of the side hulls below the wet deck: keel to wet deck \[m\].
     pub hull_depth: Real,
-    /// Width of each side hull [m].
+    /// Width of each side hull \[m\].
     pub hull_width: Real,
-    /// Height of the structure above the wet deck [m].
+    /// Height of the structure above the wet deck \[m\].
     pub deck_height: Real,
     /// Deadrise of the side hulls' bottoms [degrees].
     #[serde(default = "default_hull_deadrise")]
@@ -307,7 +307,7 @@ pub struct Sine {
     pub amplitude: Real,
     /// Angular frequency [rad/s].
     pub omega: Real,
-    /// Phase [rad].
+    /// Phase \[rad\].
     #[serde(default)]
     pub phase: Real,
 }

@@ -120,7 +120,7 @@ impl WorldOutline {
         }
     }
 
-    /// The bounding box of the outline `(min, max)` [m].
+    /// The bounding box of the outline `(min, max)` \[m\].
     pub(crate) fn bbox(&self) -> (Vector, Vector) {
         match self {
             WorldOutline::Circle(c, r) => (*c - Vector::splat(*r), *c + Vector::splat(*r)),

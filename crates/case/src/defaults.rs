@@ -27,7 +27,7 @@ impl FluidSpec {
         }
     }
 
-    /// The core fluid with background pressure `p_bg` [Pa].
+    /// The core fluid with background pressure `p_bg` \[Pa\].
     pub fn to_fluid(&self, p_bg: Real) -> Fluid {
         let mut f = Fluid {
             name: self.name.clone(),

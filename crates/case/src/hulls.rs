@@ -18,7 +18,7 @@ use airwater_core::math::{cross, distance_to_segment, perp};
 use airwater_core::{Real, Vector};
 use std::f64::consts::PI;
 
-/// A body's outline in its body frame (origin at the reference point) [m].
+/// A body's outline in its body frame (origin at the reference point) \[m\].
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outline {
     /// A closed polygon, counter-clockwise, without the repeated first point.
@@ -32,7 +32,7 @@ fn v(p: [Real; 2]) -> Vector {
 }
 
 /// A catamaran's vertices' coordinates in its body frame (origin midway between the keels, at keel
-/// level) [m].
+/// level) \[m\].
 struct CatamaranFrame {
     /// Half the beam: the outer faces at `x = ±half`.
     half: Real,
@@ -67,7 +67,7 @@ impl CatamaranFrame {
     }
 }
 
-/// A catamaran's outline in its body frame, from the keel of the port hull round [m].
+/// A catamaran's outline in its body frame, from the keel of the port hull round \[m\].
 fn catamaran_outline(c: &CatamaranSpec) -> Vec<Vector> {
     let CatamaranFrame {
         half,
@@ -103,13 +103,13 @@ fn catamaran_outline(c: &CatamaranSpec) -> Vec<Vector> {
 /// is still enclosed until it passes under a keel, which takes it outside the inner faces.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pocket {
-    /// Half the clear width between the side hulls' inner faces [m].
+    /// Half the clear width between the side hulls' inner faces \[m\].
     pub half_width: Real,
-    /// Height of the wet deck above the keels at the inner faces [m].
+    /// Height of the wet deck above the keels at the inner faces \[m\].
     pub deck: Real,
-    /// Height of the wet deck above the keels at the centre (`deck` when it is flat) [m].
+    /// Height of the wet deck above the keels at the centre (`deck` when it is flat) \[m\].
     pub apex: Real,
-    /// The keels lie at `(±keel, 0)` [m].
+    /// The keels lie at `(±keel, 0)` \[m\].
     pub keel: Real,
 }
 
@@ -128,17 +128,17 @@ impl Pocket {
         })
     }
 
-    /// Height of the wet deck's underside above the keels at body-frame `x` [m] (`|x| ≤ half_width`).
+    /// Height of the wet deck's underside above the keels at body-frame `x` \[m\] (`|x| ≤ half_width`).
     pub fn deck_at(&self, x: Real) -> Real {
         self.deck + (self.apex - self.deck) * (1.0 - x.abs() / self.half_width).max(0.0)
     }
 
-    /// Whether a body-frame point [m] lies in the pocket.
+    /// Whether a body-frame point \[m\] lies in the pocket.
     pub fn contains(&self, q: Vector) -> bool {
         q.x.abs() < self.half_width && q.y < self.deck_at(q.x)
     }
 
-    /// The two keels in the body frame [m].
+    /// The two keels in the body frame \[m\].
     pub fn keels(&self) -> [Vector; 2] {
         [Vector::new(-self.keel, 0.0), Vector::new(self.keel, 0.0)]
     }
@@ -155,16 +155,16 @@ pub fn center_of_mass(spec: &BodySpec) -> Vector {
 /// with the centre of mass in the body frame, to carry points between the world and the body frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BodyFrame {
-    /// Centre of mass in the body frame [m].
+    /// Centre of mass in the body frame \[m\].
     pub com_body: Vector,
-    /// Centre of mass in the world [m].
+    /// Centre of mass in the world \[m\].
     pub com_world: Vector,
-    /// Angle, counter-clockwise [rad].
+    /// Angle, counter-clockwise \[rad\].
     pub angle: Real,
 }
 
 impl BodyFrame {
-    /// The frame of body `spec` with its centre of mass at `com_world` [m] and angle `angle` [rad].
+    /// The frame of body `spec` with its centre of mass at `com_world` \[m\] and angle `angle` \[rad\].
     pub fn new(spec: &BodySpec, com_world: Vector, angle: Real) -> Self {
         Self {
             com_body: center_of_mass(spec),
@@ -173,12 +173,12 @@ impl BodyFrame {
         }
     }
 
-    /// A world point [m] in the body frame [m].
+    /// A world point \[m\] in the body frame \[m\].
     pub fn to_body(&self, p: Vector) -> Vector {
         Vector::from_angle(-self.angle).rotate(p - self.com_world) + self.com_body
     }
 
-    /// A body-frame point [m] in the world [m].
+    /// A body-frame point \[m\] in the world \[m\].
     pub fn to_world(&self, q: Vector) -> Vector {
         self.com_world + Vector::from_angle(self.angle).rotate(q - self.com_body)
     }
@@ -224,7 +224,7 @@ impl Outline {
         }
     }
 
-    /// Area [m²], centroid [m] and polar moment of area about the centroid [m⁴].
+    /// Area [m²], centroid \[m\] and polar moment of area about the centroid [m⁴].
     pub fn mass_properties(&self) -> (Real, Vector, Real) {
         match self {
             Outline::Circle(r) => {
@@ -256,7 +256,7 @@ impl Outline {
         }
     }
 
-    /// Distance from a body-frame point to the outline [m].
+    /// Distance from a body-frame point to the outline \[m\].
     pub fn distance(&self, p: Vector) -> Real {
         match self {
             Outline::Circle(r) => (p.length() - r).abs(),
@@ -266,7 +266,7 @@ impl Outline {
         }
     }
 
-    /// The point of the outline nearest to a body-frame point [m].
+    /// The point of the outline nearest to a body-frame point \[m\].
     pub fn closest_point(&self, p: Vector) -> Vector {
         match self {
             Outline::Circle(r) => p.normalize_or(Vector::X) * *r,
@@ -292,7 +292,7 @@ impl Outline {
         }
     }
 
-    /// The outline's segments (a circle as a polygon of segments about `dx/4` long) [m].
+    /// The outline's segments (a circle as a polygon of segments about `dx/4` long) \[m\].
     pub fn segments(&self, dx: Real) -> Vec<(Vector, Vector)> {
         let pts = match self {
             Outline::Polygon(p) => p.clone(),

@@ -26,7 +26,7 @@ pub const BYTES_PER_BOUNDARY_PARTICLE: Real = 256.0;
 pub const BYTES_PER_CELL: Real = 8.0;
 /// Fixed bytes (program, thread stacks, buffers).
 pub const BYTES_FIXED: Real = 16.0 * 1024.0 * 1024.0;
-/// The memory assumed available where `/proc/meminfo` cannot be read [bytes].
+/// The memory assumed available where `/proc/meminfo` cannot be read \[bytes\].
 pub const FALLBACK_MEMORY: u64 = 4 << 30;
 
 /// Sizes of a case estimated before building it (upper bounds; NaN or infinite for a case that
@@ -41,7 +41,7 @@ pub struct Estimate {
     pub boundary_particles: Real,
     /// Neighbour-search cells.
     pub cells: Real,
-    /// Memory [bytes].
+    /// Memory \[bytes\].
     pub bytes: Real,
 }
 
@@ -70,7 +70,7 @@ pub fn available_memory() -> u64 {
         .unwrap_or(FALLBACK_MEMORY)
 }
 
-/// `MemAvailable` in a `/proc/meminfo` text [bytes].
+/// `MemAvailable` in a `/proc/meminfo` text \[bytes\].
 fn mem_available(text: &str) -> Option<u64> {
     let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
     let mut words = line.split_whitespace().skip(1);

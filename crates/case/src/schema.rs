@@ -59,13 +59,13 @@ pub struct Case {
     pub probes: Vec<Probe>,
 }
 
-/// `[domain]`: the axis-aligned box everything must stay in [m].
+/// `[domain]`: the axis-aligned box everything must stay in \[m\].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Domain {
-    /// Lower corner [m].
+    /// Lower corner \[m\].
     pub min: [Real; 2],
-    /// Upper corner [m].
+    /// Upper corner \[m\].
     pub max: [Real; 2],
 }
 
@@ -73,7 +73,7 @@ pub struct Domain {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Resolution {
-    /// Fluid lattice spacing dx [m].
+    /// Fluid lattice spacing dx \[m\].
     pub dx: Real,
     /// Smoothing length over spacing, h/dx.
     #[serde(default = "default_h_over_dx")]
@@ -104,14 +104,14 @@ pub enum Relax {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Run {
-    /// Simulated time to reach [s].
+    /// Simulated time to reach \[s\].
     pub end_time: Real,
-    /// Interval of snapshots and series [s].
+    /// Interval of snapshots and series \[s\].
     pub output_interval: Real,
     /// Courant number.
     #[serde(default = "default_cfl")]
     pub cfl: Real,
-    /// Damped settling before t = 0 [s]; `None` until resolved by [`default_settling`].
+    /// Damped settling before t = 0 \[s\]; `None` until resolved by [`default_settling`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settle_time: Option<Real>,
     /// Velocity damping rate while settling [1/s]; `None` until resolved by [`default_settling`].
@@ -120,7 +120,7 @@ pub struct Run {
     /// A time step below this fraction of the first one stops the run.
     #[serde(default = "default_dt_floor_fraction")]
     pub dt_floor_fraction: Real,
-    /// Simulated time between checkpoints (`DIR/checkpoint.bin`) [s]; 0 (the default): one at
+    /// Simulated time between checkpoints (`DIR/checkpoint.bin`) \[s\]; 0 (the default): one at
     /// every output time. There is always one at the end, on an interrupt and on a failure.
     #[serde(default)]
     pub checkpoint_interval: Real,
@@ -137,7 +137,7 @@ pub struct Output {
     /// Snapshot format.
     #[serde(default)]
     pub snapshots: Snapshots,
-    /// Interval of `bodies.csv` rows [s] (`None`: the output interval).
+    /// Interval of `bodies.csv` rows \[s\] (`None`: the output interval).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub body_interval: Option<Real>,
 }
@@ -171,7 +171,7 @@ pub struct Physics {
     /// Gravity [m/s²].
     #[serde(default = "default_gravity")]
     pub gravity: [Real; 2],
-    /// Background pressure P_bg added to every fluid [Pa]; `None` is `"auto"`.
+    /// Background pressure P_bg added to every fluid \[Pa\]; `None` is `"auto"`.
     #[serde(default, with = "auto_or_number")]
     pub background_pressure: Option<Real>,
     /// Artificial viscosity α.
@@ -271,7 +271,7 @@ impl From<ViscosityPairs> for CorePairs {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CentralForce {
-    /// Centre [m].
+    /// Centre \[m\].
     pub center: [Real; 2],
     /// Ω [1/s].
     pub omega: Real,
@@ -293,7 +293,7 @@ pub struct FluidSpec {
     /// EOS exponent γ (default 7 for Tait, 1.4 for adiabatic).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gamma: Option<Real>,
-    /// Absolute pressure at ρ0 [Pa] (adiabatic only, default 101325).
+    /// Absolute pressure at ρ0 \[Pa\] (adiabatic only, default 101325).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference_pressure: Option<Real>,
     /// Boundary-force strength K [m²/s²] (default: [`Case::default_wall_strength`]).
@@ -326,7 +326,7 @@ pub struct Region {
     /// A circle.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub circle: Option<Circle>,
-    /// A polygon (vertices [m]; even-odd rule).
+    /// A polygon (vertices \[m\]; even-odd rule).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub polygon: Option<Vec<[Real; 2]>>,
     /// Initial velocity [m/s].
@@ -335,7 +335,7 @@ pub struct Region {
     /// Velocity gradient G [1/s]: `v = velocity + G·x`, rows `[dvx/dx, dvx/dy]`, `[dvy/dx, dvy/dy]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub velocity_gradient: Option<[[Real; 2]; 2]>,
-    /// Gauge pressure added to the region's hydrostatic start [Pa] (a pressurised pocket).
+    /// Gauge pressure added to the region's hydrostatic start \[Pa\] (a pressurised pocket).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub pressure: Real,
     /// Initial gauge pressure `peak (1 − r²/R²)` instead of the hydrostatic one.
@@ -343,23 +343,23 @@ pub struct Region {
     pub pressure_paraboloid: Option<Paraboloid>,
 }
 
-/// An axis-aligned rectangle [m].
+/// An axis-aligned rectangle \[m\].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Rect {
-    /// Lower corner [m].
+    /// Lower corner \[m\].
     pub min: [Real; 2],
-    /// Upper corner [m].
+    /// Upper corner \[m\].
     pub max: [Real; 2],
 }
 
-/// A circle [m].
+/// A circle \[m\].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Circle {
-    /// Centre [m].
+    /// Centre \[m\].
     pub center: [Real; 2],
-    /// Radius [m].
+    /// Radius \[m\].
     pub radius: Real,
 }
 
@@ -367,11 +367,11 @@ pub struct Circle {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Paraboloid {
-    /// Centre [m].
+    /// Centre \[m\].
     pub center: [Real; 2],
-    /// Radius R [m].
+    /// Radius R \[m\].
     pub radius: Real,
-    /// Gauge pressure at the centre [Pa].
+    /// Gauge pressure at the centre \[Pa\].
     pub peak: Real,
 }
 
@@ -379,16 +379,16 @@ pub struct Paraboloid {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Wall {
-    /// Polyline vertices [m].
+    /// Polyline vertices \[m\].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub points: Option<Vec<[Real; 2]>>,
-    /// A closed rectangle [m].
+    /// A closed rectangle \[m\].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub r#box: Option<Rect>,
 }
 
 impl Wall {
-    /// The wall as a polyline (a box as a closed counter-clockwise loop) [m].
+    /// The wall as a polyline (a box as a closed counter-clockwise loop) \[m\].
     pub fn polyline(&self) -> Vec<[Real; 2]> {
         match (&self.points, &self.r#box) {
             (Some(p), _) => p.clone(),
@@ -407,7 +407,7 @@ impl Wall {
 pub struct Probe {
     /// Column name in `probes.csv`.
     pub name: String,
-    /// Position [m].
+    /// Position \[m\].
     pub position: [Real; 2],
 }
 
@@ -437,7 +437,7 @@ fn default_viscosity_alpha() -> Real {
 }
 
 /// The settling phase a case gets when it does not set `run.settle_time` / `run.settle_damping`:
-/// `(settle_time [s], settle_damping [1/s])`.
+/// `(settle_time \[s\], settle_damping [1/s])`.
 ///
 /// 0.1 s at 20 /s for a case that starts in balance ([`crate::balance::starts_balanced`]: at rest,
 /// every free surface and interface horizontal), none for one that does not (a dam-break column,

@@ -18,21 +18,21 @@ pub const CORNER_DEG: Real = 1.0;
 /// A region's shape.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
-    /// Axis-aligned rectangle `[min, max]` (edges included) [m].
+    /// Axis-aligned rectangle `[min, max]` (edges included) \[m\].
     Rectangle {
-        /// Lower corner [m].
+        /// Lower corner \[m\].
         min: Vector,
-        /// Upper corner [m].
+        /// Upper corner \[m\].
         max: Vector,
     },
-    /// Disc `|x − center| ≤ radius` [m].
+    /// Disc `|x − center| ≤ radius` \[m\].
     Circle {
-        /// Centre [m].
+        /// Centre \[m\].
         center: Vector,
-        /// Radius [m].
+        /// Radius \[m\].
         radius: Real,
     },
-    /// Polygon by the even-odd rule (self-intersections allowed) [m].
+    /// Polygon by the even-odd rule (self-intersections allowed) \[m\].
     Polygon(Vec<Vector>),
 }
 
@@ -69,7 +69,7 @@ impl Shape {
         }
     }
 
-    /// Bounding box `(min, max)` [m].
+    /// Bounding box `(min, max)` \[m\].
     pub fn bbox(&self) -> (Vector, Vector) {
         match self {
             Shape::Rectangle { min, max } => (*min, *max),
@@ -169,7 +169,7 @@ pub(crate) fn polygon_contains(pts: &[Vector], p: Vector) -> bool {
     inside
 }
 
-/// Total length of a polyline [m].
+/// Total length of a polyline \[m\].
 pub fn polyline_length(points: &[[Real; 2]]) -> Real {
     points
         .windows(2)
@@ -177,7 +177,7 @@ pub fn polyline_length(points: &[[Real; 2]]) -> Real {
         .sum()
 }
 
-/// Boundary particles `(position, normal, watch)` of one polyline at spacing about `spacing` [m] (see the
+/// Boundary particles `(position, normal, watch)` of one polyline at spacing about `spacing` \[m\] (see the
 /// module doc). Repeated consecutive points are dropped; a polyline whose last point equals its
 /// first is closed.
 pub fn wall_particles(points: &[[Real; 2]], spacing: Real) -> Vec<(Vector, Vector, bool)> {
@@ -327,7 +327,7 @@ pub(crate) struct SegmentIndex {
 }
 
 impl SegmentIndex {
-    /// Bins `segments` for queries of reach `reach` [m].
+    /// Bins `segments` for queries of reach `reach` \[m\].
     pub(crate) fn new(segments: Vec<(Vector, Vector)>, reach: Real) -> Self {
         let cell = reach;
         let mut bins: HashMap<(i64, i64), Vec<u32>> = HashMap::new();
@@ -365,7 +365,7 @@ impl SegmentIndex {
         ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64)
     }
 
-    /// Distance to the nearest segment if one lies within the reach [m].
+    /// Distance to the nearest segment if one lies within the reach \[m\].
     pub(crate) fn nearest(&self, p: Vector) -> Option<Real> {
         let list = self.bins.get(&Self::key(p, self.cell))?;
         let d = list

@@ -10,7 +10,7 @@ use airwater_case::parse;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence};
 
-/// How a body is shaped, sized to fit in a slot of half-width `s` [m].
+/// How a body is shaped, sized to fit in a slot of half-width `s` \[m\].
 #[derive(Clone, Debug)]
 enum Shape {
     Polygon,

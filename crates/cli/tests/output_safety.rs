@@ -23,7 +23,7 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// The tiny still tank without settling, to `end` [s], a row and a CSV snapshot every 0.02 s.
+/// The tiny still tank without settling, to `end` \[s\], a row and a CSV snapshot every 0.02 s.
 fn tank(end: &str) -> Vec<String> {
     [
         "run",

@@ -22,7 +22,7 @@ const H: f64 = 0.6;
 
 struct Outcome {
     probes: Vec<(String, f64, f64)>,
-    /// Gauge pressure of the air just above the interface [Pa] (0 without air).
+    /// Gauge pressure of the air just above the interface \[Pa\] (0 without air).
     surface: f64,
     max_speed: f64,
     crossings: u64,

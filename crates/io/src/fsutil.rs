@@ -7,7 +7,7 @@ use std::fs::{self, File, OpenOptions};
 use std::io::{self, BufWriter, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
-/// Size of the write buffer of every output file [bytes].
+/// Size of the write buffer of every output file \[bytes\].
 pub(crate) const BUFFER: usize = 1 << 16;
 
 /// The temporary sibling of `path`: `DIR/.NAME.PID.tmp`.

@@ -33,12 +33,12 @@ use airwater_core::{Real, Settings, Simulation, Vector};
 /// Iterations of the relaxed start ([`airwater_core::relax`]).
 const RELAX_ITERATIONS: usize = 1_000;
 
-/// A built case: the simulation and the probes `(name, position [m])`.
+/// A built case: the simulation and the probes `(name, position \[m\])`.
 #[derive(Debug)]
 pub struct Built {
     /// The simulation at its start (initial forces evaluated).
     pub simulation: Simulation,
-    /// Pressure probes: name and position [m].
+    /// Pressure probes: name and position \[m\].
     pub probes: Vec<(String, Vector)>,
     /// What the relaxed start did (`resolution.relax`).
     pub relaxed: RelaxReport,

@@ -33,16 +33,16 @@ impl PaperCase for Bubble {
 #[derive(Clone, Copy, Debug)]
 struct BubbleSample {
     t: f64,
-    /// Centroid of all air [m].
+    /// Centroid of all air \[m\].
     centroid_x: f64,
     centroid: f64,
     /// Rise speeds of the centroid and the nose [m/s] (`crate::analysis::derivative` over the samples).
     centroid_vy: f64,
     nose_vy: f64,
-    /// Height of the main body's highest particle [m].
+    /// Height of the main body's highest particle \[m\].
     nose: f64,
     /// Radius of the circle fitted to the main body's upper surface within a radius `R` of its
-    /// centroid's x [m] (NaN if no fit).
+    /// centroid's x \[m\] (NaN if no fit).
     nose_radius: f64,
     /// Share of the air in the main body (the largest group of air particles within 1.5 dx of
     /// each other).
@@ -210,7 +210,7 @@ fn bubble_rise(run: &Run) -> Analysis {
 }
 
 /// The centroid's height against `y0 + a0 t²/2` (`a0` in this tank and in open water), and the
-/// rise speeds against `a0 t` over twice the fit `window` [s] and the cap speed `(t0, u)` of the
+/// rise speeds against `a0 t` over twice the fit `window` \[s\] and the cap speed `(t0, u)` of the
 /// last quarter.
 fn plots(
     run: &Run,

@@ -23,7 +23,7 @@ use std::ops::Range;
 struct PocketAir {
     /// Volume `Σ m/ρ` of the air particles in the pocket [m²/m].
     volume: f64,
-    /// Their volume-weighted mean absolute pressure `Σ (m/ρ)(p + P_bg) / V` [Pa].
+    /// Their volume-weighted mean absolute pressure `Σ (m/ρ)(p + P_bg) / V` \[Pa\].
     pressure: f64,
     /// Their mass `Σ m` [kg/m].
     mass: f64,
@@ -34,8 +34,8 @@ struct PocketAir {
 }
 
 /// The particles of fluid `air` of `snap` inside `pocket`, with the body at `frame`: their volume,
-/// mean absolute pressure (gauge + `background` [Pa]) and mass; and whether a particle of another
-/// fluid is between the hulls less than `reach` [m] below the deck's underside (or up to `reach`
+/// mean absolute pressure (gauge + `background` \[Pa\]) and mass; and whether a particle of another
+/// fluid is between the hulls less than `reach` \[m\] below the deck's underside (or up to `reach`
 /// into the deck). Needs the snapshot's `mass`.
 fn pocket_air(
     snap: &Snapshot,
@@ -72,7 +72,7 @@ fn pocket_air(
     out
 }
 
-/// A snapshot's pocket: its time [s], whether both keels are below the still water, and its air.
+/// A snapshot's pocket: its time \[s\], whether both keels are below the still water, and its air.
 #[derive(Clone, Copy, Debug)]
 struct PocketSample {
     t: f64,

@@ -20,7 +20,7 @@ pub struct BodySpec {
     pub shape: BodyShape,
     /// Where the reference point starts \[m\].
     pub position: [Real; 2],
-    /// Initial angle, counter-clockwise [degrees].
+    /// Initial angle, counter-clockwise \[degrees\].
     pub angle_deg: Real,
     /// Mass per metre [kg/m] (or give `density`).
     pub mass: Option<Real>,
@@ -198,7 +198,7 @@ pub struct BodyRectangle {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WedgeSpec {
-    /// Deadrise angle β, the faces' angle to the horizontal [degrees].
+    /// Deadrise angle β, the faces' angle to the horizontal \[degrees\].
     pub deadrise_deg: Real,
     /// Breadth between the chines \[m\].
     pub breadth: Real,
@@ -219,10 +219,10 @@ pub struct CatamaranSpec {
     pub hull_width: Real,
     /// Height of the structure above the wet deck \[m\].
     pub deck_height: Real,
-    /// Deadrise of the side hulls' bottoms [degrees].
+    /// Deadrise of the side hulls' bottoms \[degrees\].
     #[serde(default = "default_hull_deadrise")]
     pub hull_deadrise_deg: Real,
-    /// Deadrise of the wet deck (0: flat; a shallow V peaks at the centre) [degrees].
+    /// Deadrise of the wet deck (0: flat; a shallow V peaks at the centre) \[degrees\].
     #[serde(default)]
     pub deck_deadrise_deg: Real,
 }

@@ -47,7 +47,7 @@ impl FluidSpec {
 }
 
 impl Case {
-    /// The background pressure [Pa]: the given number, or for `"auto"` [`P_ATM`] when any fluid is
+    /// The background pressure \[Pa\]: the given number, or for `"auto"` [`P_ATM`] when any fluid is
     /// adiabatic and 0 otherwise.
     pub fn background_pressure(&self) -> Real {
         self.physics.background_pressure.unwrap_or_else(|| {

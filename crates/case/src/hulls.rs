@@ -144,7 +144,7 @@ impl Pocket {
     }
 }
 
-/// A body's centre of mass in its body frame [m]: `center_of_mass` if given, else the centroid of
+/// A body's centre of mass in its body frame \[m\]: `center_of_mass` if given, else the centroid of
 /// its outline.
 pub fn center_of_mass(spec: &BodySpec) -> Vector {
     spec.center_of_mass
@@ -224,7 +224,7 @@ impl Outline {
         }
     }
 
-    /// Area [m²], centroid \[m\] and polar moment of area about the centroid [m⁴].
+    /// Area \[m²\], centroid \[m\] and polar moment of area about the centroid \[m⁴\].
     pub fn mass_properties(&self) -> (Real, Vector, Real) {
         match self {
             Outline::Circle(r) => {

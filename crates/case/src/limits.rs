@@ -18,11 +18,11 @@ pub const MAX_SPAN: Real = 1e6;
 /// ([`airwater_core::physics::boundary_force::BAND_DEPTH`]).
 pub const WALL_DEPTH: Real = airwater_core::physics::boundary_force::BAND_DEPTH;
 
-/// The largest case file [bytes]: a file is read up to this and refused beyond it.
+/// The largest case file \[bytes\]: a file is read up to this and refused beyond it.
 pub const MAX_CASE_BYTES: u64 = 1 << 20;
 /// The longest `--set` override \[bytes\].
 pub const MAX_OVERRIDE_BYTES: usize = 64 << 10;
-/// The longest name (the case's, a fluid's, a body's, a probe's) [characters].
+/// The longest name (the case's, a fluid's, a body's, a probe's) \[characters\].
 pub const MAX_NAME_CHARS: usize = 64;
 /// The longest `description` \[bytes\].
 pub const MAX_DESCRIPTION_BYTES: usize = 4 << 10;

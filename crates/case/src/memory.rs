@@ -61,7 +61,7 @@ pub fn human_bytes(bytes: Real) -> String {
     }
 }
 
-/// The memory available to a build [bytes]: `MemAvailable` of `/proc/meminfo`, else
+/// The memory available to a build \[bytes\]: `MemAvailable` of `/proc/meminfo`, else
 /// [`FALLBACK_MEMORY`].
 pub fn available_memory() -> u64 {
     std::fs::read_to_string("/proc/meminfo")

@@ -437,7 +437,7 @@ fn default_viscosity_alpha() -> Real {
 }
 
 /// The settling phase a case gets when it does not set `run.settle_time` / `run.settle_damping`:
-/// `(settle_time \[s\], settle_damping [1/s])`.
+/// `(settle_time [s], settle_damping [1/s])`.
 ///
 /// 0.1 s at 20 /s for a case that starts in balance ([`crate::balance::starts_balanced`]: at rest,
 /// every free surface and interface horizontal), none for one that does not (a dam-break column,

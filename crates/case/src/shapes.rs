@@ -89,7 +89,7 @@ impl Shape {
         }
     }
 
-    /// Area [m²] (a polygon's by the shoelace formula, absolute).
+    /// Area \[m²\] (a polygon's by the shoelace formula, absolute).
     pub fn area(&self) -> Real {
         match self {
             Shape::Rectangle { min, max } => (max.x - min.x) * (max.y - min.y),
@@ -105,7 +105,7 @@ impl Shape {
         }
     }
 
-    /// An upper bound of the area the lattice may fill [m²]: the area of a rectangle or circle, the
+    /// An upper bound of the area the lattice may fill \[m²\]: the area of a rectangle or circle, the
     /// bounding box of a polygon (whose even-odd fill a self-intersecting outline's shoelace area
     /// does not bound: a bow tie's is zero).
     pub fn area_bound(&self) -> Real {

@@ -8,7 +8,7 @@
 //! let t: Vec<f64> = (0..100).map(|i| i as f64 * 0.01).collect();
 //! let measured: Vec<(f64, f64)> = t.iter().map(|&t| (t, 1.0 + 0.2 * t + 0.01 * (40.0 * t).sin())).collect();
 //! let theory: Vec<(f64, f64)> = t.iter().map(|&t| (t, 1.0 + 0.2 * t)).collect();
-//! LinePlot::new("Elliptical drop", "time \[s\]", "semi-axis a \[m\]")
+//! LinePlot::new("Elliptical drop", "time [s]", "semi-axis a [m]")
 //!     .with(Series::line("SPH", measured))
 //!     .with(Series::dashed("theory", theory))
 //!     .write_png(std::path::Path::new("drop.png"), 900, 560)
@@ -113,7 +113,7 @@ pub enum LegendPosition {
 pub struct LinePlot {
     /// Title above the plot (may be empty).
     pub title: String,
-    /// The x axis label, with its unit (e.g. `time \[s\]`).
+    /// The x axis label, with its unit (e.g. `time [s]`).
     pub x_label: String,
     /// The y axis label, with its unit (e.g. `force [N/m]`).
     pub y_label: String,

@@ -33,7 +33,7 @@ use airwater_core::{Real, Settings, Simulation, Vector};
 /// Iterations of the relaxed start ([`airwater_core::relax`]).
 const RELAX_ITERATIONS: usize = 1_000;
 
-/// A built case: the simulation and the probes `(name, position \[m\])`.
+/// A built case: the simulation and the probes `(name, position [m])`.
 #[derive(Debug)]
 pub struct Built {
     /// The simulation at its start (initial forces evaluated).

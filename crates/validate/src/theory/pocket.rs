@@ -21,7 +21,7 @@ pub fn adiabatic_invariant(p: Real, v: Real, gamma: Real) -> Real {
     p * v.powf(gamma)
 }
 
-/// For each sample `(V [m²/m], p_abs \[Pa\])` of `series`, the relative deviation [-] of `p V^γ` from the
+/// For each sample `(V [m²/m], p_abs [Pa])` of `series`, the relative deviation [-] of `p V^γ` from the
 /// first sample's, `(p V^γ)/(p_0 V_0^γ) − 1`.
 pub fn relative_deviations(series: &[(Real, Real)], gamma: Real) -> Vec<Real> {
     let Some(&(v0, p0)) = series.first() else {
@@ -33,7 +33,7 @@ pub fn relative_deviations(series: &[(Real, Real)], gamma: Real) -> Vec<Real> {
         .collect()
 }
 
-/// The largest `|(p V^γ)/(p_0 V_0^γ) − 1|` [-] over `series` of `(V [m²/m], p_abs \[Pa\])`; `None` when it
+/// The largest `|(p V^γ)/(p_0 V_0^γ) − 1|` [-] over `series` of `(V [m²/m], p_abs [Pa])`; `None` when it
 /// is empty.
 pub fn max_relative_deviation(series: &[(Real, Real)], gamma: Real) -> Option<Real> {
     relative_deviations(series, gamma)
@@ -42,7 +42,7 @@ pub fn max_relative_deviation(series: &[(Real, Real)], gamma: Real) -> Option<Re
         .reduce(Real::max)
 }
 
-/// The exponent n [-] of the least-squares fit `p ∝ V^{−n}` to `series` of `(V [m²/m], p_abs \[Pa\])`;
+/// The exponent n [-] of the least-squares fit `p ∝ V^{−n}` to `series` of `(V [m²/m], p_abs [Pa])`;
 /// `None` with fewer than two distinct volumes.
 pub fn polytropic_exponent(series: &[(Real, Real)]) -> Option<Real> {
     let (ln_v, ln_p): (Vec<Real>, Vec<Real>) =

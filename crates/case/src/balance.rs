@@ -8,7 +8,8 @@
 //! the first step: damping it would run the case before `t = 0` (the dam break's column slumped
 //! from 1.00 to 1.05 m wide in 0.1 s; the bubble rose 2.5 cm and flattened), so it starts as given.
 //!
-//! The test: on the fluid lattice (spacing dx, offset dx/2 from `domain.min`), two horizontally
+//! The test: on the fluid lattice (spacing dx, or coarser to keep to 1,000 points along an axis;
+//! offset half a spacing from `domain.min`), two horizontally
 //! adjacent points with different contents (another fluid, or no fluid) must have a wall segment
 //! or a body between or right beside them, or lie at the domain's edge. Regions with an initial
 //! velocity or pressure field are not at rest.
@@ -18,6 +19,9 @@ use crate::schema::Case;
 use crate::shapes::Shape;
 use airwater_core::math::distance_to_segment;
 use airwater_core::{Real, Vector};
+
+/// The most lattice points the test samples along either axis.
+const MAX_SAMPLES: Real = 1000.0;
 
 fn v(p: [Real; 2]) -> Vector {
     Vector::new(p[0], p[1])
@@ -35,8 +39,14 @@ pub fn starts_balanced(case: &Case) -> bool {
 /// The first lattice point (row by row from the bottom) whose right-hand neighbour holds other
 /// contents with nothing solid between them: a face that is neither horizontal nor held.
 pub fn first_open_face(case: &Case) -> Option<Vector> {
-    let dx = case.resolution.dx;
     let (lo, hi) = (v(case.domain.min), v(case.domain.max));
+    // At most `MAX_SAMPLES` lattice points a row and a column: a face is found to within one
+    // sample (a case that validation would refuse, dx = 1e-300, costs no more).
+    let span = (hi - lo).max_element();
+    let dx = case.resolution.dx.max(span / MAX_SAMPLES);
+    if !(dx.is_finite() && dx > 0.0 && span.is_finite()) {
+        return None;
+    }
     let shapes: Vec<Shape> = case.regions.iter().map(Shape::of).collect();
     let fluid_at = |p: Vector| -> Option<usize> {
         let r = shapes.iter().rposition(|s| s.contains(p))?;

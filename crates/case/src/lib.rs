@@ -29,7 +29,7 @@ pub use body::{
     BodyCircle, BodyRectangle, BodyShape, BodySpec, CatamaranSpec, DofMode, DofMotion, MotionSpec,
     Prescribed, Sine, WedgeSpec,
 };
-pub use build::Built;
+pub use build::{Built, Stage};
 pub use builtins::{Builtin, builtin, builtins};
 pub use error::CaseError;
 pub use limits::{

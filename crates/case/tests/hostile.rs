@@ -41,7 +41,7 @@ fn check_valid(case: &Case) {
     assert_eq!(&again, case, "case.toml does not round-trip");
     let e = case.estimate();
     assert!(e.bytes.is_finite() && e.bytes > 0.0, "{e:?}");
-    let built = case.build_within(BUDGET);
+    let built = case.build_within(BUDGET, &mut |_| {});
     if std::env::var_os("HOSTILE_TRACE").is_some() {
         match &built {
             Ok(b) => eprintln!("TRACE built {}", b.simulation.len()),
@@ -419,7 +419,10 @@ fn huge_resolutions_are_refused_up_front() {
     let case = parse(&text, "x.toml", &["resolution.dx=0.001".into()]).unwrap();
     let est = case.estimate();
     assert!(est.fluid_particles > 5e5, "{est:?}");
-    let e = case.build_within(64 << 20).unwrap_err().to_string();
+    let e = case
+        .build_within(64 << 20, &mut |_| {})
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("resolution.dx") && e.contains("needs about") && e.contains("available"),
         "{e}"
@@ -427,7 +430,7 @@ fn huge_resolutions_are_refused_up_front() {
     // The estimate bounds what a build holds: the built-in case at its own resolution fits.
     let case = parse(&text, "x.toml", &[]).unwrap();
     assert!(case.estimate().bytes < 256.0 * 1024.0 * 1024.0);
-    assert!(case.build_within(256 << 20).is_ok());
+    assert!(case.build_within(256 << 20, &mut |_| {}).is_ok());
 }
 
 /// Peak resident memory of this test process stays small: no input allocated without bound.

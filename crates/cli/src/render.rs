@@ -107,6 +107,10 @@ pub fn main(args: RenderArgs) -> ExitCode {
         eprintln!("error: --fps must be above 0 and at most 100");
         return ExitCode::from(EXIT_BAD_INPUT);
     }
+    if args.frames == 0 || args.max_frames == 0 {
+        eprintln!("error: --frames and --max-frames must be at least 1");
+        return ExitCode::from(EXIT_BAD_INPUT);
+    }
     if let Some(t) = args.times.iter().find(|t| !t.is_finite()) {
         eprintln!("error: --times: {t} is not a time");
         return ExitCode::from(EXIT_BAD_INPUT);
@@ -150,7 +154,7 @@ fn render(args: &RenderArgs) -> Result<(), PictureError> {
             &AnimationOptions {
                 picture,
                 fps: args.fps,
-                max_frames: args.max_frames.max(1),
+                max_frames: args.max_frames,
             },
             &path,
         )?;
@@ -168,7 +172,8 @@ fn render(args: &RenderArgs) -> Result<(), PictureError> {
         }
         return Ok(());
     }
-    let frames = select_frames(&run.snapshots, &args.times, args.frames.max(1));
+    let frames = select_frames(&run.snapshots, &args.times, args.frames)
+        .map_err(|what| PictureError::missing(&run.times_path(), what))?;
     let written = write_pictures(&run, &picture, &frames, &out)?;
     if !args.quiet {
         eprintln!(
@@ -210,8 +215,14 @@ impl Output for Pictures {
         Schedule::End
     }
 
+    /// Draws after a completed or failed run (not after an output error, nor after a signal,
+    /// which asked the run to stop); a signal while drawing exits at once.
     fn finish(&mut self, _: &Simulation, ending: &Ending<'_>) -> Result<(), IoError> {
-        if !matches!(ending.end, End::Output(_)) {
+        if matches!(ending.end, End::Completed | End::Failed(_)) {
+            crate::signals::exit_at_once();
+            if !self.quiet {
+                eprintln!("airwater: drawing the pictures and plots …");
+            }
             after_run(&self.dir, self.quiet);
         }
         Ok(())

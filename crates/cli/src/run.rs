@@ -209,7 +209,13 @@ fn fresh(args: &RunArgs) -> Result<Start, StartError> {
             eprintln!("warning: {line}");
         }
     }
-    let built = case.build().map_err(|e| (EXIT_BAD_INPUT, e.to_string()))?;
+    let built = case
+        .build_observed(&mut |stage| {
+            if !args.quiet {
+                eprintln!("airwater: {stage} …");
+            }
+        })
+        .map_err(|e| (EXIT_BAD_INPUT, e.to_string()))?;
     Ok(Start {
         case,
         sim: built.simulation,
@@ -246,6 +252,18 @@ fn resume(dir: &Path, sets: &[String]) -> Result<Start, StartError> {
     let mut sim = built.simulation;
     sim.restore(checkpoint.sim)
         .map_err(|e| bad(e.to_string()))?;
+    // A finished run ends a part of a step past its end time: only a new end time is checked.
+    let new_end = sets.iter().any(|s| {
+        s.split_once('=')
+            .is_some_and(|(k, _)| k.trim() == "run.end_time")
+    });
+    if new_end && case.run.end_time < sim.time {
+        return Err(bad(format!(
+            "run.end_time = {} s is before the checkpoint's time {:.6} s; a resume goes on from \
+             there (give a later one with --set run.end_time=…)",
+            case.run.end_time, sim.time
+        )));
+    }
     Ok(Start {
         case,
         sim,

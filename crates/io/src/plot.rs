@@ -201,7 +201,7 @@ impl LinePlot {
             .margin((0.8 * font) as i32)
             .margin_right((2.2 * font) as i32)
             .x_label_area_size((2.6 * font) as i32)
-            .y_label_area_size((4.6 * font) as i32);
+            .y_label_area_size(y_axis_width(area, font, y0, y1));
         if !self.title.is_empty() {
             builder.caption(
                 &self.title,
@@ -392,6 +392,19 @@ fn widen(lo: f64, hi: f64, pad: f64) -> (f64, f64) {
 
 /// An axis label: enough decimals for the axis's span, or scientific for very large or small
 /// values.
+/// The width \[px\] of the y axis's label area: the widest tick label (of those the range can
+/// give), a gap, and the axis title's line, at least 4.6 font sizes.
+fn y_axis_width(area: &DrawingArea<Canvas<'_>, Shift>, font: f64, y0: f64, y1: f64) -> i32 {
+    let style: TextStyle = (FONT, 0.9 * font).into_font().into();
+    let widest = (0..=20)
+        .map(|k| format_axis(y0 + (y1 - y0) * k as f64 / 20.0, y0, y1))
+        .filter_map(|label| area.estimate_text_size(&label, &style).ok())
+        .map(|(w, _)| w)
+        .max()
+        .unwrap_or(0);
+    (widest as f64 + 2.6 * font).max(4.6 * font).ceil() as i32
+}
+
 fn format_axis(v: f64, lo: f64, hi: f64) -> String {
     let span = (hi - lo).abs();
     let big = lo.abs().max(hi.abs());
@@ -598,6 +611,49 @@ mod tests {
             .filter(|p| p[0] < 80 && p[1] < 80 && p[2] < 80)
             .count();
         assert!(ink > 500, "axes and text");
+    }
+
+    #[test]
+    fn the_y_axis_title_clears_wide_tick_labels() {
+        // The title's pixels (where the plot differs from one without it) lie left of every tick
+        // label's pixel, with a gap.
+        for (lo, hi) in [(-999_999.0, 999_999.0), (-1000.0, -999.9), (-10.0, -9.999)] {
+            let draw = |title: &str| {
+                LinePlot::new("wide", "time [s]", title)
+                    .with(Series::line("e", vec![(0.0, lo), (1.0, hi)]))
+                    .render(500, 400)
+                    .unwrap()
+            };
+            let (with, without) = (draw("total energy [J]"), draw(""));
+            let px = |img: &Image, x: usize, y: usize| {
+                let i = 3 * (y * img.width as usize + x);
+                [img.rgb[i], img.rgb[i + 1], img.rgb[i + 2]]
+            };
+            let left = 0..img_axis(&without);
+            let rows = 0..without.height as usize;
+            let columns = |hit: &dyn Fn(usize, usize) -> bool| -> Vec<usize> {
+                left.clone()
+                    .filter(|&x| rows.clone().any(|y| hit(x, y)))
+                    .collect()
+            };
+            let title = columns(&|x, y| px(&with, x, y) != px(&without, x, y));
+            let labels = columns(&|x, y| px(&without, x, y).iter().all(|&c| c < 160));
+            let (Some(t), Some(l)) = (title.last(), labels.first()) else {
+                panic!("{lo}..{hi}: no title or no labels drawn");
+            };
+            assert!(
+                t + 2 <= *l,
+                "{lo}..{hi}: title to column {t}, labels from {l}"
+            );
+        }
+    }
+
+    /// The column of the y axis: the first drawn down the whole middle third.
+    fn img_axis(img: &Image) -> usize {
+        let h = img.height as usize;
+        (0..img.width as usize)
+            .find(|&x| (h / 3..2 * h / 3).all(|y| img.rgb[3 * (y * img.width as usize + x)] < 120))
+            .expect("a y axis")
     }
 
     #[test]

@@ -45,6 +45,7 @@ pub fn write_run_plots(dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, Pictu
         return Ok(written);
     }
     crate::fsutil::create_dir(out_dir)?;
+    crate::fsutil::remove_stale_temporaries(out_dir);
     for (name, panels) in figures {
         let path = out_dir.join(format!("{name}.png"));
         let height = (PANEL_HEIGHT * panels.len() as u32).max(SINGLE_HEIGHT);

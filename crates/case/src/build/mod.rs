@@ -54,17 +54,48 @@ impl Case {
     /// Refuses a case that would need more memory than is available
     /// ([`crate::memory::available_memory`]) before allocating anything.
     pub fn build(&self) -> Result<Built, CaseError> {
-        self.build_within(crate::memory::available_memory())
+        self.build_observed(&mut |_| {})
     }
 
-    /// [`Case::build`] within `memory` bytes: refuses the case, naming its estimate, when its
-    /// [`Case::estimate`] exceeds them.
-    pub fn build_within(&self, memory: u64) -> Result<Built, CaseError> {
+    /// [`Case::build`], calling `stage` with the name of each stage of the set-up as it begins
+    /// (see [`Stage`]), so a caller can show what a long set-up is doing.
+    pub fn build_observed(&self, stage: &mut dyn FnMut(Stage)) -> Result<Built, CaseError> {
+        self.build_within(crate::memory::available_memory(), stage)
+    }
+
+    /// [`Case::build_observed`] within `memory` bytes: refuses the case, naming its estimate,
+    /// when its [`Case::estimate`] exceeds them.
+    pub fn build_within(
+        &self,
+        memory: u64,
+        stage: &mut dyn FnMut(Stage),
+    ) -> Result<Built, CaseError> {
         let origin = format!("case \"{}\"", self.name);
         let case = self.resolved();
         case.validate(&origin)?;
         case.check_memory(memory, &origin)?;
-        build_resolved(&case, &origin)
+        build_resolved(&case, &origin, stage)
+    }
+}
+
+/// A stage of [`Case::build_observed`], in the order they come.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// Walls, bodies and the fluids' lattice.
+    Placing,
+    /// The gas moved off the lattice (only where a gas is relaxed).
+    Relaxing,
+    /// The simulation made and its first forces evaluated.
+    FirstForces,
+}
+
+impl std::fmt::Display for Stage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Stage::Placing => "placing the particles",
+            Stage::Relaxing => "relaxing the gas",
+            Stage::FirstForces => "evaluating the first forces",
+        })
     }
 }
 
@@ -82,7 +113,12 @@ fn boundary_volume_and_mass(case: &Case, fluids: &[airwater_core::Fluid]) -> (Re
     (boundary_volume, boundary_mass)
 }
 
-fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
+fn build_resolved(
+    case: &Case,
+    origin: &str,
+    stage: &mut dyn FnMut(Stage),
+) -> Result<Built, CaseError> {
+    stage(Stage::Placing);
     let p_bg = case.background_pressure();
     let fluids: Vec<_> = case.fluids.iter().map(|f| f.to_fluid(p_bg)).collect();
     let regions = lattice::Regions::of(case);
@@ -92,8 +128,9 @@ fn build_resolved(case: &Case, origin: &str) -> Result<Built, CaseError> {
     let candidates = lattice::candidates(case, &regions, &fluids, origin)?;
     let (boundary_volume, boundary_mass) = boundary_volume_and_mass(case, &fluids);
     let mut particles = lattice::particles(case, candidates, &fluids, segments, &placed);
-    let relaxed = relax(case, &mut particles, &boundary, boundary_volume);
+    let relaxed = relax(case, &mut particles, &boundary, boundary_volume, stage);
     check_finite(&particles, origin)?;
+    stage(Stage::FirstForces);
     let params = physics_params(case, boundary_volume, boundary_mass);
     let settings = settings(case);
     let bodies = placed.into_iter().map(|p| p.body).collect();
@@ -119,6 +156,7 @@ fn relax(
     particles: &mut FluidParticles,
     boundary: &BoundaryParticles,
     boundary_volume: Real,
+    stage: &mut dyn FnMut(Stage),
 ) -> RelaxReport {
     let dx = case.resolution.dx;
     let moves: Vec<bool> = case
@@ -129,9 +167,10 @@ fn relax(
             Relax::Gas => f.eos == EosKind::Adiabatic,
         })
         .collect();
-    if !case.physics.wall_pressure {
+    if !case.physics.wall_pressure || !moves.contains(&true) {
         return RelaxReport::default();
     }
+    stage(Stage::Relaxing);
     let volume: Vec<Real> = (0..particles.len())
         .map(|a| particles.mass[a] / particles.rho[a])
         .collect();

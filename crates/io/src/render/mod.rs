@@ -230,13 +230,28 @@ pub fn spread(n: usize, count: usize) -> Vec<usize> {
 }
 
 /// The snapshots to draw (indices into `snapshots`): the nearest to each of `times` \[s\] when
-/// there are any (in the order given, each once), else `count` spread over the run.
-pub fn select_frames(snapshots: &[SnapshotEntry], times: &[f64], count: usize) -> Vec<usize> {
+/// there are any (in the order given, each once), else `count` spread over the run. A time further
+/// than half the mean snapshot spacing outside the snapshots' span is refused with the span.
+pub fn select_frames(
+    snapshots: &[SnapshotEntry],
+    times: &[f64],
+    count: usize,
+) -> Result<Vec<usize>, String> {
     if times.is_empty() {
-        return spread(snapshots.len(), count);
+        return Ok(spread(snapshots.len(), count));
     }
+    let (Some(first), Some(last)) = (snapshots.first(), snapshots.last()) else {
+        return Ok(Vec::new());
+    };
+    let slack = 0.5 * (last.time - first.time) / (snapshots.len() - 1).max(1) as f64;
     let mut out = Vec::new();
     for &t in times {
+        if !(t >= first.time - slack && t <= last.time + slack) {
+            return Err(format!(
+                "--times: {t} s lies outside the run's snapshots (from {} to {} s)",
+                first.time, last.time
+            ));
+        }
         let nearest = snapshots
             .iter()
             .enumerate()
@@ -248,7 +263,7 @@ pub fn select_frames(snapshots: &[SnapshotEntry], times: &[f64], count: usize) -
             out.push(i);
         }
     }
-    out
+    Ok(out)
 }
 
 fn no_snapshots(run: &RunDir) -> PictureError {
@@ -282,6 +297,8 @@ pub fn write_pictures(
     let mut snap = Snapshot::default();
     let renderer = Renderer::prepare(run, options, frames, &mut reader, &mut snap)?;
     crate::fsutil::create_dir(out_dir)?;
+    // What a picture writer interrupted at once left behind.
+    crate::fsutil::remove_stale_temporaries(out_dir);
     let mut img = Image::new(1, 1, BACKGROUND);
     let mut written = Vec::with_capacity(frames.len());
     for &f in frames {

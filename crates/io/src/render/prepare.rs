@@ -59,7 +59,7 @@ impl Renderer {
             let e = (survey.all_max - survey.all_min).max(DVec2::splat(1e-9));
             (e.x * e.y / survey.fluid_count.max(1) as f64).sqrt()
         });
-        let (view_min, view_max) = survey.view(run, options, dx);
+        let (view_min, view_max) = survey.view(run, options, dx)?;
 
         let names: Vec<String> = if survey.fluid_names.is_empty() {
             run.fluids.iter().map(|f| f.name.clone()).collect()
@@ -184,8 +184,13 @@ impl Survey {
     }
 
     /// The view: the case's domain (else every particle seen) and every boundary particle, with
-    /// a margin of `dx`; `options.view` where given.
-    fn view(&self, run: &RunDir, options: &PictureOptions, dx: f64) -> (DVec2, DVec2) {
+    /// a margin of `dx`; `options.view` where given, refused when it misses that world entirely.
+    fn view(
+        &self,
+        run: &RunDir,
+        options: &PictureOptions,
+        dx: f64,
+    ) -> Result<(DVec2, DVec2), PictureError> {
         let (mut view_min, mut view_max) = match run.domain {
             Some((min, max)) => (min, max),
             None => (self.all_min, self.all_max),
@@ -196,10 +201,21 @@ impl Survey {
         }
         view_min -= DVec2::splat(dx);
         view_max += DVec2::splat(dx);
-        if let Some(view) = options.view {
-            (view_min, view_max) = view;
+        if let Some((lo, hi)) = options.view {
+            if lo.x >= view_max.x || lo.y >= view_max.y || hi.x <= view_min.x || hi.y <= view_min.y
+            {
+                return Err(PictureError::missing(
+                    &run.dir,
+                    format!(
+                        "the view {},{},{},{} lies outside the run's world (x from {:.4} to \
+                         {:.4} m, y from {:.4} to {:.4} m)",
+                        lo.x, lo.y, hi.x, hi.y, view_min.x, view_max.x, view_min.y, view_max.y
+                    ),
+                ));
+            }
+            return Ok((lo, hi));
         }
-        (view_min, view_max)
+        Ok((view_min, view_max))
     }
 
     /// The legend: the fluids present, the wall, the bodies (sorted by index).

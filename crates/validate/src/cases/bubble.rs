@@ -274,7 +274,7 @@ fn shapes(run: &Run, count: usize) -> Result<Vec<Plot>> {
         size: Size::Width(600),
         ..Default::default()
     };
-    let frames = select_frames(&rd.snapshots, &[], count);
+    let frames = select_frames(&rd.snapshots, &[], count).map_err(anyhow::Error::msg)?;
     let written = write_pictures(&rd, &options, &frames, &run.dir.join("shapes"))
         .map_err(|e| anyhow::anyhow!("{e}"))?;
     Ok(written

@@ -21,6 +21,8 @@ pub mod hulls;
 mod limits;
 pub mod memory;
 mod overrides;
+#[doc(hidden)]
+pub mod sample;
 mod schema;
 pub mod shapes;
 mod validate;
@@ -164,27 +166,18 @@ impl Derived {
             Derived::DensityDiffusion => case.physics.density_diffusion = None,
             Derived::SettleTime => case.run.settle_time = None,
             Derived::SettleDamping => case.run.settle_damping = None,
-            Derived::Gamma(i) => {
-                if let Some(f) = case.fluids.get_mut(i) {
-                    f.gamma = None;
-                }
-            }
-            Derived::ReferencePressure(i) => {
-                if let Some(f) = case.fluids.get_mut(i) {
-                    f.reference_pressure = None;
-                }
-            }
-            Derived::WallStrength(i) => {
-                if let Some(f) = case.fluids.get_mut(i) {
-                    f.wall_strength = None;
-                }
-            }
-            Derived::WallCoreStrength(i) => {
-                if let Some(f) = case.fluids.get_mut(i) {
-                    f.wall_core_strength = None;
-                }
-            }
+            Derived::Gamma(i) => clear_fluid(case, i, |f| &mut f.gamma),
+            Derived::ReferencePressure(i) => clear_fluid(case, i, |f| &mut f.reference_pressure),
+            Derived::WallStrength(i) => clear_fluid(case, i, |f| &mut f.wall_strength),
+            Derived::WallCoreStrength(i) => clear_fluid(case, i, |f| &mut f.wall_core_strength),
         }
+    }
+}
+
+/// Forgets the filled-in value `field` of fluid `i` (if there is one).
+fn clear_fluid(case: &mut Case, i: usize, field: impl FnOnce(&mut FluidSpec) -> &mut Option<f64>) {
+    if let Some(f) = case.fluids.get_mut(i) {
+        *field(f) = None;
     }
 }
 

@@ -95,185 +95,164 @@ fn defaults_are_filled_in() {
 
 #[test]
 fn bad_inputs_name_the_key() {
-    assert_error(
-        &edited("dx = 0.02", "dx = -0.01"),
-        "resolution.dx",
-        &["must be positive", "-0.01"],
-    );
-    assert_error(
-        &edited("dx = 0.02", "dx = 0.0"),
-        "resolution.dx",
-        &["positive"],
-    );
-    assert_error(
-        &edited("dx = 0.02", "dx = nan"),
-        "resolution.dx",
-        &["positive"],
-    );
-    assert_error(
-        &edited(
+    // (the still tank's text to replace, its replacement, the key named, words of the message)
+    let edits: &[(&str, &str, &str, &[&str])] = &[
+        (
+            "dx = 0.02",
+            "dx = -0.01",
+            "resolution.dx",
+            &["must be positive", "-0.01"],
+        ),
+        ("dx = 0.02", "dx = 0.0", "resolution.dx", &["positive"]),
+        ("dx = 0.02", "dx = nan", "resolution.dx", &["positive"]),
+        (
             "output_interval = 0.01",
             "output_interval = 0.01\nsnapshots = \"vtu\"",
+            "run.snapshots",
+            &["unknown field", "expected one of"],
         ),
-        "run.snapshots",
-        &["unknown field", "expected one of"],
-    );
-    assert_error(
-        &edited("eos = \"adiabatic\"", "eos = \"gass\""),
-        "fluid[1].eos",
-        &["unknown variant `gass`", "tait", "adiabatic"],
-    );
-    assert_error(
-        &edited("dx = 0.02", "dx = \"fine\""),
-        "resolution.dx",
-        &["invalid type", "line"],
-    );
-    assert_error(
-        &edited("[resolution]\ndx = 0.02", "[resolution]\nh_over_dx = 1.5"),
-        "resolution.dx",
-        &["missing"],
-    );
-    assert_error(
-        &edited("end_time = 1.0\n", ""),
-        "run.end_time",
-        &["missing"],
-    );
-    assert_error(
-        &edited("max = [1.0, 0.6]", "max = [1.0, 1.2]"),
-        "region[0]",
-        &["not inside the domain"],
-    );
-    assert_error(
-        &edited(
+        (
+            "eos = \"adiabatic\"",
+            "eos = \"gass\"",
+            "fluid[1].eos",
+            &["unknown variant `gass`", "tait", "adiabatic"],
+        ),
+        (
+            "dx = 0.02",
+            "dx = \"fine\"",
+            "resolution.dx",
+            &["invalid type", "line"],
+        ),
+        (
+            "[resolution]\ndx = 0.02",
+            "[resolution]\nh_over_dx = 1.5",
+            "resolution.dx",
+            &["missing"],
+        ),
+        ("end_time = 1.0\n", "", "run.end_time", &["missing"]),
+        (
+            "max = [1.0, 0.6]",
+            "max = [1.0, 1.2]",
+            "region[0]",
+            &["not inside the domain"],
+        ),
+        (
             "rectangle = { min = [0.0, 0.6], max = [1.0, 1.0] }",
             "circle = { center = [0.5, 0.9], radius = 0.2 }",
+            "region[1]",
+            &["not inside the domain"],
         ),
-        "region[1]",
-        &["not inside the domain"],
-    );
-    assert_error(
-        &edited("fluid = \"air\"", "fluid = \"steam\""),
-        "region[1].fluid",
-        &["unknown fluid `steam`", "water, air"],
-    );
-    assert_error(
-        &edited(
+        (
+            "fluid = \"air\"",
+            "fluid = \"steam\"",
+            "region[1].fluid",
+            &["unknown fluid `steam`", "water, air"],
+        ),
+        (
             "box = { min = [0.0, 0.0], max = [1.0, 1.0] }",
             "points = [[0.0, 0.0], [1.5, 0.0]]",
+            "wall[0].points[1]",
+            &["outside the domain"],
         ),
-        "wall[0].points[1]",
-        &["outside the domain"],
-    );
-    assert_error(
-        &edited(
+        (
             "box = { min = [0.0, 0.0], max = [1.0, 1.0] }",
             "box = { min = [0.0, 0.0], max = [1.0, 1.1] }",
+            "wall[0].box",
+            &["not inside"],
         ),
-        "wall[0].box",
-        &["not inside"],
-    );
-    assert_error(
-        &edited("position = [0.5, 0.3]", "position = [0.5, -0.3]"),
-        "probe[1].position",
-        &["outside the domain"],
-    );
-    assert_error(
-        &edited("name = \"air\"", "name = \"water\""),
-        "fluid[1].name",
-        &["duplicate fluid name"],
-    );
-    assert_error(
-        &edited("version = 1", "version = 2"),
-        "version",
-        &["unsupported version 2"],
-    );
-    assert_error(&edited("version = 1\n", ""), "version", &["missing"]);
-    assert_error(
-        &edited("dx = 0.02", "dx = 1e-6"),
-        "resolution.dx",
-        &["particles", "at most 20000000"],
-    );
-    assert_error(
-        &edited("dx = 0.02", "dx = 1e-300"),
-        "resolution.dx",
-        &["particles"],
-    );
-    assert_error(
-        &edited(
+        (
+            "position = [0.5, 0.3]",
+            "position = [0.5, -0.3]",
+            "probe[1].position",
+            &["outside the domain"],
+        ),
+        (
+            "name = \"air\"",
+            "name = \"water\"",
+            "fluid[1].name",
+            &["duplicate fluid name"],
+        ),
+        (
+            "version = 1",
+            "version = 2",
+            "version",
+            &["unsupported version 2"],
+        ),
+        ("version = 1\n", "", "version", &["missing"]),
+        (
+            "dx = 0.02",
+            "dx = 1e-6",
+            "resolution.dx",
+            &["particles", "at most 20000000"],
+        ),
+        ("dx = 0.02", "dx = 1e-300", "resolution.dx", &["particles"]),
+        (
             "max = [1.0, 1.0]\n\n[resolution]",
             "max = [1e6, 1.0]\n\n[resolution]",
+            "domain",
+            &["spans"],
         ),
-        "domain",
-        &["spans"],
-    );
-    assert_error(
-        &edited("rho0 = 1.2", "rho0 = 1.2\nsound_speed = 340.0"),
-        "fluid[1].sound_speed",
-        &["not allowed"],
-    );
-    assert_error(
-        &edited("sound_speed = 30.0\n", ""),
-        "fluid[0].sound_speed",
-        &["missing"],
-    );
-    assert_error(
-        &edited("dx = 0.02", "dx = 0.02\nboundary_ratio = 0.5"),
-        "resolution.boundary_ratio",
-        &["β ≥ 1"],
-    );
-    assert_error(
-        &edited(
+        (
+            "rho0 = 1.2",
+            "rho0 = 1.2\nsound_speed = 340.0",
+            "fluid[1].sound_speed",
+            &["not allowed"],
+        ),
+        (
+            "sound_speed = 30.0\n",
+            "",
+            "fluid[0].sound_speed",
+            &["missing"],
+        ),
+        (
+            "dx = 0.02",
+            "dx = 0.02\nboundary_ratio = 0.5",
+            "resolution.boundary_ratio",
+            &["β ≥ 1"],
+        ),
+        (
             "rectangle = { min = [0.0, 0.0], max = [1.0, 0.6] }",
             "rectangle = { min = [0.0, 0.0], max = [1.0, 0.6] }\ncircle = { center = [0.5, 0.5], radius = 0.1 }",
+            "region[0]",
+            &["exactly one shape"],
         ),
-        "region[0]",
-        &["exactly one shape"],
-    );
-    assert_error(
-        &format!("{}\n[[body]]\nname = \"b\"\n", base()),
-        "body[0].position",
-        &["missing"],
-    );
-    assert_error(
-        &format!(
-            "{}\n[[body]]\nname = \"b\"\nposition = [0.5, 0.8]\nmass = 1.0\n",
-            base()
-        ),
-        "body[0]",
-        &["exactly one shape"],
-    );
-    assert_error(
-        &format!(
-            "{}\n[[body]]\nname = \"b\"\nposition = [0.5, 0.8]\ncircle = {{ radius = 0.1 }}\nmass = 1.0\nmotion = {{ y = \"floating\" }}\n",
-            base()
-        ),
-        "body[0].motion.y",
-        &["free", "fixed", "velocity"],
-    );
-    assert_error(
-        &format!(
-            "{}\n[[body]]\nname = \"b\"\nposition = [0.95, 0.8]\ncircle = {{ radius = 0.1 }}\ndensity = 500.0\n",
-            base()
-        ),
-        "body[0].position",
-        &["outside the domain"],
-    );
-    assert_error(
-        &format!(
-            "{}\n[[body]]\nname = \"b\"\nposition = [0.5, 0.8]\npolygon = [[0.0, 0.0], [0.1, 0.1], [0.1, 0.0], [0.0, 0.1]]\ndensity = 500.0\n",
-            base()
-        ),
-        "body[0].polygon",
-        &["intersects itself"],
-    );
-    assert_error(
-        &edited(
+        (
             "max = [1.0, 1.0]\n\n[resolution]",
             "max = [inf, 1.0]\n\n[resolution]",
+            "domain.max",
+            &["finite"],
         ),
-        "domain.max",
-        &["finite"],
-    );
+    ];
+    for (from, to, key, words) in edits {
+        assert_error(&edited(from, to), key, words);
+    }
+    // (a body added to the still tank, the key named, words of the message)
+    let bodies: &[(&str, &str, &[&str])] = &[
+        ("name = \"b\"\n", "body[0].position", &["missing"]),
+        (
+            "name = \"b\"\nposition = [0.5, 0.8]\nmass = 1.0\n",
+            "body[0]",
+            &["exactly one shape"],
+        ),
+        (
+            "name = \"b\"\nposition = [0.5, 0.8]\ncircle = { radius = 0.1 }\nmass = 1.0\nmotion = { y = \"floating\" }\n",
+            "body[0].motion.y",
+            &["free", "fixed", "velocity"],
+        ),
+        (
+            "name = \"b\"\nposition = [0.95, 0.8]\ncircle = { radius = 0.1 }\ndensity = 500.0\n",
+            "body[0].position",
+            &["outside the domain"],
+        ),
+        (
+            "name = \"b\"\nposition = [0.5, 0.8]\npolygon = [[0.0, 0.0], [0.1, 0.1], [0.1, 0.0], [0.0, 0.1]]\ndensity = 500.0\n",
+            "body[0].polygon",
+            &["intersects itself"],
+        ),
+    ];
+    for (body, key, words) in bodies {
+        assert_error(&format!("{}\n[[body]]\n{body}", base()), key, words);
+    }
 }
 
 #[test]
@@ -421,63 +400,37 @@ fn set_changes_an_existing_key() {
 
 #[test]
 fn set_on_a_missing_key_names_it() {
-    let e = load("still-tank", &sets(&["run.end_tim=1"]))
-        .unwrap_err()
-        .to_string();
+    let refused = |set: &str| load("still-tank", &sets(&[set])).unwrap_err().to_string();
+    let e = refused("run.end_tim=1");
     assert!(
         e.contains("--set run.end_tim=1: no key `run.end_tim` in the case; keys of `run` are:"),
         "{e}"
     );
-    assert!(
-        e.contains("end_time") && e.contains("output_interval"),
-        "{e}"
-    );
     assert!(e.starts_with("built-in case \"still-tank\""), "{e}");
-    let e = load("still-tank", &sets(&["runn.end_time=1"]))
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("no key `runn`") && e.contains("top-level keys are"),
-        "{e}"
-    );
-    let e = load("still-tank", &sets(&["fluid.steam.rho0=1"]))
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("no element `steam`") && e.contains("0 (water), 1 (air)"),
-        "{e}"
-    );
-    let e = load("still-tank", &sets(&["fluid.water.colour=1"]))
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("no key `fluid.0.colour`")
-            && e.contains("keys of `fluid.0` are")
-            && e.contains("rho0"),
-        "{e}"
-    );
-    let e = load("still-tank", &sets(&["resolution.dx=-1"]))
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("(with --set resolution.dx=-1): key `resolution.dx`: must be positive"),
-        "{e}"
-    );
-    let e = load("still-tank", &sets(&["run.end_time=soon"]))
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("key `run.end_time`") && e.contains("invalid type"),
-        "{e}"
-    );
-    let e = load("still-tank", &sets(&["run.end_time"]))
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("expected `dotted.key=value`"), "{e}");
-    let e = load("still-tank", &sets(&["run.end_time.x=1"]))
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("is a value, not a table"), "{e}");
+    // (the override, words of the message)
+    let cases: &[(&str, &[&str])] = &[
+        ("run.end_tim=1", &["end_time", "output_interval"]),
+        ("runn.end_time=1", &["no key `runn`", "top-level keys are"]),
+        (
+            "fluid.steam.rho0=1",
+            &["no element `steam`", "0 (water), 1 (air)"],
+        ),
+        (
+            "fluid.water.colour=1",
+            &["no key `fluid.0.colour`", "keys of `fluid.0` are", "rho0"],
+        ),
+        (
+            "resolution.dx=-1",
+            &["(with --set resolution.dx=-1): key `resolution.dx`: must be positive"],
+        ),
+        ("run.end_time=soon", &["key `run.end_time`", "invalid type"]),
+        ("run.end_time", &["expected `dotted.key=value`"]),
+        ("run.end_time.x=1", &["is a value, not a table"]),
+    ];
+    for (set, words) in cases {
+        let e = refused(set);
+        assert!(words.iter().all(|w| e.contains(w)), "{set}: {e}");
+    }
 }
 
 #[test]

@@ -6,7 +6,7 @@
 //! A few cases by default (seconds in release); `SOAK_CASES=1000` for a long soak,
 //! `SOAK_TRACE=1` to print each case's outcome.
 
-use airwater_case::parse;
+use airwater_case::{parse, sample};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence};
 
@@ -130,23 +130,14 @@ fn case_toml(s: &Spec) -> String {
     let (w, h) = (s.width, s.height);
     let dx = (w * h / s.particles).sqrt();
     let surface = h * s.depth;
-    let mut t = format!(
-        "version = 1\nname = \"soak\"\n[domain]\nmin = [0.0, 0.0]\nmax = [{w}, {h}]\n[resolution]\ndx = {dx}\n[run]\nend_time = 1.0\noutput_interval = 0.1\nsettle_time = {}\n",
-        if s.settle { 0.01 } else { 0.0 }
-    );
-    t += &format!(
-        "[[fluid]]\nname = \"water\"\neos = \"tait\"\nrho0 = 1000.0\nsound_speed = {}\n",
-        s.sound_speed
-    );
+    let mut t = sample::head("soak", [w, h], dx, 1.0, 0.1)
+        + &format!("settle_time = {:?}\n", if s.settle { 0.01 } else { 0.0 })
+        + &sample::water(s.sound_speed);
     if s.air {
-        t += "[[fluid]]\nname = \"air\"\neos = \"adiabatic\"\nrho0 = 1.2\n";
-        t += &format!(
-            "[[region]]\nfluid = \"air\"\nrectangle = {{ min = [0.0, 0.0], max = [{w}, {h}] }}\n"
-        );
+        t += sample::AIR;
+        t += &sample::region("air", [0.0, 0.0], [w, h]);
     }
-    t += &format!(
-        "[[region]]\nfluid = \"water\"\nrectangle = {{ min = [0.0, 0.0], max = [{w}, {surface}] }}\n"
-    );
+    t += &sample::region("water", [0.0, 0.0], [w, surface]);
     if let (Some((px, py, r)), true) = (s.pocket, s.air) {
         // An air pocket under the surface, later so it overrides the water.
         let r = r * surface.min(w) * 0.5;
@@ -155,7 +146,7 @@ fn case_toml(s: &Spec) -> String {
             "[[region]]\nfluid = \"air\"\ncircle = {{ center = [{cx}, {cy}], radius = {r} }}\n"
         );
     }
-    t += &format!("[[wall]]\nbox = {{ min = [0.0, 0.0], max = [{w}, {h}] }}\n");
+    t += &sample::walls([w, h]);
     if let Some(f) = s.baffle {
         t += &format!(
             "[[wall]]\npoints = [[{x}, 0.0], [{x}, {y}]]\n",
@@ -232,42 +223,21 @@ proptest! {
 /// took a particle 0.04 dx past the top wall, out of the domain, and the case did not build.
 #[test]
 fn a_relaxed_start_leaves_every_particle_in_the_domain() {
-    let text = r#"version = 1
-name = "soak"
-[domain]
-min = [0.0, 0.0]
-max = [1.1799224077579453, 0.7053965686533623]
-[resolution]
-dx = 0.031338784782471804
-[run]
-end_time = 1.0
-output_interval = 0.1
-settle_time = 0
-[[fluid]]
-name = "water"
-eos = "tait"
-rho0 = 1000.0
-sound_speed = 15
-[[fluid]]
-name = "air"
-eos = "adiabatic"
-rho0 = 1.2
-[[region]]
-fluid = "air"
-rectangle = { min = [0.0, 0.0], max = [1.1799224077579453, 0.7053965686533623] }
-[[region]]
-fluid = "water"
-rectangle = { min = [0.0, 0.0], max = [1.1799224077579453, 0.30858464750593106] }
-[[wall]]
-box = { min = [0.0, 0.0], max = [1.1799224077579453, 0.7053965686533623] }
-[[body]]
-name = "body0"
-rectangle = { width = 0.2375, height = 0.1357 }
-position = [0.2950, 0.5199]
-angle_deg = -27.08
-density = 500.0
-"#;
-    let case = parse(text, "soak.toml", &[]).unwrap();
+    let (w, h) = (1.1799224077579453, 0.7053965686533623);
+    let text = sample::head("soak", [w, h], 0.031338784782471804, 1.0, 0.1)
+        + "settle_time = 0.0\n"
+        + &sample::water(15.0)
+        + sample::AIR
+        + &sample::region("air", [0.0, 0.0], [w, h])
+        + &sample::region("water", [0.0, 0.0], [w, 0.30858464750593106])
+        + &sample::walls([w, h])
+        + &sample::body(
+            "body0",
+            "rectangle = { width = 0.2375, height = 0.1357 }",
+            [0.2950, 0.5199],
+        )
+        + "angle_deg = -27.08\ndensity = 500.0\n";
+    let case = parse(&text, "soak.toml", &[]).unwrap();
     let built = case.build().unwrap_or_else(|e| panic!("{e}"));
     assert!(built.relaxed.moved > 0);
     let (lo, hi) = (case.domain.min, case.domain.max);

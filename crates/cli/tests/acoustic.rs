@@ -8,42 +8,20 @@
 //! `physics.wall_interpolation` on `pressure_reference = "minimum"` (see airwater-core's
 //! `physics::boundary_force`, "Interpolated mirror images").
 
+use airwater_case::sample;
 use airwater_core::{Real, Simulation};
 use std::f64::consts::PI;
 
 const L: Real = 0.4;
 
 fn settled_box(sets: &[String]) -> Simulation {
-    let toml = format!(
-        r#"
-version = 1
-name = "acoustic-box"
-description = "standing acoustic wave in a closed box"
-[domain]
-min = [0.0, 0.0]
-max = [{L}, {L}]
-[resolution]
-dx = 0.01
-[run]
-end_time = 1.0
-output_interval = 0.1
-settle_time = 0.1
-settle_damping = 100.0
-[physics]
-gravity = [0.0, 0.0]
-background_pressure = 101325.0
-[[fluid]]
-name = "water"
-eos = "tait"
-rho0 = 1000.0
-sound_speed = 20.0
-[[region]]
-fluid = "water"
-rectangle = {{ min = [0.0, 0.0], max = [{L}, {L}] }}
-[[wall]]
-box = {{ min = [0.0, 0.0], max = [{L}, {L}] }}
-"#
-    );
+    let toml = "description = \"standing acoustic wave in a closed box\"\n".to_owned()
+        + &sample::head("acoustic-box", [L, L], 0.01, 1.0, 0.1)
+        + "settle_time = 0.1\nsettle_damping = 100.0\n"
+        + "[physics]\ngravity = [0.0, 0.0]\nbackground_pressure = 101325.0\n"
+        + &sample::water(20.0)
+        + &sample::region("water", [0.0, 0.0], [L, L])
+        + &sample::walls([L, L]);
     let case = airwater_case::parse(&toml, "acoustic test", sets).unwrap();
     let mut sim = case.build().unwrap().simulation;
     while sim.settling() {

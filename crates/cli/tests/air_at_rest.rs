@@ -7,24 +7,24 @@
 //! its residual, and without settling the same air reaches 1.9e-3 m/s; after the default 0.1 s of
 //! settling 6.8e-4 m/s.
 
+use airwater_case::sample;
 use airwater_core::Diagnostics;
+
+mod common;
+
+use common::{build, load};
 
 #[test]
 fn air_in_a_held_piston_stays_at_rest() {
-    let sets: Vec<String> = [
-        "resolution.dx=0.01",
-        "run.settle_time=0.0",
-        "resolution.relax=none",
-        "body.piston.motion.y=fixed",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    let built = airwater_case::load("piston", &sets)
-        .unwrap()
-        .build()
-        .unwrap();
-    let mut sim = built.simulation;
+    let mut sim = load(
+        "piston",
+        &[
+            "resolution.dx=0.01",
+            "run.settle_time=0.0",
+            "resolution.relax=none",
+            "body.piston.motion.y=fixed",
+        ],
+    );
     let rho0 = 1.2;
     let (mut max_speed, mut max_drho): (f64, f64) = (0.0, 0.0);
     while sim.time < 0.05 {
@@ -48,12 +48,10 @@ fn air_in_a_held_piston_stays_at_rest() {
 /// 0.6 m; on absolute pressures the run failed at 52 ms.
 #[test]
 fn free_piston_turns_at_the_adiabatic_turning_points() {
-    let sets = ["resolution.dx=0.01", "physics.pressure_reference=minimum"].map(String::from);
-    let built = airwater_case::load("piston", &sets)
-        .unwrap()
-        .build()
-        .unwrap();
-    let mut sim = built.simulation;
+    let mut sim = load(
+        "piston",
+        &["resolution.dx=0.01", "physics.pressure_reference=minimum"],
+    );
     while sim.settling() {
         sim.step().unwrap();
     }
@@ -81,12 +79,7 @@ fn free_piston_turns_at_the_adiabatic_turning_points() {
 
 /// Mean vertical fluid force on the piston [N/m] over `[from, to]`, sampled every step.
 fn mean_piston_force(sets: &[&str], from: f64, to: f64) -> f64 {
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let mut sim = airwater_case::load("piston", &sets)
-        .unwrap()
-        .build()
-        .unwrap()
-        .simulation;
+    let mut sim = load("piston", sets);
     while sim.time < from {
         sim.step().unwrap();
     }
@@ -134,38 +127,12 @@ fn a_piston_held_over_compressed_air_feels_its_gauge_pressure() {
 /// Measured: (0.0000, 0.2443) N/m against the buoyancy 0.2354 N/m.
 #[test]
 fn a_body_held_in_still_air_feels_only_the_air_buoyancy() {
-    let text = r#"
-version = 1
-name = "block-in-air"
-[domain]
-min = [0.0, 0.0]
-max = [1.0, 0.6]
-[resolution]
-dx = 0.02
-[run]
-end_time = 0.3
-output_interval = 0.05
-[[fluid]]
-name = "air"
-eos = "adiabatic"
-rho0 = 1.2
-[[region]]
-fluid = "air"
-rectangle = { min = [0.0, 0.0], max = [1.0, 0.6] }
-[[wall]]
-box = { min = [0.0, 0.0], max = [1.0, 0.6] }
-[[body]]
-name = "block"
-rectangle = { width = 0.2, height = 0.1 }
-position = [0.5, 0.3]
-density = 500.0
-motion = { x = "fixed", y = "fixed", rotation = "fixed" }
-"#;
-    let mut sim = airwater_case::parse(text, "test", &[])
-        .unwrap()
-        .build()
-        .unwrap()
-        .simulation;
+    let text = sample::head("block-in-air", [1.0, 0.6], 0.02, 0.3, 0.05)
+        + sample::AIR
+        + &sample::region("air", [0.0, 0.0], [1.0, 0.6])
+        + &sample::walls([1.0, 0.6])
+        + &sample::held_block([0.5, 0.3]);
+    let mut sim = build(&text, &[]);
     while sim.time < 0.1 {
         sim.step().unwrap();
     }

@@ -1,65 +1,44 @@
 //! Rigid bodies: motion laws in vacuum, loads in still water and air, and
 //! the conservation of momentum between fluid and body.
 
+use airwater_case::sample;
 use airwater_core::{Diagnostics, Simulation, Vector};
 
-const G: f64 = 9.81;
+mod common;
 
-fn build(text: &str, overrides: &[&str]) -> Simulation {
-    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    let case = airwater_case::parse(text, "test", &overrides).unwrap();
-    case.build().unwrap().simulation
-}
+use common::{airwater, build, scratch, set_args};
+
+const G: f64 = 9.81;
 
 fn body<'a>(sim: &'a Simulation, name: &str) -> &'a airwater_core::bodies::Body {
     sim.bodies.iter().find(|b| b.name == name).unwrap()
 }
 
-const VACUUM: &str = r#"
-version = 1
-name = "vacuum"
-[domain]
-min = [0.0, 0.0]
-max = [1.0, 3.0]
-[resolution]
-dx = 0.02
-[run]
-end_time = 0.6
-output_interval = 0.1
-settle_time = 0.0
-[[fluid]]
-name = "water"
-eos = "tait"
-rho0 = 1000.0
-sound_speed = 20.0
-[[body]]
-name = "falling"
-rectangle = { width = 0.2, height = 0.1 }
-position = [0.3, 2.8]
-angle_deg = 10.0
-density = 500.0
-velocity = [0.0, 0.5]
-angular_velocity = 1.5
-[[body]]
-name = "driven"
-circle = { radius = 0.1 }
-position = [0.7, 1.5]
-mass = 3.0
-motion = { x = { sine = { amplitude = 0.3, omega = 6.0, phase = 0.2 } }, y = { table = [[0.0, 0.0], [0.2, -1.0], [0.4, 0.5]] }, rotation = { velocity = 2.0 } }
-[[body]]
-name = "held"
-polygon = [[0.0, 0.0], [0.2, 0.0], [0.1, 0.15]]
-position = [0.4, 0.5]
-density = 800.0
-motion = { x = "fixed", y = "fixed", rotation = "fixed" }
-"#;
+/// Three bodies in vacuum: one free, one driven, one held.
+fn vacuum() -> String {
+    let rectangle = "rectangle = { width = 0.2, height = 0.1 }";
+    sample::head("vacuum", [1.0, 3.0], 0.02, 0.6, 0.1)
+        + "settle_time = 0.0\n"
+        + &sample::water(20.0)
+        + &sample::body("falling", rectangle, [0.3, 2.8])
+        + "angle_deg = 10.0\ndensity = 500.0\nvelocity = [0.0, 0.5]\nangular_velocity = 1.5\n"
+        + &sample::body("driven", "circle = { radius = 0.1 }", [0.7, 1.5])
+        + "mass = 3.0\nmotion = { x = { sine = { amplitude = 0.3, omega = 6.0, phase = 0.2 } }, y = { table = [[0.0, 0.0], [0.2, -1.0], [0.4, 0.5]] }, rotation = { velocity = 2.0 } }\n"
+        + &sample::body(
+            "held",
+            "polygon = [[0.0, 0.0], [0.2, 0.0], [0.1, 0.15]]",
+            [0.4, 0.5],
+        )
+        + "density = 800.0\n"
+        + sample::HELD
+}
 
 /// A free body falls with `y = y0 + v0 t − g t²/2` and turns at its initial rate; a prescribed one
 /// follows the exact integral of its law; a fixed one does not move. The boundary particles keep
 /// their body-frame offsets exactly (rigid).
 #[test]
 fn bodies_in_vacuum_follow_their_laws() {
-    let mut sim = build(VACUUM, &[]);
+    let mut sim = build(&vacuum(), &[]);
     let first = |sim: &Simulation, name: &str| {
         let b = body(sim, name);
         (b.pos, b.theta)
@@ -99,34 +78,14 @@ fn bodies_in_vacuum_follow_their_laws() {
     assert_eq!(h.vel, Vector::ZERO);
 }
 
-const TANK: &str = r#"
-version = 1
-name = "tank"
-[domain]
-min = [0.0, 0.0]
-max = [1.0, 0.8]
-[resolution]
-dx = 0.02
-[run]
-end_time = 0.5
-output_interval = 0.01
-[[fluid]]
-name = "water"
-eos = "tait"
-rho0 = 1000.0
-sound_speed = 30.0
-[[region]]
-fluid = "water"
-rectangle = { min = [0.0, 0.0], max = [1.0, 0.6] }
-[[wall]]
-box = { min = [0.0, 0.0], max = [1.0, 0.8] }
-[[body]]
-name = "block"
-rectangle = { width = 0.2, height = 0.1 }
-position = [0.5, 0.31]
-density = 500.0
-motion = { x = "fixed", y = "fixed", rotation = "fixed" }
-"#;
+/// A block held in the middle of a tank of water 0.6 m deep.
+fn tank() -> String {
+    sample::head("tank", [1.0, 0.8], 0.02, 0.5, 0.01)
+        + &sample::water(30.0)
+        + &sample::region("water", [0.0, 0.0], [1.0, 0.6])
+        + &sample::walls([1.0, 0.8])
+        + &sample::held_block([0.5, 0.31])
+}
 
 /// Mean fluid force on the body over `[from, to]` (after settling), sampled every step.
 fn mean_force(sim: &mut Simulation, name: &str, from: f64, to: f64) -> (Vector, f64) {
@@ -151,7 +110,7 @@ fn mean_force(sim: &mut Simulation, name: &str, from: f64, to: f64) -> (Vector, 
 /// mean buoyancy over 0.3–1 s is 2.5 % low with ±10 % swings.
 #[test]
 fn held_body_in_still_water_feels_the_buoyancy() {
-    let mut sim = build(TANK, &[]);
+    let mut sim = build(&tank(), &[]);
     let (f, torque) = mean_force(&mut sim, "block", 0.1, 0.4);
     let buoyancy = 1000.0 * G * 0.2 * 0.1;
     eprintln!(
@@ -170,39 +129,17 @@ fn held_body_in_still_water_feels_the_buoyancy() {
 /// total momentum (fluid and body) is conserved to round-off.
 #[test]
 fn fluid_and_body_conserve_momentum() {
-    let text = r#"
-version = 1
-name = "blob"
-[domain]
-min = [-1.0, -1.0]
-max = [1.0, 1.0]
-[resolution]
-dx = 0.02
-[run]
-end_time = 0.05
-output_interval = 0.01
-settle_time = 0.0
-[physics]
-gravity = [0.0, 0.0]
-[[fluid]]
-name = "water"
-eos = "tait"
-rho0 = 1000.0
-sound_speed = 20.0
-[[region]]
-fluid = "water"
-circle = { center = [0.0, 0.0], radius = 0.3 }
-velocity = [0.2, 0.0]
-[[body]]
-name = "stone"
-rectangle = { width = 0.16, height = 0.08 }
-position = [0.05, 0.02]
-angle_deg = 20.0
-density = 2000.0
-velocity = [-0.5, 1.0]
-angular_velocity = 3.0
-"#;
-    let mut sim = build(text, &[]);
+    let text = sample::head("blob", [1.0, 1.0], 0.02, 0.05, 0.01)
+        + "settle_time = 0.0\n[physics]\ngravity = [0.0, 0.0]\n"
+        + &sample::water(20.0)
+        + "[[region]]\nfluid = \"water\"\ncircle = { center = [0.0, 0.0], radius = 0.3 }\nvelocity = [0.2, 0.0]\n"
+        + &sample::body(
+            "stone",
+            "rectangle = { width = 0.16, height = 0.08 }",
+            [0.05, 0.02],
+        )
+        + "angle_deg = 20.0\ndensity = 2000.0\nvelocity = [-0.5, 1.0]\nangular_velocity = 3.0\n";
+    let mut sim = build(&text, &["domain.min=[-1.0, -1.0]"]);
     let d0 = Diagnostics::of(&sim);
     let fluid_only = |sim: &Simulation| {
         let fp = &sim.particles;
@@ -232,10 +169,9 @@ angular_velocity = 3.0
 /// a fixed order).
 #[test]
 fn bodies_csv_does_not_depend_on_the_thread_count() {
-    let dir = std::env::temp_dir().join(format!("airwater-bodies-threads-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("threads");
     let case = dir.join("case.toml");
-    let text = TANK
+    let text = tank()
         .replace(
             "motion = { x = \"fixed\", y = \"fixed\", rotation = \"fixed\" }",
             "",
@@ -247,19 +183,16 @@ fn bodies_csv_does_not_depend_on_the_thread_count() {
     std::fs::write(&case, text).unwrap();
     let run = |threads: &str| {
         let out = dir.join(format!("t{threads}"));
-        let status = std::process::Command::new(env!("CARGO_BIN_EXE_airwater"))
+        let status = airwater()
             .arg("run")
             .arg(&case)
             .args(["--quiet", "--no-pictures", "--threads", threads, "--out"])
             .arg(&out)
-            .args([
-                "--set",
+            .args(set_args(&[
                 "run.end_time=0.05",
-                "--set",
                 "run.settle_time=0.01",
-                "--set",
                 "output.snapshots=none",
-            ])
+            ]))
             .status()
             .unwrap();
         assert!(status.success());
@@ -299,7 +232,7 @@ fn water_level(sim: &Simulation, dx: f64, lo: f64, hi: f64) -> f64 {
 /// The heave (±8 mm decaying, period about 1 s) is still alive at 3 s; the mean covers two periods.
 #[test]
 fn floating_block_settles_at_the_archimedes_draft() {
-    let text = TANK
+    let text = tank()
         .replace("max = [1.0, 0.6] }", "max = [1.0, 0.4] }")
         .replace(
             "motion = { x = \"fixed\", y = \"fixed\", rotation = \"fixed\" }",
@@ -358,7 +291,7 @@ fn floating_block_settles_at_the_archimedes_draft() {
 /// Measured: 0.0150 m at most (0.75 dx).
 #[test]
 fn a_neutrally_buoyant_circle_stays_where_it_is() {
-    let text = TANK
+    let text = tank()
         .replace(
             "rectangle = { width = 0.2, height = 0.1 }",
             "circle = { radius = 0.05 }",
@@ -388,40 +321,21 @@ fn a_neutrally_buoyant_circle_stays_where_it_is() {
 /// `summary.json` failed with the body, the wall and the place, the series intact.
 #[test]
 fn a_body_hitting_a_wall_stops_the_run() {
-    let dir = std::env::temp_dir().join(format!("airwater-bodies-overlap-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("overlap");
     let case = dir.join("case.toml");
-    let text = r#"
-version = 1
-name = "drop"
-[domain]
-min = [0.0, 0.0]
-max = [1.0, 1.0]
-[resolution]
-dx = 0.02
-[run]
-end_time = 1.0
-output_interval = 0.05
-settle_time = 0.0
-[output]
-snapshots = "csv"
-[[fluid]]
-name = "water"
-eos = "tait"
-rho0 = 1000.0
-sound_speed = 20.0
-[[wall]]
-box = { min = [0.0, 0.0], max = [1.0, 1.0] }
-[[body]]
-name = "stone"
-rectangle = { width = 0.2, height = 0.1 }
-position = [0.5, 0.3]
-density = 2000.0
-motion = { x = "fixed", rotation = "fixed" }
-"#;
+    let text = sample::head("drop", [1.0, 1.0], 0.02, 1.0, 0.05)
+        + "settle_time = 0.0\n[output]\nsnapshots = \"csv\"\n"
+        + &sample::water(20.0)
+        + &sample::walls([1.0, 1.0])
+        + &sample::body(
+            "stone",
+            "rectangle = { width = 0.2, height = 0.1 }",
+            [0.5, 0.3],
+        )
+        + "density = 2000.0\nmotion = { x = \"fixed\", rotation = \"fixed\" }\n";
     std::fs::write(&case, text).unwrap();
     let out = dir.join("out");
-    let run = std::process::Command::new(env!("CARGO_BIN_EXE_airwater"))
+    let run = airwater()
         .arg("run")
         .arg(&case)
         .args(["--quiet", "--no-pictures", "--out"])
@@ -454,7 +368,7 @@ motion = { x = "fixed", rotation = "fixed" }
 /// Measured −0.16 %.
 #[test]
 fn a_held_block_across_the_surface_feels_the_buoyancy_of_its_submerged_part() {
-    let text = TANK
+    let text = tank()
         .replace("max = [1.0, 0.6] }", "max = [1.0, 0.41] }")
         .replace("position = [0.5, 0.31]", "position = [0.5, 0.41]");
     let mut sim = build(&text, &["run.end_time=3.0"]);

@@ -1,19 +1,11 @@
 //! The command line: every built-in case runs a few steps and writes the output contract; a VTU
 //! written by the program reads back; bad input exits 2 with the key path in the message.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
-fn airwater() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_airwater"))
-}
+mod common;
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("airwater-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use common::{airwater, scratch, set_args};
 
 fn builtin_names() -> Vec<String> {
     let out = airwater().arg("cases").output().unwrap();
@@ -53,14 +45,11 @@ fn every_builtin_case_runs_a_few_steps_and_writes_the_contract() {
         let out = airwater()
             .args(["run", name, "--quiet", "--out"])
             .arg(&dir)
-            .args([
-                "--set",
+            .args(set_args(&[
                 "run.settle_time=0",
-                "--set",
                 "run.end_time=1e-5",
-                "--set",
                 "run.output_interval=5e-6",
-            ])
+            ]))
             .output()
             .unwrap();
         assert!(
@@ -111,14 +100,11 @@ fn vtu_snapshot_reads_back_with_every_field() {
     let out = airwater()
         .args(["run", "still-tank", "--quiet", "--out"])
         .arg(&dir)
-        .args([
-            "--set",
+        .args(set_args(&[
             "run.settle_time=0",
-            "--set",
             "run.end_time=1e-5",
-            "--set",
             "resolution.dx=0.05",
-        ])
+        ]))
         .output()
         .unwrap();
     assert!(
@@ -172,40 +158,38 @@ fn bad_input_exits_2_naming_the_key() {
     let good = String::from_utf8(good.stdout).unwrap();
     let path = dir.join("case.toml");
     let p = path.to_str().unwrap();
-    let cases: Vec<(&str, String, &str)> = vec![
-        (
-            "syntax error",
-            good.replacen("\n[domain]", "\n[domain", 1),
-            "case.toml",
-        ),
+    // (what, the text of `still-tank` to replace, its replacement, the key the message names)
+    let cases = [
+        ("syntax error", "\n[domain]", "\n[domain", "case.toml"),
         (
             "unknown key",
-            good.replacen("\n[resolution]", "\n[resolution]\ndxx = 1.0", 1),
+            "\n[resolution]",
+            "\n[resolution]\ndxx = 1.0",
             "dxx",
         ),
         (
             "wrong type",
-            good.replacen("\nend_time = 1.0", "\nend_time = \"long\"", 1),
+            "\nend_time = 1.0",
+            "\nend_time = \"long\"",
             "run.end_time",
         ),
-        (
-            "missing key",
-            good.replacen("\nend_time = 1.0", "\n", 1),
-            "end_time",
-        ),
+        ("missing key", "\nend_time = 1.0", "\n", "end_time"),
         (
             "non-positive dx",
-            good.replacen("\ndx = 0.02", "\ndx = -0.02", 1),
+            "\ndx = 0.02",
+            "\ndx = -0.02",
             "resolution.dx",
         ),
         (
             "region outside",
-            good.replacen("max = [1.0, 0.6] }", "max = [1.5, 0.6] }", 1),
+            "max = [1.0, 0.6] }",
+            "max = [1.5, 0.6] }",
             "region",
         ),
     ];
-    for (what, text, key) in &cases {
-        assert_ne!(text, &good, "{what}: the mutation did not apply");
+    for (what, from, to, key) in cases {
+        let text = good.replacen(from, to, 1);
+        assert_ne!(text, good, "{what}: the mutation did not apply");
         let (code, err) = run_bad(
             &[
                 "run",
@@ -214,7 +198,7 @@ fn bad_input_exits_2_naming_the_key() {
                 "--out",
                 dir.join("o").to_str().unwrap(),
             ],
-            Some((&path, text)),
+            Some((&path, &text)),
         );
         assert_eq!(code, 2, "{what}: exit {code}: {err}");
         assert!(

@@ -8,41 +8,18 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-fn airwater() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_airwater"))
-}
+mod common;
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("airwater-safety-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::{airwater, resume, scratch, stderr, tiny_tank};
 
 /// The tiny still tank without settling, to `end` \[s\], a row and a CSV snapshot every 0.02 s.
 fn tank(end: &str) -> Vec<String> {
-    [
-        "run",
-        "still-tank-water",
-        "--quiet",
-        "--set",
-        "resolution.dx=0.05",
-        "--set",
+    tiny_tank(&[
         "run.settle_time=0",
-        "--set",
         "run.output_interval=0.02",
-        "--set",
         "output.snapshots=csv",
-        "--set",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .chain([format!("run.end_time={end}")])
-    .collect()
+        &format!("run.end_time={end}"),
+    ])
 }
 
 fn run_to(dir: &Path, args: &[String], extra: &[&str]) -> Output {
@@ -141,12 +118,7 @@ fn a_refused_resume_changes_nothing() {
     let probes = std::fs::read(dir.join("probes.csv")).unwrap();
     std::fs::write(dir.join("probes.csv"), &probes[..probes.len() / 2]).unwrap();
     let before = contents(&dir);
-    let out = airwater()
-        .args(["run", "--quiet", "--resume"])
-        .arg(&dir)
-        .args(["--set", "run.end_time=0.2"])
-        .output()
-        .unwrap();
+    let out = resume(&dir, &["--set", "run.end_time=0.2"]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(stderr(&out).contains("probes.csv"), "{}", stderr(&out));
     // ... and has changed no file: not case.toml, not the series before it, not the pictures.

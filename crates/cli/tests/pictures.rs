@@ -9,28 +9,11 @@ use airwater_io::render::{Layout, PictureOptions, Renderer, Size, write_pictures
 use airwater_io::run_dir::RunDir;
 use airwater_io::snapshot_read::{Kind, Snapshot, SnapshotReader};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 use std::time::Instant;
 
-fn airwater() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_airwater"))
-}
+mod common;
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("airwater-pictures-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn ok(out: &Output) {
-    assert!(
-        out.status.success(),
-        "exit {:?}: {}",
-        out.status.code(),
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
+use common::{airwater, ok, scratch, set_args};
 
 /// Decodes a PNG: (width, height, RGB bytes).
 fn decode_png(path: &Path) -> (u32, u32, Vec<u8>) {
@@ -56,16 +39,12 @@ fn small_run(name: &str) -> PathBuf {
     let out = airwater()
         .args(["run", "still-tank-water", "--quiet", "--out"])
         .arg(&dir)
-        .args([
-            "--set",
+        .args(set_args(&[
             "run.settle_time=0",
-            "--set",
             "run.end_time=0.02",
-            "--set",
             "run.output_interval=0.005",
-            "--set",
             "resolution.dx=0.05",
-        ])
+        ]))
         .output()
         .unwrap();
     ok(&out);
@@ -96,14 +75,11 @@ fn run_draws_the_last_snapshot_and_the_plots() {
             "--out",
         ])
         .arg(&quiet)
-        .args([
-            "--set",
+        .args(set_args(&[
             "run.settle_time=0",
-            "--set",
             "run.end_time=1e-4",
-            "--set",
             "resolution.dx=0.05",
-        ])
+        ]))
         .output()
         .unwrap();
     ok(&out);
@@ -275,16 +251,12 @@ fn big_run(name: &str, frames: usize) -> PathBuf {
     let out = airwater()
         .args(["run", "dam-break", "--quiet", "--no-pictures", "--out"])
         .arg(&dir)
-        .args([
-            "--set",
+        .args(set_args(&[
             "resolution.dx=0.0045",
-            "--set",
             "run.settle_time=0",
-            "--set",
             "run.end_time=1e-6",
-            "--set",
             "run.output_interval=1",
-        ])
+        ]))
         .output()
         .unwrap();
     ok(&out);

@@ -3,42 +3,29 @@
 //! stops with its message, its exit code, a checkpoint and whole, parseable outputs; an unwritable
 //! directory or a full disk is a clean error. Tiny cases (dx = 0.05 m): seconds in all.
 
+use airwater_case::sample;
 use airwater_io::{Status, Summary};
+use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-fn airwater() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_airwater"))
-}
+mod common;
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("airwater-robust-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use common::{airwater, resume, scratch, stderr, strings, tiny_tank};
 
 /// The tiny still tank: 240 particles, about 2,000 steps to t = 1 s.
-const TANK: &[&str] = &[
-    "run",
-    "still-tank-water",
-    "--quiet",
-    "--set",
-    "resolution.dx=0.05",
-    "--set",
-    "run.end_time=1.0",
-    "--set",
-    "run.output_interval=0.02",
-    "--set",
-    "run.settle_time=0.05",
-    "--set",
-    "output.snapshots=csv",
-    "--set",
-    "run.checkpoint_interval=0.03",
-];
+fn tank() -> Vec<String> {
+    tiny_tank(&[
+        "run.end_time=1.0",
+        "run.output_interval=0.02",
+        "run.settle_time=0.05",
+        "output.snapshots=csv",
+        "run.checkpoint_interval=0.03",
+    ])
+}
 
-fn run_to(dir: &Path, args: &[&str]) -> Output {
+fn run_to(dir: &Path, args: &[impl AsRef<OsStr>]) -> Output {
     airwater()
         .args(args)
         .arg("--out")
@@ -47,7 +34,7 @@ fn run_to(dir: &Path, args: &[&str]) -> Output {
         .unwrap()
 }
 
-fn spawn_to(dir: &Path, args: &[&str]) -> Child {
+fn spawn_to(dir: &Path, args: &[String]) -> Child {
     airwater()
         .args(args)
         .arg("--out")
@@ -56,18 +43,6 @@ fn spawn_to(dir: &Path, args: &[&str]) -> Child {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap()
-}
-
-fn resume(dir: &Path) -> Output {
-    airwater()
-        .args(["run", "--quiet", "--resume"])
-        .arg(dir)
-        .output()
-        .unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 fn summary(dir: &Path) -> Summary {
@@ -177,7 +152,7 @@ fn reference() -> PathBuf {
     static REF: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
     REF.get_or_init(|| {
         let dir = scratch("reference");
-        let out = run_to(&dir, TANK);
+        let out = run_to(&dir, &tank());
         assert!(out.status.success(), "{}", stderr(&out));
         assert_eq!(summary(&dir).status, Status::Completed);
         dir
@@ -190,7 +165,7 @@ fn sigkill_at_a_random_moment_then_resume_matches_an_uninterrupted_run() {
     let reference = reference();
     for attempt in 0..2 {
         let dir = scratch(&format!("killed-{attempt}"));
-        let mut child = spawn_to(&dir, TANK);
+        let mut child = spawn_to(&dir, &tank());
         wait_for_checkpoint(&dir, &mut child);
         let delay = Duration::from_secs_f64(0.5 * random());
         std::thread::sleep(delay);
@@ -199,12 +174,12 @@ fn sigkill_at_a_random_moment_then_resume_matches_an_uninterrupted_run() {
         eprintln!(
             "attempt {attempt}: SIGKILL after {delay:?} past the first checkpoint ({status})"
         );
-        let out = resume(&dir);
+        let out = resume(&dir, &[]);
         assert!(out.status.success(), "resume: {}", stderr(&out));
         assert_eq!(summary(&dir).status, Status::Completed);
         assert_same_outputs(&reference, &dir);
         // A second resume of a completed run changes nothing.
-        let out = resume(&dir);
+        let out = resume(&dir, &[]);
         assert!(out.status.success(), "{}", stderr(&out));
         assert_same_outputs(&reference, &dir);
         let _ = std::fs::remove_dir_all(&dir);
@@ -216,7 +191,7 @@ fn sigint_and_sigterm_checkpoint_and_resume_cleanly() {
     let reference = reference();
     for (signal, code) in [("INT", 130), ("TERM", 143)] {
         let dir = scratch(&format!("sig{signal}"));
-        let mut child = spawn_to(&dir, TANK);
+        let mut child = spawn_to(&dir, &tank());
         wait_for_checkpoint(&dir, &mut child);
         std::thread::sleep(Duration::from_millis(50));
         let sent = Command::new("kill")
@@ -247,7 +222,7 @@ fn sigint_and_sigterm_checkpoint_and_resume_cleanly() {
         assert!(t > 0.0 && t < 1.0, "{t}");
         assert!(dir.join("checkpoint.bin").exists());
         assert_csv_whole(&dir.join("diagnostics.csv"), &diagnostics_columns());
-        let out = resume(&dir);
+        let out = resume(&dir, &[]);
         assert!(out.status.success(), "resume: {}", stderr(&out));
         assert_same_outputs(&reference, &dir);
         let _ = std::fs::remove_dir_all(&dir);
@@ -258,7 +233,7 @@ fn sigint_and_sigterm_checkpoint_and_resume_cleanly() {
 fn resume_refuses_what_it_cannot_continue_exactly() {
     let reference = reference();
     let dir = scratch("refuse");
-    let out = resume(&dir);
+    let out = resume(&dir, &[]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(stderr(&out).contains("checkpoint.bin"), "{}", stderr(&out));
     // A copy of the finished reference run.
@@ -277,18 +252,13 @@ fn resume_refuses_what_it_cannot_continue_exactly() {
         std::fs::copy(e.path(), dir.join("particles").join(e.file_name())).unwrap();
     }
     // Keys that change the state may not change on resume.
-    let out = airwater()
-        .args(["run", "--quiet", "--resume"])
-        .arg(&dir)
-        .args(["--set", "resolution.dx=0.02"])
-        .output()
-        .unwrap();
+    let out = resume(&dir, &["--set", "resolution.dx=0.02"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("run.end_time"), "{}", stderr(&out));
     // A series shorter than at the checkpoint cannot be continued exactly.
     let diag = std::fs::read(dir.join("diagnostics.csv")).unwrap();
     std::fs::write(dir.join("diagnostics.csv"), &diag[..diag.len() / 2]).unwrap();
-    let out = resume(&dir);
+    let out = resume(&dir, &[]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(
         stderr(&out).contains("diagnostics.csv") && stderr(&out).contains("fewer"),
@@ -301,18 +271,13 @@ fn resume_refuses_what_it_cannot_continue_exactly() {
     let n = ck.len();
     ck[n / 2] ^= 0x55;
     std::fs::write(dir.join("checkpoint.bin"), &ck).unwrap();
-    let out = resume(&dir);
+    let out = resume(&dir, &[]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("damaged"), "{}", stderr(&out));
     // The end time may grow: the run goes on from its end.
     ck[n / 2] ^= 0x55;
     std::fs::write(dir.join("checkpoint.bin"), &ck).unwrap();
-    let out = airwater()
-        .args(["run", "--quiet", "--resume"])
-        .arg(&dir)
-        .args(["--set", "run.end_time=1.1"])
-        .output()
-        .unwrap();
+    let out = resume(&dir, &["--set", "run.end_time=1.1"]);
     assert!(out.status.success(), "{}", stderr(&out));
     let s = summary(&dir);
     assert!(s.simulated_time >= 1.1 - 1e-9, "{s:?}");
@@ -323,7 +288,7 @@ fn resume_refuses_what_it_cannot_continue_exactly() {
 
 /// Runs a failing case; checks the exit code, the message, the summary, the checkpoint and that the
 /// outputs before the failure are whole. Returns the summary.
-fn assert_fails(name: &str, args: &[&str], kind: &str, words: &[&str]) -> Summary {
+fn assert_fails(name: &str, args: &[impl AsRef<OsStr>], kind: &str, words: &[&str]) -> Summary {
     let dir = scratch(name);
     let out = run_to(&dir, args);
     let err = stderr(&out);
@@ -354,24 +319,15 @@ fn assert_fails(name: &str, args: &[&str], kind: &str, words: &[&str]) -> Summar
     s
 }
 
-fn tiny(extra: &[&'static str]) -> Vec<&'static str> {
-    let mut v = vec![
-        "run",
-        "still-tank-water",
-        "--quiet",
-        "--set",
-        "resolution.dx=0.05",
-        "--set",
+fn tiny(extra: &[&str]) -> Vec<String> {
+    let mut args = tiny_tank(&[
         "run.settle_time=0",
-        "--set",
         "run.end_time=0.5",
-        "--set",
         "run.output_interval=0.01",
-        "--set",
         "output.snapshots=csv",
-    ];
-    v.extend_from_slice(extra);
-    v
+    ]);
+    args.extend(strings(extra));
+    args
 }
 
 #[test]
@@ -408,39 +364,19 @@ fn write_case(name: &str, text: &str) -> PathBuf {
 }
 
 /// A block of water thrown to the right at 10 m/s, no gravity.
-const THROWN: &str = r#"
-version = 1
-name = "thrown"
-[domain]
-min = [0.0, 0.0]
-max = [2.0, 1.0]
-[resolution]
-dx = 0.05
-[run]
-end_time = 0.3
-output_interval = 0.01
-settle_time = 0.0
-[output]
-snapshots = "csv"
-[physics]
-gravity = [0.0, 0.0]
-wall_pressure = false
-[[fluid]]
-name = "water"
-eos = "tait"
-rho0 = 1000.0
-sound_speed = 20.0
-wall_strength = 0.0
-wall_core_strength = 0.0
-[[region]]
-fluid = "water"
-rectangle = { min = [0.3, 0.3], max = [0.7, 0.7] }
-velocity = [10.0, 0.0]
-"#;
+fn thrown() -> String {
+    sample::head("thrown", [2.0, 1.0], 0.05, 0.3, 0.01)
+        + "settle_time = 0.0\n[output]\nsnapshots = \"csv\"\n"
+        + "[physics]\ngravity = [0.0, 0.0]\nwall_pressure = false\n"
+        + &sample::water(20.0)
+        + "wall_strength = 0.0\nwall_core_strength = 0.0\n"
+        + &sample::region("water", [0.3, 0.3], [0.7, 0.7])
+        + "velocity = [10.0, 0.0]\n"
+}
 
 #[test]
 fn a_particle_leaving_the_domain_fails_with_its_position() {
-    let path = write_case("thrown", THROWN);
+    let path = write_case("thrown", &thrown());
     let s = assert_fails(
         "left",
         &["run", path.to_str().unwrap(), "--quiet"],
@@ -454,7 +390,7 @@ fn a_particle_leaving_the_domain_fails_with_its_position() {
 #[test]
 fn a_crossing_of_a_wall_fails_unless_only_counted() {
     // A wall with no force (K = 0, no hard core) across the thrown block's path.
-    let text = format!("{THROWN}\n[[wall]]\npoints = [[1.2, 0.1], [1.2, 0.9]]\n");
+    let text = thrown() + "\n[[wall]]\npoints = [[1.2, 0.1], [1.2, 0.9]]\n";
     let path = write_case("crossing", &text);
     let p = path.to_str().unwrap();
     let s = assert_fails(
@@ -511,7 +447,7 @@ fn unwritable_outputs_are_clean_errors() {
     // Mid-run: the snapshot directory turns into a file. The run stops at the next snapshot with
     // exit 3 and a failed summary; the rows before are whole and the last checkpoint resumes.
     let dir = scratch("midrun");
-    let mut child = spawn_to(&dir, TANK);
+    let mut child = spawn_to(&dir, &tank());
     wait_for_checkpoint(&dir, &mut child);
     let moved = dir.join("particles-moved");
     std::fs::rename(dir.join("particles"), &moved).unwrap();
@@ -530,7 +466,7 @@ fn unwritable_outputs_are_clean_errors() {
         assert_csv_whole(&dir.join("diagnostics.csv"), &diagnostics_columns());
         std::fs::remove_file(dir.join("particles")).unwrap();
         std::fs::rename(&moved, dir.join("particles")).unwrap();
-        let out = resume(&dir);
+        let out = resume(&dir, &[]);
         assert!(out.status.success(), "{}", stderr(&out));
         assert_same_outputs(&reference(), &dir);
     }

@@ -223,35 +223,18 @@ fn check_finite(particles: &FluidParticles, origin: &str) -> Result<(), CaseErro
 
 #[cfg(test)]
 mod tests {
-    use crate::parse;
+    use crate::{parse, sample};
     use airwater_core::Vector;
 
     #[test]
     fn a_box_wall_is_the_mirror_band_of_the_fluid_lattice() {
-        let text = r#"
-version = 1
-name = "box"
-[domain]
-min = [0.0, 0.0]
-max = [0.2, 0.2]
-[resolution]
-dx = 0.02
-[run]
-end_time = 0.1
-output_interval = 0.1
-settle_time = 0.0
-[[fluid]]
-name = "water"
-eos = "tait"
-rho0 = 1000.0
-sound_speed = 20.0
-[[region]]
-fluid = "water"
-rectangle = { min = [0.0, 0.0], max = [0.2, 0.2] }
-[[wall]]
-box = { min = [0.0, 0.0], max = [0.2, 0.2] }
-"#;
-        let sim = parse(text, "test", &[])
+        let max = [0.2, 0.2];
+        let text = sample::head("box", max, 0.02, 0.1, 0.1)
+            + "settle_time = 0.0\n"
+            + &sample::water(20.0)
+            + &sample::region("water", [0.0, 0.0], max)
+            + &sample::walls(max);
+        let sim = parse(&text, "test", &[])
             .unwrap()
             .build()
             .unwrap()

@@ -437,6 +437,19 @@ pub(crate) mod tests {
     use super::*;
     use crate::body::{CatamaranSpec, MotionSpec, WedgeSpec};
 
+    /// A catamaran 0.6 m wide, hulls 0.1 m deep and wide at a 30° deadrise, its flat deck at
+    /// `deck_height` \[m\].
+    fn catamaran(deck_height: f64) -> BodyShape {
+        BodyShape::Catamaran(CatamaranSpec {
+            beam: 0.6,
+            hull_depth: 0.1,
+            hull_width: 0.1,
+            deck_height,
+            hull_deadrise_deg: 30.0,
+            deck_deadrise_deg: 0.0,
+        })
+    }
+
     pub(super) fn spec() -> BodySpec {
         BodySpec {
             name: "b".into(),
@@ -527,14 +540,7 @@ pub(crate) mod tests {
     #[test]
     fn catamaran_band_fills_the_reflex_corners() {
         let mut s = spec();
-        s.shape = BodyShape::Catamaran(CatamaranSpec {
-            beam: 0.6,
-            hull_depth: 0.1,
-            hull_width: 0.1,
-            deck_height: 0.08,
-            hull_deadrise_deg: 30.0,
-            deck_deadrise_deg: 0.0,
-        });
+        s.shape = catamaran(0.08);
         let o = Outline::of(&s);
         check_band(&o, 0.01, 0.39, 0.8);
     }
@@ -542,14 +548,7 @@ pub(crate) mod tests {
     #[test]
     fn catamaran_pocket_lies_between_the_hulls_under_the_deck() {
         let mut s = spec();
-        s.shape = BodyShape::Catamaran(CatamaranSpec {
-            beam: 0.6,
-            hull_depth: 0.1,
-            hull_width: 0.1,
-            deck_height: 0.1,
-            hull_deadrise_deg: 30.0,
-            deck_deadrise_deg: 0.0,
-        });
+        s.shape = catamaran(0.1);
         let o = Outline::of(&s);
         let p = Pocket::of(&s).unwrap();
         // 0.6/2 − 0.1 = 0.2 between the inner faces, the keels at 0.25, the deck 0.1 up.

@@ -15,6 +15,13 @@ pub(crate) struct Applied {
     pub inserted: bool,
 }
 
+impl Applied {
+    /// An override applied at `path` (its array elements where `is_index`), added or replaced.
+    fn at(path: Vec<String>, inserted: bool, is_index: Vec<bool>) -> (Self, Vec<bool>) {
+        (Self { path, inserted }, is_index)
+    }
+}
+
 /// Parses `text` as a TOML value, else returns it as a string.
 fn parse_value(text: &str) -> Value {
     let doc = format!("v = {text}");
@@ -82,13 +89,7 @@ pub(crate) fn apply(
                 done.push(seg.to_owned());
                 is_index.push(false);
                 table.insert(seg.to_owned(), value);
-                return Ok((
-                    Applied {
-                        path: done,
-                        inserted: true,
-                    },
-                    is_index,
-                ));
+                return Ok(Applied::at(done, true, is_index));
             }
             let full = segs[..=k].join(".");
             return Err(err(format!(
@@ -101,13 +102,7 @@ pub(crate) fn apply(
         is_index.push(false);
         if last {
             table.insert(seg.to_owned(), value);
-            return Ok((
-                Applied {
-                    path: done,
-                    inserted: false,
-                },
-                is_index,
-            ));
+            return Ok(Applied::at(done, false, is_index));
         }
         k += 1;
         let here = done.join(".");
@@ -149,13 +144,7 @@ pub(crate) fn apply(
                     is_index.push(true);
                     if k + 1 == segs.len() {
                         items[i] = value;
-                        return Ok((
-                            Applied {
-                                path: done,
-                                inserted: false,
-                            },
-                            is_index,
-                        ));
+                        return Ok(Applied::at(done, false, is_index));
                     }
                     k += 1;
                     slot = &mut items[i];

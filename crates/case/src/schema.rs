@@ -60,14 +60,7 @@ pub struct Case {
 }
 
 /// `[domain]`: the axis-aligned box everything must stay in \[m\].
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Domain {
-    /// Lower corner \[m\].
-    pub min: [Real; 2],
-    /// Upper corner \[m\].
-    pub max: [Real; 2],
-}
+pub type Domain = Rect;
 
 /// `[resolution]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -343,7 +336,7 @@ pub struct Region {
     pub pressure_paraboloid: Option<Paraboloid>,
 }
 
-/// An axis-aligned rectangle \[m\].
+/// An axis-aligned rectangle \[m\] (a region's, a wall's box, the domain).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Rect {

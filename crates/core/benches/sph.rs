@@ -7,10 +7,8 @@ use airwater_core::kernel::WendlandC2;
 use airwater_core::math::{Real, Vector};
 use airwater_core::neighbours::{CellGrid, NeighbourLists};
 use airwater_core::particles::{BoundaryParticles, FluidParticles};
-use airwater_core::physics::body_force::BodyForce;
-use airwater_core::physics::viscosity::ViscosityPairs;
-use airwater_core::physics::{self, PhysicsParams};
-use airwater_core::{Eos, Fluid, Settings, Simulation};
+use airwater_core::physics;
+use airwater_core::{Simulation, sample};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 
@@ -20,25 +18,10 @@ const NY: usize = 140;
 
 /// A jittered square lattice of water, `NX × NY`, in a domain with room around it.
 fn water_block() -> Simulation {
-    let fluids = vec![Fluid {
-        name: "water".into(),
-        rho0: 1000.0,
-        eos: Eos::Tait {
-            c0: 20.0,
-            gamma: 7.0,
-        },
-        p_bg: 0.0,
-        k_wall: 400.0,
-        k_core: 400.0,
-    }];
+    let fluids = vec![sample::water(20.0, 0.0, 400.0, 400.0)];
     let mut p = FluidParticles::default();
-    let mut s = 11u64;
-    let mut rnd = || {
-        s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (s >> 11) as Real / (1u64 << 53) as Real - 0.5
-    };
+    let mut rng = sample::Lcg(11);
+    let mut rnd = || rng.next();
     for i in 0..NX {
         for j in 0..NY {
             let x = Vector::new(0.1 + (i as Real + 0.5) * DX, 0.1 + (j as Real + 0.5) * DX)
@@ -52,33 +35,8 @@ fn water_block() -> Simulation {
             );
         }
     }
-    let params = PhysicsParams {
-        alpha: 0.1,
-        viscosity_pairs: ViscosityPairs::All,
-        epsilon: 0.0,
-        body_force: BodyForce {
-            gravity: Vector::new(0.0, -9.81),
-            central: None,
-        },
-        beta: 2.0,
-        boundary_volume: DX * DX / 2.0,
-        boundary_mass: 1000.0 * DX * DX / 2.0,
-        wall_pressure: true,
-        core_h: 0.5 * DX,
-        pressure_reference: Default::default(),
-        wall_interpolation: false,
-        density_diffusion: 0.0,
-    };
-    let settings = Settings {
-        dx: DX,
-        h_over_dx: 1.6,
-        cfl: 0.25,
-        domain_min: Vector::ZERO,
-        domain_max: Vector::new(1.8, 1.6),
-        settle_time: 0.0,
-        settle_damping: 0.0,
-        dt_floor_fraction: 1e-6,
-    };
+    let params = sample::params(DX);
+    let settings = sample::settings(DX, Vector::ZERO, Vector::new(1.8, 1.6));
     Simulation::new(fluids, p, BoundaryParticles::default(), params, settings).unwrap()
 }
 

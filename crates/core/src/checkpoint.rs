@@ -258,27 +258,15 @@ impl Simulation {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::fluid::{Eos, Fluid};
     use crate::particles::{BoundaryParticles, FluidParticles};
     use crate::physics::PhysicsParams;
-    use crate::physics::body_force::BodyForce;
-    use crate::physics::viscosity::ViscosityPairs;
+    use crate::sample;
     use crate::simulation::Settings;
 
     /// A swirling block of water over a wall (its particles change cells).
     pub(crate) fn sim() -> Simulation {
         let dx = 0.1;
-        let water = Fluid {
-            name: "water".into(),
-            rho0: 1000.0,
-            eos: Eos::Tait {
-                c0: 20.0,
-                gamma: 7.0,
-            },
-            p_bg: 0.0,
-            k_wall: 400.0,
-            k_core: 4000.0,
-        };
+        let water = sample::water(20.0, 0.0, 400.0, 4000.0);
         let mut fp = FluidParticles::default();
         for i in 0..8 {
             for j in 0..6 {
@@ -294,30 +282,14 @@ pub(crate) mod tests {
         }
         let params = PhysicsParams {
             alpha: 0.05,
-            viscosity_pairs: ViscosityPairs::All,
-            epsilon: 0.0,
-            body_force: BodyForce {
-                gravity: Vector::new(0.0, -9.81),
-                central: None,
-            },
-            beta: 2.0,
             boundary_volume: dx * dx,
             boundary_mass: 1000.0 * dx * dx,
-            wall_pressure: true,
             core_h: 0.45 * dx,
-            pressure_reference: Default::default(),
-            wall_interpolation: false,
-            density_diffusion: 0.0,
+            ..sample::params(dx)
         };
         let settings = Settings {
-            dx,
-            h_over_dx: 1.6,
-            cfl: 0.25,
-            domain_min: Vector::new(-1.0, -1.0),
-            domain_max: Vector::new(2.0, 2.0),
-            settle_time: 0.0,
-            settle_damping: 0.0,
             dt_floor_fraction: 0.0,
+            ..sample::settings(dx, Vector::new(-1.0, -1.0), Vector::new(2.0, 2.0))
         };
         Simulation::new(vec![water], fp, bp, params, settings).unwrap()
     }

@@ -160,31 +160,11 @@ mod tests {
     use crate::math::P_ATM;
 
     fn water() -> Fluid {
-        Fluid {
-            name: "water".into(),
-            rho0: 1000.0,
-            eos: Eos::Tait {
-                c0: 60.0,
-                gamma: 7.0,
-            },
-            p_bg: P_ATM,
-            k_wall: 3600.0,
-            k_core: 3600.0,
-        }
+        crate::sample::water(60.0, P_ATM, 3600.0, 3600.0)
     }
 
     fn air() -> Fluid {
-        Fluid {
-            name: "air".into(),
-            rho0: 1.2,
-            eos: Eos::Adiabatic {
-                p_ref: P_ATM,
-                gamma: 1.4,
-            },
-            p_bg: P_ATM,
-            k_wall: 0.0,
-            k_core: 0.0,
-        }
+        crate::sample::air(P_ATM, P_ATM)
     }
 
     #[test]

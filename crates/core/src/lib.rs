@@ -15,6 +15,8 @@ pub mod neighbours;
 pub mod particles;
 pub mod physics;
 pub mod relax;
+#[doc(hidden)]
+pub mod sample;
 pub mod simulation;
 pub mod timing;
 

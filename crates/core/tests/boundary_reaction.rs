@@ -5,43 +5,25 @@
 
 use airwater_core::math::{Real, Vector, cross};
 use airwater_core::particles::{BoundaryParticles, FluidParticles};
-use airwater_core::physics::body_force::BodyForce;
 use airwater_core::physics::momentum::PressureReference;
-use airwater_core::physics::viscosity::ViscosityPairs;
 use airwater_core::physics::{
     FluidConstants, PassInput, PhysicsParams, Reacting, body_reaction_pass, momentum_pass,
 };
-use airwater_core::{Eos, Fluid, Settings, Simulation};
+use airwater_core::{Fluid, Simulation, sample};
 
 const DX: Real = 0.01;
 
 /// Water (and a layer of air on top) over a wall band three rows deep, jittered so that some
 /// particles reach into the hard core; densities off ρ0 so that the band pushes and pulls.
 fn tank(p_bg: Real, interpolate: bool) -> Simulation {
-    let fluid = |name: &str, rho0, eos| Fluid {
-        name: name.into(),
-        rho0,
-        eos,
-        p_bg,
+    let air = Fluid {
         k_wall: 400.0,
         k_core: 4000.0,
+        ..sample::air(p_bg.max(1e4), p_bg)
     };
-    let tait = Eos::Tait {
-        c0: 20.0,
-        gamma: 7.0,
-    };
-    let gas = Eos::Adiabatic {
-        p_ref: p_bg.max(1e4),
-        gamma: 1.4,
-    };
-    let fluids = vec![fluid("water", 1000.0, tait), fluid("air", 1.2, gas)];
-    let mut s = 3u64;
-    let mut rnd = || {
-        s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (s >> 11) as Real / (1u64 << 53) as Real - 0.5
-    };
+    let fluids = vec![sample::water(20.0, p_bg, 400.0, 4000.0), air];
+    let mut rng = sample::Lcg(3);
+    let mut rnd = || rng.next();
     let mut p = FluidParticles::default();
     for i in 0..20 {
         for j in 0..12 {
@@ -73,31 +55,16 @@ fn tank(p_bg: Real, interpolate: bool) -> Simulation {
     }
     let params = PhysicsParams {
         alpha: 0.05,
-        viscosity_pairs: ViscosityPairs::All,
         epsilon: 0.04,
-        body_force: BodyForce {
-            gravity: Vector::new(0.0, -9.81),
-            central: None,
-        },
         beta: 1.0,
         boundary_volume: DX * DX,
         boundary_mass: 1000.0 * DX * DX,
-        wall_pressure: true,
         core_h: 0.45 * DX,
         pressure_reference: PressureReference::Background,
         wall_interpolation: interpolate,
-        density_diffusion: 0.0,
+        ..sample::params(DX)
     };
-    let settings = Settings {
-        dx: DX,
-        h_over_dx: 1.6,
-        cfl: 0.25,
-        domain_min: Vector::new(-0.1, -0.1),
-        domain_max: Vector::new(0.3, 0.3),
-        settle_time: 0.0,
-        settle_damping: 0.0,
-        dt_floor_fraction: 1e-6,
-    };
+    let settings = sample::settings(DX, Vector::new(-0.1, -0.1), Vector::new(0.3, 0.3));
     Simulation::new(fluids, p, b, params, settings).unwrap()
 }
 

@@ -6,42 +6,17 @@ use airwater_core::particles::{BoundaryParticles, FluidParticles};
 use airwater_core::physics::PhysicsParams;
 use airwater_core::physics::body_force::BodyForce;
 use airwater_core::physics::viscosity::ViscosityPairs;
-use airwater_core::{Eos, Fluid, Settings, Simulation};
+use airwater_core::{Simulation, sample};
 
 fn cloud(viscosity_pairs: ViscosityPairs) -> Simulation {
     let dx = 0.01;
     let fluids = vec![
-        Fluid {
-            name: "water".into(),
-            rho0: 1000.0,
-            eos: Eos::Tait {
-                c0: 20.0,
-                gamma: 7.0,
-            },
-            p_bg: 0.0,
-            k_wall: 400.0,
-            k_core: 400.0,
-        },
-        Fluid {
-            name: "air".into(),
-            rho0: 1.2,
-            eos: Eos::Adiabatic {
-                p_ref: 101_325.0,
-                gamma: 1.4,
-            },
-            p_bg: 0.0,
-            k_wall: 0.0,
-            k_core: 0.0,
-        },
+        sample::water(20.0, 0.0, 400.0, 400.0),
+        sample::air(101_325.0, 0.0),
     ];
     let mut p = FluidParticles::default();
-    let mut s = 7u64;
-    let mut rnd = || {
-        s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (s >> 11) as Real / (1u64 << 53) as Real - 0.5
-    };
+    let mut rng = sample::Lcg(7);
+    let mut rnd = || rng.next();
     for i in 0..20 {
         for j in 0..20 {
             let x = Vector::new(0.5 + i as Real * dx, 0.5 + j as Real * dx)
@@ -58,32 +33,15 @@ fn cloud(viscosity_pairs: ViscosityPairs) -> Simulation {
         }
     }
     let params = PhysicsParams {
-        alpha: 0.1,
         viscosity_pairs,
         epsilon: 0.3,
         body_force: BodyForce {
             gravity: Vector::ZERO,
             central: None,
         },
-        beta: 2.0,
-        boundary_volume: dx * dx / 2.0,
-        boundary_mass: 1000.0 * dx * dx / 2.0,
-        wall_pressure: true,
-        core_h: 0.5 * dx,
-        pressure_reference: Default::default(),
-        wall_interpolation: false,
-        density_diffusion: 0.0,
+        ..sample::params(dx)
     };
-    let settings = Settings {
-        dx,
-        h_over_dx: 1.6,
-        cfl: 0.25,
-        domain_min: Vector::ZERO,
-        domain_max: Vector::splat(1.5),
-        settle_time: 0.0,
-        settle_damping: 0.0,
-        dt_floor_fraction: 1e-6,
-    };
+    let settings = sample::settings(dx, Vector::ZERO, Vector::splat(1.5));
     Simulation::new(fluids, p, BoundaryParticles::default(), params, settings).unwrap()
 }
 

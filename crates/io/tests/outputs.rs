@@ -3,10 +3,7 @@
 
 use airwater_core::math::P_ATM;
 use airwater_core::particles::{BoundaryParticles, FluidParticles};
-use airwater_core::physics::PhysicsParams;
-use airwater_core::physics::body_force::BodyForce;
-use airwater_core::physics::viscosity::ViscosityPairs;
-use airwater_core::{Diagnostics, Eos, Fluid, Settings, Simulation, Vector};
+use airwater_core::{Diagnostics, Settings, Simulation, Vector, sample};
 use airwater_io::*;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -25,28 +22,8 @@ fn scratch(name: &str) -> PathBuf {
 
 fn tiny_sim() -> Simulation {
     let dx = 0.1;
-    let water = Fluid {
-        name: "water".into(),
-        rho0: 1000.0,
-        eos: Eos::Tait {
-            c0: 20.0,
-            gamma: 7.0,
-        },
-        p_bg: P_ATM,
-        k_wall: 400.0,
-        k_core: 400.0,
-    };
-    let air = Fluid {
-        name: "air".into(),
-        rho0: 1.2,
-        eos: Eos::Adiabatic {
-            p_ref: P_ATM,
-            gamma: 1.4,
-        },
-        p_bg: P_ATM,
-        k_wall: 0.0,
-        k_core: 0.0,
-    };
+    let water = sample::water(20.0, P_ATM, 400.0, 400.0);
+    let air = sample::air(P_ATM, P_ATM);
     let mut fp = FluidParticles::default();
     for j in 0..5 {
         for i in 0..5 {
@@ -72,33 +49,11 @@ fn tiny_sim() -> Simulation {
     bp.watch.push(false);
     bp.owner.push(0);
     bp.offset.push(Vector::ZERO);
-    let beta = 2.0;
-    let params = PhysicsParams {
-        alpha: 0.1,
-        viscosity_pairs: ViscosityPairs::All,
-        epsilon: 0.0,
-        body_force: BodyForce {
-            gravity: Vector::new(0.0, -9.81),
-            central: None,
-        },
-        beta,
-        boundary_volume: dx * dx / beta,
-        boundary_mass: 1000.0 * dx * dx / beta,
-        wall_pressure: true,
-        core_h: 0.5 * dx,
-        pressure_reference: Default::default(),
-        wall_interpolation: false,
-        density_diffusion: 0.0,
-    };
+    let params = sample::params(dx);
     let settings = Settings {
-        dx,
         h_over_dx: 1.3,
         cfl: 0.2,
-        domain_min: Vector::ZERO,
-        domain_max: Vector::ONE,
-        settle_time: 0.0,
-        settle_damping: 0.0,
-        dt_floor_fraction: 1e-6,
+        ..sample::settings(dx, Vector::ZERO, Vector::ONE)
     };
     let mut sim = Simulation::new(vec![water, air], fp, bp, params, settings).unwrap();
     sim.step().unwrap();
@@ -118,6 +73,42 @@ fn point_array<'a>(
         }
     }
     panic!("no point array {name:?}");
+}
+
+/// The point array `name` of `piece`, of `comps` components per point.
+fn array<'a>(
+    piece: &'a vtkio::model::UnstructuredGridPiece,
+    name: &str,
+    comps: u32,
+) -> &'a IOBuffer {
+    let (buf, c) = point_array(piece, name);
+    assert_eq!(c, comps, "{name} components");
+    assert_eq!(
+        buf.len(),
+        piece.num_points() * comps as usize,
+        "{name} values"
+    );
+    buf
+}
+
+/// The `Float64` point array `name` of `piece`, of `comps` components per point.
+fn f64_array<'a>(
+    piece: &'a vtkio::model::UnstructuredGridPiece,
+    name: &str,
+    comps: u32,
+) -> &'a [f64] {
+    match array(piece, name, comps) {
+        IOBuffer::F64(v) => v,
+        _ => panic!("{name} not f64"),
+    }
+}
+
+/// The `Int32` point array `name` of `piece`, one value per point.
+fn i32_array<'a>(piece: &'a vtkio::model::UnstructuredGridPiece, name: &str) -> &'a [i32] {
+    match array(piece, name, 1) {
+        IOBuffer::I32(v) => v,
+        _ => panic!("{name} not i32"),
+    }
 }
 
 #[test]
@@ -175,36 +166,18 @@ fn vtu_reads_back_with_vtkio() {
     assert_eq!(&points[3 * NF..3 * NF + 3], &[0.05, 0.05, 0.0]);
     assert_eq!(&points[3 * (n - 1)..], &[0.9, 0.9, 0.0]);
 
-    let expect_len = |name: &str, comps: u32| {
-        let (buf, c) = point_array(piece, name);
-        assert_eq!(c, comps, "{name} components");
-        assert_eq!(buf.len(), n * comps as usize, "{name} values");
-        buf
-    };
-    let IOBuffer::F64(vel) = expect_len("velocity", 3) else {
-        panic!("velocity not f64")
-    };
-    let IOBuffer::F64(rho) = expect_len("density", 1) else {
-        panic!("density not f64")
-    };
-    let IOBuffer::F64(p) = expect_len("pressure", 1) else {
-        panic!("pressure not f64")
-    };
-    let IOBuffer::F64(mass) = expect_len("mass", 1) else {
-        panic!("mass not f64")
-    };
-    let IOBuffer::I32(fluid) = expect_len("fluid", 1) else {
-        panic!("fluid not i32")
-    };
-    let IOBuffer::I32(kind) = expect_len("kind", 1) else {
-        panic!("kind not i32")
-    };
-    let IOBuffer::I32(body) = expect_len("body", 1) else {
-        panic!("body not i32")
-    };
-    let IOBuffer::I32(id) = expect_len("id", 1) else {
-        panic!("id not i32")
-    };
+    let (vel, rho, p, mass) = (
+        f64_array(piece, "velocity", 3),
+        f64_array(piece, "density", 1),
+        f64_array(piece, "pressure", 1),
+        f64_array(piece, "mass", 1),
+    );
+    let (fluid, kind, body, id) = (
+        i32_array(piece, "fluid"),
+        i32_array(piece, "kind"),
+        i32_array(piece, "body"),
+        i32_array(piece, "id"),
+    );
 
     for (j, &i) in order.iter().enumerate() {
         let i = i as usize;

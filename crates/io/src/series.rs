@@ -25,6 +25,126 @@ pub const DIAGNOSTICS_COLUMNS: &str = "time,step,dt,kinetic_energy,potential_ene
 /// The header of `bodies.csv`.
 pub const BODIES_HEADER: &str = "time,body,x,y,theta,vx,vy,omega,ax,ay,fx,fy,torque";
 
+/// A writer of a series file, for the run's outputs.
+pub(crate) trait SeriesFile {
+    /// The file name in the output directory.
+    const FILE: &'static str;
+    /// Cuts the file back to its length at the checkpoint (after `reopen`).
+    fn cut(&mut self) -> Result<(), IoError>;
+    /// The file's length so far \[bytes\].
+    fn len(&self) -> u64;
+}
+
+/// How a writer opens its file: created (truncated), or kept for a resume after its first `len`
+/// bytes, cut there at once ([`Series::resume`]) or later ([`Series::reopen`]).
+#[derive(Clone, Copy)]
+enum Open {
+    Create,
+    Resume(u64),
+    Reopen(u64),
+}
+
+/// The methods every writer of a series has: its file name, opening, path and length. With a
+/// `$count` field, the writer opens with the names of its columns: `header(names)` gives its
+/// header and `$count` their number.
+macro_rules! series_writer {
+    ($writer:ident, $file:literal) => {
+        impl $writer {
+            #[doc = concat!("Creates (truncates) `dir/", $file, "` with its header.")]
+            pub fn new(dir: &Path) -> Result<Self, IoError> {
+                Self::open(dir, Open::Create)
+            }
+
+            #[doc = concat!("Reopens `dir/", $file, "` of a resumed run, cut back to its first `len` bytes.")]
+            pub fn resume(dir: &Path, len: u64) -> Result<Self, IoError> {
+                Self::open(dir, Open::Resume(len))
+            }
+
+            #[doc = concat!("Checks `dir/", $file, "` for a resume like `resume`, but cuts nothing until [`Self::cut`].")]
+            pub(crate) fn reopen(dir: &Path, len: u64) -> Result<Self, IoError> {
+                Self::open(dir, Open::Reopen(len))
+            }
+        }
+        series_writer!(@common $writer, $file);
+    };
+    ($writer:ident, $file:literal, $count:ident) => {
+        impl $writer {
+            #[doc = concat!("Creates (truncates) `dir/", $file, "` with the header for the columns `names`.")]
+            pub fn new<I, S>(dir: &Path, names: I) -> Result<Self, IoError>
+            where
+                I: IntoIterator<Item = S>,
+                S: AsRef<str>,
+            {
+                Self::open(dir, names, Open::Create)
+            }
+
+            #[doc = concat!("Reopens `dir/", $file, "` of a resumed run, cut back to its first `len` bytes.")]
+            pub fn resume<I, S>(dir: &Path, names: I, len: u64) -> Result<Self, IoError>
+            where
+                I: IntoIterator<Item = S>,
+                S: AsRef<str>,
+            {
+                Self::open(dir, names, Open::Resume(len))
+            }
+
+            #[doc = concat!("Checks `dir/", $file, "` for a resume like `resume`, but cuts nothing until [`Self::cut`].")]
+            pub(crate) fn reopen<I, S>(dir: &Path, names: I, len: u64) -> Result<Self, IoError>
+            where
+                I: IntoIterator<Item = S>,
+                S: AsRef<str>,
+            {
+                Self::open(dir, names, Open::Reopen(len))
+            }
+
+            fn open<I, S>(dir: &Path, names: I, how: Open) -> Result<Self, IoError>
+            where
+                I: IntoIterator<Item = S>,
+                S: AsRef<str>,
+            {
+                let names: Vec<String> = names.into_iter().map(|s| s.as_ref().to_owned()).collect();
+                Ok(Self {
+                    series: Series::open(dir.join(Self::FILE), &Self::header(&names), how)?,
+                    $count: names.len(),
+                })
+            }
+        }
+        series_writer!(@common $writer, $file);
+    };
+    (@common $writer:ident, $file:literal) => {
+        impl SeriesFile for $writer {
+            const FILE: &'static str = $file;
+
+            fn cut(&mut self) -> Result<(), IoError> {
+                self.series.cut()
+            }
+
+            fn len(&self) -> u64 {
+                self.series.len
+            }
+        }
+
+        impl $writer {
+            /// The file name in the output directory.
+            pub const FILE: &str = $file;
+
+            /// The file's path.
+            pub fn path(&self) -> &Path {
+                &self.series.path
+            }
+
+            /// The file's length so far \[bytes\].
+            pub fn len(&self) -> u64 {
+                self.series.len
+            }
+
+            /// True before the header is written (never, for a writer that was created).
+            pub fn is_empty(&self) -> bool {
+                self.series.len == 0
+            }
+        }
+    };
+}
+
 /// A CSV file written row by row, flushed after each.
 #[derive(Debug)]
 struct Series {
@@ -104,6 +224,14 @@ impl Series {
         r.map_err(|e| IoError::new("write", &self.path, e))
     }
 
+    fn open(path: PathBuf, header: &str, how: Open) -> Result<Self, IoError> {
+        match how {
+            Open::Create => Self::create(path, header),
+            Open::Resume(len) => Self::resume(path, header, len),
+            Open::Reopen(len) => Self::reopen(path, header, len),
+        }
+    }
+
     fn mismatch(&mut self, what: String) -> IoError {
         self.line.clear();
         IoError::new(
@@ -124,86 +252,18 @@ pub struct DiagnosticsWriter {
     fluids: usize,
 }
 
+series_writer!(DiagnosticsWriter, "diagnostics.csv", fluids);
+
 impl DiagnosticsWriter {
-    /// Creates (truncates) `dir/diagnostics.csv` with the header for the fluids `fluid_names`, in the
-    /// order of `Simulation::fluids`.
-    pub fn new<I, S>(dir: &Path, fluid_names: I) -> Result<Self, IoError>
-    where
-        I: IntoIterator<Item = S>,
-        S: AsRef<str>,
-    {
-        let (header, fluids) = Self::header(fluid_names);
-        Ok(Self {
-            series: Series::create(dir.join(Self::FILE), &header)?,
-            fluids,
-        })
-    }
-
-    /// The file name in the output directory.
-    pub const FILE: &str = "diagnostics.csv";
-
-    fn header<I, S>(fluid_names: I) -> (String, usize)
-    where
-        I: IntoIterator<Item = S>,
-        S: AsRef<str>,
-    {
+    fn header(fluid_names: &[String]) -> String {
         let mut header = String::from(DIAGNOSTICS_COLUMNS);
-        let mut fluids = 0;
         for name in fluid_names {
-            let name = name.as_ref();
             for column in ["mass", "rho_min", "rho_max", "count"] {
                 header.push(',');
                 header.push_str(&csv_field(&format!("{column}_{name}")));
             }
-            fluids += 1;
         }
-        (header, fluids)
-    }
-
-    /// Reopens `dir/diagnostics.csv` of a resumed run, cut back to its first `len` bytes.
-    pub fn resume<I, S>(dir: &Path, fluid_names: I, len: u64) -> Result<Self, IoError>
-    where
-        I: IntoIterator<Item = S>,
-        S: AsRef<str>,
-    {
-        let (header, fluids) = Self::header(fluid_names);
-        Ok(Self {
-            series: Series::resume(dir.join(Self::FILE), &header, len)?,
-            fluids,
-        })
-    }
-
-    /// Checks `dir/diagnostics.csv` for a resume like `resume`, but cuts nothing until [`Self::cut`].
-    pub(crate) fn reopen<I, S>(dir: &Path, fluid_names: I, len: u64) -> Result<Self, IoError>
-    where
-        I: IntoIterator<Item = S>,
-        S: AsRef<str>,
-    {
-        let (header, fluids) = Self::header(fluid_names);
-        Ok(Self {
-            series: Series::reopen(dir.join(Self::FILE), &header, len)?,
-            fluids,
-        })
-    }
-
-    /// Cuts the file back to its length at the checkpoint (after [`Self::reopen`]).
-    pub(crate) fn cut(&mut self) -> Result<(), IoError> {
-        self.series.cut()
-    }
-
-    /// The file's path.
-    pub fn path(&self) -> &Path {
-        &self.series.path
-    }
-
-    /// The file's length so far \[bytes\].
-    pub fn len(&self) -> u64 {
-        self.series.len
-    }
-
-    /// True before the header is written (never, for a writer that was created).
-    pub fn is_empty(&self) -> bool {
-        self.series.len == 0
+        header
     }
 
     /// Appends one row and flushes it. Fails (naming the file) when `d` has another number of fluids
@@ -248,82 +308,16 @@ pub struct ProbesWriter {
     probes: usize,
 }
 
+series_writer!(ProbesWriter, "probes.csv", probes);
+
 impl ProbesWriter {
-    /// Creates (truncates) `dir/probes.csv` with header `time,<probe name>...`.
-    pub fn new<I, S>(dir: &Path, probe_names: I) -> Result<Self, IoError>
-    where
-        I: IntoIterator<Item = S>,
-        S: AsRef<str>,
-    {
-        let (header, probes) = Self::header(probe_names);
-        Ok(Self {
-            series: Series::create(dir.join(Self::FILE), &header)?,
-            probes,
-        })
-    }
-
-    /// The file name in the output directory.
-    pub const FILE: &str = "probes.csv";
-
-    fn header<I, S>(probe_names: I) -> (String, usize)
-    where
-        I: IntoIterator<Item = S>,
-        S: AsRef<str>,
-    {
+    fn header(probe_names: &[String]) -> String {
         let mut header = String::from("time");
-        let mut probes = 0;
         for name in probe_names {
             header.push(',');
-            header.push_str(&csv_field(name.as_ref()));
-            probes += 1;
+            header.push_str(&csv_field(name));
         }
-        (header, probes)
-    }
-
-    /// Reopens `dir/probes.csv` of a resumed run, cut back to its first `len` bytes.
-    pub fn resume<I, S>(dir: &Path, probe_names: I, len: u64) -> Result<Self, IoError>
-    where
-        I: IntoIterator<Item = S>,
-        S: AsRef<str>,
-    {
-        let (header, probes) = Self::header(probe_names);
-        Ok(Self {
-            series: Series::resume(dir.join(Self::FILE), &header, len)?,
-            probes,
-        })
-    }
-
-    /// Checks `dir/probes.csv` for a resume like `resume`, but cuts nothing until [`Self::cut`].
-    pub(crate) fn reopen<I, S>(dir: &Path, probe_names: I, len: u64) -> Result<Self, IoError>
-    where
-        I: IntoIterator<Item = S>,
-        S: AsRef<str>,
-    {
-        let (header, probes) = Self::header(probe_names);
-        Ok(Self {
-            series: Series::reopen(dir.join(Self::FILE), &header, len)?,
-            probes,
-        })
-    }
-
-    /// Cuts the file back to its length at the checkpoint (after [`Self::reopen`]).
-    pub(crate) fn cut(&mut self) -> Result<(), IoError> {
-        self.series.cut()
-    }
-
-    /// The file's path.
-    pub fn path(&self) -> &Path {
-        &self.series.path
-    }
-
-    /// The file's length so far \[bytes\].
-    pub fn len(&self) -> u64 {
-        self.series.len
-    }
-
-    /// True before the header is written (never, for a writer that was created).
-    pub fn is_empty(&self) -> bool {
-        self.series.len == 0
+        header
     }
 
     /// Appends the values at `time` \[s\] (one per probe, in header order) and flushes.
@@ -356,49 +350,13 @@ pub struct BodiesWriter {
     series: Series,
 }
 
+series_writer!(BodiesWriter, "bodies.csv");
+
 impl BodiesWriter {
-    /// Creates (truncates) `dir/bodies.csv` with its header.
-    pub fn new(dir: &Path) -> Result<Self, IoError> {
+    fn open(dir: &Path, how: Open) -> Result<Self, IoError> {
         Ok(Self {
-            series: Series::create(dir.join(Self::FILE), BODIES_HEADER)?,
+            series: Series::open(dir.join(Self::FILE), BODIES_HEADER, how)?,
         })
-    }
-
-    /// The file name in the output directory.
-    pub const FILE: &str = "bodies.csv";
-
-    /// Reopens `dir/bodies.csv` of a resumed run, cut back to its first `len` bytes.
-    pub fn resume(dir: &Path, len: u64) -> Result<Self, IoError> {
-        Ok(Self {
-            series: Series::resume(dir.join(Self::FILE), BODIES_HEADER, len)?,
-        })
-    }
-
-    /// Checks `dir/bodies.csv` for a resume like `resume`, but cuts nothing until [`Self::cut`].
-    pub(crate) fn reopen(dir: &Path, len: u64) -> Result<Self, IoError> {
-        Ok(Self {
-            series: Series::reopen(dir.join(Self::FILE), BODIES_HEADER, len)?,
-        })
-    }
-
-    /// Cuts the file back to its length at the checkpoint (after [`Self::reopen`]).
-    pub(crate) fn cut(&mut self) -> Result<(), IoError> {
-        self.series.cut()
-    }
-
-    /// The file's path.
-    pub fn path(&self) -> &Path {
-        &self.series.path
-    }
-
-    /// The file's length so far \[bytes\].
-    pub fn len(&self) -> u64 {
-        self.series.len
-    }
-
-    /// True before the header is written (never, for a writer that was created).
-    pub fn is_empty(&self) -> bool {
-        self.series.len == 0
     }
 
     /// Appends the state of body `name` at `time` \[s\]: `values` are `x, y, theta, vx, vy, omega,

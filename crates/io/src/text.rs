@@ -18,12 +18,13 @@ fn fonts() -> &'static Option<[FontRef<'static>; 2]> {
     })
 }
 
-/// The width and height \[px\] of `text` at line height `size` \[px\].
-pub fn measure(text: &str, size: f64, bold: bool) -> (i32, i32) {
-    let Some(fonts) = fonts() else {
-        return (0, 0);
-    };
-    let scaled = fonts[bold as usize].as_scaled(PxScale::from(size as f32));
+/// Where each glyph of `text` starts on its line, kerned: calls `at(glyph, caret)` for each, and
+/// returns the caret after the last \[px\].
+fn lay_out<F: Font>(
+    scaled: &impl ScaleFont<F>,
+    text: &str,
+    mut at: impl FnMut(GlyphId, f32),
+) -> f32 {
     let mut caret = 0.0f32;
     let mut prev: Option<GlyphId> = None;
     for c in text.chars() {
@@ -31,9 +32,20 @@ pub fn measure(text: &str, size: f64, bold: bool) -> (i32, i32) {
         if let Some(p) = prev {
             caret += scaled.kern(p, id);
         }
+        at(id, caret);
         caret += scaled.h_advance(id);
         prev = Some(id);
     }
+    caret
+}
+
+/// The width and height \[px\] of `text` at line height `size` \[px\].
+pub fn measure(text: &str, size: f64, bold: bool) -> (i32, i32) {
+    let Some(fonts) = fonts() else {
+        return (0, 0);
+    };
+    let scaled = fonts[bold as usize].as_scaled(PxScale::from(size as f32));
+    let caret = lay_out(&scaled, text, |_, _| {});
     (
         caret.ceil() as i32,
         (scaled.ascent() - scaled.descent()).ceil() as i32,
@@ -50,13 +62,7 @@ pub fn rasterise(text: &str, size: f64, bold: bool, mut plot: impl FnMut(i32, i3
     let scale = PxScale::from(size as f32);
     let scaled = font.as_scaled(scale);
     let ascent = scaled.ascent();
-    let mut caret = 0.0f32;
-    let mut prev: Option<GlyphId> = None;
-    for c in text.chars() {
-        let id = scaled.glyph_id(c);
-        if let Some(p) = prev {
-            caret += scaled.kern(p, id);
-        }
+    lay_out(&scaled, text, |id, caret| {
         let glyph = id.with_scale_and_position(scale, point(caret, ascent));
         if let Some(outline) = font.outline_glyph(glyph) {
             let b = outline.px_bounds();
@@ -67,9 +73,7 @@ pub fn rasterise(text: &str, size: f64, bold: bool, mut plot: impl FnMut(i32, i3
                 }
             });
         }
-        caret += scaled.h_advance(id);
-        prev = Some(id);
-    }
+    });
 }
 
 #[cfg(test)]

@@ -7,7 +7,7 @@ use super::{End, Ending, Open, Output, Schedule, Setup};
 use crate::checkpoint::{Checkpoint, RunState, SeriesMark, write_checkpoint};
 use crate::error::IoError;
 use crate::fsutil::{remove_stale_temporaries, write_file_atomically};
-use crate::series::{BodiesWriter, DiagnosticsWriter, ProbesWriter};
+use crate::series::{BodiesWriter, DiagnosticsWriter, ProbesWriter, SeriesFile};
 use crate::snapshots::{SnapshotFormat, SnapshotWriter, TIMES_FILE};
 use airwater_core::{Diagnostics, Simulation, Vector};
 use std::io;
@@ -75,9 +75,59 @@ impl Output for CaseFile {
     }
 }
 
-/// `diagnostics.csv`: one row of [`Diagnostics`] per output time.
-struct DiagnosticsFile(DiagnosticsWriter, bool);
+/// A series file as an output: cut back to the checkpoint's length on a resumed start, its length
+/// marked for the next checkpoint; `row` writes its rows at one time.
+struct SeriesOutput<W> {
+    w: W,
+    resumed: bool,
+    schedule: Schedule,
+    row: Box<RowWriter<W>>,
+}
 
+/// What writes the rows of a series at one time.
+type RowWriter<W> = dyn Fn(&mut W, &Simulation) -> Result<(), IoError>;
+
+/// The output of the series file `w` (opened for the resume `s.resume`, if any).
+fn series_output<W: SeriesFile + 'static>(
+    w: W,
+    s: &Setup<'_>,
+    schedule: Schedule,
+    row: impl Fn(&mut W, &Simulation) -> Result<(), IoError> + 'static,
+) -> Result<Option<Box<dyn Output>>, IoError> {
+    Ok(Some(Box::new(SeriesOutput {
+        w,
+        resumed: s.resume.is_some(),
+        schedule,
+        row: Box::new(row),
+    })))
+}
+
+impl<W: SeriesFile> Output for SeriesOutput<W> {
+    fn name(&self) -> &'static str {
+        W::FILE
+    }
+
+    fn schedule(&self) -> Schedule {
+        self.schedule
+    }
+
+    fn start(&mut self) -> Result<(), IoError> {
+        if self.resumed { self.w.cut() } else { Ok(()) }
+    }
+
+    fn write(&mut self, sim: &Simulation, _: &RunState) -> Result<(), IoError> {
+        (self.row)(&mut self.w, sim)
+    }
+
+    fn mark(&self, state: &mut RunState) {
+        state.series.push(SeriesMark {
+            file: W::FILE.into(),
+            len: self.w.len(),
+        });
+    }
+}
+
+/// `diagnostics.csv`: one row of [`Diagnostics`] per output time.
 fn open_diagnostics(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
     let names: Vec<&str> = s.sim.fluids.iter().map(|f| f.name.as_str()).collect();
     let w = match s.resume {
@@ -86,41 +136,12 @@ fn open_diagnostics(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
             DiagnosticsWriter::reopen(s.dir, &names, recorded(s.dir, r, DiagnosticsWriter::FILE)?)?
         }
     };
-    Ok(Some(Box::new(DiagnosticsFile(w, s.resume.is_some()))))
-}
-
-impl Output for DiagnosticsFile {
-    fn name(&self) -> &'static str {
-        DiagnosticsWriter::FILE
-    }
-
-    fn schedule(&self) -> Schedule {
-        Schedule::Output
-    }
-
-    fn start(&mut self) -> Result<(), IoError> {
-        if self.1 { self.0.cut() } else { Ok(()) }
-    }
-
-    fn write(&mut self, sim: &Simulation, _: &RunState) -> Result<(), IoError> {
-        self.0.row(&Diagnostics::of(sim))
-    }
-
-    fn mark(&self, state: &mut RunState) {
-        state.series.push(SeriesMark {
-            file: DiagnosticsWriter::FILE.into(),
-            len: self.0.len(),
-        });
-    }
+    series_output(w, s, Schedule::Output, |w, sim| {
+        w.row(&Diagnostics::of(sim))
+    })
 }
 
 /// `probes.csv`: gauge pressure at the probes per output time (a run without probes has none).
-struct ProbesFile {
-    w: ProbesWriter,
-    points: Vec<Vector>,
-    resumed: bool,
-}
-
 fn open_probes(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
     if s.probes.is_empty() {
         return Ok(None);
@@ -130,41 +151,14 @@ fn open_probes(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
         None => ProbesWriter::new(s.dir, &names)?,
         Some(r) => ProbesWriter::reopen(s.dir, &names, recorded(s.dir, r, ProbesWriter::FILE)?)?,
     };
-    Ok(Some(Box::new(ProbesFile {
-        w,
-        points: s.probes.iter().map(|(_, x)| *x).collect(),
-        resumed: s.resume.is_some(),
-    })))
-}
-
-impl Output for ProbesFile {
-    fn name(&self) -> &'static str {
-        ProbesWriter::FILE
-    }
-
-    fn schedule(&self) -> Schedule {
-        Schedule::Output
-    }
-
-    fn start(&mut self) -> Result<(), IoError> {
-        if self.resumed { self.w.cut() } else { Ok(()) }
-    }
-
-    fn write(&mut self, sim: &Simulation, _: &RunState) -> Result<(), IoError> {
-        let values: Vec<Option<f64>> = self
-            .points
+    let points: Vec<Vector> = s.probes.iter().map(|(_, x)| *x).collect();
+    series_output(w, s, Schedule::Output, move |w, sim| {
+        let values: Vec<Option<f64>> = points
             .iter()
             .map(|x| sim.probe_gauge_pressure(*x))
             .collect();
-        self.w.row(sim.time, &values)
-    }
-
-    fn mark(&self, state: &mut RunState) {
-        state.series.push(SeriesMark {
-            file: ProbesWriter::FILE.into(),
-            len: self.w.len(),
-        });
-    }
+        w.row(sim.time, &values)
+    })
 }
 
 /// The snapshots in `particles/` with `times.csv` (and `particles.pvd`), per output time.
@@ -214,8 +208,6 @@ impl Output for Snapshots {
 }
 
 /// `bodies.csv`: one row per body per body time (a run without bodies has none).
-struct BodiesFile(BodiesWriter, bool);
-
 fn open_bodies(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
     if s.sim.bodies.is_empty() {
         return Ok(None);
@@ -224,35 +216,12 @@ fn open_bodies(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
         None => BodiesWriter::new(s.dir)?,
         Some(r) => BodiesWriter::reopen(s.dir, recorded(s.dir, r, BodiesWriter::FILE)?)?,
     };
-    Ok(Some(Box::new(BodiesFile(w, s.resume.is_some()))))
-}
-
-impl Output for BodiesFile {
-    fn name(&self) -> &'static str {
-        BodiesWriter::FILE
-    }
-
-    fn schedule(&self) -> Schedule {
-        Schedule::Bodies
-    }
-
-    fn start(&mut self) -> Result<(), IoError> {
-        if self.1 { self.0.cut() } else { Ok(()) }
-    }
-
-    fn write(&mut self, sim: &Simulation, _: &RunState) -> Result<(), IoError> {
+    series_output(w, s, Schedule::Bodies, |w, sim| {
         for b in &sim.bodies {
-            self.0.row(sim.time, &b.name, &b.row())?;
+            w.row(sim.time, &b.name, &b.row())?;
         }
         Ok(())
-    }
-
-    fn mark(&self, state: &mut RunState) {
-        state.series.push(SeriesMark {
-            file: BodiesWriter::FILE.into(),
-            len: self.0.len(),
-        });
-    }
+    })
 }
 
 /// `checkpoint.bin` on the checkpoint clock and at the end (not after an output error: the series

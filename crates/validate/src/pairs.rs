@@ -29,13 +29,12 @@ fn wedge(a: &Run, sa: &BodySeries, sw: &BodySeries) -> Vec<Check> {
     let mut out = Vec::new();
     let peak = |s: &BodySeries| smooth(&s.t, &s.fy, 0.5e-3).into_iter().fold(0.0, f64::max);
     let (pa, pw) = (peak(sa), peak(sw));
-    let (tf, tol_f) = a.tol(0.1);
-    out.push(a.check(
+    out.push(near_one(
+        a,
         "peak force with air / without",
-        format!("{:.3}", pa / pw),
-        "1".into(),
-        &tol_f,
-        (pa / pw - 1.0).abs() < tf,
+        pa / pw,
+        3,
+        0.1,
     ));
     let at = 0.025 + a.contact_time(6.15);
     let (va, vw) = (
@@ -43,16 +42,28 @@ fn wedge(a: &Run, sa: &BodySeries, sw: &BodySeries) -> Vec<Check> {
         crate::analysis::interpolate(&sw.t, &sw.vy, at),
     );
     if let (Some(va), Some(vw)) = (va, vw) {
-        let (tv, tol_v) = a.tol(0.02);
-        out.push(a.check(
+        out.push(near_one(
+            a,
             "velocity 25 ms after contact, with air / without",
-            format!("{:.4}", va / vw),
-            "1".into(),
-            &tol_v,
-            (va / vw - 1.0).abs() < tv,
+            va / vw,
+            4,
+            0.02,
         ));
     }
     out
+}
+
+/// The check of `a` that the ratio `ratio` (with air / without) is 1 within the relative
+/// tolerance `rel`, written with `digits` decimals.
+fn near_one(a: &Run, quantity: &str, ratio: f64, digits: usize, rel: f64) -> Check {
+    let (t, tol) = a.tol(rel);
+    a.check(
+        quantity,
+        format!("{ratio:.digits$}"),
+        "1".into(),
+        &tol,
+        (ratio - 1.0).abs() < t,
+    )
 }
 
 /// The catamaran with air (`a`, its series `sa`) and without (`sw`): the peak deceleration (lower

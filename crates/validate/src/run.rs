@@ -69,6 +69,16 @@ impl Run {
         (f, format!("±{} %", percent(f)))
     }
 
+    /// The run's directory and the index of its fluid `air`.
+    pub(crate) fn air(&self) -> Result<(airwater_io::run_dir::RunDir, i32)> {
+        let rd =
+            airwater_io::run_dir::RunDir::open(&self.dir).map_err(|e| anyhow::anyhow!("{e}"))?;
+        let Some(air) = rd.fluids.iter().position(|f| f.name == "air") else {
+            bail!("no air in the {} case", self.name);
+        };
+        Ok((rd, air as i32))
+    }
+
     /// A check of this run.
     pub(crate) fn check(
         &self,

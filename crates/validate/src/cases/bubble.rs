@@ -2,7 +2,6 @@
 //! tank, and the nose's late rise speed against the cap speed `½ √(g R_c)`
 //! ([`crate::theory::bubble`]). Writes `bubble.csv` and pictures of the shape at four times.
 
-use super::PaperCase;
 use crate::check::Plot;
 use crate::run::{Analysis, Run};
 use crate::theory::bubble;
@@ -11,23 +10,6 @@ use airwater_io::plot::{LinePlot, Series};
 use airwater_io::snapshot_read::{Kind, Snapshot, SnapshotReader};
 use anyhow::{Context, Result};
 use std::fmt::Write as _;
-
-/// The rising bubble (`bubble`).
-pub struct Bubble;
-
-impl PaperCase for Bubble {
-    fn name(&self) -> &'static str {
-        "bubble"
-    }
-
-    fn quick_dx(&self) -> f64 {
-        0.02
-    }
-
-    fn analyse(&self, run: &Run) -> Analysis {
-        bubble_rise(run)
-    }
-}
 
 /// The bubble in one snapshot.
 #[derive(Clone, Copy, Debug)]
@@ -52,12 +34,7 @@ struct BubbleSample {
 }
 
 fn bubble_samples(run: &Run, radius: f64) -> Result<Vec<BubbleSample>> {
-    let rd = airwater_io::run_dir::RunDir::open(&run.dir).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let air = rd
-        .fluids
-        .iter()
-        .position(|f| f.name == "air")
-        .context("no air in the bubble case")? as i32;
+    let (rd, air) = run.air()?;
     let (mut reader, mut snap) = (SnapshotReader::new(), Snapshot::default());
     let dx = run.dx;
     let mut out = Vec::new();
@@ -131,7 +108,7 @@ fn bubble_samples(run: &Run, radius: f64) -> Result<Vec<BubbleSample>> {
 /// nose's rise speed over the last quarter of the run against the cap speed `½ √(g R_c)` of the
 /// nose's mean radius of curvature there (a cap bubble rises at its nose's speed; the centroid
 /// also follows the skirts). Writes `bubble.csv` and pictures of the shape at four times.
-fn bubble_rise(run: &Run) -> Analysis {
+pub(super) fn bubble_rise(run: &Run) -> Analysis {
     let circle = run.case.regions[1]
         .circle
         .as_ref()

@@ -3,28 +3,11 @@
 
 mod pocket;
 
-use super::PaperCase;
 use crate::run::{Analysis, BodySeries, Run};
 use airwater_io::plot::{LinePlot, Series};
 
-/// The catamaran, with air (`catamaran`) or without (`catamaran-no-air`).
-pub struct Catamaran(pub &'static str);
-
-impl PaperCase for Catamaran {
-    fn name(&self) -> &'static str {
-        self.0
-    }
-
-    fn quick_dx(&self) -> f64 {
-        0.02
-    }
-
-    fn analyse(&self, run: &Run) -> Analysis {
-        catamaran(run)
-    }
-}
-
-fn catamaran(run: &Run) -> Analysis {
+/// The checks of the catamaran, with air (`catamaran`) or without (`catamaran-no-air`).
+pub(super) fn catamaran(run: &Run) -> Analysis {
     let s = BodySeries::of(run)?;
     let p = LinePlot::new(
         format!("{}: vertical force", run.name),

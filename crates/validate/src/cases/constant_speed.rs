@@ -2,30 +2,13 @@
 //! the force coefficient `F/(ρ V³ t)` from 20 to 90 % of the chine wetting (1 ms mean) lies
 //! between von Kármán's `π cot²β` and Wagner's `(π³/4) cot²β` ([`crate::theory::wedge`]).
 
-use super::PaperCase;
 use crate::run::{Analysis, BodySeries, Run, smooth};
 use crate::theory::wedge;
 use airwater_io::plot::{LinePlot, Series};
 use anyhow::bail;
 
-/// The wedge at constant speed, with air (`wedge-constant-speed`) or without.
-pub struct ConstantSpeed(pub &'static str);
-
-impl PaperCase for ConstantSpeed {
-    fn name(&self) -> &'static str {
-        self.0
-    }
-
-    fn quick_dx(&self) -> f64 {
-        0.01
-    }
-
-    fn analyse(&self, run: &Run) -> Analysis {
-        constant_speed(run)
-    }
-}
-
-fn constant_speed(run: &Run) -> Analysis {
+/// The checks of the wedge at constant speed, with air (`wedge-constant-speed`) or without.
+pub(super) fn constant_speed(run: &Run) -> Analysis {
     let s = BodySeries::of(run)?;
     let (v, rho, beta) = (6.15, 1000.0, 30f64.to_radians());
     let t0 = run.contact_time(v);

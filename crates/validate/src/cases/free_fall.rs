@@ -2,29 +2,12 @@
 //! its downward speed up to the chine wetting within the momentum model's Wagner … von Kármán band,
 //! and its peak vertical force between the two models' peaks ([`crate::theory::wedge::FreeFall`]).
 
-use super::PaperCase;
 use crate::run::{Analysis, BodySeries, Run, smooth};
 use crate::theory::wedge;
 use airwater_io::plot::{LinePlot, Series};
 
-/// The wedge in free fall, with air (`wedge`) or without (`wedge-no-air`).
-pub struct FreeFall(pub &'static str);
-
-impl PaperCase for FreeFall {
-    fn name(&self) -> &'static str {
-        self.0
-    }
-
-    fn quick_dx(&self) -> f64 {
-        0.01
-    }
-
-    fn analyse(&self, run: &Run) -> Analysis {
-        free_fall(run)
-    }
-}
-
-fn free_fall(run: &Run) -> Analysis {
+/// The checks of the wedge in free fall, with air (`wedge`) or without (`wedge-no-air`).
+pub(super) fn free_fall(run: &Run) -> Analysis {
     let s = BodySeries::of(run)?;
     let t0 = run.contact_time(6.15);
     // Speed (downward) at contact: the entry speed plus gravity's gain before it.
@@ -93,22 +76,26 @@ fn free_fall(run: &Run) -> Analysis {
             peak >= (1.0 - tf) * pk_vk && peak <= (1.0 + tf) * pk_wg,
         ),
     ];
-    let pv = LinePlot::new(
-        format!("{}: velocity", run.name),
-        "time since the keel touched [ms]",
+    // The measured curve against the two models', over the time since the keel touched.
+    let plot = |what: &str, y: &str, measured: Series, vk: Series, wg: Series| {
+        let x = "time since the keel touched [ms]";
+        let title = format!("{}: {what}", run.name);
+        LinePlot::new(title, x, y).with(measured).with(vk).with(wg)
+    };
+    let pv = plot(
+        "velocity",
         "downward speed [m/s]",
-    )
-    .with(Series::line("airwater", meas_v))
-    .with(Series::dashed("von Kármán momentum model", th_vk))
-    .with(Series::dashed("Wagner momentum model", th_wg));
-    let pf = LinePlot::new(
-        format!("{}: vertical force", run.name),
-        "time since the keel touched [ms]",
+        Series::line("airwater", meas_v),
+        Series::dashed("von Kármán momentum model", th_vk),
+        Series::dashed("Wagner momentum model", th_wg),
+    );
+    let pf = plot(
+        "vertical force",
         "force [kN/m]",
-    )
-    .with(Series::line("airwater (0.5 ms mean)", meas_f))
-    .with(Series::dashed("von Kármán", f_vk))
-    .with(Series::dashed("Wagner", f_wg));
+        Series::line("airwater (0.5 ms mean)", meas_f),
+        Series::dashed("von Kármán", f_vk),
+        Series::dashed("Wagner", f_wg),
+    );
     Ok((
         checks,
         vec![run.plot("velocity.png", pv)?, run.plot("force.png", pf)?],

@@ -8,18 +8,12 @@ mod constant_speed;
 mod free_fall;
 mod piston;
 
-pub use bubble::Bubble;
-pub use catamaran::Catamaran;
-pub use constant_speed::ConstantSpeed;
-pub use free_fall::FreeFall;
-pub use piston::PistonCase;
-
 use crate::check::{Check, Plot};
 use crate::run::{Analysis, Run};
 
 /// A case of the paper: its name (the built-in case file), its `--quick` resolution, and the
 /// comparisons of its run with theory.
-pub trait PaperCase {
+pub trait PaperCase: Sync {
     /// The built-in case's name.
     fn name(&self) -> &'static str;
     /// The `--quick` resolution \[m\].
@@ -28,17 +22,55 @@ pub trait PaperCase {
     fn analyse(&self, run: &Run) -> Analysis;
 }
 
-/// Every case, in the order `airwater validate` runs them.
-pub const CASES: &[&dyn PaperCase] = &[
-    &ConstantSpeed("wedge-constant-speed-no-air"),
-    &ConstantSpeed("wedge-constant-speed"),
-    &FreeFall("wedge-no-air"),
-    &FreeFall("wedge"),
-    &PistonCase,
-    &Bubble,
-    &Catamaran("catamaran-no-air"),
-    &Catamaran("catamaran"),
+/// A [`PaperCase`] given by its name, its `--quick` resolution and its analysis.
+pub struct Case {
+    /// The built-in case's name.
+    pub name: &'static str,
+    /// The `--quick` resolution \[m\].
+    pub quick_dx: f64,
+    /// The checks of a run and the plots written into its directory.
+    pub analyse: fn(&Run) -> Analysis,
+}
+
+impl PaperCase for Case {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    fn quick_dx(&self) -> f64 {
+        self.quick_dx
+    }
+
+    fn analyse(&self, run: &Run) -> Analysis {
+        (self.analyse)(run)
+    }
+}
+
+/// Every case, in the order `airwater validate` runs them: the wedge at constant speed and in free
+/// fall, the piston, the rising bubble and the catamaran, each with air and without where it has
+/// both. A static, so that each case has one address: [`find`] returns the very entry.
+pub static CASES: &[&dyn PaperCase] = &[
+    &case(
+        "wedge-constant-speed-no-air",
+        0.01,
+        constant_speed::constant_speed,
+    ),
+    &case("wedge-constant-speed", 0.01, constant_speed::constant_speed),
+    &case("wedge-no-air", 0.01, free_fall::free_fall),
+    &case("wedge", 0.01, free_fall::free_fall),
+    &case("piston", 0.01, piston::piston),
+    &case("bubble", 0.02, bubble::bubble_rise),
+    &case("catamaran-no-air", 0.02, catamaran::catamaran),
+    &case("catamaran", 0.02, catamaran::catamaran),
 ];
+
+const fn case(name: &'static str, quick_dx: f64, analyse: fn(&Run) -> Analysis) -> Case {
+    Case {
+        name,
+        quick_dx,
+        analyse,
+    }
+}
 
 /// The case called `name`.
 pub fn find(name: &str) -> Option<&'static dyn PaperCase> {

@@ -1,7 +1,6 @@
 //! The piston on a column of air: the period, the mean column length and the amplitude kept
 //! against the adiabatic energy integral ([`crate::theory::piston`]), and no air past the piston.
 
-use super::PaperCase;
 use crate::percent;
 use crate::run::{Analysis, BodySeries, Run};
 use crate::theory::piston::Piston;
@@ -9,24 +8,8 @@ use airwater_io::plot::{LinePlot, Series};
 use airwater_io::snapshot_read::{Kind, Snapshot, SnapshotReader};
 use anyhow::Result;
 
-/// The piston (`piston`).
-pub struct PistonCase;
-
-impl PaperCase for PistonCase {
-    fn name(&self) -> &'static str {
-        "piston"
-    }
-
-    fn quick_dx(&self) -> f64 {
-        0.01
-    }
-
-    fn analyse(&self, run: &Run) -> Analysis {
-        piston(run)
-    }
-}
-
-fn piston(run: &Run) -> Analysis {
+/// The checks of the piston (`piston`).
+pub(super) fn piston(run: &Run) -> Analysis {
     let s = BodySeries::of(run)?;
     let spec = &run.case.bodies[0];
     let half = match &spec.shape {

@@ -154,12 +154,7 @@ fn write_pocket_csv(
 fn pocket_samples(run: &Run, s: &BodySeries) -> Result<Vec<PocketSample>> {
     let spec = &run.case.bodies[0];
     let pocket = Pocket::of(spec).context("the body is not a catamaran")?;
-    let rd = airwater_io::run_dir::RunDir::open(&run.dir).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let air = rd
-        .fluids
-        .iter()
-        .position(|f| f.name == "air")
-        .context("no air in the catamaran case")? as i32;
+    let (rd, air) = run.air()?;
     let (level, background) = (run.still_water_level(), run.case.background_pressure());
     let (mut reader, mut snap) = (SnapshotReader::new(), Snapshot::default());
     let mut samples = Vec::new();

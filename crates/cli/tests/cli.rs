@@ -5,7 +5,7 @@ use std::path::Path;
 
 mod common;
 
-use common::{airwater, scratch, set_args};
+use common::{airwater, ok, ok_for, run_quiet, scratch, set_args};
 
 fn builtin_names() -> Vec<String> {
     let out = airwater().arg("cases").output().unwrap();
@@ -42,21 +42,12 @@ fn every_builtin_case_runs_a_few_steps_and_writes_the_contract() {
     }
     for name in &names {
         let dir = scratch(name);
-        let out = airwater()
-            .args(["run", name, "--quiet", "--out"])
-            .arg(&dir)
-            .args(set_args(&[
-                "run.settle_time=0",
-                "run.end_time=1e-5",
-                "run.output_interval=5e-6",
-            ]))
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{name}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let sets = [
+            "run.settle_time=0",
+            "run.end_time=1e-5",
+            "run.output_interval=5e-6",
+        ];
+        ok_for(name, &run_quiet(name, &dir, &set_args(&sets)));
         for f in [
             "case.toml",
             "diagnostics.csv",
@@ -77,18 +68,8 @@ fn every_builtin_case_runs_a_few_steps_and_writes_the_contract() {
         assert!(summary.steps > 0);
         // case.toml runs again as it is.
         let again = scratch(&format!("{name}-again"));
-        let out = airwater()
-            .arg("run")
-            .arg(dir.join("case.toml"))
-            .args(["--quiet", "--out"])
-            .arg(&again)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{name} from case.toml: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let out = run_quiet(dir.join("case.toml"), &again, &[]);
+        ok_for(&format!("{name} from case.toml"), &out);
         let _ = std::fs::remove_dir_all(&again);
         let _ = std::fs::remove_dir_all(&dir);
     }
@@ -97,21 +78,12 @@ fn every_builtin_case_runs_a_few_steps_and_writes_the_contract() {
 #[test]
 fn vtu_snapshot_reads_back_with_every_field() {
     let dir = scratch("vtu");
-    let out = airwater()
-        .args(["run", "still-tank", "--quiet", "--out"])
-        .arg(&dir)
-        .args(set_args(&[
-            "run.settle_time=0",
-            "run.end_time=1e-5",
-            "resolution.dx=0.05",
-        ]))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let sets = [
+        "run.settle_time=0",
+        "run.end_time=1e-5",
+        "resolution.dx=0.05",
+    ];
+    ok(&run_quiet("still-tank", &dir, &set_args(&sets)));
     let summary = airwater_io::read_summary(&dir).unwrap();
     let n = (summary.particles + summary.boundary_particles) as u64;
     let vtk = vtkio::Vtk::import(dir.join("particles/particles_000000.vtu")).unwrap();
@@ -230,14 +202,8 @@ fn bad_input_exits_2_naming_the_key() {
 fn validate_writes_its_report_and_exits_1_on_a_failed_comparison() {
     let dir = scratch("validate");
     let out = airwater()
-        .args([
-            "validate",
-            "piston",
-            "--quick",
-            "--quiet",
-            "--set",
-            "run.end_time=0.01",
-        ])
+        .args(["validate", "piston", "--quick", "--quiet"])
+        .args(set_args(&["run.end_time=0.01"]))
         .arg("--out")
         .arg(&dir)
         .output()
@@ -269,17 +235,15 @@ fn validate_writes_its_report_and_exits_1_on_a_failed_comparison() {
 #[test]
 fn a_coarse_resolution_is_named_before_the_run() {
     let dir = scratch("coarse");
+    // Not quiet: the warning is what it is about.
     let out = airwater()
-        .args([
-            "run",
-            "still-tank",
-            "--no-pictures",
-            "--set",
-            "resolution.dx=0.05",
-        ])
-        .args(["--set", "run.settle_time=0", "--set", "run.end_time=1e-4"])
-        .arg("--out")
+        .args(["run", "still-tank", "--no-pictures", "--out"])
         .arg(dir.join("run"))
+        .args(set_args(&[
+            "resolution.dx=0.05",
+            "run.settle_time=0",
+            "run.end_time=1e-4",
+        ]))
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);

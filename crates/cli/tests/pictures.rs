@@ -9,11 +9,12 @@ use airwater_io::render::{Layout, PictureOptions, Renderer, Size, write_pictures
 use airwater_io::run_dir::RunDir;
 use airwater_io::snapshot_read::{Kind, Snapshot, SnapshotReader};
 use std::path::{Path, PathBuf};
+use std::process::Output;
 use std::time::Instant;
 
 mod common;
 
-use common::{airwater, ok, scratch, set_args};
+use common::{airwater, ok, run_quiet, scratch, set_args};
 
 /// Decodes a PNG: (width, height, RGB bytes).
 fn decode_png(path: &Path) -> (u32, u32, Vec<u8>) {
@@ -33,21 +34,26 @@ fn pixel(rgb: &[u8], width: u32, (x, y): (f64, f64)) -> Rgb {
     Rgb(rgb[i], rgb[i + 1], rgb[i + 2])
 }
 
+/// `render DIR` with the further arguments `args`.
+fn render(dir: &Path, args: &[&str]) -> Output {
+    airwater()
+        .arg("render")
+        .arg(dir)
+        .args(args)
+        .output()
+        .unwrap()
+}
+
 /// A short `still-tank-water` run (water only, free surface at 0.6 m in a 1 m box).
 fn small_run(name: &str) -> PathBuf {
     let dir = scratch(name);
-    let out = airwater()
-        .args(["run", "still-tank-water", "--quiet", "--out"])
-        .arg(&dir)
-        .args(set_args(&[
-            "run.settle_time=0",
-            "run.end_time=0.02",
-            "run.output_interval=0.005",
-            "resolution.dx=0.05",
-        ]))
-        .output()
-        .unwrap();
-    ok(&out);
+    let sets = set_args(&[
+        "run.settle_time=0",
+        "run.end_time=0.02",
+        "run.output_interval=0.005",
+        "resolution.dx=0.05",
+    ]);
+    ok(&run_quiet("still-tank-water", &dir, &sets));
     dir
 }
 
@@ -66,23 +72,13 @@ fn run_draws_the_last_snapshot_and_the_plots() {
     }
     // --no-pictures makes none.
     let quiet = scratch("no-pictures");
-    let out = airwater()
-        .args([
-            "run",
-            "still-tank-water",
-            "--quiet",
-            "--no-pictures",
-            "--out",
-        ])
-        .arg(&quiet)
-        .args(set_args(&[
-            "run.settle_time=0",
-            "run.end_time=1e-4",
-            "resolution.dx=0.05",
-        ]))
-        .output()
-        .unwrap();
-    ok(&out);
+    let mut args = set_args(&[
+        "run.settle_time=0",
+        "run.end_time=1e-4",
+        "resolution.dx=0.05",
+    ]);
+    args.push("--no-pictures".into());
+    ok(&run_quiet("still-tank-water", &quiet, &args));
     assert!(!quiet.join("pictures").exists() && !quiet.join("plots").exists());
     let _ = std::fs::remove_dir_all(&quiet);
     let _ = std::fs::remove_dir_all(&dir);
@@ -91,13 +87,7 @@ fn run_draws_the_last_snapshot_and_the_plots() {
 #[test]
 fn render_writes_pictures_of_the_asked_size_with_water_where_water_is() {
     let dir = small_run("render");
-    let out = airwater()
-        .arg("render")
-        .arg(&dir)
-        .args(["--size", "640x480", "--quiet"])
-        .output()
-        .unwrap();
-    ok(&out);
+    ok(&render(&dir, &["--size", "640x480", "--quiet"]));
     let run = RunDir::open(&dir).unwrap();
     assert_eq!(run.snapshots.len(), 5);
     // Four pictures spread over five snapshots: 0, 1, 3, 4 (first and last included).
@@ -145,15 +135,12 @@ fn render_writes_pictures_of_the_asked_size_with_water_where_water_is() {
     assert_eq!(pixel(&rgb, w, layout.to_pixel(empty)), BACKGROUND);
 
     // A field picture at chosen times.
-    let out = airwater()
-        .arg("render")
-        .arg(&dir)
-        .args([
+    ok(&render(
+        &dir,
+        &[
             "--field", "pressure", "--times", "0,0.01", "--size", "320x240", "--quiet",
-        ])
-        .output()
-        .unwrap();
-    ok(&out);
+        ],
+    ));
     for i in [0, 2] {
         let (w, h, _) = decode_png(&dir.join(format!("pictures/pressure_{i:06}.png")));
         assert_eq!((w, h), (320, 240));
@@ -164,13 +151,10 @@ fn render_writes_pictures_of_the_asked_size_with_water_where_water_is() {
 #[test]
 fn animation_and_plots_decode() {
     let dir = small_run("animate");
-    let out = airwater()
-        .arg("render")
-        .arg(&dir)
-        .args(["--animate", "--field", "speed", "--fps", "20", "--quiet"])
-        .output()
-        .unwrap();
-    ok(&out);
+    ok(&render(
+        &dir,
+        &["--animate", "--field", "speed", "--fps", "20", "--quiet"],
+    ));
     let file = std::fs::File::open(dir.join("pictures/speed.gif")).unwrap();
     let mut options = gif::DecodeOptions::new();
     options.set_color_output(gif::ColorOutput::RGBA);
@@ -212,7 +196,7 @@ fn missing_or_empty_directories_exit_2() {
         assert!(!err.contains("panicked"), "{err}");
     }
     let empty = scratch("empty");
-    let out = airwater().arg("render").arg(&empty).output().unwrap();
+    let out = render(&empty, &[]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("times.csv"), "{err}");
@@ -228,18 +212,14 @@ fn missing_or_empty_directories_exit_2() {
         "<VTKFile type=\"UnstructuredGrid\"><Piece NumberOfPoints=\"3\">",
     )
     .unwrap();
-    let out = airwater().arg("render").arg(&empty).output().unwrap();
+    let out = render(&empty, &[]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
         err.contains("particles_000000.vtu") && err.contains("Points"),
         "{err}"
     );
-    let out = airwater()
-        .args(["render", "--size", "big"])
-        .arg(&empty)
-        .output()
-        .unwrap();
+    let out = render(&empty, &["--size", "big"]);
     assert_eq!(out.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&empty);
 }
@@ -248,18 +228,14 @@ fn missing_or_empty_directories_exit_2() {
 /// particles), listed `frames` times in `times.csv`.
 fn big_run(name: &str, frames: usize) -> PathBuf {
     let dir = scratch(name);
-    let out = airwater()
-        .args(["run", "dam-break", "--quiet", "--no-pictures", "--out"])
-        .arg(&dir)
-        .args(set_args(&[
-            "resolution.dx=0.0045",
-            "run.settle_time=0",
-            "run.end_time=1e-6",
-            "run.output_interval=1",
-        ]))
-        .output()
-        .unwrap();
-    ok(&out);
+    let mut args = set_args(&[
+        "resolution.dx=0.0045",
+        "run.settle_time=0",
+        "run.end_time=1e-6",
+        "run.output_interval=1",
+    ]);
+    args.push("--no-pictures".into());
+    ok(&run_quiet("dam-break", &dir, &args));
     let mut times = String::from("index,time,file\n");
     for i in 0..frames {
         times.push_str(&format!("{i},{},particles_000000.vtu\n", i as f64 * 0.01));
@@ -352,13 +328,7 @@ fn measure_100_pictures_of_100k_particles() {
         100.0 * whole
     );
     let started = Instant::now();
-    let out = airwater()
-        .arg("render")
-        .arg(&dir)
-        .args(["--animate", "--quiet"])
-        .output()
-        .unwrap();
-    ok(&out);
+    ok(&render(&dir, &["--animate", "--quiet"]));
     eprintln!(
         "animation of 100 frames (640 px): {:.2} s",
         started.elapsed().as_secs_f64()

@@ -160,6 +160,13 @@ fn reference() -> PathBuf {
     .clone()
 }
 
+/// Resumes the run in `dir`, which must succeed and end with the outputs of `reference`.
+fn assert_resumes_to(reference: &Path, dir: &Path) {
+    let out = resume(dir, &[]);
+    assert!(out.status.success(), "resume: {}", stderr(&out));
+    assert_same_outputs(reference, dir);
+}
+
 #[test]
 fn sigkill_at_a_random_moment_then_resume_matches_an_uninterrupted_run() {
     let reference = reference();
@@ -174,14 +181,10 @@ fn sigkill_at_a_random_moment_then_resume_matches_an_uninterrupted_run() {
         eprintln!(
             "attempt {attempt}: SIGKILL after {delay:?} past the first checkpoint ({status})"
         );
-        let out = resume(&dir, &[]);
-        assert!(out.status.success(), "resume: {}", stderr(&out));
+        assert_resumes_to(&reference, &dir);
         assert_eq!(summary(&dir).status, Status::Completed);
-        assert_same_outputs(&reference, &dir);
         // A second resume of a completed run changes nothing.
-        let out = resume(&dir, &[]);
-        assert!(out.status.success(), "{}", stderr(&out));
-        assert_same_outputs(&reference, &dir);
+        assert_resumes_to(&reference, &dir);
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
@@ -222,9 +225,7 @@ fn sigint_and_sigterm_checkpoint_and_resume_cleanly() {
         assert!(t > 0.0 && t < 1.0, "{t}");
         assert!(dir.join("checkpoint.bin").exists());
         assert_csv_whole(&dir.join("diagnostics.csv"), &diagnostics_columns());
-        let out = resume(&dir, &[]);
-        assert!(out.status.success(), "resume: {}", stderr(&out));
-        assert_same_outputs(&reference, &dir);
+        assert_resumes_to(&reference, &dir);
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -3,6 +3,7 @@
 #![allow(dead_code)] // each test file uses its own part
 
 use airwater_core::Simulation;
+use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -30,9 +31,14 @@ pub fn stderr(o: &Output) -> String {
 
 /// Asserts that the command succeeded (its stderr in the message when not).
 pub fn ok(out: &Output) {
+    ok_for("", out);
+}
+
+/// Asserts that the command for `what` succeeded (`what` and its stderr in the message when not).
+pub fn ok_for(what: &str, out: &Output) {
     assert!(
         out.status.success(),
-        "exit {:?}: {}",
+        "{what}: exit {:?}: {}",
         out.status.code(),
         stderr(out)
     );
@@ -69,6 +75,18 @@ pub fn tiny_tank(sets: &[&str]) -> Vec<String> {
     args.extend(set_args(&["resolution.dx=0.05"]));
     args.extend(set_args(sets));
     args
+}
+
+/// `run CASE --quiet --out DIR` with the further arguments `args`.
+pub fn run_quiet(case: impl AsRef<OsStr>, dir: &Path, args: &[String]) -> Output {
+    airwater()
+        .arg("run")
+        .arg(case)
+        .args(["--quiet", "--out"])
+        .arg(dir)
+        .args(args)
+        .output()
+        .unwrap()
 }
 
 /// `run --quiet --resume DIR` with the further arguments `args`.

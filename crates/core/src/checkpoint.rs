@@ -20,6 +20,7 @@
 //! which already hold them). Bump `FORMAT_VERSION` in airwater-io's checkpoint module then.
 
 use crate::math::{Real, Vector};
+use crate::particles::FluidParticles;
 use crate::simulation::Simulation;
 use serde::{Deserialize, Serialize};
 
@@ -80,6 +81,15 @@ pub struct SimState {
     pub bodies: Vec<crate::bodies::Body>,
 }
 
+/// The fields a restore swaps in before its sort.
+type SortedFields = (
+    FluidParticles,
+    Vec<Real>,
+    Vec<Vector>,
+    Vec<Vector>,
+    Vec<Vector>,
+);
+
 /// Why a state does not fit a simulation.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("the checkpoint does not fit the case: {0}")]
@@ -123,37 +133,29 @@ impl Simulation {
     pub fn restore(&mut self, state: SimState) -> Result<(), RestoreError> {
         self.check_fits(&state)?;
         let err = |m: String| Err(RestoreError(m));
-        let before = (
-            std::mem::take(&mut self.particles),
-            std::mem::take(&mut self.c),
-            std::mem::take(&mut self.boundary.pos),
-            std::mem::take(&mut self.boundary.vel),
-            std::mem::take(&mut self.build_pos),
-        );
         let ps = state.particles;
-        let fp = &mut self.particles;
-        fp.pos = ps.pos;
-        fp.vel = ps.vel;
-        fp.rho = ps.rho;
-        fp.mass = ps.mass;
-        fp.fluid = ps.fluid;
-        fp.id = ps.id;
-        fp.acc = ps.acc;
-        fp.p = ps.p;
-        fp.drho = ps.drho;
-        self.c = ps.c;
-        self.build_pos = ps.build_pos;
-        self.boundary.pos = state.boundary_pos;
-        self.boundary.vel = state.boundary_vel;
+        let particles = FluidParticles {
+            pos: ps.pos,
+            vel: ps.vel,
+            rho: ps.rho,
+            mass: ps.mass,
+            fluid: ps.fluid,
+            id: ps.id,
+            acc: ps.acc,
+            p: ps.p,
+            drho: ps.drho,
+        };
+        let mut other = (
+            particles,
+            ps.c,
+            state.boundary_pos,
+            state.boundary_vel,
+            ps.build_pos,
+        );
+        self.swap_sorted_fields(&mut other);
         if let Err(e) = self.sort_at_build() {
-            (
-                self.particles,
-                self.c,
-                self.boundary.pos,
-                self.boundary.vel,
-                self.build_pos,
-            ) = before;
-            // Bin the old state again so the simulation stays usable.
+            // Back to the state before, binned again so that the simulation stays usable.
+            self.swap_sorted_fields(&mut other);
             let _ = self.sort_at_build();
             return err(format!("{e}"));
         }
@@ -167,6 +169,16 @@ impl Simulation {
         self.crossings = state.crossings;
         self.dt_floor = state.dt_floor;
         Ok(())
+    }
+
+    /// Swaps the fields a restore sets before its sort (the fluid particles, their sound speeds,
+    /// the boundary positions and velocities, the positions at the last sort) with `other`.
+    fn swap_sorted_fields(&mut self, other: &mut SortedFields) {
+        std::mem::swap(&mut self.particles, &mut other.0);
+        std::mem::swap(&mut self.c, &mut other.1);
+        std::mem::swap(&mut self.boundary.pos, &mut other.2);
+        std::mem::swap(&mut self.boundary.vel, &mut other.3);
+        std::mem::swap(&mut self.build_pos, &mut other.4);
     }
 
     /// Checks that `state` fits this simulation (see [`Simulation::restore`]).

@@ -34,14 +34,23 @@ impl WendlandC2 {
         2.0 * self.h
     }
 
+    /// `q = r/h` and `1 − q/2` within the support, `None` beyond it.
+    #[inline]
+    fn inside(&self, r: Real) -> Option<(Real, Real)> {
+        let q = r * self.inv_h;
+        if q >= 2.0 {
+            None
+        } else {
+            Some((q, 1.0 - 0.5 * q))
+        }
+    }
+
     /// `W(r)` [1/m²].
     #[inline]
     pub fn w(&self, r: Real) -> Real {
-        let q = r * self.inv_h;
-        if q >= 2.0 {
+        let Some((q, s)) = self.inside(r) else {
             return 0.0;
-        }
-        let s = 1.0 - 0.5 * q;
+        };
         let s2 = s * s;
         self.norm * s2 * s2 * (1.0 + 2.0 * q)
     }
@@ -49,11 +58,9 @@ impl WendlandC2 {
     /// `(1/r) dW/dr` [1/m⁴]: multiply by `r_ab` to get `∇_a W_ab`. Finite at `r = 0`.
     #[inline]
     pub fn dw_dr_over_r(&self, r: Real) -> Real {
-        let q = r * self.inv_h;
-        if q >= 2.0 {
+        let Some((_, s)) = self.inside(r) else {
             return 0.0;
-        }
-        let s = 1.0 - 0.5 * q;
+        };
         -self.norm * 5.0 * self.inv_h * self.inv_h * s * s * s
     }
 

@@ -31,13 +31,8 @@ fn tank(p_bg: Real, interpolate: bool) -> Simulation {
             let x = Vector::new((i as Real + 0.5) * DX, (j as Real + 0.5) * DX)
                 + 0.4 * DX * Vector::new(rnd(), rnd());
             let rho = fluids[f].rho0 * (1.0 + 0.004 * rnd());
-            p.push(
-                x,
-                Vector::new(rnd(), rnd()),
-                rho,
-                fluids[f].rho0 * DX * DX,
-                f as u16,
-            );
+            let m = fluids[f].rho0 * DX * DX;
+            p.push(x, Vector::new(rnd(), rnd()), rho, m, f as u16);
         }
     }
     let mut b = BoundaryParticles::default();

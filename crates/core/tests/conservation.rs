@@ -23,13 +23,8 @@ fn cloud(viscosity_pairs: ViscosityPairs) -> Simulation {
                 + 0.1 * dx * Vector::new(rnd(), rnd());
             let fluid = if j < 10 { 0 } else { 1 };
             let rho = fluids[fluid].rho0 * (1.0 + 0.001 * rnd());
-            p.push(
-                x,
-                Vector::new(rnd(), rnd()),
-                rho,
-                fluids[fluid].rho0 * dx * dx,
-                fluid as u16,
-            );
+            let m = fluids[fluid].rho0 * dx * dx;
+            p.push(x, Vector::new(rnd(), rnd()), rho, m, fluid as u16);
         }
     }
     let params = PhysicsParams {

@@ -163,6 +163,15 @@ pub(crate) fn xml_escape(s: &str) -> Cow<'_, str> {
     Cow::Owned(out)
 }
 
+/// An empty directory `airwater-io-PID-name` under the system's temporary directory (unit tests).
+#[cfg(test)]
+pub(crate) fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("airwater-io-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -235,10 +235,9 @@ fn read_times(path: &Path) -> Result<Vec<SnapshotEntry>, PictureError> {
 mod tests {
     use super::*;
 
+    /// A scratch directory with an empty `particles/`.
     fn scratch(name: &str) -> PathBuf {
-        let dir =
-            std::env::temp_dir().join(format!("airwater-rundir-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
+        let dir = crate::fsutil::scratch(&format!("rundir-{name}"));
         std::fs::create_dir_all(dir.join("particles")).unwrap();
         dir
     }

@@ -362,11 +362,7 @@ mod tests {
     use crate::BODIES_HEADER;
 
     fn scratch(name: &str) -> PathBuf {
-        let dir =
-            std::env::temp_dir().join(format!("airwater-series-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        dir
+        crate::fsutil::scratch(&format!("series-{name}"))
     }
 
     #[test]
@@ -402,9 +398,9 @@ mod tests {
     #[test]
     fn probes_keep_their_names_and_empty_cells() {
         let dir = scratch("probes");
-        let mut p = ProbesWriter::new(&dir, ["p1", "wall,left"]).unwrap();
-        p.row(0.5, &[Some(12.25), None]).unwrap();
-        p.row(1.0, &[None, Some(-3.0)]).unwrap();
+        // As `ProbesWriter` writes it: a quoted name, empty cells.
+        let text = "time,p1,\"wall,left\"\n0.5,12.25,\n1,,-3\n";
+        std::fs::write(dir.join(ProbesWriter::FILE), text).unwrap();
         let s = read_probes(&dir).unwrap();
         assert_eq!(s.names, ["p1", "wall,left"]);
         assert_eq!(s.time, [0.5, 1.0]);

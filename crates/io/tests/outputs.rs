@@ -20,6 +20,11 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
+/// A scratch directory `name` and the tiny simulation.
+fn tiny_sim_in(name: &str) -> (PathBuf, Simulation) {
+    (scratch(name), tiny_sim())
+}
+
 fn tiny_sim() -> Simulation {
     let dx = 0.1;
     let water = sample::water(20.0, P_ATM, 400.0, 400.0);
@@ -113,8 +118,7 @@ fn i32_array<'a>(piece: &'a vtkio::model::UnstructuredGridPiece, name: &str) -> 
 
 #[test]
 fn vtu_reads_back_with_vtkio() {
-    let dir = scratch("vtu");
-    let sim = tiny_sim();
+    let (dir, sim) = tiny_sim_in("vtu");
     assert_eq!(sim.len(), NF);
     let path = dir.join("snap.vtu");
     write_vtu(&path, &sim).unwrap();
@@ -202,8 +206,7 @@ fn vtu_reads_back_with_vtkio() {
 
 #[test]
 fn csv_snapshot_header_and_rows() {
-    let dir = scratch("csv");
-    let sim = tiny_sim();
+    let (dir, sim) = tiny_sim_in("csv");
     let path = dir.join("snap.csv");
     write_csv_snapshot(&path, &sim).unwrap();
     let text = fs::read_to_string(&path).unwrap();
@@ -266,8 +269,7 @@ fn snapshot_writer_vtu_times_and_pvd() {
 
 #[test]
 fn snapshot_writer_csv_and_none() {
-    let dir = scratch("snapshots-csv");
-    let sim = tiny_sim();
+    let (dir, sim) = tiny_sim_in("snapshots-csv");
     let mut w = SnapshotWriter::new(&dir, SnapshotFormat::Csv).unwrap();
     assert_eq!(
         w.write(&sim).unwrap().unwrap(),
@@ -315,8 +317,7 @@ fn pvd_content() {
 
 #[test]
 fn diagnostics_round_trip() {
-    let dir = scratch("diagnostics");
-    let sim = tiny_sim();
+    let (dir, sim) = tiny_sim_in("diagnostics");
     let d = Diagnostics::of(&sim);
     let mut w = DiagnosticsWriter::new(&dir, sim.fluids.iter().map(|f| &f.name)).unwrap();
     w.row(&d).unwrap();
@@ -509,8 +510,7 @@ fn errors_name_the_path() {
 #[test]
 fn snapshots_read_back_for_pictures() {
     use airwater_io::snapshot_read::{Kind, Snapshot, SnapshotReader};
-    let dir = scratch("read-back");
-    let sim = tiny_sim();
+    let (dir, sim) = tiny_sim_in("read-back");
     let vtu = dir.join("snap.vtu");
     let csv = dir.join("snap.csv");
     write_vtu(&vtu, &sim).unwrap();
@@ -643,8 +643,7 @@ fn series_and_snapshots_resume_at_a_byte_length() {
 /// The checkpoint file round-trips through the directory and names itself when it is missing.
 #[test]
 fn checkpoint_file_round_trips() {
-    let dir = scratch("checkpoint");
-    let sim = tiny_sim();
+    let (dir, sim) = tiny_sim_in("checkpoint");
     let c = Checkpoint {
         writer: "test".into(),
         case_toml: "version = 1\n".into(),

@@ -44,11 +44,18 @@ enum Open {
     Reopen(u64),
 }
 
-/// The methods every writer of a series has: its file name, opening, path and length. With a
+/// A writer of a series (the struct, with the doc comments given) and the methods every one has:
+/// its file name, opening, path and length. With a
 /// `$count` field, the writer opens with the names of its columns: `header(names)` gives its
 /// header and `$count` their number.
 macro_rules! series_writer {
-    ($writer:ident, $file:literal) => {
+    ($(#[$doc:meta])* $writer:ident, $file:literal) => {
+        $(#[$doc])*
+        #[derive(Debug)]
+        pub struct $writer {
+            series: Series,
+        }
+
         impl $writer {
             #[doc = concat!("Creates (truncates) `dir/", $file, "` with its header.")]
             pub fn new(dir: &Path) -> Result<Self, IoError> {
@@ -67,7 +74,14 @@ macro_rules! series_writer {
         }
         series_writer!(@common $writer, $file);
     };
-    ($writer:ident, $file:literal, $count:ident) => {
+    ($(#[$doc:meta])* $writer:ident, $file:literal, $count:ident) => {
+        $(#[$doc])*
+        #[derive(Debug)]
+        pub struct $writer {
+            series: Series,
+            $count: usize,
+        }
+
         impl $writer {
             #[doc = concat!("Creates (truncates) `dir/", $file, "` with the header for the columns `names`.")]
             pub fn new<I, S>(dir: &Path, names: I) -> Result<Self, IoError>
@@ -242,17 +256,15 @@ impl Series {
     }
 }
 
-/// Writes `DIR/diagnostics.csv`: `time` \[s\], `step`, `dt` \[s\], `kinetic_energy`,
-/// `potential_energy`, `internal_energy` [J/m], `max_speed` [m/s], `momentum_x`, `momentum_y`
-/// [kg/s], `angular_momentum` [kg m/s], `crossings`, then per fluid `mass_NAME` [kg/m],
-/// `rho_min_NAME`, `rho_max_NAME` [kg/m³], `count_NAME`.
-#[derive(Debug)]
-pub struct DiagnosticsWriter {
-    series: Series,
-    fluids: usize,
-}
-
-series_writer!(DiagnosticsWriter, "diagnostics.csv", fluids);
+series_writer!(
+    /// Writes `DIR/diagnostics.csv`: `time` \[s\], `step`, `dt` \[s\], `kinetic_energy`,
+    /// `potential_energy`, `internal_energy` [J/m], `max_speed` [m/s], `momentum_x`, `momentum_y`
+    /// [kg/s], `angular_momentum` [kg m/s], `crossings`, then per fluid `mass_NAME` [kg/m],
+    /// `rho_min_NAME`, `rho_max_NAME` [kg/m³], `count_NAME`.
+    DiagnosticsWriter,
+    "diagnostics.csv",
+    fluids
+);
 
 impl DiagnosticsWriter {
     fn header(fluid_names: &[String]) -> String {
@@ -300,15 +312,13 @@ impl DiagnosticsWriter {
     }
 }
 
-/// Writes `DIR/probes.csv`: `time` \[s\], then one column of gauge pressure \[Pa\] per probe; an empty
-/// cell where a probe had no fluid around it.
-#[derive(Debug)]
-pub struct ProbesWriter {
-    series: Series,
-    probes: usize,
-}
-
-series_writer!(ProbesWriter, "probes.csv", probes);
+series_writer!(
+    /// Writes `DIR/probes.csv`: `time` \[s\], then one column of gauge pressure \[Pa\] per probe; an empty
+    /// cell where a probe had no fluid around it.
+    ProbesWriter,
+    "probes.csv",
+    probes
+);
 
 impl ProbesWriter {
     fn header(probe_names: &[String]) -> String {
@@ -342,15 +352,13 @@ impl ProbesWriter {
     }
 }
 
-/// Writes `DIR/bodies.csv` with header [`BODIES_HEADER`]: `time` \[s\], `body` (name), centre of mass
-/// `x`, `y` \[m\], angle `theta` \[rad\], `vx`, `vy` [m/s], `omega` [rad/s], `ax`, `ay` [m/s²], force
-/// `fx`, `fy` [N/m] and `torque` \[N\] (per unit depth).
-#[derive(Debug)]
-pub struct BodiesWriter {
-    series: Series,
-}
-
-series_writer!(BodiesWriter, "bodies.csv");
+series_writer!(
+    /// Writes `DIR/bodies.csv` with header [`BODIES_HEADER`]: `time` \[s\], `body` (name), centre of mass
+    /// `x`, `y` \[m\], angle `theta` \[rad\], `vx`, `vy` [m/s], `omega` [rad/s], `ax`, `ay` [m/s²], force
+    /// `fx`, `fy` [N/m] and `torque` \[N\] (per unit depth).
+    BodiesWriter,
+    "bodies.csv"
+);
 
 impl BodiesWriter {
     fn open(dir: &Path, how: Open) -> Result<Self, IoError> {

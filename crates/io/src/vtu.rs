@@ -25,11 +25,12 @@
 
 use crate::error::IoError;
 use crate::fsutil::{write_atomically, xml_escape};
-use airwater_core::Simulation;
 use airwater_core::particles::WALL;
+use airwater_core::{Simulation, Vector};
 use base64::engine::general_purpose::STANDARD;
 use base64::write::EncoderWriter;
 use std::io::{self, Write};
+use std::iter::repeat_n;
 use std::path::Path;
 
 /// `VTK_VERTEX`.
@@ -48,7 +49,7 @@ pub fn write_vtu_to<W: Write>(w: &mut W, sim: &Simulation) -> io::Result<()> {
     // One buffer, sized for the largest array (three f64 per point), reused for every array.
     let mut buf = Vec::with_capacity(8 + 24 * n);
     write_point_data(w, &mut buf, sim, &order)?;
-    write_points_and_cells(w, &mut buf, sim, &order)?;
+    write_points_and_cells(w, &mut buf, &order, &sim.particles.pos, &sim.boundary.pos)?;
     writeln!(w, "    </Piece>")?;
     writeln!(w, "  </UnstructuredGrid>")?;
     writeln!(w, "</VTKFile>")?;
@@ -122,96 +123,54 @@ fn write_point_data<W: Write>(
         w,
         "      <PointData Scalars=\"density\" Vectors=\"velocity\">"
     )?;
-    binary_array(w, buf, "Float64", Some("velocity"), 3, |b| {
-        for &i in order {
-            let v = fp.vel[i as usize];
-            put_f64s(b, [v.x, v.y, 0.0]);
-        }
-        for v in &bp.vel {
-            put_f64s(b, [v.x, v.y, 0.0]);
-        }
-    })?;
-    binary_array(w, buf, "Float64", Some("density"), 1, |b| {
-        for &i in order {
-            put_f64s(b, [fp.rho[i as usize]]);
-        }
-        for _ in 0..bp.len() {
-            put_f64s(b, [rho_boundary]);
-        }
-    })?;
-    binary_array(w, buf, "Float64", Some("pressure"), 1, |b| {
-        for &i in order {
-            put_f64s(b, [sim.gauge_pressure(i as usize)]);
-        }
-        for _ in 0..bp.len() {
-            put_f64s(b, [0.0]);
-        }
-    })?;
-    binary_array(w, buf, "Float64", Some("mass"), 1, |b| {
-        for &i in order {
-            put_f64s(b, [fp.mass[i as usize]]);
-        }
-        for _ in 0..bp.len() {
-            put_f64s(b, [sim.params.boundary_mass]);
-        }
-    })?;
-    binary_array(w, buf, "Int32", Some("fluid"), 1, |b| {
-        for &i in order {
-            put_i32(b, i32::from(fp.fluid[i as usize]));
-        }
-        for _ in 0..bp.len() {
-            put_i32(b, -1);
-        }
-    })?;
-    binary_array(w, buf, "Int32", Some("kind"), 1, |b| {
-        for _ in 0..nf {
-            put_i32(b, 0);
-        }
-        for &owner in &bp.owner {
-            put_i32(b, if owner == WALL { 1 } else { 2 });
-        }
-    })?;
-    binary_array(w, buf, "Int32", Some("body"), 1, |b| {
-        for _ in 0..nf {
-            put_i32(b, -1);
-        }
-        for &owner in &bp.owner {
-            put_i32(b, if owner == WALL { -1 } else { owner as i32 });
-        }
-    })?;
-    binary_array(w, buf, "Int32", Some("id"), 1, |b| {
-        for &i in order {
-            put_i32(b, fp.id[i as usize] as i32);
-        }
-        for k in 0..bp.len() {
-            put_i32(b, k as i32);
-        }
-    })?;
+    vector_array(w, buf, "velocity", order, &fp.vel, &bp.vel)?;
+    let nb = bp.len();
+    let fluid = order.iter().map(|&i| i as usize);
+    let density = fluid.clone().map(|i| fp.rho[i]);
+    scalar_array(
+        w,
+        buf,
+        F64,
+        "density",
+        density.chain(repeat_n(rho_boundary, nb)),
+    )?;
+    let pressure = fluid.clone().map(|i| sim.gauge_pressure(i));
+    scalar_array(w, buf, F64, "pressure", pressure.chain(repeat_n(0.0, nb)))?;
+    let mass = fluid.clone().map(|i| fp.mass[i]);
+    scalar_array(
+        w,
+        buf,
+        F64,
+        "mass",
+        mass.chain(repeat_n(sim.params.boundary_mass, nb)),
+    )?;
+    let fluid_index = fluid.clone().map(|i| i32::from(fp.fluid[i]));
+    scalar_array(w, buf, I32, "fluid", fluid_index.chain(repeat_n(-1, nb)))?;
+    let kind = bp.owner.iter().map(|&o| if o == WALL { 1 } else { 2 });
+    scalar_array(w, buf, I32, "kind", repeat_n(0, nf).chain(kind))?;
+    let body = bp
+        .owner
+        .iter()
+        .map(|&o| if o == WALL { -1 } else { o as i32 });
+    scalar_array(w, buf, I32, "body", repeat_n(-1, nf).chain(body))?;
+    let id = fluid.map(|i| fp.id[i] as i32);
+    scalar_array(w, buf, I32, "id", id.chain(0..nb as i32))?;
     writeln!(w, "      </PointData>")?;
     Ok(())
 }
 
-/// The `<Points>` (fluid particles in `order`, then the boundary particles) and the `<Cells>`,
-/// one `VTK_VERTEX` per point.
+/// The `<Points>` (the fluid particles at `fluid` in `order`, then the boundary particles at
+/// `boundary`) and the `<Cells>`, one `VTK_VERTEX` per point.
 fn write_points_and_cells<W: Write>(
     w: &mut W,
     buf: &mut Vec<u8>,
-    sim: &Simulation,
     order: &[u32],
+    fluid: &[Vector],
+    boundary: &[Vector],
 ) -> io::Result<()> {
-    let fp = &sim.particles;
-    let bp = &sim.boundary;
-    let n = order.len() + bp.len();
+    let n = order.len() + boundary.len();
     writeln!(w, "      <Points>")?;
-    binary_array(w, buf, "Float64", Some("Points"), 3, |b| {
-        for &i in order {
-            let x = fp.pos[i as usize];
-            put_f64s(b, [x.x, x.y, 0.0]);
-        }
-        for x in &bp.pos {
-            put_f64s(b, [x.x, x.y, 0.0]);
-        }
-    })?;
+    vector_array(w, buf, "Points", order, fluid, boundary)?;
     writeln!(w, "      </Points>")?;
 
     writeln!(w, "      <Cells>")?;
@@ -243,6 +202,43 @@ fn put_f64s<const N: usize>(b: &mut Vec<u8>, values: [f64; N]) {
 fn put_i32(b: &mut Vec<u8>, v: i32) {
     b.extend_from_slice(&v.to_le_bytes());
 }
+
+/// A three-component `Float64` array named `name`: `fluid` in `order`, then `boundary`, z = 0.
+fn vector_array<W: Write>(
+    w: &mut W,
+    buf: &mut Vec<u8>,
+    name: &str,
+    order: &[u32],
+    fluid: &[Vector],
+    boundary: &[Vector],
+) -> io::Result<()> {
+    binary_array(w, buf, "Float64", Some(name), 3, |b| {
+        let fluid = order.iter().map(|&i| fluid[i as usize]);
+        for v in fluid.chain(boundary.iter().copied()) {
+            put_f64s(b, [v.x, v.y, 0.0]);
+        }
+    })
+}
+
+/// A one-component array of type `ty` (`Float64`, `Int32`) named `name` of `values`, each
+/// appended by `put`.
+fn scalar_array<W: Write, T>(
+    w: &mut W,
+    buf: &mut Vec<u8>,
+    (ty, put): (&str, fn(&mut Vec<u8>, T)),
+    name: &str,
+    values: impl Iterator<Item = T>,
+) -> io::Result<()> {
+    binary_array(w, buf, ty, Some(name), 1, |b| {
+        values.for_each(|v| put(b, v))
+    })
+}
+
+/// `Float64` values for [`scalar_array`].
+const F64: (&str, fn(&mut Vec<u8>, f64)) = ("Float64", |b, v| put_f64s(b, [v]));
+
+/// `Int32` values for [`scalar_array`].
+const I32: (&str, fn(&mut Vec<u8>, i32)) = ("Int32", put_i32);
 
 /// Writes one inline binary `DataArray`: `fill` appends the little-endian values to `buf` (emptied
 /// first), which goes out base64-encoded behind its UInt64 byte count.

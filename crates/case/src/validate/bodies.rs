@@ -15,13 +15,8 @@ impl Case {
         let mut placed: Vec<WorldOutline> = Vec::with_capacity(self.bodies.len());
         for (i, b) in self.bodies.iter().enumerate() {
             let key = |k: &str| format!("body[{i}].{k}");
-            c.name(&key("name"), &b.name)?;
-            if let Some(j) = self.bodies[..i].iter().position(|o| o.name == b.name) {
-                return Err(c.err(
-                    key("name"),
-                    format!("duplicate body name `{}` (also body[{j}])", b.name),
-                ));
-            }
+            let earlier = self.bodies[..i].iter().map(|o| o.name.as_str());
+            c.unique_name("body", i, &b.name, earlier)?;
             validate_shape(c, i, &b.shape)?;
             c.point(&key("position"), b.position)?;
             c.finite(&key("angle_deg"), b.angle_deg)?;

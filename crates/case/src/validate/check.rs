@@ -70,6 +70,26 @@ impl Check<'_> {
         }
     }
 
+    /// The name of `what[i]` is valid ([`Check::name`]) and not that of an earlier one, whose
+    /// names are `earlier`.
+    pub(crate) fn unique_name<'n>(
+        &self,
+        what: &str,
+        i: usize,
+        name: &str,
+        mut earlier: impl Iterator<Item = &'n str>,
+    ) -> Result<(), CaseError> {
+        let key = format!("{what}[{i}].name");
+        self.name(&key, name)?;
+        match earlier.position(|n| n == name) {
+            Some(j) => Err(self.err(
+                key,
+                format!("duplicate {what} name `{name}` (also {what}[{j}])"),
+            )),
+            None => Ok(()),
+        }
+    }
+
     /// A name: [`MAX_NAME_CHARS`] at most, of ASCII letters, digits, `-`, `_` and `.`.
     pub(crate) fn name(&self, key: &str, name: &str) -> Result<(), CaseError> {
         let count = name.chars().count();

@@ -136,13 +136,8 @@ impl Case {
         }
         for (i, f) in self.fluids.iter().enumerate() {
             let key = |k: &str| format!("fluid[{i}].{k}");
-            c.name(&key("name"), &f.name)?;
-            if let Some(j) = self.fluids[..i].iter().position(|g| g.name == f.name) {
-                return Err(c.err(
-                    key("name"),
-                    format!("duplicate fluid name `{}` (also fluid[{j}])", f.name),
-                ));
-            }
+            let earlier = self.fluids[..i].iter().map(|g| g.name.as_str());
+            c.unique_name("fluid", i, &f.name, earlier)?;
             c.positive(&key("rho0"), f.rho0)?;
             match f.eos {
                 EosKind::Tait => {

@@ -61,13 +61,16 @@ pub enum Schedule {
     End,
 }
 
-/// One output of a run. Every method but [`Output::schedule`] has a default that does nothing.
+/// One output of a run. Every method but [`Output::name`] has a default that does nothing (the
+/// schedule's, [`Schedule::End`], calls no [`Output::write`]).
 pub trait Output {
     /// A short name for messages ("diagnostics.csv", "checkpoint", "pictures").
     fn name(&self) -> &'static str;
 
-    /// When [`Output::write`] is called.
-    fn schedule(&self) -> Schedule;
+    /// When [`Output::write`] is called (by default only [`Output::finish`] is).
+    fn schedule(&self) -> Schedule {
+        Schedule::End
+    }
 
     /// Called once all outputs are open, before the first step: a resumed output cuts its files
     /// back to the checkpoint here (so that a resume refused while opening changes nothing), a

@@ -59,10 +59,6 @@ impl Output for CaseFile {
         "case.toml"
     }
 
-    fn schedule(&self) -> Schedule {
-        Schedule::End
-    }
-
     fn start(&mut self) -> Result<(), IoError> {
         if self.resumed {
             // No half-written temporary file of the stopped process left over.

@@ -1,7 +1,7 @@
 //! `summary.json` as an [`Output`]: how the run ended ([`End`]) and its key results, written at the
 //! end.
 
-use super::{End, Ending, Output, Schedule, Setup};
+use super::{End, Ending, Output, Setup};
 use crate::error::IoError;
 use crate::summary::{Failure, Status, Summary};
 use airwater_core::{Diagnostics, Simulation, StepError, Vector};
@@ -151,10 +151,6 @@ pub(super) fn open_summary(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoE
 impl Output for SummaryFile {
     fn name(&self) -> &'static str {
         "summary.json"
-    }
-
-    fn schedule(&self) -> Schedule {
-        Schedule::End
     }
 
     fn finish(&mut self, sim: &Simulation, ending: &Ending<'_>) -> Result<(), IoError> {

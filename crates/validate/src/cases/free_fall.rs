@@ -77,25 +77,18 @@ pub(super) fn free_fall(run: &Run) -> Analysis {
         ),
     ];
     // The measured curve against the two models', over the time since the keel touched.
-    let plot = |what: &str, y: &str, measured: Series, vk: Series, wg: Series| {
+    let keel_plot = |what: &str, y: &str| {
         let x = "time since the keel touched [ms]";
-        let title = format!("{}: {what}", run.name);
-        LinePlot::new(title, x, y).with(measured).with(vk).with(wg)
+        LinePlot::new(format!("{}: {what}", run.name), x, y)
     };
-    let pv = plot(
-        "velocity",
-        "downward speed [m/s]",
-        Series::line("airwater", meas_v),
-        Series::dashed("von Kármán momentum model", th_vk),
-        Series::dashed("Wagner momentum model", th_wg),
-    );
-    let pf = plot(
-        "vertical force",
-        "force [kN/m]",
-        Series::line("airwater (0.5 ms mean)", meas_f),
-        Series::dashed("von Kármán", f_vk),
-        Series::dashed("Wagner", f_wg),
-    );
+    let pv = keel_plot("velocity", "downward speed [m/s]")
+        .with(Series::line("airwater", meas_v))
+        .with(Series::dashed("von Kármán momentum model", th_vk))
+        .with(Series::dashed("Wagner momentum model", th_wg));
+    let pf = keel_plot("vertical force", "force [kN/m]")
+        .with(Series::line("airwater (0.5 ms mean)", meas_f))
+        .with(Series::dashed("von Kármán", f_vk))
+        .with(Series::dashed("Wagner", f_wg));
     Ok((
         checks,
         vec![run.plot("velocity.png", pv)?, run.plot("force.png", pf)?],

@@ -1,19 +1,11 @@
 //! The command line: every built-in case runs a few steps and writes the output contract; a VTU
 //! written by the program reads back; bad input exits 2 with the key path in the message.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
-fn airwater() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_airwater"))
-}
+mod common;
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("airwater-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use common::{airwater, ok, ok_for, run_quiet, scratch, set_args};
 
 fn builtin_names() -> Vec<String> {
     let out = airwater().arg("cases").output().unwrap();
@@ -50,24 +42,12 @@ fn every_builtin_case_runs_a_few_steps_and_writes_the_contract() {
     }
     for name in &names {
         let dir = scratch(name);
-        let out = airwater()
-            .args(["run", name, "--quiet", "--out"])
-            .arg(&dir)
-            .args([
-                "--set",
-                "run.settle_time=0",
-                "--set",
-                "run.end_time=1e-5",
-                "--set",
-                "run.output_interval=5e-6",
-            ])
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{name}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let sets = [
+            "run.settle_time=0",
+            "run.end_time=1e-5",
+            "run.output_interval=5e-6",
+        ];
+        ok_for(name, &run_quiet(name, &dir, &set_args(&sets)));
         for f in [
             "case.toml",
             "diagnostics.csv",
@@ -88,18 +68,8 @@ fn every_builtin_case_runs_a_few_steps_and_writes_the_contract() {
         assert!(summary.steps > 0);
         // case.toml runs again as it is.
         let again = scratch(&format!("{name}-again"));
-        let out = airwater()
-            .arg("run")
-            .arg(dir.join("case.toml"))
-            .args(["--quiet", "--out"])
-            .arg(&again)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{name} from case.toml: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let out = run_quiet(dir.join("case.toml"), &again, &[]);
+        ok_for(&format!("{name} from case.toml"), &out);
         let _ = std::fs::remove_dir_all(&again);
         let _ = std::fs::remove_dir_all(&dir);
     }
@@ -108,24 +78,12 @@ fn every_builtin_case_runs_a_few_steps_and_writes_the_contract() {
 #[test]
 fn vtu_snapshot_reads_back_with_every_field() {
     let dir = scratch("vtu");
-    let out = airwater()
-        .args(["run", "still-tank", "--quiet", "--out"])
-        .arg(&dir)
-        .args([
-            "--set",
-            "run.settle_time=0",
-            "--set",
-            "run.end_time=1e-5",
-            "--set",
-            "resolution.dx=0.05",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let sets = [
+        "run.settle_time=0",
+        "run.end_time=1e-5",
+        "resolution.dx=0.05",
+    ];
+    ok(&run_quiet("still-tank", &dir, &set_args(&sets)));
     let summary = airwater_io::read_summary(&dir).unwrap();
     let n = (summary.particles + summary.boundary_particles) as u64;
     let vtk = vtkio::Vtk::import(dir.join("particles/particles_000000.vtu")).unwrap();
@@ -172,40 +130,38 @@ fn bad_input_exits_2_naming_the_key() {
     let good = String::from_utf8(good.stdout).unwrap();
     let path = dir.join("case.toml");
     let p = path.to_str().unwrap();
-    let cases: Vec<(&str, String, &str)> = vec![
-        (
-            "syntax error",
-            good.replacen("\n[domain]", "\n[domain", 1),
-            "case.toml",
-        ),
+    // (what, the text of `still-tank` to replace, its replacement, the key the message names)
+    let cases = [
+        ("syntax error", "\n[domain]", "\n[domain", "case.toml"),
         (
             "unknown key",
-            good.replacen("\n[resolution]", "\n[resolution]\ndxx = 1.0", 1),
+            "\n[resolution]",
+            "\n[resolution]\ndxx = 1.0",
             "dxx",
         ),
         (
             "wrong type",
-            good.replacen("\nend_time = 1.0", "\nend_time = \"long\"", 1),
+            "\nend_time = 1.0",
+            "\nend_time = \"long\"",
             "run.end_time",
         ),
-        (
-            "missing key",
-            good.replacen("\nend_time = 1.0", "\n", 1),
-            "end_time",
-        ),
+        ("missing key", "\nend_time = 1.0", "\n", "end_time"),
         (
             "non-positive dx",
-            good.replacen("\ndx = 0.02", "\ndx = -0.02", 1),
+            "\ndx = 0.02",
+            "\ndx = -0.02",
             "resolution.dx",
         ),
         (
             "region outside",
-            good.replacen("max = [1.0, 0.6] }", "max = [1.5, 0.6] }", 1),
+            "max = [1.0, 0.6] }",
+            "max = [1.5, 0.6] }",
             "region",
         ),
     ];
-    for (what, text, key) in &cases {
-        assert_ne!(text, &good, "{what}: the mutation did not apply");
+    for (what, from, to, key) in cases {
+        let text = good.replacen(from, to, 1);
+        assert_ne!(text, good, "{what}: the mutation did not apply");
         let (code, err) = run_bad(
             &[
                 "run",
@@ -214,7 +170,7 @@ fn bad_input_exits_2_naming_the_key() {
                 "--out",
                 dir.join("o").to_str().unwrap(),
             ],
-            Some((&path, text)),
+            Some((&path, &text)),
         );
         assert_eq!(code, 2, "{what}: exit {code}: {err}");
         assert!(
@@ -246,14 +202,8 @@ fn bad_input_exits_2_naming_the_key() {
 fn validate_writes_its_report_and_exits_1_on_a_failed_comparison() {
     let dir = scratch("validate");
     let out = airwater()
-        .args([
-            "validate",
-            "piston",
-            "--quick",
-            "--quiet",
-            "--set",
-            "run.end_time=0.01",
-        ])
+        .args(["validate", "piston", "--quick", "--quiet"])
+        .args(set_args(&["run.end_time=0.01"]))
         .arg("--out")
         .arg(&dir)
         .output()
@@ -285,17 +235,15 @@ fn validate_writes_its_report_and_exits_1_on_a_failed_comparison() {
 #[test]
 fn a_coarse_resolution_is_named_before_the_run() {
     let dir = scratch("coarse");
+    // Not quiet: the warning is what it is about.
     let out = airwater()
-        .args([
-            "run",
-            "still-tank",
-            "--no-pictures",
-            "--set",
-            "resolution.dx=0.05",
-        ])
-        .args(["--set", "run.settle_time=0", "--set", "run.end_time=1e-4"])
-        .arg("--out")
+        .args(["run", "still-tank", "--no-pictures", "--out"])
         .arg(dir.join("run"))
+        .args(set_args(&[
+            "resolution.dx=0.05",
+            "run.settle_time=0",
+            "run.end_time=1e-4",
+        ]))
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);

@@ -217,14 +217,9 @@ fn fresh(args: &RunArgs) -> Result<Start, StartError> {
         })
         .map_err(|e| (EXIT_BAD_INPUT, e.to_string()))?;
     Ok(Start {
-        case,
-        sim: built.simulation,
-        probes: built.probes,
-        dir,
-        resume: None,
-        relaxed: built.relaxed,
         force: args.force,
         pictures: true,
+        ..Start::fresh(case, built, dir)
     })
 }
 

@@ -8,52 +8,30 @@
 use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
-fn airwater() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_airwater"))
-}
+mod common;
+use common::{airwater, run_quiet, scratch, set_args, stderr};
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("airwater-edges-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+/// The tiny still tank (dx = 5 cm) to 0.04 s with a CSV snapshot each 0.02 s: `--set` arguments.
+fn tiny() -> Vec<String> {
+    set_args(&[
+        "resolution.dx=0.05",
+        "run.settle_time=0",
+        "run.end_time=0.04",
+        "run.output_interval=0.02",
+        "output.snapshots=csv",
+    ])
 }
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// The tiny still tank (dx = 5 cm) to 0.04 s with a CSV snapshot each 0.02 s.
-const TINY: [&str; 12] = [
-    "still-tank-water",
-    "--quiet",
-    "--set",
-    "resolution.dx=0.05",
-    "--set",
-    "run.settle_time=0",
-    "--set",
-    "run.end_time=0.04",
-    "--set",
-    "run.output_interval=0.02",
-    "--set",
-    "output.snapshots=csv",
-];
 
 /// One tiny finished run (snapshots at 0, 0.02 and 0.04 s), made once per test process.
 fn finished_run() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
         let dir = scratch("finished");
-        let out = airwater()
-            .arg("run")
-            .args(TINY)
-            .arg("--out")
-            .arg(&dir)
-            .output()
-            .unwrap();
+        let out = run_quiet("still-tank-water", &dir, &tiny());
         assert!(out.status.success(), "{}", stderr(&out));
         dir
     })
@@ -102,13 +80,9 @@ fn render_refuses_what_does_not_fit_the_run() {
 #[test]
 fn a_resume_whose_end_time_is_before_its_checkpoint_is_refused_changing_nothing() {
     let dir = scratch("resume-early");
-    let out = airwater()
-        .arg("run")
-        .args(TINY)
-        .args(["--no-pictures", "--out"])
-        .arg(&dir)
-        .output()
-        .unwrap();
+    let mut args = tiny();
+    args.push("--no-pictures".into());
+    let out = run_quiet("still-tank-water", &dir, &args);
     assert!(out.status.success(), "{}", stderr(&out));
     let before = std::fs::read(dir.join("diagnostics.csv")).unwrap();
     let out = airwater()
@@ -136,22 +110,29 @@ fn fuzz_cases() -> u32 {
         .unwrap_or(40)
 }
 
+/// One of `words`, owned.
+fn one_of(words: &'static [&'static str]) -> impl Strategy<Value = String> {
+    prop::sample::select(words).prop_map(str::to_string)
+}
+
 /// Values a user might type, good and bad.
 fn value() -> impl Strategy<Value = String> {
     prop_oneof![
-        Just("0".to_string()),
-        Just("-1".to_string()),
-        Just("0.05".to_string()),
-        Just("nan".to_string()),
-        Just("inf".to_string()),
-        Just("1e308".to_string()),
-        Just("-1e-300".to_string()),
-        Just("true".to_string()),
-        Just("\"vtu\"".to_string()),
-        Just("[0.1, 0.2]".to_string()),
-        Just("{ a = 1 }".to_string()),
-        Just("".to_string()),
-        Just("é∂\t\n".to_string()),
+        one_of(&[
+            "0",
+            "-1",
+            "0.05",
+            "nan",
+            "inf",
+            "1e308",
+            "-1e-300",
+            "true",
+            "\"vtu\"",
+            "[0.1, 0.2]",
+            "{ a = 1 }",
+            "",
+            "é∂\t\n",
+        ]),
         Just("x".repeat(70_000)),
         "[a-z0-9.,=\\[\\]\"-]{0,12}",
     ]
@@ -160,24 +141,26 @@ fn value() -> impl Strategy<Value = String> {
 /// `--set` paths: real keys, keys near them, and nonsense.
 fn key() -> impl Strategy<Value = String> {
     prop_oneof![
-        Just("resolution.dx".to_string()),
-        Just("run.end_time".to_string()),
-        Just("run.output_interval".to_string()),
-        Just("run.settle_time".to_string()),
-        Just("physics.alpha".to_string()),
-        Just("physics.epsilon".to_string()),
-        Just("fluids.0.rho0".to_string()),
-        Just("fluids.7.rho0".to_string()),
-        Just("fluids.-1.eos".to_string()),
-        Just("output.snapshots".to_string()),
-        Just("domain.max".to_string()),
-        Just("regions.0.rectangle.max".to_string()),
-        Just("bodies.0.mass".to_string()),
-        Just("probes.0.position".to_string()),
-        Just("name".to_string()),
-        Just("".to_string()),
-        Just("..".to_string()),
-        Just("run.".to_string()),
+        one_of(&[
+            "resolution.dx",
+            "run.end_time",
+            "run.output_interval",
+            "run.settle_time",
+            "physics.alpha",
+            "physics.epsilon",
+            "fluids.0.rho0",
+            "fluids.7.rho0",
+            "fluids.-1.eos",
+            "output.snapshots",
+            "domain.max",
+            "regions.0.rectangle.max",
+            "bodies.0.mass",
+            "probes.0.position",
+            "name",
+            "",
+            "..",
+            "run.",
+        ]),
         "[a-z_.0-9]{1,20}",
     ]
 }
@@ -191,36 +174,37 @@ fn run_arg() -> impl Strategy<Value = Vec<String>> {
         1 => value().prop_map(|v| vec!["--threads".into(), v]),
         1 => Just(s(&["--force"])),
         1 => Just(s(&["--no-pictures"])),
-        1 => prop_oneof![Just("/dev/zero"), Just("/nonexistent"), Just("."), Just("dam-break")]
-            .prop_map(|c| vec![c.to_string()]),
-        1 => prop_oneof![Just("/dev/null"), Just("/nonexistent/x"), Just("")]
-            .prop_map(|d| vec!["--resume".into(), d.to_string()]),
+        1 => one_of(&["/dev/zero", "/nonexistent", ".", "dam-break"]).prop_map(|c| vec![c]),
+        1 => one_of(&["/dev/null", "/nonexistent/x", ""])
+            .prop_map(|d| vec!["--resume".into(), d]),
         1 => "--[a-z-]{1,10}".prop_map(|f| vec![f]),
     ]
 }
 
 /// One random argument of `render`.
 fn render_arg() -> impl Strategy<Value = Vec<String>> {
-    let flag = prop_oneof![
-        Just("--field"),
-        Just("--times"),
-        Just("--frames"),
-        Just("--size"),
-        Just("--fps"),
-        Just("--max-frames"),
-        Just("--range"),
-        Just("--view"),
-    ];
+    let flag = one_of(&[
+        "--field",
+        "--times",
+        "--frames",
+        "--size",
+        "--fps",
+        "--max-frames",
+        "--range",
+        "--view",
+    ]);
     let render_value = prop_oneof![
         value(),
-        Just("pressure".to_string()),
-        Just("0,0.02".to_string()),
-        Just("640x480".to_string()),
-        Just("1x1".to_string()),
-        Just("99999x99999".to_string()),
-        Just("-1,2".to_string()),
-        Just("0,0,1,1".to_string()),
-        Just("100".to_string()),
+        one_of(&[
+            "pressure",
+            "0,0.02",
+            "640x480",
+            "1x1",
+            "99999x99999",
+            "-1,2",
+            "0,0,1,1",
+            "100",
+        ]),
     ];
     prop_oneof![
         6 => (flag, render_value).prop_map(|(f, v)| vec![format!("{f}={v}")]),
@@ -256,8 +240,8 @@ fn execute(call: &Call, n: u64) -> Result<(), TestCaseError> {
     let flat = |v: &[Vec<String>]| v.iter().flatten().cloned().collect::<Vec<_>>();
     match call {
         Call::Run(extra) => {
-            args.push("run".into());
-            args.extend(TINY.iter().map(|s| s.to_string()));
+            args.extend(["run".into(), "still-tank-water".into(), "--quiet".into()]);
+            args.extend(tiny());
             args.extend(flat(extra));
             args.extend(["--out".into(), out.display().to_string()]);
         }
@@ -282,7 +266,6 @@ fn execute(call: &Call, n: u64) -> Result<(), TestCaseError> {
     }
     // In a directory of its own: a random `run` or `bench` with no --out writes there.
     let cwd = scratch(&format!("fuzz-cwd-{n}"));
-    std::fs::create_dir_all(&cwd).unwrap();
     let mut child = airwater()
         .args(&args)
         .current_dir(&cwd)
@@ -342,12 +325,15 @@ fn execute(call: &Call, n: u64) -> Result<(), TestCaseError> {
     Ok(())
 }
 
+/// `FUZZ_CASES` calls; a failure is reported, not saved to a file in the tree.
+fn config() -> Config {
+    let mut config = Config::with_cases(fuzz_cases());
+    config.failure_persistence = Some(Box::new(FileFailurePersistence::Off));
+    config
+}
+
 proptest! {
-    #![proptest_config(Config {
-        cases: fuzz_cases(),
-        failure_persistence: Some(Box::new(FileFailurePersistence::Off)),
-        ..Config::default()
-    })]
+    #![proptest_config(config())]
 
     #[test]
     fn random_command_lines_exit_with_a_documented_code(c in call(), n in any::<u64>()) {

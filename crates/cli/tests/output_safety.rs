@@ -1,11 +1,11 @@
 //! Output safety: a second run into the same directory is refused unless `--force`, which removes
 //! the earlier run's files and nothing else; a refused resume changes nothing; an unwritable
 //! directory is found before the build; the end time off the output grid gets its row, snapshot and
-//! picture; a batch log shows progress; bad arguments exit 2 at once; a signal during the set-up
-//! stops it at once; `run --help` lists the exit codes. Tiny cases (dx = 0.05 m): seconds in all.
+//! picture; a batch log shows progress; bad arguments exit 2 at once; `run --help` lists the exit
+//! codes. Tiny cases (dx = 0.05 m): seconds in all. (Signals at each stage: `stages.rs`.)
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Output, Stdio};
 use std::time::{Duration, Instant};
 
 mod common;
@@ -263,49 +263,6 @@ fn bad_arguments_exit_2_at_once() {
     let (c, err) = code(&["validate", "--reuse", "--quick", "piston", "--out", out]);
     assert_eq!(c, Some(2), "{err}");
     let _ = std::fs::remove_dir_all(&empty);
-}
-
-#[test]
-fn a_signal_during_the_set_up_stops_it_at_once() {
-    // dam-break-air at dx = 4 mm: a few seconds of building and relaxing the air.
-    let dir = scratch("setup-signal");
-    let mut child = airwater()
-        .args([
-            "run",
-            "dam-break-air",
-            "--set",
-            "resolution.dx=0.004",
-            "--quiet",
-        ])
-        .arg("--out")
-        .arg(&dir)
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(Duration::from_millis(400));
-    let sent = Command::new("kill")
-        .arg("-INT")
-        .arg(child.id().to_string())
-        .status()
-        .unwrap();
-    assert!(sent.success());
-    let signalled = Instant::now();
-    let status = loop {
-        if let Some(s) = child.try_wait().unwrap() {
-            break s;
-        }
-        assert!(
-            signalled.elapsed() < Duration::from_secs(1),
-            "still running a second after SIGINT"
-        );
-        std::thread::sleep(Duration::from_millis(10));
-    };
-    assert_eq!(status.code(), Some(130));
-    assert!(
-        !dir.join("summary.json").exists(),
-        "the run had not started"
-    );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

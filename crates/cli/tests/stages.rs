@@ -5,15 +5,20 @@
 //! moment it names the stage, signalled, and let go, so the signal lands in that stage.
 
 use std::io::{BufRead, BufReader};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Stdio};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("airwater-stages-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+mod common;
+use common::{airwater, scratch, set_args};
+
+/// `run CASE` with `flags` and `--set` before each of `sets`.
+fn run(case: &str, flags: &[&str], sets: &[&str]) -> Vec<String> {
+    let mut args = vec!["run".to_string(), case.to_string()];
+    args.extend(flags.iter().map(|f| f.to_string()));
+    args.extend(set_args(sets));
+    args
 }
 
 fn kill(signal: &str, pid: u32) {
@@ -26,8 +31,8 @@ fn kill(signal: &str, pid: u32) {
 
 /// Runs `args` into `dir`, sends `signal` once a line of stderr starts with `marker`, and returns
 /// the exit code (asserting it came within a second of the signal) and the stderr.
-fn signal_at(args: &[&str], dir: &Path, marker: &str, signal: &str) -> (Option<i32>, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_airwater"))
+fn signal_at(args: &[String], dir: &Path, marker: &str, signal: &str) -> (Option<i32>, String) {
+    let mut child = airwater()
         .args(args)
         .arg("--out")
         .arg(dir)
@@ -82,17 +87,12 @@ fn status(dir: &Path) -> String {
 fn a_signal_in_each_stage_of_the_set_up_exits_at_once_writing_nothing() {
     // The still tank at dx = 2 mm (150,000 particles) takes a tenth of a second to place and to
     // evaluate; dam-break-air relaxes its air for seconds.
-    let tank = ["run", "still-tank-water", "--set", "resolution.dx=0.002"];
-    let air = ["run", "dam-break-air", "--set", "resolution.dx=0.02"];
+    let tank = run("still-tank-water", &[], &["resolution.dx=0.002"]);
+    let air = run("dam-break-air", &[], &["resolution.dx=0.02"]);
     for (args, marker, signal, code) in [
-        (&tank[..], "airwater: placing the particles", "-INT", 130),
-        (&air[..], "airwater: relaxing the gas", "-TERM", 143),
-        (
-            &tank[..],
-            "airwater: evaluating the first forces",
-            "-INT",
-            130,
-        ),
+        (&tank, "airwater: placing the particles", "-INT", 130),
+        (&air, "airwater: relaxing the gas", "-TERM", 143),
+        (&tank, "airwater: evaluating the first forces", "-INT", 130),
     ] {
         let dir = scratch("setup");
         let (got, err) = signal_at(args, &dir, marker, signal);
@@ -105,19 +105,16 @@ fn a_signal_in_each_stage_of_the_set_up_exits_at_once_writing_nothing() {
 #[test]
 fn a_signal_while_settling_or_running_stops_at_the_step_with_a_checkpoint() {
     // The still tank at dx = 2 cm, settling 0.2 s of a 2 s run: log lines each tenth.
-    let tank = [
-        "run",
+    let tank = run(
         "still-tank-water",
-        "--no-pictures",
-        "--set",
-        "resolution.dx=0.02",
-        "--set",
-        "run.settle_time=0.2",
-        "--set",
-        "run.end_time=2",
-        "--set",
-        "output.snapshots=none",
-    ];
+        &["--no-pictures"],
+        &[
+            "resolution.dx=0.02",
+            "run.settle_time=0.2",
+            "run.end_time=2",
+            "output.snapshots=none",
+        ],
+    );
     for (marker, phase) in [
         ("airwater: settling", "settling"),
         ("airwater: t = ", "the run"),
@@ -137,16 +134,15 @@ fn a_signal_while_drawing_the_end_pictures_exits_at_once_leaving_whole_files() {
     // The still tank at dx = 2 mm (150,000 particles) for a few steps: the drawing is the longest
     // part of the run.
     let dir = scratch("pictures");
-    let args = [
-        "run",
+    let args = run(
         "still-tank-water",
-        "--set",
-        "resolution.dx=0.002",
-        "--set",
-        "run.settle_time=0",
-        "--set",
-        "run.end_time=0.0001",
-    ];
+        &[],
+        &[
+            "resolution.dx=0.002",
+            "run.settle_time=0",
+            "run.end_time=0.0001",
+        ],
+    );
     let (got, err) = signal_at(&args, &dir, "airwater: drawing the pictures", "-INT");
     assert_eq!(got, Some(130), "{err}");
     // The run itself had ended: its files are all there.

@@ -187,7 +187,9 @@ impl LinePlot {
         (x, y)
     }
 
-    fn draw_on(&self, area: &DrawingArea<Canvas<'_>, Shift>) -> Result<(), String> {
+    /// The font size, the ranges (y's top raised for the legend where it needs room) and the
+    /// legend's place of this plot on `area`.
+    fn layout(&self, area: &DrawingArea<Canvas<'_>, Shift>) -> (f64, Ranges, LegendPosition) {
         let (w, h) = area.dim_in_pixel();
         let font = (h as f64 / 26.0)
             .clamp(11.0, 18.0)
@@ -195,13 +197,27 @@ impl LinePlot {
             .max(10.0);
         let ((x0, x1), (y0, mut y1)) = self.ranges();
         let legend = self.place_legend(w, h, font, (x0, x1), (y0, &mut y1));
+        (font, ((x0, x1), (y0, y1)), legend)
+    }
+
+    /// The width of this plot's y axis on `area` ([`y_axis_width`]).
+    fn axis_width(&self, area: &DrawingArea<Canvas<'_>, Shift>) -> i32 {
+        let (font, (_, (y0, y1)), _) = self.layout(area);
+        y_axis_width(area, font, y0, y1)
+    }
+
+    /// Draws the plot on `area` with a y axis at least `axis` pixels wide (so the panels of one
+    /// figure line up).
+    fn draw_on(&self, area: &DrawingArea<Canvas<'_>, Shift>, axis: i32) -> Result<(), String> {
+        let (w, h) = area.dim_in_pixel();
+        let (font, ((x0, x1), (y0, y1)), legend) = self.layout(area);
         let err = |e: &dyn std::fmt::Display| e.to_string();
         let mut builder = ChartBuilder::on(area);
         builder
             .margin((0.8 * font) as i32)
             .margin_right((2.2 * font) as i32)
             .x_label_area_size((2.6 * font) as i32)
-            .y_label_area_size(y_axis_width(area, font, y0, y1));
+            .y_label_area_size(y_axis_width(area, font, y0, y1).max(axis));
         if !self.title.is_empty() {
             builder.caption(
                 &self.title,
@@ -390,8 +406,9 @@ fn widen(lo: f64, hi: f64, pad: f64) -> (f64, f64) {
     (lo - d, hi + d)
 }
 
-/// An axis label: enough decimals for the axis's span, or scientific for very large or small
-/// values.
+/// An x range and a y range.
+type Ranges = ((f64, f64), (f64, f64));
+
 /// The width \[px\] of the y axis's label area: the widest tick label (of those the range can
 /// give), a gap, and the axis title's line, at least 4.6 font sizes.
 fn y_axis_width(area: &DrawingArea<Canvas<'_>, Shift>, font: f64, y0: f64, y1: f64) -> i32 {
@@ -405,6 +422,8 @@ fn y_axis_width(area: &DrawingArea<Canvas<'_>, Shift>, font: f64, y0: f64, y1: f
     (widest as f64 + 2.6 * font).max(4.6 * font).ceil() as i32
 }
 
+/// An axis label: enough decimals for the axis's span, or scientific for very large or small
+/// values.
 fn format_axis(v: f64, lo: f64, hi: f64) -> String {
     let span = (hi - lo).abs();
     let big = lo.abs().max(hi.abs());
@@ -428,8 +447,14 @@ fn render_panels(panels: &[LinePlot], width: u32, height: u32) -> Result<Image, 
         let area =
             Canvas(BitMapBackend::with_buffer(&mut img.rgb, (width, height))).into_drawing_area();
         let parts = area.split_evenly((panels.len(), 1));
+        let axis = panels
+            .iter()
+            .zip(&parts)
+            .map(|(panel, part)| panel.axis_width(part))
+            .max()
+            .unwrap_or(0);
         for (panel, part) in panels.iter().zip(&parts) {
-            panel.draw_on(part)?;
+            panel.draw_on(part, axis)?;
         }
         area.present().map_err(|e| e.to_string())?;
     }
@@ -646,6 +671,26 @@ mod tests {
                 "{lo}..{hi}: title to column {t}, labels from {l}"
             );
         }
+    }
+
+    #[test]
+    fn the_panels_of_one_figure_share_their_y_axis_column() {
+        let panel = |hi: f64| {
+            LinePlot::new("", "time [s]", "value")
+                .with(Series::line("v", vec![(0.0, 0.0), (1.0, hi)]))
+        };
+        let img = render_panels(&[panel(1.0), panel(-999_999.0)], 500, 800).unwrap();
+        let half = |top: bool| {
+            let (w, h) = (img.width as usize, img.height as usize / 2);
+            let rows = if top { 0..h } else { h..2 * h };
+            let mut part = Image::new(w as u32, h as u32, BACKGROUND);
+            for (k, y) in rows.enumerate() {
+                part.rgb[3 * k * w..3 * (k + 1) * w]
+                    .copy_from_slice(&img.rgb[3 * y * w..3 * (y + 1) * w]);
+            }
+            img_axis(&part)
+        };
+        assert_eq!(half(true), half(false));
     }
 
     /// The column of the y axis: the first drawn down the whole middle third.

@@ -20,6 +20,23 @@ use crate::shapes::Shape;
 use airwater_core::math::distance_to_segment;
 use airwater_core::{Real, Vector};
 
+/// The settling phase a case gets when it does not set `run.settle_time` / `run.settle_damping`:
+/// `(settle_time [s], settle_damping [1/s])`.
+///
+/// 0.1 s at 20 /s for a case that starts in balance ([`starts_balanced`]: at rest,
+/// every free surface and interface horizontal), none for one that does not (a dam-break column,
+/// a bubble, a drop: they start from their initial condition at `t = 0`). Measured on the held
+/// piston over relaxed air (dx = 0.01): the largest speed 1.9e-3 m/s without settling, 6.8e-4 m/s
+/// after 0.1 s of it. A case may ask for longer (the still tank with air sets 0.6 s: after 0.1 s
+/// its interface's air still accelerated at 29 m/s²).
+pub fn default_settling(case: &Case) -> (Real, Real) {
+    if starts_balanced(case) {
+        (0.1, 20.0)
+    } else {
+        (0.0, 20.0)
+    }
+}
+
 /// The most lattice points the test samples along either axis.
 const MAX_SAMPLES: Real = 1000.0;
 

@@ -1,6 +1,7 @@
 //! The defaults that depend on other keys ([`Case::resolved`]) and the core's fluids from the case's.
 
-use crate::schema::{Case, EosKind, FluidSpec, default_settling};
+use crate::balance::default_settling;
+use crate::schema::{Case, EosKind, FluidSpec};
 use airwater_core::math::P_ATM;
 use airwater_core::{Eos, Fluid, Real};
 

@@ -27,6 +27,7 @@ mod schema;
 pub mod shapes;
 mod validate;
 
+pub use balance::default_settling;
 pub use body::{
     BodyCircle, BodyRectangle, BodyShape, BodySpec, CatamaranSpec, DofMode, DofMotion, MotionSpec,
     Prescribed, Sine, WedgeSpec,
@@ -41,7 +42,7 @@ pub use limits::{
 pub use memory::{Estimate, available_memory};
 pub use schema::{
     Case, CentralForce, Circle, Domain, EosKind, FluidSpec, Output, Paraboloid, Physics, Probe,
-    Rect, Region, Resolution, Run, Snapshots, VERSION, ViscosityPairs, Wall, default_settling,
+    Rect, Region, Resolution, Run, Snapshots, VERSION, ViscosityPairs, Wall,
 };
 
 use error::line_column;

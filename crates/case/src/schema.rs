@@ -5,7 +5,7 @@
 //! `physics.background_pressure` (`"auto"`: [`airwater_core::math::P_ATM`] when any fluid is adiabatic, else 0),
 //! `fluid[i].gamma` (7 for Tait, 1.4 for adiabatic), `fluid[i].reference_pressure` (adiabatic: [`airwater_core::math::P_ATM`]),
 //! `fluid[i].wall_strength` ([`Case::default_wall_strength`]), `physics.density_diffusion`
-//! ([`Physics::density_diffusion`]) and `run.settle_time` / `run.settle_damping` ([`default_settling`]).
+//! ([`Physics::density_diffusion`]) and `run.settle_time` / `run.settle_damping` ([`crate::balance::default_settling`]).
 //! A parsed [`Case`] always has them filled, so [`Case::to_toml`] writes every value the run used
 //! (the defaults: `defaults.rs`).
 //!
@@ -104,10 +104,12 @@ pub struct Run {
     /// Courant number.
     #[serde(default = "default_cfl")]
     pub cfl: Real,
-    /// Damped settling before t = 0 \[s\]; `None` until resolved by [`default_settling`].
+    /// Damped settling before t = 0 \[s\]; `None` until resolved by
+    /// [`crate::balance::default_settling`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settle_time: Option<Real>,
-    /// Velocity damping rate while settling [1/s]; `None` until resolved by [`default_settling`].
+    /// Velocity damping rate while settling [1/s]; `None` until resolved by
+    /// [`crate::balance::default_settling`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settle_damping: Option<Real>,
     /// A time step below this fraction of the first one stops the run.
@@ -427,23 +429,6 @@ fn default_interface_epsilon() -> Real {
 }
 fn default_viscosity_alpha() -> Real {
     0.05
-}
-
-/// The settling phase a case gets when it does not set `run.settle_time` / `run.settle_damping`:
-/// `(settle_time [s], settle_damping [1/s])`.
-///
-/// 0.1 s at 20 /s for a case that starts in balance ([`crate::balance::starts_balanced`]: at rest,
-/// every free surface and interface horizontal), none for one that does not (a dam-break column,
-/// a bubble, a drop: they start from their initial condition at `t = 0`). Measured on the held
-/// piston over relaxed air (dx = 0.01): the largest speed 1.9e-3 m/s without settling, 6.8e-4 m/s
-/// after 0.1 s of it. A case may ask for longer (the still tank with air sets 0.6 s: after 0.1 s
-/// its interface's air still accelerated at 29 m/s²).
-pub fn default_settling(case: &Case) -> (Real, Real) {
-    if crate::balance::starts_balanced(case) {
-        (0.1, 20.0)
-    } else {
-        (0.0, 20.0)
-    }
 }
 
 /// `"auto"` or a number, for `physics.background_pressure`.

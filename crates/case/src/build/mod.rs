@@ -224,7 +224,7 @@ fn physics_params(case: &Case, boundary_volume: Real, boundary_mass: Real) -> Ph
 }
 
 fn settings(case: &Case) -> Settings {
-    let (settle_time, settle_damping) = crate::schema::default_settling(case);
+    let (settle_time, settle_damping) = crate::balance::default_settling(case);
     Settings {
         dx: case.resolution.dx,
         h_over_dx: case.resolution.h_over_dx,

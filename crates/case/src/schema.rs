@@ -207,7 +207,7 @@ pub struct Physics {
 }
 
 impl Physics {
-    /// δ of the density diffusion: as given, else 0.1, or 0 on `pressure_reference = "minimum"`
+    /// δ of the density diffusion: as given, else 0.2, or 0 on `pressure_reference = "minimum"`
     /// (the diffusion slowly compacts the particles, and `P − P_min` does not resist a uniform
     /// compression: the still tank's air compressed by 3 % in 1.6 s; see airwater-core's
     /// `physics::continuity`).
@@ -216,7 +216,7 @@ impl Physics {
         self.density_diffusion
             .unwrap_or(match self.pressure_reference {
                 PressureReference::Minimum => 0.0,
-                _ => 0.1,
+                _ => 0.2,
             })
     }
 }

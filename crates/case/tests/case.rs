@@ -71,9 +71,9 @@ fn defaults_are_filled_in() {
     assert_eq!(water.physics.background_pressure, Some(0.0));
     let drop = load("elliptical-drop", &[]).unwrap();
     assert_eq!(drop.run.settle_time, Some(0.0));
-    // Density diffusion: 0.1, but 0 on "minimum" (which does not resist its compaction), and
+    // Density diffusion: 0.2, but 0 on "minimum" (which does not resist its compaction), and
     // derived again when an override changes the reference; a given value is kept.
-    assert_eq!(case.physics.density_diffusion, Some(0.1));
+    assert_eq!(case.physics.density_diffusion, Some(0.2));
     let minimum = sets(&["physics.pressure_reference=\"minimum\""]);
     assert_eq!(
         load("still-tank", &minimum)

@@ -15,7 +15,7 @@
 //!
 //! `D_a = 2 δ h c0 Σ_b V_b (ρ_b − ρ_a − ρ0 g·(r_b − r_a)/c0²) (−(1/r) dW/dr)`.
 //!
-//! Default `physics.density_diffusion` δ = 0.1, and 0 on `pressure_reference = "minimum"` (which does
+//! Default `physics.density_diffusion` δ = 0.2, and 0 on `pressure_reference = "minimum"` (which does
 //! not resist the slow compaction the diffusion causes).
 
 use super::lanes::VecX2;

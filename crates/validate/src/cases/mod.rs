@@ -59,7 +59,7 @@ pub static CASES: &[&dyn PaperCase] = &[
     &case("wedge-no-air", 0.01, free_fall::free_fall),
     &case("wedge", 0.01, free_fall::free_fall),
     &case("piston", 0.01, piston::piston),
-    &case("bubble", 0.02, bubble::bubble_rise),
+    &case("bubble", 0.01, bubble::bubble_rise),
     &case("catamaran-no-air", 0.02, catamaran::catamaran),
     &case("catamaran", 0.02, catamaran::catamaran),
 ];
@@ -112,5 +112,21 @@ mod tests {
             assert!(std::ptr::eq(find(c.name()).unwrap().name(), c.name()));
         }
         assert!(find("dam-break").is_none());
+    }
+
+    /// A quick run resolves every fluid region by the solver's own rule (no resolution warning
+    /// names a region: the bubble at R/10, not R/5). A thin rigid body (the piston's 5 dx) may
+    /// still be named.
+    #[test]
+    fn quick_resolutions_resolve_every_region() {
+        for c in CASES {
+            let dx = format!("resolution.dx={}", c.quick_dx());
+            let case = airwater_case::load(c.name(), &[dx]).unwrap();
+            let regions: Vec<String> = airwater_case::coarse::coarse_features(&case)
+                .into_iter()
+                .filter(|line| line.contains("region["))
+                .collect();
+            assert!(regions.is_empty(), "{}: {regions:?}", c.name());
+        }
     }
 }

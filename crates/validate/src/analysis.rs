@@ -15,6 +15,8 @@
 //!   the air it left behind.
 //! - [`derivative`]: the derivative of a sampled series by the three-point Lagrange formula, centred in
 //!   the interior and one-sided at the ends, second order on any grid.
+//! - [`running_mean`] and [`force_noise`]: a centred moving average, and the rms of a load about its
+//!   2 ms mean over 2–14 ms after contact over the peak of that mean (how much a load rings).
 //!
 //! These are kept apart from [`crate::theory`] because they know nothing of the physics: they work on
 //! any series, the theory's as well as the solver's.
@@ -408,6 +410,73 @@ fn lagrange3_derivative(xs: [Real; 3], ys: [Real; 3], x: Real) -> Real {
         .sum()
 }
 
+/// The centred running mean of `y`: at each sample, the plain mean of the samples with
+/// `|t_j − t_i| ≤ half` \[s\] (both edges included; near the ends of the series the window is cut
+/// short and holds fewer samples).
+pub fn running_mean(t: &[Real], y: &[Real], half: Real) -> Vec<Real> {
+    (0..t.len())
+        .map(|i| {
+            let (mut s, mut n) = (0.0, 0.0);
+            for j in 0..t.len() {
+                if (t[j] - t[i]).abs() <= half {
+                    s += y[j];
+                    n += 1.0;
+                }
+            }
+            s / n
+        })
+        .collect()
+}
+
+/// How much a load rings: see [`force_noise`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Noise {
+    /// The rms of `F − F̄` over the window \[F\].
+    pub rms: Real,
+    /// The peak of `F̄` over the window \[F\].
+    pub peak: Real,
+    /// Samples in the window.
+    pub samples: usize,
+}
+
+impl Noise {
+    /// `rms / peak`.
+    pub fn ratio(&self) -> Real {
+        self.rms / self.peak
+    }
+}
+
+/// The width of the mean [`force_noise`] takes the noise about \[s\].
+pub const NOISE_MEAN_WIDTH: Real = 2e-3;
+/// The window of [`force_noise`], in time after contact \[s\].
+pub const NOISE_WINDOW: (Real, Real) = (2e-3, 14e-3);
+
+/// The noise of a load `f` sampled at `t` \[s\] after a contact at `t0` \[s\]: the rms of `F − F̄`,
+/// `F̄` the centred [`running_mean`] over [`NOISE_MEAN_WIDTH`] (±1 ms), over the samples with
+/// `2 ms ≤ t − t0 ≤ 14 ms` ([`NOISE_WINDOW`]), and the peak of `F̄` there. `None` when no sample
+/// lies in the window or the peak is not positive.
+pub fn force_noise(t: &[Real], f: &[Real], t0: Real) -> Option<Noise> {
+    let n = t.len().min(f.len());
+    let (t, f) = (&t[..n], &f[..n]);
+    let mean = running_mean(t, f, 0.5 * NOISE_MEAN_WIDTH);
+    let inside: Vec<usize> = (0..n)
+        .filter(|&i| (NOISE_WINDOW.0..=NOISE_WINDOW.1).contains(&(t[i] - t0)))
+        .collect();
+    let peak = inside
+        .iter()
+        .map(|&i| mean[i])
+        .fold(Real::NEG_INFINITY, Real::max);
+    if inside.is_empty() || peak <= 0.0 {
+        return None;
+    }
+    let square: Real = inside.iter().map(|&i| (f[i] - mean[i]).powi(2)).sum();
+    Some(Noise {
+        rms: (square / inside.len() as Real).sqrt(),
+        peak,
+        samples: inside.len(),
+    })
+}
+
 /// The connected groups of `points`: two points belong together when closer than `link` \[m\]
 /// (directly or through others). Returns a group label per point, labels numbered from 0 in order
 /// of decreasing group size (ties by first point), so label 0 is the largest group.
@@ -612,6 +681,37 @@ mod tests {
         }
         assert_eq!(derivative(&[0.0, 2.0], &[1.0, 5.0]), vec![2.0, 2.0]);
         assert!(derivative(&[], &[]).is_empty());
+    }
+
+    /// A ramp rising to 30 kN at 16 ms, sampled every 0.07 ms (no sample on a window edge), alone and
+    /// with a sine of amplitude A = 600 N and period 0.5 ms: the ramp's 2 ms mean is the ramp (its
+    /// noise ~0), and the noise is the sine's rms A/√2 over the peak of the mean. Its 2 ms window
+    /// (29 samples, 1.96 ms) leaves a residual of the sine in the mean, the Dirichlet kernel
+    /// `sin(29 x/2) / (29 sin(x/2))` = 1.5 % of A at `x = 2π·0.07/0.5`, and the sampled `sin²` averages
+    /// ½ over the 171 samples of the window within 1 %: 3 % of the ratio covers both.
+    #[test]
+    fn force_noise_of_a_ramp_and_a_sine() {
+        let t0 = 0.0025;
+        let t: Vec<Real> = (0..400).map(|i| 0.07e-3 * i as Real).collect();
+        let ramp: Vec<Real> = t.iter().map(|&t| 30e3 * (t - t0) / 16e-3).collect();
+        let quiet = force_noise(&t, &ramp, t0).unwrap();
+        let peak = 30e3 * (t[t.partition_point(|&t| t - t0 <= 14e-3) - 1] - t0) / 16e-3;
+        assert!((quiet.peak / peak - 1.0).abs() < 1e-12, "{quiet:?}");
+        assert!(quiet.ratio() < 1e-12, "{quiet:?}");
+        let a = 600.0;
+        let f: Vec<Real> = t
+            .iter()
+            .zip(&ramp)
+            .map(|(&t, &r)| r + a * (2.0 * PI * t / 0.5e-3).sin())
+            .collect();
+        let noisy = force_noise(&t, &f, t0).unwrap();
+        let expected = a / 2f64.sqrt() / peak;
+        assert!(
+            (noisy.ratio() / expected - 1.0).abs() < 0.03,
+            "{noisy:?} against {expected}"
+        );
+        assert_eq!(noisy.samples, quiet.samples);
+        assert!(force_noise(&t[..10], &f[..10], t0).is_none());
     }
 
     /// Two lattice patches 3 spacings apart and a lone point: three groups, the larger first;

@@ -58,7 +58,8 @@ pub const QUICK_ORDER: f64 = 0.7;
 /// With `--quick`, every relative tolerance is multiplied by `(dx_quick / dx_case)^0.7`: the error
 /// a check allows at the case's own resolution, grown as the slowest measured convergence would
 /// grow it at the coarse one (wedges × 1.62, piston, bubble and catamaran × 2.64). Band checks with
-/// no tolerance ("within", "< 1", "earlier", counts) are not widened.
+/// no tolerance ("within", "< 1", "earlier", counts) are not widened, nor the wedges' force noise
+/// (its limit is stated at the run's dx) and the void in the air near a body ([`crate::voids`]).
 pub fn quick_widening(dx_quick: f64, dx_case: f64) -> f64 {
     (dx_quick / dx_case).powf(QUICK_ORDER).max(1.0)
 }

@@ -7,6 +7,7 @@
 //! - [`analysis`]: fits, periods, derivatives and clusters of sampled series;
 //! - [`cases`]: one file per paper case behind [`PaperCase`], listed in [`CASES`]; [`pairs`]: the
 //!   comparisons of a case with air and its twin without;
+//! - [`voids`]: the void in the air near a body, checked for every case with air and a body;
 //! - [`Run`]: what a case run left; [`Check`]: one comparison; [`quick_widening`]: the tolerances
 //!   of `--quick`.
 
@@ -16,6 +17,7 @@ mod check;
 pub mod pairs;
 mod run;
 pub mod theory;
+pub mod voids;
 
 pub use cases::{CASES, PaperCase, analyse, find};
 pub use check::{Check, Plot, QUICK_ORDER, percent, quick_widening};

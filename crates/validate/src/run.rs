@@ -124,6 +124,33 @@ impl Run {
     }
 }
 
+/// The ringing a load may hold at dx = 5 mm, as a fraction of its peak; it scales with dx.
+pub(crate) const NOISE_AT_5_MM: f64 = 0.02;
+
+impl Run {
+    /// The check of the noise of the first body's vertical force about its 2 ms mean, 2–14 ms after
+    /// a contact at `t0` \[s\] ([`crate::analysis::force_noise`]), over the peak of that mean: at
+    /// most [`NOISE_AT_5_MM`] × dx / 5 mm at the run's dx, not widened by `--quick`.
+    pub(crate) fn force_noise_check(&self, s: &BodySeries, t0: f64) -> Check {
+        let limit = NOISE_AT_5_MM * self.dx / 0.005;
+        let noise = crate::analysis::force_noise(&s.t, &s.fy, t0);
+        self.check(
+            "vertical-force noise (rms of F − its 2 ms mean, 2–14 ms after contact) / peak of the mean",
+            noise.map_or("— (no samples 2–14 ms after contact)".into(), |n| {
+                format!(
+                    "{:.2} % (rms {:.2} kN/m, peak {:.1} kN/m)",
+                    100.0 * n.ratio(),
+                    n.rms / 1e3,
+                    n.peak / 1e3
+                )
+            }),
+            format!("≤ {} % at dx = 5 mm, ∝ dx", percent(NOISE_AT_5_MM)),
+            &format!("≤ {} % (dx = {} mm)", percent(limit), self.dx * 1e3),
+            noise.is_some_and(|n| n.ratio() <= limit),
+        )
+    }
+}
+
 /// `bodies.csv` of a run as columns of its first body.
 pub(crate) struct BodySeries {
     pub t: Vec<f64>,
@@ -158,18 +185,7 @@ impl BodySeries {
     }
 }
 
-/// Centred moving average over `width` \[s\].
+/// Centred moving average over `width` \[s\] ([`crate::analysis::running_mean`] over ±`width`/2).
 pub(crate) fn smooth(t: &[f64], y: &[f64], width: f64) -> Vec<f64> {
-    (0..t.len())
-        .map(|i| {
-            let (mut s, mut n) = (0.0, 0.0);
-            for j in 0..t.len() {
-                if (t[j] - t[i]).abs() <= 0.5 * width {
-                    s += y[j];
-                    n += 1.0;
-                }
-            }
-            s / n
-        })
-        .collect()
+    crate::analysis::running_mean(t, y, 0.5 * width)
 }

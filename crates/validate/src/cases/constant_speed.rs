@@ -1,6 +1,7 @@
 //! The wedge entering calm water at constant speed V = 6.15 m/s (deadrise 30°, breadth 0.5 m):
 //! the force coefficient `F/(ρ V³ t)` from 20 to 90 % of the chine wetting (1 ms mean) lies
-//! between von Kármán's `π cot²β` and Wagner's `(π³/4) cot²β` ([`crate::theory::wedge`]).
+//! between von Kármán's `π cot²β` and Wagner's `(π³/4) cot²β` ([`crate::theory::wedge`]), and the
+//! ringing of the force ([`crate::analysis::force_noise`]).
 
 use crate::run::{Analysis, BodySeries, Run, smooth};
 use crate::theory::wedge;
@@ -34,13 +35,16 @@ pub(super) fn constant_speed(run: &Run) -> Analysis {
     let lo = window.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = window.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let mean = window.iter().sum::<f64>() / window.len() as f64;
-    let checks = vec![run.check(
-        "F/(ρV³t), 20–90 % of chine wetting (1 ms mean)",
-        format!("{lo:.2} … {hi:.2} (mean {mean:.2})"),
-        format!("{vk:.2} (von Kármán) … {wg:.2} (Wagner)"),
-        "within",
-        lo >= vk && hi <= wg,
-    )];
+    let checks = vec![
+        run.check(
+            "F/(ρV³t), 20–90 % of chine wetting (1 ms mean)",
+            format!("{lo:.2} … {hi:.2} (mean {mean:.2})"),
+            format!("{vk:.2} (von Kármán) … {wg:.2} (Wagner)"),
+            "within",
+            lo >= vk && hi <= wg,
+        ),
+        run.force_noise_check(&s, t0),
+    ];
     let tmax = coeff.last().map_or(30.0, |c| c.0);
     let p = LinePlot::new(
         format!("{}: force coefficient", run.name),

@@ -1,6 +1,7 @@
 //! The wedge dropped at 6.15 m/s (Zhao, Faltinsen & Aarsnes 1997: β = 30°, B = 0.5 m, 241 kg/m):
 //! its downward speed up to the chine wetting within the momentum model's Wagner … von Kármán band,
-//! and its peak vertical force between the two models' peaks ([`crate::theory::wedge::FreeFall`]).
+//! and its peak vertical force between the two models' peaks ([`crate::theory::wedge::FreeFall`]),
+//! and the ringing of that force ([`crate::analysis::force_noise`]).
 
 use crate::run::{Analysis, BodySeries, Run, smooth};
 use crate::theory::wedge;
@@ -75,6 +76,7 @@ pub(super) fn free_fall(run: &Run) -> Analysis {
             &tol_f,
             peak >= (1.0 - tf) * pk_vk && peak <= (1.0 + tf) * pk_wg,
         ),
+        run.force_noise_check(&s, t0),
     ];
     // The measured curve against the two models', over the time since the keel touched.
     let keel_plot = |what: &str, y: &str| {

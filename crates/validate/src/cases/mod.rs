@@ -78,7 +78,8 @@ pub fn find(name: &str) -> Option<&'static dyn PaperCase> {
 }
 
 /// The checks and plots of `runs` (each a run of one of [`CASES`]): each case's own, a failed
-/// `analysis` check where one could not be made, then those of the pairs with and without air.
+/// `analysis` check where one could not be made, the void in the air near the body
+/// ([`crate::voids`]) of each case with both, then those of the pairs with and without air.
 pub fn analyse(runs: &[Run]) -> (Vec<Check>, Vec<Plot>) {
     let (mut checks, mut plots) = (Vec::new(), Vec::new());
     for run in runs {
@@ -91,6 +92,10 @@ pub fn analyse(runs: &[Run]) -> (Vec<Check>, Vec<Plot>) {
                 checks.extend(c);
                 plots.extend(p);
             }
+            Err(e) => checks.push(Check::analysis_failed(&run.name, &e)),
+        }
+        match crate::voids::check(run) {
+            Ok(c) => checks.extend(c),
             Err(e) => checks.push(Check::analysis_failed(&run.name, &e)),
         }
     }

@@ -188,12 +188,17 @@ pub struct Physics {
     pub wall_pressure: bool,
     /// The uniform pressure the pressure term subtracts: `"background-or-gas-minimum"` (the
     /// background, or the least pressure of the air where that is lower: no air in tension;
-    /// default), `"background-or-gas-mean"` (the same with the air's mean pressure),
+    /// default), `"below-background"` (the constant `(1 − tension_margin) P_bg` where a gas is
+    /// present), `"background-or-gas-mean"` (the background or the air's mean pressure),
     /// `"background"` (gauge pressures), `"minimum"` (the least pressure of all particles),
     /// `"background-or-minimum"` (the lower of the background and that) or `"absolute"` (none)
     /// (ours; only with `wall_pressure`; see airwater-core's `physics::momentum`).
     #[serde(default)]
     pub pressure_reference: airwater_core::physics::momentum::PressureReference,
+    /// The tension margin `m` of `pressure_reference = "below-background"` (unused otherwise), from
+    /// 0 to 1: the reference is `(1 − m) P_bg`, and a gas is in tension only below it; default 0.1.
+    #[serde(default = "default_tension_margin")]
+    pub tension_margin: Real,
     /// The wall band's mirror images carry the fluid's pressure and velocity interpolated at their
     /// mirror points, not the seeing particle's own (ours; only with `wall_pressure`; see
     /// airwater-core's `physics::mirror_pass`).
@@ -221,6 +226,10 @@ impl Physics {
     }
 }
 
+fn default_tension_margin() -> Real {
+    0.1
+}
+
 fn default_true() -> bool {
     true
 }
@@ -236,6 +245,7 @@ impl Default for Physics {
             central_force: None,
             wall_pressure: true,
             pressure_reference: Default::default(),
+            tension_margin: default_tension_margin(),
             wall_interpolation: false,
             density_diffusion: None,
         }

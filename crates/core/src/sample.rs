@@ -67,6 +67,7 @@ pub fn params(dx: Real) -> PhysicsParams {
         wall_pressure: true,
         core_h: 0.5 * dx,
         pressure_reference: Default::default(),
+        tension_margin: 0.1,
         wall_interpolation: false,
         density_diffusion: 0.0,
     }

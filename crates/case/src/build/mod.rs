@@ -218,6 +218,7 @@ fn physics_params(case: &Case, boundary_volume: Real, boundary_mass: Real) -> Ph
         wall_pressure: case.physics.wall_pressure,
         core_h: boundary_force::core_h(dx),
         pressure_reference: case.physics.pressure_reference,
+        tension_margin: case.physics.tension_margin,
         wall_interpolation: case.physics.wall_interpolation,
         density_diffusion: case.physics.density_diffusion(),
     }

@@ -113,6 +113,13 @@ impl Case {
         }
         c.non_negative("physics.viscosity_alpha", ph.viscosity_alpha)?;
         c.non_negative("physics.interface_epsilon", ph.interface_epsilon)?;
+        c.range(
+            "physics.tension_margin",
+            ph.tension_margin,
+            0.0,
+            1.0,
+            "from 0 to 1 (a fraction of the background pressure)",
+        )?;
         if let Some(d) = ph.density_diffusion {
             c.non_negative("physics.density_diffusion", d)?;
         }

@@ -19,7 +19,7 @@ pub struct FluidConstants {
     /// `ρ0 g / c0²` [kg/m⁴]: the hydrostatic density gradient the diffusion leaves alone.
     pub hydrostatic_gradient: Vector,
     /// An ideal gas (the adiabatic equation of state): the particles whose minimum or mean the
-    /// reference pressures `"background-or-gas-minimum"` and `"-mean"` take.
+    /// optional reference pressures `"background-or-gas-minimum"` and `"-mean"` take.
     pub gas: bool,
 }
 

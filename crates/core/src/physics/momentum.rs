@@ -13,7 +13,10 @@
 //! makes of every support beside a wall, so `P_ref` changes only the lattice forces: on absolute
 //! pressures at `P_bg = P_atm` the square lattice of the air is unstable (alternate columns sliding
 //! along each other), and below `P_ref` a pair is in tension (the tensile instability). Default
-//! `"background-or-gas-minimum"`: `min(P_bg, P_min,gas)`, no air particle in tension.
+//! `"background-or-gas-minimum"`: `min(P_bg, P_min,gas)`, no air particle in tension. The local
+//! alternative `"below-background"`, the constant `(1 − m) P_bg` (`physics.tension_margin` m = 0.1)
+//! where a gas is present, puts still air `m P_bg` above the reference, and its lattice forces stir
+//! it: the still tank's air reached 0.126 m/s (limit 0.0485) and a held piston's 0.78 m/s.
 //!
 //! **Interface term** (form ours), only between particles of different fluids, on gauge pressures
 //! (on absolute ones it would add a false repulsion of about `ε P_bg`):
@@ -49,11 +52,18 @@ pub enum PressureReference {
     /// `min(P_bg, P̄_gas)`: takes away the tension of the air as a whole, not that of single
     /// particles.
     BackgroundOrGasMean,
+    /// A constant below the background, `(1 − m) P_bg` with the tension margin `m`
+    /// (`physics.tension_margin`), where a fluid is a gas; else the background. No pair is in
+    /// tension above `(1 − m) P_bg`, and no reduction over the particles is needed; but air at rest
+    /// then sits `m P_bg` above the reference, where its lattice forces stir it (see the module doc).
+    BelowBackground,
 }
 
 /// The uniform pressure the pressure term subtracts \[Pa\] at this evaluation, by `reference` (see
 /// the module doc): 0 for `Absolute` or without the wall band (`wall_pressure`); for `Background`
-/// the largest `P_bg` of the fluids (a case gives every fluid the same background); for `Minimum`
+/// the largest `P_bg` of the fluids (a case gives every fluid the same background); for
+/// `BelowBackground` that times `1 − margin` where a fluid is a gas (else the background: the
+/// margin is for a gas's tension); for `Minimum`
 /// the least absolute pressure `p` of all fluid particles, clamped at 0; for
 /// `BackgroundOrGasMinimum` the background or, if lower, the least pressure of the particles of a
 /// gas (`fluid` gives each particle's fluid); for `BackgroundOrGasMean` the background or, if
@@ -62,6 +72,7 @@ pub enum PressureReference {
 /// complete support, so one value for all fluids is what keeps the pair term antisymmetric.
 pub fn pressure_offset(
     reference: PressureReference,
+    margin: Real,
     wall_pressure: bool,
     fluids: &[FluidConstants],
     p: &[Real],
@@ -106,6 +117,8 @@ pub fn pressure_offset(
     match reference {
         R::Absolute => 0.0,
         R::Background => background,
+        R::BelowBackground if fluids.iter().any(|f| f.gas) => (1.0 - margin) * background,
+        R::BelowBackground => background,
         R::Minimum => least(false),
         R::BackgroundOrMinimum => background.min(least(false)),
         R::BackgroundOrGasMinimum => background.min(least(true)),
@@ -146,8 +159,9 @@ mod tests {
     use crate::fluid::Eos;
     use crate::physics::fluid_constants::test_constants;
 
-    /// `pressure_offset` by reference: the background, the least absolute pressure (clamped at 0),
-    /// the lower of the two, and the lower of the background and the least pressure of a gas.
+    /// `pressure_offset` by reference: the background, a constant below it, the least absolute
+    /// pressure (clamped at 0), the lower of the two, and the lower of the background and the least
+    /// pressure of a gas.
     #[test]
     fn pressure_offset_by_reference() {
         use PressureReference as R;
@@ -165,12 +179,18 @@ mod tests {
         ];
         let above = [101_500.0, 102_000.0];
         let below = [101_500.0, 99_000.0];
-        let offset = |r, p: &[Real], f: &[u16]| pressure_offset(r, true, &fluids, p, f);
+        let offset = |r, p: &[Real], f: &[u16]| pressure_offset(r, 0.1, true, &fluids, p, f);
         let air = [0, 0];
         assert_eq!(
-            pressure_offset(R::Background, false, &fluids, &below, &air),
+            pressure_offset(R::Background, 0.1, false, &fluids, &below, &air),
             0.0
         );
+        // A constant: the particles' pressures do not move it.
+        assert_eq!(offset(R::BelowBackground, &below, &air), 0.9 * 101_325.0);
+        assert_eq!(offset(R::BelowBackground, &above, &[1, 0]), 0.9 * 101_325.0);
+        let liquid = [fluids[1]];
+        let only_water = pressure_offset(R::BelowBackground, 0.1, true, &liquid, &below, &[0, 0]);
+        assert_eq!(only_water, 101_325.0, "without a gas, the background");
         assert_eq!(offset(R::Absolute, &below, &air), 0.0);
         assert_eq!(offset(R::Background, &below, &air), 101_325.0);
         assert_eq!(offset(R::Minimum, &above, &air), 101_500.0);

@@ -35,6 +35,9 @@ pub struct PhysicsParams {
     /// The uniform pressure the pressure term (fluid pairs and the band) subtracts (see
     /// [`super::momentum`]); only with `wall_pressure`, which holds fluid in tension beside a wall.
     pub pressure_reference: PressureReference,
+    /// The tension margin `m` of `pressure_reference = "below-background"`: the reference is
+    /// `(1 − m) P_bg` ([`super::momentum`]).
+    pub tension_margin: Real,
     /// The band's mirror images carry the fluid's pressure and velocity interpolated at their
     /// mirror points ([`super::mirror_pass`]), not those of the fluid particle that sees them; only
     /// with `wall_pressure`.

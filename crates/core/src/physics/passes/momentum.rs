@@ -169,7 +169,14 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         alpha_h: params.alpha * h,
         eta2: 0.01 * h * h,
         eps: params.epsilon,
-        p_offset: momentum::pressure_offset(reference, params.wall_pressure, fluids, p, fluid),
+        p_offset: momentum::pressure_offset(
+            reference,
+            params.tension_margin,
+            params.wall_pressure,
+            fluids,
+            p,
+            fluid,
+        ),
         fluids,
     };
     let terms = BoundaryTerms::new(kernel, params);

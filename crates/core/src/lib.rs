@@ -15,6 +15,7 @@ pub mod neighbours;
 pub mod particles;
 pub mod physics;
 pub mod relax;
+pub mod rigid3;
 #[doc(hidden)]
 pub mod sample;
 pub mod simulation;

@@ -20,6 +20,7 @@ mod error;
 pub mod hulls;
 mod limits;
 pub mod memory;
+pub mod mesh;
 mod overrides;
 #[doc(hidden)]
 pub mod sample;

@@ -1,0 +1,501 @@
+//! Closed triangle meshes (STL, ASCII or binary, read by the `stl_io` crate) for 3D bodies and
+//! walls: the checks that make a mesh a solid, its mass properties, and an inside test.
+//!
+//! A mesh is accepted when it is a closed, consistently oriented 2-manifold whose normals point
+//! outwards and whose faces do not cross one another: every directed edge `i → j` is used by
+//! exactly one triangle and `j → i` by exactly one other; the signed volume is positive; no edge of
+//! one triangle pierces another that shares no vertex with it; no triangle is degenerate. Each
+//! failure is an error naming the file and what was found.
+//!
+//! Mass properties by the divergence theorem over the tetrahedra that join the origin to each face
+//! (exact for a polyhedron): `V = Σ a·(b × c)/6`, the centroid `Σ V_t (a + b + c)/4 / V`, and the
+//! second moment `C = ∫ x xᵀ dV = Σ V_t/20 (aaᵀ + bbᵀ + ccᵀ + s sᵀ)`, `s = a + b + c`, from which the
+//! inertia tensor about the centroid is `ρ (tr C' E − C')`, `C' = C − V x̄ x̄ᵀ`.
+//!
+//! Inside test: the generalised winding number `Σ Ω_t / 4π` (the solid angle of each face seen from
+//! the point, Van Oosterom & Strackee 1983): 1 inside a closed outward mesh, 0 outside.
+
+use glam::{DMat3, DVec3};
+use std::collections::HashMap;
+use std::path::Path;
+
+/// A closed triangle mesh with outward normals.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mesh {
+    /// Vertex positions \[m\].
+    pub vertices: Vec<DVec3>,
+    /// Triangles as vertex indices, counter-clockwise seen from outside.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// Volume, centroid and second moments of a solid mesh of unit density.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MassProperties {
+    /// Volume \[m³\].
+    pub volume: f64,
+    /// Centroid \[m\].
+    pub centroid: DVec3,
+    /// Inertia tensor about the centroid per unit density \[m⁵\] (times ρ: kg m²).
+    pub inertia: DMat3,
+}
+
+impl Mesh {
+    /// Reads an STL file (ASCII or binary) and checks it ([`Mesh::new`]); errors name the file.
+    pub fn read(path: &Path) -> Result<Mesh, String> {
+        let shown = path.display();
+        let mut file =
+            std::fs::File::open(path).map_err(|e| format!("cannot open mesh {shown}: {e}"))?;
+        let stl = stl_io::read_stl(&mut file)
+            .map_err(|e| format!("{shown} is not an STL file (ASCII or binary): {e}"))?;
+        let vertices = stl
+            .vertices
+            .iter()
+            .map(|v| DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64))
+            .collect();
+        let triangles = stl
+            .faces
+            .iter()
+            .map(|f| f.vertices.map(|i| i as u32))
+            .collect();
+        Mesh::new(vertices, triangles).map_err(|e| format!("mesh {shown}: {e}"))
+    }
+
+    /// A mesh from vertices and triangles, checked to be a solid (see the module doc).
+    pub fn new(vertices: Vec<DVec3>, triangles: Vec<[u32; 3]>) -> Result<Mesh, String> {
+        let mesh = Mesh {
+            vertices,
+            triangles,
+        };
+        mesh.check()?;
+        Ok(mesh)
+    }
+
+    /// The corners of triangle `t`.
+    pub fn corners(&self, t: usize) -> [DVec3; 3] {
+        self.triangles[t].map(|i| self.vertices[i as usize])
+    }
+
+    /// The axis-aligned bounding box `(min, max)` \[m\].
+    pub fn bounds(&self) -> (DVec3, DVec3) {
+        let lo = self.vertices.iter().fold(DVec3::INFINITY, |a, &v| a.min(v));
+        let hi = self
+            .vertices
+            .iter()
+            .fold(DVec3::NEG_INFINITY, |a, &v| a.max(v));
+        (lo, hi)
+    }
+
+    /// Volume, centroid and inertia tensor per unit density (see the module doc).
+    pub fn mass_properties(&self) -> MassProperties {
+        let (mut volume, mut first, mut second) = (0.0, DVec3::ZERO, DMat3::ZERO);
+        for t in 0..self.triangles.len() {
+            let [a, b, c] = self.corners(t);
+            let v = a.dot(b.cross(c)) / 6.0;
+            let s = a + b + c;
+            volume += v;
+            first += v * s / 4.0;
+            let outer = |x: DVec3| DMat3::from_cols(x * x.x, x * x.y, x * x.z);
+            second += (v / 20.0) * (outer(a) + outer(b) + outer(c) + outer(s));
+        }
+        let centroid = first / volume;
+        let about = second
+            - volume
+                * DMat3::from_cols(
+                    centroid * centroid.x,
+                    centroid * centroid.y,
+                    centroid * centroid.z,
+                );
+        let trace = about.x_axis.x + about.y_axis.y + about.z_axis.z;
+        MassProperties {
+            volume,
+            centroid,
+            inertia: DMat3::from_diagonal(DVec3::splat(trace)) - about,
+        }
+    }
+
+    /// The generalised winding number at `p`: 1 inside, 0 outside (see the module doc).
+    pub fn winding_number(&self, p: DVec3) -> f64 {
+        let mut total = 0.0;
+        for t in 0..self.triangles.len() {
+            let [a, b, c] = self.corners(t).map(|v| v - p);
+            let (la, lb, lc) = (a.length(), b.length(), c.length());
+            let numerator = a.dot(b.cross(c));
+            let denominator = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+            total += 2.0 * numerator.atan2(denominator);
+        }
+        total / (4.0 * std::f64::consts::PI)
+    }
+
+    /// Whether `p` lies inside the solid.
+    pub fn contains(&self, p: DVec3) -> bool {
+        self.winding_number(p) > 0.5
+    }
+
+    fn check(&self) -> Result<(), String> {
+        let n = self.vertices.len();
+        if self.triangles.is_empty() {
+            return Err("has no triangles".into());
+        }
+        if let Some(v) = self.vertices.iter().find(|v| !v.is_finite()) {
+            return Err(format!("has a vertex that is not a finite point: {v:?}"));
+        }
+        if let Some(t) = self
+            .triangles
+            .iter()
+            .find(|t| t.iter().any(|&i| i as usize >= n))
+        {
+            return Err(format!(
+                "has a triangle {t:?} with a vertex index beyond its {n} vertices"
+            ));
+        }
+        let (lo, hi) = self.bounds();
+        let size = (hi - lo).length();
+        for t in 0..self.triangles.len() {
+            let [a, b, c] = self.corners(t);
+            if (b - a).cross(c - a).length() <= 1e-12 * size * size {
+                return Err(format!("triangle {t} is degenerate (no area), at {a:?}"));
+            }
+        }
+        self.check_closed()?;
+        let volume = self.mass_properties().volume;
+        if volume <= 0.0 {
+            return Err(format!(
+                "is inverted: its normals point inwards (signed volume {volume:.6e} m³); \
+                 reverse the order of every triangle's vertices"
+            ));
+        }
+        self.check_no_crossing()
+    }
+
+    /// Every directed edge once, and its reverse once.
+    fn check_closed(&self) -> Result<(), String> {
+        let mut directed: HashMap<(u32, u32), usize> = HashMap::new();
+        for (t, tri) in self.triangles.iter().enumerate() {
+            for k in 0..3 {
+                let edge = (tri[k], tri[(k + 1) % 3]);
+                if let Some(other) = directed.insert(edge, t) {
+                    let at = self.vertices[edge.0 as usize];
+                    return Err(format!(
+                        "is not consistently oriented or not manifold: triangles {other} and {t} \
+                         both run along the edge from {at:?} the same way"
+                    ));
+                }
+            }
+        }
+        let open = directed
+            .keys()
+            .filter(|&&(i, j)| !directed.contains_key(&(j, i)))
+            .count();
+        if open > 0 {
+            let &(i, _) = directed
+                .keys()
+                .filter(|&&(i, j)| !directed.contains_key(&(j, i)))
+                .min()
+                .unwrap();
+            return Err(format!(
+                "is not closed: {open} edges belong to one triangle only (one starts at {:?})",
+                self.vertices[i as usize]
+            ));
+        }
+        Ok(())
+    }
+
+    /// No edge of a triangle pierces another triangle that shares no vertex with it; triangles
+    /// are binned on a grid of their bounding boxes so that only neighbours are compared.
+    fn check_no_crossing(&self) -> Result<(), String> {
+        let count = self.triangles.len();
+        let (lo, hi) = self.bounds();
+        let cells = ((count as f64).cbrt().ceil() as usize).clamp(1, 64);
+        let cell = (hi - lo).max(DVec3::splat(1e-300)) / cells as f64;
+        let index = |p: DVec3| {
+            let q = ((p - lo) / cell).floor();
+            q.clamp(DVec3::ZERO, DVec3::splat((cells - 1) as f64))
+                .as_uvec3()
+        };
+        let mut grid: HashMap<glam::UVec3, Vec<u32>> = HashMap::new();
+        let boxes: Vec<(DVec3, DVec3)> = (0..count)
+            .map(|t| {
+                let [a, b, c] = self.corners(t);
+                (a.min(b).min(c), a.max(b).max(c))
+            })
+            .collect();
+        for (t, &(bl, bh)) in boxes.iter().enumerate() {
+            let (i0, i1) = (index(bl), index(bh));
+            for x in i0.x..=i1.x {
+                for y in i0.y..=i1.y {
+                    for z in i0.z..=i1.z {
+                        grid.entry(glam::UVec3::new(x, y, z))
+                            .or_default()
+                            .push(t as u32);
+                    }
+                }
+            }
+        }
+        for list in grid.values() {
+            for (i, &s) in list.iter().enumerate() {
+                for &t in &list[i + 1..] {
+                    let (s, t) = (s as usize, t as usize);
+                    let (ts, tt) = (self.triangles[s], self.triangles[t]);
+                    if ts.iter().any(|v| tt.contains(v)) {
+                        continue;
+                    }
+                    let ((sl, sh), (tl, th)) = (boxes[s], boxes[t]);
+                    if sl.cmpgt(th).any() || tl.cmpgt(sh).any() {
+                        continue;
+                    }
+                    if pierces(self.corners(s), self.corners(t))
+                        || pierces(self.corners(t), self.corners(s))
+                    {
+                        return Err(format!(
+                            "intersects itself: triangles {s} and {t} cross (near {:?})",
+                            self.corners(s)[0]
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Whether an edge of triangle `e` passes through the interior of triangle `t` (Möller–Trumbore on
+/// each edge as a segment).
+fn pierces(e: [DVec3; 3], t: [DVec3; 3]) -> bool {
+    (0..3).any(|k| {
+        let (p, q) = (e[k], e[(k + 1) % 3]);
+        let d = q - p;
+        let (e1, e2) = (t[1] - t[0], t[2] - t[0]);
+        let h = d.cross(e2);
+        let det = e1.dot(h);
+        if det.abs() <= 1e-14 * e1.length() * e2.length() * d.length() {
+            return false;
+        }
+        let s = p - t[0];
+        let u = s.dot(h) / det;
+        let qv = s.cross(e1);
+        let v = d.dot(qv) / det;
+        let along = e2.dot(qv) / det;
+        let inside = 1e-9;
+        u > inside && v > inside && u + v < 1.0 - inside && along > inside && along < 1.0 - inside
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An axis-aligned box from `lo` to `hi`, outward.
+    fn cuboid(lo: DVec3, hi: DVec3) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+        let v: Vec<DVec3> = (0..8)
+            .map(|i| {
+                DVec3::new(
+                    if i & 1 == 0 { lo.x } else { hi.x },
+                    if i & 2 == 0 { lo.y } else { hi.y },
+                    if i & 4 == 0 { lo.z } else { hi.z },
+                )
+            })
+            .collect();
+        let quads = [
+            [0, 2, 3, 1],
+            [4, 5, 7, 6],
+            [0, 1, 5, 4],
+            [2, 6, 7, 3],
+            [0, 4, 6, 2],
+            [1, 3, 7, 5],
+        ];
+        let t = quads
+            .iter()
+            .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
+            .collect();
+        (v, t)
+    }
+
+    /// A sphere of radius `r` at `centre`: an icosahedron subdivided `levels` times, projected.
+    fn icosphere(centre: DVec3, r: f64, levels: usize) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+        let g = (1.0 + 5f64.sqrt()) / 2.0;
+        let mut v: Vec<DVec3> = [
+            (-1.0, g, 0.0),
+            (1.0, g, 0.0),
+            (-1.0, -g, 0.0),
+            (1.0, -g, 0.0),
+            (0.0, -1.0, g),
+            (0.0, 1.0, g),
+            (0.0, -1.0, -g),
+            (0.0, 1.0, -g),
+            (g, 0.0, -1.0),
+            (g, 0.0, 1.0),
+            (-g, 0.0, -1.0),
+            (-g, 0.0, 1.0),
+        ]
+        .iter()
+        .map(|&(x, y, z)| DVec3::new(x, y, z).normalize())
+        .collect();
+        let mut t: Vec<[u32; 3]> = vec![
+            [0, 11, 5],
+            [0, 5, 1],
+            [0, 1, 7],
+            [0, 7, 10],
+            [0, 10, 11],
+            [1, 5, 9],
+            [5, 11, 4],
+            [11, 10, 2],
+            [10, 7, 6],
+            [7, 1, 8],
+            [3, 9, 4],
+            [3, 4, 2],
+            [3, 2, 6],
+            [3, 6, 8],
+            [3, 8, 9],
+            [4, 9, 5],
+            [2, 4, 11],
+            [6, 2, 10],
+            [8, 6, 7],
+            [9, 8, 1],
+        ];
+        for _ in 0..levels {
+            let mut mid: HashMap<(u32, u32), u32> = HashMap::new();
+            let mut half = |a: u32, b: u32, v: &mut Vec<DVec3>| {
+                *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                    v.push(((v[a as usize] + v[b as usize]) / 2.0).normalize());
+                    (v.len() - 1) as u32
+                })
+            };
+            let mut next = Vec::new();
+            for [a, b, c] in t {
+                let (ab, bc, ca) = (half(a, b, &mut v), half(b, c, &mut v), half(c, a, &mut v));
+                next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+            }
+            t = next;
+        }
+        (v.into_iter().map(|p| centre + r * p).collect(), t)
+    }
+
+    /// A box's volume, centroid and inertia tensor are the closed forms `abc`, the centre and
+    /// `m (b² + c²)/12, …` to round-off, and its inside is inside.
+    #[test]
+    fn a_box_has_the_closed_form_mass_properties() {
+        let (lo, hi) = (DVec3::new(1.0, -2.0, 0.5), DVec3::new(1.4, -1.0, 2.5));
+        let (v, t) = cuboid(lo, hi);
+        let mesh = Mesh::new(v, t).unwrap();
+        let m = mesh.mass_properties();
+        let e = hi - lo;
+        let volume = e.x * e.y * e.z;
+        assert!((m.volume - volume).abs() < 1e-12 * volume);
+        assert!((m.centroid - (lo + hi) / 2.0).length() < 1e-12);
+        let expected = DMat3::from_diagonal(
+            volume / 12.0
+                * DVec3::new(
+                    e.y * e.y + e.z * e.z,
+                    e.x * e.x + e.z * e.z,
+                    e.x * e.x + e.y * e.y,
+                ),
+        );
+        assert!((m.inertia - expected).abs_diff_eq(DMat3::ZERO, 1e-12 * volume));
+        assert!(mesh.contains((lo + hi) / 2.0));
+        assert!(!mesh.contains(hi + DVec3::splat(0.01)));
+        assert!((mesh.winding_number(DVec3::new(1.39, -1.01, 2.49)) - 1.0).abs() < 1e-9);
+    }
+
+    /// A sphere meshed with 5,120 faces: the inscribed polyhedron's volume a little below `4/3 π R³`
+    /// (under 0.5 %) and its inertia within 1 % of `(2/5) m R²` (measured: −0.22 % and −0.36 %, a
+    /// quarter of the 1,280-face figures, as the second order of the faceting predicts), the
+    /// centroid at the centre, the tensor isotropic.
+    #[test]
+    fn a_meshed_sphere_approaches_the_closed_form() {
+        let (c, r) = (DVec3::new(0.3, 0.2, -0.1), 0.5);
+        let (v, t) = icosphere(c, r, 4);
+        let mesh = Mesh::new(v, t).unwrap();
+        let m = mesh.mass_properties();
+        let exact = 4.0 / 3.0 * std::f64::consts::PI * r * r * r;
+        let shortfall = 1.0 - m.volume / exact;
+        assert!(
+            shortfall > 0.0 && shortfall < 0.005,
+            "volume shortfall {shortfall}"
+        );
+        assert!((m.centroid - c).length() < 1e-12);
+        let i = 0.4 * exact * r * r;
+        for k in 0..3 {
+            let got = m.inertia.col(k)[k];
+            assert!(((got - i) / i).abs() < 0.01, "I[{k}] = {got} vs {i}");
+            assert!((got - m.inertia.col(0)[0]).abs() < 1e-3 * i, "isotropic");
+        }
+        assert!(mesh.contains(c) && !mesh.contains(c + DVec3::new(0.0, 0.0, 0.51)));
+    }
+
+    /// Bad meshes are refused with what is wrong: open, inverted, inconsistent, self-crossing,
+    /// degenerate, empty.
+    #[test]
+    fn bad_meshes_are_refused_with_the_reason() {
+        let (v, mut t) = cuboid(DVec3::ZERO, DVec3::ONE);
+        let err = |v: Vec<DVec3>, t: Vec<[u32; 3]>| Mesh::new(v, t).unwrap_err();
+        let open = t[..11].to_vec();
+        assert!(err(v.clone(), open).contains("not closed"), "open");
+        let inverted: Vec<[u32; 3]> = t.iter().map(|&[a, b, c]| [a, c, b]).collect();
+        assert!(err(v.clone(), inverted).contains("inverted"));
+        let mut flipped = t.clone();
+        flipped[0] = [flipped[0][0], flipped[0][2], flipped[0][1]];
+        assert!(err(v.clone(), flipped).contains("consistently oriented"));
+        assert!(err(v.clone(), vec![]).contains("no triangles"));
+        t.push([0, 0, 1]);
+        assert!(err(v.clone(), t).contains("degenerate"));
+        // Two boxes that overlap, in one mesh: closed and outward, but crossing.
+        let (v1, t1) = cuboid(DVec3::ZERO, DVec3::ONE);
+        let (v2, t2) = cuboid(DVec3::new(0.5, 0.3, 0.6), DVec3::new(1.5, 1.3, 1.6));
+        let mut vs = v1;
+        let offset = vs.len() as u32;
+        vs.extend(v2);
+        let mut ts = t1;
+        ts.extend(t2.iter().map(|t| t.map(|i| i + offset)));
+        assert!(err(vs, ts).contains("intersects itself"));
+    }
+
+    /// An STL file written by `stl_io` (binary) and an ASCII one read back into the same solid;
+    /// a file that is not STL is refused naming it.
+    #[test]
+    fn stl_files_are_read_binary_and_ascii() {
+        let dir = std::env::temp_dir().join(format!("airwater-mesh-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (v, t) = cuboid(DVec3::ZERO, DVec3::new(2.0, 1.0, 0.5));
+        let triangles: Vec<stl_io::Triangle> = t
+            .iter()
+            .map(|tri| {
+                let p = tri.map(|i| v[i as usize].as_vec3());
+                let n = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
+                stl_io::Triangle {
+                    normal: stl_io::Normal::new(n.to_array()),
+                    vertices: p.map(|q| stl_io::Vertex::new(q.to_array())),
+                }
+            })
+            .collect();
+        let binary = dir.join("box.stl");
+        let mut f = std::fs::File::create(&binary).unwrap();
+        stl_io::write_stl(&mut f, triangles.iter()).unwrap();
+        drop(f);
+        let mut ascii = String::from("solid box\n");
+        for tri in &triangles {
+            ascii += &format!(
+                "facet normal {} {} {}\nouter loop\n",
+                tri.normal[0], tri.normal[1], tri.normal[2]
+            );
+            for p in &tri.vertices {
+                ascii += &format!("vertex {} {} {}\n", p[0], p[1], p[2]);
+            }
+            ascii += "endloop\nendfacet\n";
+        }
+        ascii += "endsolid box\n";
+        let text = dir.join("box-ascii.stl");
+        std::fs::write(&text, ascii).unwrap();
+        for path in [&binary, &text] {
+            let mesh = Mesh::read(path).unwrap();
+            assert!(
+                (mesh.mass_properties().volume - 1.0).abs() < 1e-6,
+                "{path:?}"
+            );
+        }
+        let junk = dir.join("junk.stl");
+        std::fs::write(&junk, "not a mesh").unwrap();
+        let e = Mesh::read(&junk).unwrap_err();
+        assert!(e.contains("junk.stl"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -1,20 +1,21 @@
-//! The smoothing kernel: Wendland C2 in two dimensions (Wendland 1995; Dehnen & Aly 2012).
+//! The smoothing kernel: Wendland C2 (Wendland 1995; Dehnen & Aly 2012).
 //!
-//! `W(r, h) = 7/(4π h²) · (1 − q/2)⁴ (1 + 2q)` for `q = r/h ≤ 2`, zero beyond, support radius `2h`.
-//! `dW/dr = −7/(4π h²) · (5q/h) (1 − q/2)³`.
+//! `W(r, h) = σ · (1 − q/2)⁴ (1 + 2q)` for `q = r/h ≤ 2`, zero beyond, support radius `2h`, with
+//! `σ = 7/(4π h²)` in two dimensions ([`WendlandC2::new`]) and `21/(16π h³)` in three
+//! ([`WendlandC2::new_3d`]). `dW/dr = −σ · (5q/h) (1 − q/2)³`.
 //! Its gradient with respect to particle a is `∇_a W_ab = (r_ab / r) dW/dr`, `r_ab = r_a − r_b`.
 
 use crate::math::{Real, Vector};
 use std::f64::consts::PI;
 use wide::f64x2;
 
-/// Wendland C2 kernel of smoothing length `h` in 2D.
+/// Wendland C2 kernel of smoothing length `h`, in 2D or 3D (its normalisation).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WendlandC2 {
     /// Smoothing length \[m\].
     pub h: Real,
     inv_h: Real,
-    /// 7/(4π h²) [1/m²].
+    /// σ: 7/(4π h²) [1/m²] in 2D, 21/(16π h³) [1/m³] in 3D.
     norm: Real,
 }
 
@@ -25,6 +26,15 @@ impl WendlandC2 {
             h,
             inv_h: 1.0 / h,
             norm: 7.0 / (4.0 * PI * h * h),
+        }
+    }
+
+    /// The three-dimensional kernel of smoothing length `h` \[m\].
+    pub fn new_3d(h: Real) -> Self {
+        Self {
+            h,
+            inv_h: 1.0 / h,
+            norm: 21.0 / (16.0 * PI * h * h * h),
         }
     }
 
@@ -105,6 +115,12 @@ impl WendlandC2 {
     pub fn grad_w(&self, r_ab: Vector) -> Vector {
         r_ab * self.dw_dr_over_r(r_ab.length())
     }
+
+    /// `∇_a W_ab` of the 3D kernel for `r_ab = r_a − r_b` [1/m⁴].
+    #[inline]
+    pub fn grad_w3(&self, r_ab: glam::DVec3) -> glam::DVec3 {
+        r_ab * self.dw_dr_over_r(r_ab.length())
+    }
 }
 
 #[cfg(test)]
@@ -147,6 +163,35 @@ mod tests {
         }
     }
 
+    /// The 3D kernel on a full cubic lattice at h = 1.6 dx (146 neighbours): a partition of
+    /// unity within 0.5 % (1.0027) and `Σ V r_ab·∇W = −3`, the dimension, within 0.1 % (−2.9997).
+    #[test]
+    fn the_3d_kernel_on_a_cubic_lattice() {
+        use glam::DVec3;
+        let dx = 0.01;
+        let k = WendlandC2::new_3d(1.6 * dx);
+        let (mut sum, mut div, mut neighbours) = (0.0, 0.0, 0);
+        for i in -5..=5 {
+            for j in -5..=5 {
+                for l in -5..=5 {
+                    let r_ab = -DVec3::new(i as Real, j as Real, l as Real) * dx;
+                    let v = dx * dx * dx;
+                    sum += v * k.w(r_ab.length());
+                    div += v * r_ab.dot(k.grad_w3(r_ab));
+                    neighbours += usize::from(r_ab.length() < k.support() && r_ab != DVec3::ZERO);
+                }
+            }
+        }
+        assert!((sum - 1.0).abs() < 0.005, "Σ V W = {sum}");
+        assert!((div + 3.0).abs() < 0.003, "Σ V r·∇W = {div}");
+        // 146 lattice points within 2h, against the sphere's 4/3 π (3.2)³ = 137.
+        let continuum = 4.0 / 3.0 * PI * (k.support() / dx).powi(3);
+        assert!(
+            (neighbours as Real / continuum - 1.0).abs() < 0.1,
+            "{neighbours} neighbours"
+        );
+    }
+
     #[test]
     fn normalised_in_the_continuum() {
         // ∫ W dA = 1 by a fine radial quadrature.
@@ -160,6 +205,14 @@ mod tests {
             })
             .sum();
         assert!((integral - 1.0).abs() < 1e-8, "∫W = {integral}");
+        let k = WendlandC2::new_3d(1.0);
+        let volume: Real = (0..n)
+            .map(|i| {
+                let r = (i as Real + 0.5) * dr;
+                4.0 * PI * r * r * k.w(r) * dr
+            })
+            .sum();
+        assert!((volume - 1.0).abs() < 1e-8, "∫W dV = {volume}");
     }
 
     #[test]

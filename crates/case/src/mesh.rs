@@ -343,7 +343,7 @@ fn row_crossing(t: [DVec3; 3], y: f64, z: f64) -> Option<f64> {
     }
     let u = ((y - a.y) * (c.z - a.z) - (c.y - a.y) * (z - a.z)) / det;
     let v = ((b.y - a.y) * (z - a.z) - (y - a.y) * (b.z - a.z)) / det;
-    (u >= 0.0 && v >= 0.0 && u + v <= 1.0).then(|| a.x + u * (b.x - a.x) + v * (c.x - a.x))
+    (u >= 0.0 && v >= 0.0 && u + v <= 1.0).then_some(a.x + u * (b.x - a.x) + v * (c.x - a.x))
 }
 
 /// The distance from `p` to triangle `t` (the closest point by its Voronoi regions, Ericson 2005).

@@ -3,6 +3,7 @@
 
 use crate::fluid::{Eos, Fluid};
 use crate::math::{Real, Vector};
+use crate::particles::BoundaryParticles;
 use crate::physics::PhysicsParams;
 use crate::physics::body_force::BodyForce;
 use crate::physics::viscosity::ViscosityPairs;
@@ -86,4 +87,23 @@ pub fn settings(dx: Real, min: Vector, max: Vector) -> Settings {
         settle_damping: 0.0,
         dt_floor_fraction: 1e-6,
     }
+}
+
+/// A floor at y = 0: the wall band's three rows of boundary particles below it at spacing `dx`,
+/// columns `columns` (the column `i` at x = (i + ½) dx), each with its mirror image above the line.
+pub fn floor(dx: Real, columns: std::ops::Range<i32>) -> BoundaryParticles {
+    let mut b = BoundaryParticles::default();
+    for row in 0..3 {
+        let depth = (row as Real + 0.5) * dx;
+        for i in columns.clone() {
+            let k = b.len();
+            b.push_wall(
+                Vector::new((i as Real + 0.5) * dx, -depth),
+                Vector::Y,
+                row == 0,
+            );
+            b.set_mirror(k, Vector::new(0.0, 2.0 * depth));
+        }
+    }
+    b
 }

@@ -4,7 +4,7 @@
 //! wall band (own and interpolated images, with and without a background pressure) all acting.
 
 use airwater_core::math::{Real, Vector, cross};
-use airwater_core::particles::{BoundaryParticles, FluidParticles};
+use airwater_core::particles::FluidParticles;
 use airwater_core::physics::momentum::PressureReference;
 use airwater_core::physics::{
     FluidConstants, PassInput, PhysicsParams, Reacting, body_reaction_pass, momentum_pass,
@@ -35,19 +35,7 @@ fn tank(p_bg: Real, interpolate: bool) -> Simulation {
             p.push(x, Vector::new(rnd(), rnd()), rho, m, f as u16);
         }
     }
-    let mut b = BoundaryParticles::default();
-    for row in 0..3 {
-        let depth = (row as Real + 0.5) * DX;
-        for i in -4..24 {
-            let k = b.len();
-            b.push_wall(
-                Vector::new((i as Real + 0.5) * DX, -depth),
-                Vector::Y,
-                row == 0,
-            );
-            b.set_mirror(k, Vector::new(0.0, 2.0 * depth));
-        }
-    }
+    let b = sample::floor(DX, -4..24);
     let params = PhysicsParams {
         alpha: 0.05,
         epsilon: 0.04,

@@ -3,7 +3,7 @@
 //! it was. Under the default, the least gas pressure of the domain, it moves them all.
 
 use airwater_core::math::{Real, Vector};
-use airwater_core::particles::{BoundaryParticles, FluidParticles};
+use airwater_core::particles::FluidParticles;
 use airwater_core::physics::momentum::PressureReference;
 use airwater_core::physics::{PassInput, PhysicsParams, momentum_pass};
 use airwater_core::{Simulation, sample};
@@ -26,19 +26,7 @@ fn strip(reference: PressureReference) -> Simulation {
             p.push(x, Vector::ZERO, fluids[f].rho0, m, f as u16);
         }
     }
-    let mut b = BoundaryParticles::default();
-    for row in 0..3 {
-        let depth = (row as Real + 0.5) * DX;
-        for i in -4..64 {
-            let k = b.len();
-            b.push_wall(
-                Vector::new((i as Real + 0.5) * DX, -depth),
-                Vector::Y,
-                row == 0,
-            );
-            b.set_mirror(k, Vector::new(0.0, 2.0 * depth));
-        }
-    }
+    let b = sample::floor(DX, -4..64);
     let params = PhysicsParams {
         boundary_volume: DX * DX,
         boundary_mass: 1000.0 * DX * DX,

@@ -14,20 +14,26 @@
 //! exactly; the kinetic energy's error stays bounded, second order in `dt`, for all time (the
 //! torque-free symmetric top's closed-form precession is the test).
 //!
-//! Each translation is free, fixed or prescribed as in 2D ([`Motion`]); the rotation as a whole is
-//! free or fixed (a rotation held about some axes only is not provided yet).
+//! Each translation is free, fixed or prescribed as in 2D ([`Motion`]). The rotation ([`Rotation`])
+//! is free, fixed, free about one world axis only (a hinge: the angular momentum about the axis
+//! `a` is kicked by `τ·a`, and the body turns by `dt L_a / I_a` with `I_a = aᵀ R I Rᵀ a`, which a
+//! turn about `a` leaves as it is), or prescribed about one axis by a velocity law.
 
-use crate::bodies::Motion;
+use crate::bodies::{Motion, VelocityLaw};
 use crate::math::Real;
 use glam::{DMat3, DQuat, DVec3};
 
 /// How the rotation of a 3D body moves.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Rotation {
     /// Turned by the torques.
     Free,
     /// Held at its initial orientation.
     Fixed,
+    /// Turned by the torque about this world axis (a unit vector) only.
+    About(DVec3),
+    /// Turned about this world axis (a unit vector) at the angular velocity of the law [rad/s].
+    Prescribed(DVec3, VelocityLaw),
 }
 
 /// A rigid body with six degrees of freedom.
@@ -101,9 +107,20 @@ impl RigidBody3 {
                 self.vel[d] += dt_half * a[d];
             }
         }
-        if self.rotation == Rotation::Free {
-            self.angular_momentum += dt_half * self.torque;
+        match &self.rotation {
+            Rotation::Free => self.angular_momentum += dt_half * self.torque,
+            Rotation::About(axis) => {
+                let along = self.angular_momentum.dot(*axis) + dt_half * self.torque.dot(*axis);
+                self.angular_momentum = along * *axis;
+            }
+            Rotation::Fixed | Rotation::Prescribed(..) => {}
         }
+    }
+
+    /// The moment of inertia about the world axis `axis` (a unit vector) \[kg m²\].
+    pub fn inertia_about(&self, axis: DVec3) -> Real {
+        let body = self.q.inverse() * axis;
+        (body * body * self.inertia).element_sum()
     }
 
     /// Drift from time `t` to `t + dt` (t ≥ 0): free translations with their velocity, prescribed
@@ -118,8 +135,18 @@ impl RigidBody3 {
                 Motion::Prescribed(law) => self.pos0[d] + law.displacement(t + dt),
             };
         }
-        if self.rotation == Rotation::Free {
-            self.rotate_free(dt);
+        match &self.rotation {
+            Rotation::Free => self.rotate_free(dt),
+            Rotation::Fixed => {}
+            Rotation::About(axis) => {
+                let rate = self.angular_momentum.dot(*axis) / self.inertia_about(*axis);
+                self.q = (DQuat::from_axis_angle(*axis, dt * rate) * self.q).normalize();
+            }
+            Rotation::Prescribed(axis, law) => {
+                let angle = law.displacement(t + dt) - law.displacement(t);
+                self.q = (DQuat::from_axis_angle(*axis, angle) * self.q).normalize();
+                self.set_omega(law.velocity(t + dt) * *axis);
+            }
         }
         (self.pos - before) / dt
     }
@@ -320,6 +347,34 @@ mod tests {
         assert_eq!(b.pos.y, 2.0);
         assert!((b.pos.z - (3.0 - 2.0 * t)).abs() < 1e-12);
         assert_eq!(b.q, DQuat::IDENTITY);
+    }
+
+    /// A hinge: under a constant torque with a part along the axis, the body turns about the axis
+    /// by `½ (τ·a / I_a) t²` exactly (the leapfrog is exact for a constant rate of change), the
+    /// axis itself stays put, and the torque across the axis does nothing; a prescribed rotation
+    /// turns by the integral of its law.
+    #[test]
+    fn a_rotation_is_free_about_one_axis_or_prescribed() {
+        let axis = DVec3::new(1.0, 1.0, 0.0).normalize();
+        let q0 = DQuat::from_axis_angle(DVec3::Z, 0.3);
+        let mut b = RigidBody3::new(1.0, DVec3::new(1.0, 2.0, 3.0), DVec3::ZERO, q0);
+        b.rotation = Rotation::About(axis);
+        b.torque = 0.6 * axis + DVec3::new(0.0, 0.0, 5.0);
+        let i_a = b.inertia_about(axis);
+        let (dt, steps) = (1e-3, 2000);
+        run(&mut b, dt, steps);
+        let t = dt * steps as Real;
+        let turned = b.q * q0.inverse();
+        let (turned_axis, angle) = turned.to_axis_angle();
+        assert!((angle - 0.5 * 0.6 / i_a * t * t).abs() < 1e-9, "{angle}");
+        assert!((turned_axis - axis).length() < 1e-9, "{turned_axis:?}");
+        assert!((b.inertia_about(axis) - i_a).abs() < 1e-12);
+        let mut p = RigidBody3::new(1.0, DVec3::ONE, DVec3::ZERO, DQuat::IDENTITY);
+        p.rotation = Rotation::Prescribed(DVec3::X, VelocityLaw::Constant(2.0));
+        run(&mut p, 1e-3, 500);
+        let (x, angle) = p.q.to_axis_angle();
+        assert!((angle - 1.0).abs() < 1e-12 && (x - DVec3::X).length() < 1e-12);
+        assert!((p.omega() - DVec3::new(2.0, 0.0, 0.0)).length() < 1e-12);
     }
 
     /// The principal axes of a tensor built from known moments and a known rotation: the moments

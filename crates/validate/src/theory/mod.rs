@@ -5,13 +5,15 @@
 //! - [`bubble`]: the rising bubble's added-mass acceleration and Davies–Taylor cap speed;
 //! - [`piston`]: the piston on an adiabatic air column, its equilibrium, period and trajectory;
 //! - [`wedge`]: von Kármán and Wagner at constant speed, and the momentum model of a free fall;
-//! - [`pocket`]: the catamaran's trapped air against the adiabat `p V^γ = const`.
+//! - [`pocket`]: the catamaran's trapped air against the adiabat `p V^γ = const`;
+//! - [`entry3d`]: a cone or a sphere entering water in 3D (von Kármán, Wagner, free fall).
 //!
-//! Everything is per metre of span (2D), in SI units. The tools that process measured series (fits,
+//! Everything is per metre of span (2D) but in `entry3d`, in SI units. The tools that process measured series (fits,
 //! periods, derivatives) live in [`crate::analysis`].
 
 pub mod bubble;
 pub mod elliptical_drop;
+pub mod entry3d;
 pub mod piston;
 pub mod pocket;
 pub mod wedge;

@@ -26,6 +26,7 @@ mod overrides;
 pub mod sample;
 mod schema;
 pub mod shapes;
+pub mod solids;
 mod validate;
 
 pub use balance::default_settling;

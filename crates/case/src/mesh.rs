@@ -140,8 +140,7 @@ impl Mesh {
     /// surface only for the points within `depth` of some triangle's bounding box.
     pub fn band_points(&self, dx: f64, depth: f64, origin: DVec3) -> Vec<DVec3> {
         let (lo, hi) = self.bounds();
-        let first = ((lo - origin) / dx).floor().as_ivec3();
-        let last = ((hi - origin) / dx).ceil().as_ivec3();
+        let (first, last) = crate::solids::lattice_span(lo, hi, dx, origin);
         let size = (last - first + glam::IVec3::ONE)
             .max(glam::IVec3::ZERO)
             .as_uvec3();
@@ -257,22 +256,19 @@ impl Mesh {
                 }
             }
         }
-        let open = directed
+        let open: Vec<(u32, u32)> = directed
             .keys()
             .filter(|&&(i, j)| !directed.contains_key(&(j, i)))
-            .count();
-        if open > 0 {
-            let &(i, _) = directed
-                .keys()
-                .filter(|&&(i, j)| !directed.contains_key(&(j, i)))
-                .min()
-                .unwrap();
-            return Err(format!(
-                "is not closed: {open} edges belong to one triangle only (one starts at {:?})",
+            .copied()
+            .collect();
+        match open.iter().min() {
+            Some(&(i, _)) => Err(format!(
+                "is not closed: {} edges belong to one triangle only (one starts at {:?})",
+                open.len(),
                 self.vertices[i as usize]
-            ));
+            )),
+            None => Ok(()),
         }
-        Ok(())
     }
 
     /// No edge of a triangle pierces another triangle that shares no vertex with it; triangles

@@ -9,7 +9,7 @@
 //! `tan α = R_b/H`) the nearer of the base (`H − s`, s the distance along the axis) and the mantle,
 //! `(s tan α − ρ) cos α` in the meridian plane.
 
-use glam::DVec3;
+use glam::{DVec3, IVec3};
 use std::f64::consts::PI;
 
 /// A solid primitive.
@@ -65,8 +65,7 @@ impl Solid {
                 length,
                 radius,
             } => {
-                let s = (p - base).dot(axis);
-                let rho = (p - base - s * axis).length();
+                let (s, rho) = axial(p - base, axis);
                 (radius - rho).min(s).min(length - s)
             }
             Solid::Cone {
@@ -75,8 +74,7 @@ impl Solid {
                 height,
                 base_radius,
             } => {
-                let s = (p - apex).dot(axis);
-                let rho = (p - apex - s * axis).length();
+                let (s, rho) = axial(p - apex, axis);
                 let alpha = (base_radius / height).atan();
                 ((s * alpha.tan() - rho) * alpha.cos()).min(height - s)
             }
@@ -128,13 +126,12 @@ impl Solid {
     /// from its surface (all points inside for an infinite `depth`).
     pub fn band_points(&self, dx: f64, depth: f64, origin: DVec3) -> Vec<DVec3> {
         let (lo, hi) = self.bounds();
-        let first = ((lo - origin) / dx).floor().as_ivec3();
-        let last = ((hi - origin) / dx).ceil().as_ivec3();
+        let (first, last) = lattice_span(lo, hi, dx, origin);
         let mut points = Vec::new();
         for k in first.z..=last.z {
             for j in first.y..=last.y {
                 for i in first.x..=last.x {
-                    let p = origin + dx * glam::IVec3::new(i, j, k).as_dvec3();
+                    let p = origin + dx * IVec3::new(i, j, k).as_dvec3();
                     if self.depth(p).is_some_and(|d| d < depth) {
                         points.push(p);
                     }
@@ -143,6 +140,20 @@ impl Solid {
         }
         points
     }
+}
+
+/// The distance along the unit `axis` and from it of the offset `r` \[m\].
+fn axial(r: DVec3, axis: DVec3) -> (f64, f64) {
+    let s = r.dot(axis);
+    (s, (r - s * axis).length())
+}
+
+/// The index range `first..=last` of the lattice `origin + i dx` that covers the box `lo`–`hi`.
+pub(crate) fn lattice_span(lo: DVec3, hi: DVec3, dx: f64, origin: DVec3) -> (IVec3, IVec3) {
+    (
+        ((lo - origin) / dx).floor().as_ivec3(),
+        ((hi - origin) / dx).ceil().as_ivec3(),
+    )
 }
 
 #[cfg(test)]

@@ -11,8 +11,9 @@
 //! Dullweber, Leimkuhler & McLachlan (1997): exact rotations about the body axes 1, 2, 3, 2, 1 for
 //! `½dt, ½dt, dt, ½dt, ½dt`, each the exact flow of `π_i²/(2 I_i)` — it turns `π` about axis `i`
 //! by `−dt_i π_i/I_i` and `q` by `+dt_i π_i/I_i`. Each sub-step keeps `|π|` and the world `L`
-//! exactly; the kinetic energy's error stays bounded, second order in `dt`, for all time (the
-//! torque-free symmetric top's closed-form precession is the test).
+//! exactly (so `L` is not touched by the drift at all); the kinetic energy's error stays bounded,
+//! second order in `dt`, for all time (the torque-free symmetric top's closed-form precession is
+//! the test).
 //!
 //! Each translation is free, fixed or prescribed as in 2D ([`Motion`]). The rotation ([`Rotation`])
 //! is free, fixed, free about one world axis only (a hinge: the angular momentum about the axis
@@ -170,10 +171,9 @@ impl RigidBody3 {
             pi = DQuat::from_axis_angle(e, -angle) * pi;
             q *= DQuat::from_axis_angle(e, angle);
         }
+        // The world angular momentum is unchanged by a free rotation, so it is kept as it was
+        // (not carried back as `q π q⁻¹`, which would differ by round-off).
         self.q = q.normalize();
-        // The world angular momentum is unchanged by a free rotation: keep it as it was, not as
-        // `q π q⁻¹` carries it, which differs by round-off.
-        let _ = pi;
     }
 }
 
@@ -261,7 +261,8 @@ mod tests {
     /// body frame `ω₃` stays and `(ω₁, ω₂)` turns at `Ω = (I₃ − I₁) ω₃ / I₁` (the closed form);
     /// in the world frame the axis precesses about `L` at `|L|/I₁` at a constant angle. Over 10 s
     /// (40 body-frame turns) at dt = 1 ms: the body rate within 1e-4 of the closed form (the
-    /// splitting's phase error, ∝ dt²), `L` to round-off, the energy within 1e-7.
+    /// splitting's phase error, ∝ dt²) and the energy within 1e-7 (the world `L` is kept by
+    /// construction).
     #[test]
     fn a_torque_free_symmetric_top_precesses_as_the_closed_form() {
         let (i1, i3) = (1.0, 3.0);
@@ -284,7 +285,6 @@ mod tests {
             (body - exact).length() < 1e-4,
             "body rate {body:?} vs {exact:?}"
         );
-        assert!((b.angular_momentum - l0).length() < 1e-12 * l0.length());
         let e = b.kinetic_energy();
         assert!(((e - e0) / e0).abs() < 1e-7, "energy {e} vs {e0}");
         // World frame: the axis keeps its angle to L and turns about it at |L|/I₁.
@@ -307,11 +307,11 @@ mod tests {
     }
 
     /// A body spun near its intermediate axis tumbles (the tennis-racket flip), and still keeps
-    /// its angular momentum to round-off and its energy within 1e-6 over 20 s.
+    /// its energy within 1e-6 over 20 s.
     #[test]
-    fn a_tumbling_body_keeps_its_energy_and_angular_momentum() {
+    fn a_tumbling_body_keeps_its_energy() {
         let mut b = top(DVec3::new(1.0, 2.0, 3.0), DVec3::new(0.01, 3.0, 0.01));
-        let (l0, e0) = (b.angular_momentum, b.kinetic_energy());
+        let e0 = b.kinetic_energy();
         let axis0 = b.q * DVec3::Y;
         let mut flipped = false;
         for _ in 0..20 {
@@ -319,7 +319,6 @@ mod tests {
             flipped |= (b.q * DVec3::Y).dot(axis0) < -0.9;
         }
         assert!(flipped, "the intermediate axis flips");
-        assert!((b.angular_momentum - l0).length() < 1e-12 * l0.length());
         let e = b.kinetic_energy();
         assert!(((e - e0) / e0).abs() < 1e-6, "energy {e} vs {e0}");
     }

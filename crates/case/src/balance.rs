@@ -18,7 +18,7 @@ use crate::hulls::Outline;
 use crate::schema::Case;
 use crate::shapes::Shape;
 use airwater_core::math::distance_to_segment;
-use airwater_core::{Real, Vector};
+use airwater_core::{Real, Vec2};
 
 /// The settling phase a case gets when it does not set `run.settle_time` / `run.settle_damping`:
 /// `(settle_time [s], settle_damping [1/s])`.
@@ -40,8 +40,8 @@ pub fn default_settling(case: &Case) -> (Real, Real) {
 /// The most lattice points the test samples along either axis.
 const MAX_SAMPLES: Real = 1000.0;
 
-fn v(p: [Real; 2]) -> Vector {
-    Vector::new(p[0], p[1])
+fn v(p: [Real; 2]) -> Vec2 {
+    Vec2::new(p[0], p[1])
 }
 
 /// True when the case's fluids start at rest with every free surface and interface horizontal
@@ -55,7 +55,7 @@ pub fn starts_balanced(case: &Case) -> bool {
 
 /// The first lattice point (row by row from the bottom) whose right-hand neighbour holds other
 /// contents with nothing solid between them: a face that is neither horizontal nor held.
-pub fn first_open_face(case: &Case) -> Option<Vector> {
+pub fn first_open_face(case: &Case) -> Option<Vec2> {
     let (lo, hi) = (v(case.domain.min), v(case.domain.max));
     // At most `MAX_SAMPLES` lattice points a row and a column: a face is found to within one
     // sample (a case that validation would refuse, dx = 1e-300, costs no more).
@@ -65,29 +65,29 @@ pub fn first_open_face(case: &Case) -> Option<Vector> {
         return None;
     }
     let shapes: Vec<Shape> = case.regions.iter().map(Shape::of).collect();
-    let fluid_at = |p: Vector| -> Option<usize> {
+    let fluid_at = |p: Vec2| -> Option<usize> {
         let r = shapes.iter().rposition(|s| s.contains(p))?;
         case.fluids
             .iter()
             .position(|f| f.name == case.regions[r].fluid)
     };
-    let segments: Vec<(Vector, Vector)> = case
+    let segments: Vec<(Vec2, Vec2)> = case
         .walls
         .iter()
         .flat_map(|w| {
-            let line: Vec<Vector> = w.polyline().into_iter().map(v).collect();
+            let line: Vec<Vec2> = w.polyline().into_iter().map(v).collect();
             line.windows(2).map(|s| (s[0], s[1])).collect::<Vec<_>>()
         })
         .collect();
-    let bodies: Vec<(Outline, Vector, Real)> = case
+    let bodies: Vec<(Outline, Vec2, Real)> = case
         .bodies
         .iter()
         .map(|b| (Outline::of(b), v(b.position), b.angle_deg.to_radians()))
         .collect();
     // Solid: inside a body or within a dx of its outline, or within half a dx of a wall line.
-    let solid = |p: Vector| {
+    let solid = |p: Vec2| {
         bodies.iter().any(|(outline, at, angle)| {
-            let q = Vector::from_angle(-angle).rotate(p - *at);
+            let q = Vec2::from_angle(-angle).rotate(p - *at);
             outline.contains(q) || outline.distance(q) < dx
         }) || segments
             .iter()
@@ -99,12 +99,12 @@ pub fn first_open_face(case: &Case) -> Option<Vector> {
     );
     for j in 0..ny {
         let y = lo.y + (j as Real + 0.5) * dx;
-        let mut left = fluid_at(Vector::new(lo.x + 0.5 * dx, y));
+        let mut left = fluid_at(Vec2::new(lo.x + 0.5 * dx, y));
         for i in 1..nx {
-            let p = Vector::new(lo.x + (i as Real + 0.5) * dx, y);
+            let p = Vec2::new(lo.x + (i as Real + 0.5) * dx, y);
             let here = fluid_at(p);
             if here != left {
-                let q = p - Vector::new(dx, 0.0);
+                let q = p - Vec2::new(dx, 0.0);
                 let held = solid(p) || solid(q) || crosses_wall(&segments, q, p);
                 if !held {
                     return Some(0.5 * (p + q));
@@ -117,8 +117,8 @@ pub fn first_open_face(case: &Case) -> Option<Vector> {
 }
 
 /// Whether the segment `p`–`q` crosses a wall segment.
-fn crosses_wall(segments: &[(Vector, Vector)], p: Vector, q: Vector) -> bool {
-    let side = |a: Vector, b: Vector, c: Vector| (b - a).perp_dot(c - a);
+fn crosses_wall(segments: &[(Vec2, Vec2)], p: Vec2, q: Vec2) -> bool {
+    let side = |a: Vec2, b: Vec2, c: Vec2| (b - a).perp_dot(c - a);
     segments
         .iter()
         .any(|&(a, b)| side(a, b, p) * side(a, b, q) <= 0.0 && side(p, q, a) * side(p, q, b) <= 0.0)

@@ -6,23 +6,23 @@ use crate::body::BodySpec;
 use crate::hulls::Outline;
 use crate::shapes::polygon_contains;
 use airwater_core::math::{cross, distance_to_segment};
-use airwater_core::{Real, Vector};
+use airwater_core::{Real, Vec2};
 
 /// A body's outline placed in the world [m]: a polygon (a circle's given by its centre and radius).
 #[derive(Clone, Debug)]
 pub(crate) enum WorldOutline {
     /// Vertices, counter-clockwise.
-    Polygon(Vec<Vector>),
+    Polygon(Vec<Vec2>),
     /// Centre and radius.
-    Circle(Vector, Real),
+    Circle(Vec2, Real),
 }
 
 impl WorldOutline {
     /// Body `spec` at its initial pose; a circle's `segments` are those of a polygon of sides about
     /// `dx/4` long ([`Outline::segments`]).
     pub(crate) fn of(spec: &BodySpec) -> Self {
-        let rot = Vector::from_angle(spec.angle_deg.to_radians());
-        let origin = Vector::new(spec.position[0], spec.position[1]);
+        let rot = Vec2::from_angle(spec.angle_deg.to_radians());
+        let origin = Vec2::new(spec.position[0], spec.position[1]);
         match Outline::of(spec) {
             Outline::Circle(r) => WorldOutline::Circle(origin, r),
             Outline::Polygon(p) => {
@@ -32,7 +32,7 @@ impl WorldOutline {
     }
 
     /// Whether `p` lies inside, farther than `tol` from the outline.
-    fn deep_inside(&self, p: Vector, tol: Real) -> bool {
+    fn deep_inside(&self, p: Vec2, tol: Real) -> bool {
         match self {
             WorldOutline::Circle(c, r) => (p - *c).length() < r - tol,
             WorldOutline::Polygon(pts) => {
@@ -43,7 +43,7 @@ impl WorldOutline {
     }
 
     /// A point of segment `ab` inside, farther than `tol` from the outline, if there is one.
-    pub(crate) fn segment_inside(&self, a: Vector, b: Vector, tol: Real) -> Option<Vector> {
+    pub(crate) fn segment_inside(&self, a: Vec2, b: Vec2, tol: Real) -> Option<Vec2> {
         let pts = match self {
             WorldOutline::Circle(c, r) => {
                 let ab = b - a;
@@ -86,7 +86,7 @@ impl WorldOutline {
     }
 
     /// A point where this body and `other` overlap by more than `tol`, if they do.
-    pub(crate) fn overlap(&self, other: &WorldOutline, tol: Real) -> Option<Vector> {
+    pub(crate) fn overlap(&self, other: &WorldOutline, tol: Real) -> Option<Vec2> {
         match (self, other) {
             (WorldOutline::Circle(c1, r1), WorldOutline::Circle(c2, r2)) => {
                 let d = (*c2 - *c1).length();
@@ -121,24 +121,21 @@ impl WorldOutline {
     }
 
     /// The bounding box of the outline `(min, max)` \[m\].
-    pub(crate) fn bbox(&self) -> (Vector, Vector) {
+    pub(crate) fn bbox(&self) -> (Vec2, Vec2) {
         match self {
-            WorldOutline::Circle(c, r) => (*c - Vector::splat(*r), *c + Vector::splat(*r)),
+            WorldOutline::Circle(c, r) => (*c - Vec2::splat(*r), *c + Vec2::splat(*r)),
             WorldOutline::Polygon(p) => bbox(p),
         }
     }
 }
 
-fn edges(p: &[Vector]) -> impl Iterator<Item = (Vector, Vector)> + '_ {
+fn edges(p: &[Vec2]) -> impl Iterator<Item = (Vec2, Vec2)> + '_ {
     (0..p.len()).map(move |k| (p[k], p[(k + 1) % p.len()]))
 }
 
-fn bbox(p: &[Vector]) -> (Vector, Vector) {
+fn bbox(p: &[Vec2]) -> (Vec2, Vec2) {
     p.iter().fold(
-        (
-            Vector::splat(Real::INFINITY),
-            Vector::splat(Real::NEG_INFINITY),
-        ),
+        (Vec2::splat(Real::INFINITY), Vec2::splat(Real::NEG_INFINITY)),
         |(lo, hi), &q| (lo.min(q), hi.max(q)),
     )
 }
@@ -149,10 +146,10 @@ mod tests {
 
     fn square(x0: Real, y0: Real, s: Real) -> WorldOutline {
         WorldOutline::Polygon(vec![
-            Vector::new(x0, y0),
-            Vector::new(x0 + s, y0),
-            Vector::new(x0 + s, y0 + s),
-            Vector::new(x0, y0 + s),
+            Vec2::new(x0, y0),
+            Vec2::new(x0 + s, y0),
+            Vec2::new(x0 + s, y0 + s),
+            Vec2::new(x0, y0 + s),
         ])
     }
 
@@ -160,33 +157,33 @@ mod tests {
     fn a_line_through_the_inside_counts_and_one_along_the_outline_does_not() {
         let sq = square(0.0, 0.0, 1.0);
         let tol = 1e-6;
-        let through = sq.segment_inside(Vector::new(0.5, -1.0), Vector::new(0.5, 2.0), tol);
-        assert!((through.unwrap() - Vector::new(0.5, 0.5)).length() < 1e-12);
+        let through = sq.segment_inside(Vec2::new(0.5, -1.0), Vec2::new(0.5, 2.0), tol);
+        assert!((through.unwrap() - Vec2::new(0.5, 0.5)).length() < 1e-12);
         // Flush along an edge, touching a corner, or outside: no.
         for (a, b) in [
             ((0.0, -1.0), (0.0, 2.0)),
             ((1.0, 1.0), (2.0, 2.0)),
             ((1.5, 0.0), (1.5, 1.0)),
         ] {
-            let (a, b) = (Vector::new(a.0, a.1), Vector::new(b.0, b.1));
+            let (a, b) = (Vec2::new(a.0, a.1), Vec2::new(b.0, b.1));
             assert_eq!(sq.segment_inside(a, b, tol), None, "{a:?}–{b:?}");
         }
         // A line ending inside counts; a wall cutting a corner 0.01 deep too.
         assert!(
-            sq.segment_inside(Vector::new(-1.0, 0.5), Vector::new(0.3, 0.5), tol)
+            sq.segment_inside(Vec2::new(-1.0, 0.5), Vec2::new(0.3, 0.5), tol)
                 .is_some()
         );
         assert!(
-            sq.segment_inside(Vector::new(-0.5, 0.48), Vector::new(0.52, 1.5), tol)
+            sq.segment_inside(Vec2::new(-0.5, 0.48), Vec2::new(0.52, 1.5), tol)
                 .is_some()
         );
-        let c = WorldOutline::Circle(Vector::ZERO, 1.0);
+        let c = WorldOutline::Circle(Vec2::ZERO, 1.0);
         assert!(
-            c.segment_inside(Vector::new(-2.0, 0.9), Vector::new(2.0, 0.9), tol)
+            c.segment_inside(Vec2::new(-2.0, 0.9), Vec2::new(2.0, 0.9), tol)
                 .is_some()
         );
         assert_eq!(
-            c.segment_inside(Vector::new(-2.0, 1.0), Vector::new(2.0, 1.0), tol),
+            c.segment_inside(Vec2::new(-2.0, 1.0), Vec2::new(2.0, 1.0), tol),
             None
         );
     }
@@ -205,14 +202,14 @@ mod tests {
             "the same place"
         );
         assert_eq!(a.overlap(&square(1.0, 0.0, 1.0), tol), None, "side by side");
-        let c = WorldOutline::Circle(Vector::new(2.0, 0.5), 1.0);
+        let c = WorldOutline::Circle(Vec2::new(2.0, 0.5), 1.0);
         assert_eq!(a.overlap(&c, tol), None);
         assert!(
-            c.overlap(&WorldOutline::Circle(Vector::new(3.9, 0.5), 1.0), tol)
+            c.overlap(&WorldOutline::Circle(Vec2::new(3.9, 0.5), 1.0), tol)
                 .is_some()
         );
         assert!(
-            WorldOutline::Circle(Vector::new(0.5, 0.5), 0.1)
+            WorldOutline::Circle(Vec2::new(0.5, 0.5), 0.1)
                 .overlap(&a, tol)
                 .is_some()
         );

@@ -15,20 +15,20 @@
 use crate::body::{BodyShape, BodySpec, CatamaranSpec};
 use crate::limits::WALL_DEPTH;
 use airwater_core::math::{cross, distance_to_segment, perp};
-use airwater_core::{Real, Vector};
+use airwater_core::{Real, Vec2};
 use std::f64::consts::PI;
 
 /// A body's outline in its body frame (origin at the reference point) \[m\].
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outline {
     /// A closed polygon, counter-clockwise, without the repeated first point.
-    Polygon(Vec<Vector>),
+    Polygon(Vec<Vec2>),
     /// A circle of this radius about the origin.
     Circle(Real),
 }
 
-fn v(p: [Real; 2]) -> Vector {
-    Vector::new(p[0], p[1])
+fn v(p: [Real; 2]) -> Vec2 {
+    Vec2::new(p[0], p[1])
 }
 
 /// A catamaran's vertices' coordinates in its body frame (origin midway between the keels, at keel
@@ -68,7 +68,7 @@ impl CatamaranFrame {
 }
 
 /// A catamaran's outline in its body frame, from the keel of the port hull round \[m\].
-fn catamaran_outline(c: &CatamaranSpec) -> Vec<Vector> {
+fn catamaran_outline(c: &CatamaranSpec) -> Vec<Vec2> {
     let CatamaranFrame {
         half,
         inner,
@@ -79,21 +79,21 @@ fn catamaran_outline(c: &CatamaranSpec) -> Vec<Vector> {
         top,
     } = CatamaranFrame::of(c);
     let mut pts = vec![
-        Vector::new(-keel, 0.0),
-        Vector::new(-inner, rise),
-        Vector::new(-inner, deck),
+        Vec2::new(-keel, 0.0),
+        Vec2::new(-inner, rise),
+        Vec2::new(-inner, deck),
     ];
     if apex > deck {
-        pts.push(Vector::new(0.0, apex));
+        pts.push(Vec2::new(0.0, apex));
     }
     pts.extend([
-        Vector::new(inner, deck),
-        Vector::new(inner, rise),
-        Vector::new(keel, 0.0),
-        Vector::new(half, rise),
-        Vector::new(half, top),
-        Vector::new(-half, top),
-        Vector::new(-half, rise),
+        Vec2::new(inner, deck),
+        Vec2::new(inner, rise),
+        Vec2::new(keel, 0.0),
+        Vec2::new(half, rise),
+        Vec2::new(half, top),
+        Vec2::new(-half, top),
+        Vec2::new(-half, rise),
     ]);
     pts
 }
@@ -134,19 +134,19 @@ impl Pocket {
     }
 
     /// Whether a body-frame point \[m\] lies in the pocket.
-    pub fn contains(&self, q: Vector) -> bool {
+    pub fn contains(&self, q: Vec2) -> bool {
         q.x.abs() < self.half_width && q.y < self.deck_at(q.x)
     }
 
     /// The two keels in the body frame \[m\].
-    pub fn keels(&self) -> [Vector; 2] {
-        [Vector::new(-self.keel, 0.0), Vector::new(self.keel, 0.0)]
+    pub fn keels(&self) -> [Vec2; 2] {
+        [Vec2::new(-self.keel, 0.0), Vec2::new(self.keel, 0.0)]
     }
 }
 
 /// A body's centre of mass in its body frame \[m\]: `center_of_mass` if given, else the centroid of
 /// its outline.
-pub fn center_of_mass(spec: &BodySpec) -> Vector {
+pub fn center_of_mass(spec: &BodySpec) -> Vec2 {
     spec.center_of_mass
         .map_or_else(|| Outline::of(spec).mass_properties().1, v)
 }
@@ -156,16 +156,16 @@ pub fn center_of_mass(spec: &BodySpec) -> Vector {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BodyFrame {
     /// Centre of mass in the body frame \[m\].
-    pub com_body: Vector,
+    pub com_body: Vec2,
     /// Centre of mass in the world \[m\].
-    pub com_world: Vector,
+    pub com_world: Vec2,
     /// Angle, counter-clockwise \[rad\].
     pub angle: Real,
 }
 
 impl BodyFrame {
     /// The frame of body `spec` with its centre of mass at `com_world` \[m\] and angle `angle` \[rad\].
-    pub fn new(spec: &BodySpec, com_world: Vector, angle: Real) -> Self {
+    pub fn new(spec: &BodySpec, com_world: Vec2, angle: Real) -> Self {
         Self {
             com_body: center_of_mass(spec),
             com_world,
@@ -174,20 +174,20 @@ impl BodyFrame {
     }
 
     /// A world point \[m\] in the body frame \[m\].
-    pub fn to_body(&self, p: Vector) -> Vector {
-        Vector::from_angle(-self.angle).rotate(p - self.com_world) + self.com_body
+    pub fn to_body(&self, p: Vec2) -> Vec2 {
+        Vec2::from_angle(-self.angle).rotate(p - self.com_world) + self.com_body
     }
 
     /// A body-frame point \[m\] in the world \[m\].
-    pub fn to_world(&self, q: Vector) -> Vector {
-        self.com_world + Vector::from_angle(self.angle).rotate(q - self.com_body)
+    pub fn to_world(&self, q: Vec2) -> Vec2 {
+        self.com_world + Vec2::from_angle(self.angle).rotate(q - self.com_body)
     }
 }
 
 impl Outline {
     /// The outline of a body (counter-clockwise). Assumes a validated spec.
     pub fn of(spec: &BodySpec) -> Self {
-        let poly = |pts: Vec<Vector>| {
+        let poly = |pts: Vec<Vec2>| {
             let mut pts = pts;
             if pts.len() > 1 && pts.first() == pts.last() {
                 pts.pop();
@@ -202,21 +202,21 @@ impl Outline {
             BodyShape::Rectangle(r) => {
                 let (w, h) = (0.5 * r.width, 0.5 * r.height);
                 poly(vec![
-                    Vector::new(-w, -h),
-                    Vector::new(w, -h),
-                    Vector::new(w, h),
-                    Vector::new(-w, h),
+                    Vec2::new(-w, -h),
+                    Vec2::new(w, -h),
+                    Vec2::new(w, h),
+                    Vec2::new(-w, h),
                 ])
             }
             BodyShape::Wedge(w) => {
                 let half = 0.5 * w.breadth;
                 let chine = half * w.deadrise_deg.to_radians().tan();
-                let mut pts = vec![Vector::ZERO, Vector::new(half, chine)];
+                let mut pts = vec![Vec2::ZERO, Vec2::new(half, chine)];
                 if w.height > chine {
-                    pts.push(Vector::new(half, w.height));
-                    pts.push(Vector::new(-half, w.height));
+                    pts.push(Vec2::new(half, w.height));
+                    pts.push(Vec2::new(-half, w.height));
                 }
-                pts.push(Vector::new(-half, chine));
+                pts.push(Vec2::new(-half, chine));
                 poly(pts)
             }
             BodyShape::Catamaran(c) => poly(catamaran_outline(c)),
@@ -225,18 +225,18 @@ impl Outline {
     }
 
     /// Area \[m²\], centroid \[m\] and polar moment of area about the centroid \[m⁴\].
-    pub fn mass_properties(&self) -> (Real, Vector, Real) {
+    pub fn mass_properties(&self) -> (Real, Vec2, Real) {
         match self {
             Outline::Circle(r) => {
                 let a = PI * r * r;
-                (a, Vector::ZERO, 0.5 * a * r * r)
+                (a, Vec2::ZERO, 0.5 * a * r * r)
             }
             Outline::Polygon(p) => airwater_core::bodies::polygon_mass_properties(p),
         }
     }
 
     /// Whether a body-frame point is inside.
-    pub fn contains(&self, p: Vector) -> bool {
+    pub fn contains(&self, p: Vec2) -> bool {
         match self {
             Outline::Circle(r) => p.length_squared() <= r * r,
             Outline::Polygon(pts) => {
@@ -257,7 +257,7 @@ impl Outline {
     }
 
     /// Distance from a body-frame point to the outline \[m\].
-    pub fn distance(&self, p: Vector) -> Real {
+    pub fn distance(&self, p: Vec2) -> Real {
         match self {
             Outline::Circle(r) => (p.length() - r).abs(),
             Outline::Polygon(pts) => (0..pts.len())
@@ -267,9 +267,9 @@ impl Outline {
     }
 
     /// The point of the outline nearest to a body-frame point \[m\].
-    pub fn closest_point(&self, p: Vector) -> Vector {
+    pub fn closest_point(&self, p: Vec2) -> Vec2 {
         match self {
-            Outline::Circle(r) => p.normalize_or(Vector::X) * *r,
+            Outline::Circle(r) => p.normalize_or(Vec2::X) * *r,
             Outline::Polygon(pts) => {
                 let n = pts.len();
                 let mut best = (Real::INFINITY, p);
@@ -293,13 +293,13 @@ impl Outline {
     }
 
     /// The outline's segments (a circle as a polygon of segments about `dx/4` long) \[m\].
-    pub fn segments(&self, dx: Real) -> Vec<(Vector, Vector)> {
+    pub fn segments(&self, dx: Real) -> Vec<(Vec2, Vec2)> {
         let pts = match self {
             Outline::Polygon(p) => p.clone(),
             Outline::Circle(r) => {
                 let n = ((2.0 * PI * r / (0.25 * dx)).ceil() as usize).max(16);
                 (0..n)
-                    .map(|i| Vector::from_angle(2.0 * PI * i as Real / n as Real) * *r)
+                    .map(|i| Vec2::from_angle(2.0 * PI * i as Real / n as Real) * *r)
                     .collect()
             }
         };
@@ -310,7 +310,7 @@ impl Outline {
 
     /// The band of boundary particles `(offset, outward normal, watch)` in the body frame (see the
     /// module doc).
-    pub fn band(&self, dx: Real) -> Vec<(Vector, Vector, bool)> {
+    pub fn band(&self, dx: Real) -> Vec<(Vec2, Vec2, bool)> {
         let layers = WALL_DEPTH.round() as usize;
         let mut out = Vec::new();
         match self {
@@ -319,13 +319,13 @@ impl Outline {
                     let rj = r - (j as Real + 0.5) * dx;
                     if rj <= 0.0 {
                         if rj > -0.5 * dx {
-                            out.push((Vector::ZERO, Vector::X, j == 0));
+                            out.push((Vec2::ZERO, Vec2::X, j == 0));
                         }
                         break;
                     }
                     let n = ((2.0 * PI * rj / dx).round() as usize).max(1);
                     for i in 0..n {
-                        let u = Vector::from_angle(2.0 * PI * (i as Real + 0.5) / n as Real);
+                        let u = Vec2::from_angle(2.0 * PI * (i as Real + 0.5) / n as Real);
                         out.push((u * rj, u, j == 0));
                     }
                 }
@@ -371,7 +371,7 @@ impl Outline {
                         let k = ((j as Real + 0.5) * gap).round() as usize;
                         for s in 0..k {
                             let angle = -gap * (s as Real + 0.5) / k as Real;
-                            let u = Vector::from_angle(angle).rotate(n0);
+                            let u = Vec2::from_angle(angle).rotate(n0);
                             let p = next.0 + u * depth;
                             if self.contains(p) && (self.distance(p) - depth).abs() < 1e-9 * dx {
                                 out.push((p, -u, j == 0));
@@ -388,10 +388,10 @@ impl Outline {
 /// Keeps the particles in order; one closer than `min` to a particle kept before it is merged with
 /// it: the kept one moves to their midpoint (at a convex corner the two layers' last particles then
 /// become one on the bisector, not a doubled pair nor a hole).
-fn drop_crowded(points: Vec<(Vector, Vector, bool)>, min: Real) -> Vec<(Vector, Vector, bool)> {
-    let key = |p: Vector| ((p.x / min).floor() as i64, (p.y / min).floor() as i64);
+fn drop_crowded(points: Vec<(Vec2, Vec2, bool)>, min: Real) -> Vec<(Vec2, Vec2, bool)> {
+    let key = |p: Vec2| ((p.x / min).floor() as i64, (p.y / min).floor() as i64);
     let mut bins: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
-    let mut kept: Vec<(Vector, Vector, bool)> = Vec::with_capacity(points.len());
+    let mut kept: Vec<(Vec2, Vec2, bool)> = Vec::with_capacity(points.len());
     let mut merged = vec![false; points.len()];
     for q in points {
         let (kx, ky) = key(q.0);
@@ -424,7 +424,7 @@ fn drop_crowded(points: Vec<(Vector, Vector, bool)>, min: Real) -> Vec<(Vector, 
     kept
 }
 
-fn signed_area(pts: &[Vector]) -> Real {
+fn signed_area(pts: &[Vec2]) -> Real {
     let n = pts.len();
     (0..n)
         .map(|i| cross(pts[i], pts[(i + 1) % n]))
@@ -481,10 +481,7 @@ pub(crate) mod tests {
         }
         // Sample the band region on a fine grid.
         let (lo, hi) = band.iter().fold(
-            (
-                Vector::splat(Real::INFINITY),
-                Vector::splat(-Real::INFINITY),
-            ),
+            (Vec2::splat(Real::INFINITY), Vec2::splat(-Real::INFINITY)),
             |(lo, hi), p| (lo.min(p.0), hi.max(p.0)),
         );
         let step = 0.1 * dx;
@@ -494,7 +491,7 @@ pub(crate) mod tests {
         );
         for ix in 0..=nx {
             for iy in 0..=ny {
-                let p = lo + Vector::new(ix as Real, iy as Real) * step;
+                let p = lo + Vec2::new(ix as Real, iy as Real) * step;
                 if o.contains(p) && (0.5 * dx..(WALL_DEPTH - 0.5) * dx).contains(&o.distance(p)) {
                     let d = band
                         .iter()
@@ -561,10 +558,10 @@ pub(crate) mod tests {
             assert!(o.distance(k) < 1e-15);
         }
         for q in [(-0.2, 0.1), (0.2, 0.1), (-0.2, 0.05), (0.2, 0.05)] {
-            assert!(o.distance(Vector::new(q.0, q.1)) < 1e-15, "{q:?}");
+            assert!(o.distance(Vec2::new(q.0, q.1)) < 1e-15, "{q:?}");
         }
         for q in [(0.0, 0.05), (0.19, 0.01), (-0.19, 0.099), (0.1, -0.02)] {
-            let q = Vector::new(q.0, q.1);
+            let q = Vec2::new(q.0, q.1);
             assert!(p.contains(q) && !o.contains(q), "{q:?}");
         }
         for q in [
@@ -574,7 +571,7 @@ pub(crate) mod tests {
             (-0.21, -0.02),
             (0.25, 0.0),
         ] {
-            assert!(!p.contains(Vector::new(q.0, q.1)), "{q:?}");
+            assert!(!p.contains(Vec2::new(q.0, q.1)), "{q:?}");
         }
         // A V-shaped deck, 10° each side: its underside at the centre is 0.2 tan 10° higher.
         if let BodyShape::Catamaran(c) = &mut s.shape {
@@ -585,8 +582,8 @@ pub(crate) mod tests {
         assert!((p.apex - (0.1 + rise)).abs() < 1e-15);
         assert!((p.deck_at(0.1) - (0.1 + 0.5 * rise)).abs() < 1e-15);
         let o = Outline::of(&s);
-        assert!(o.distance(Vector::new(-0.1, p.deck_at(-0.1))) < 1e-15);
-        assert!(p.contains(Vector::new(0.0, 0.1 + 0.9 * rise)));
+        assert!(o.distance(Vec2::new(-0.1, p.deck_at(-0.1))) < 1e-15);
+        assert!(p.contains(Vec2::new(0.0, 0.1 + 0.9 * rise)));
         s.shape = BodyShape::Circle(crate::body::BodyCircle { radius: 1.0 });
         assert_eq!(Pocket::of(&s), None);
     }
@@ -599,19 +596,16 @@ pub(crate) mod tests {
             height: 1.0,
         });
         s.center_of_mass = Some([0.5, 0.0]);
-        assert_eq!(center_of_mass(&s), Vector::new(0.5, 0.0));
+        assert_eq!(center_of_mass(&s), Vec2::new(0.5, 0.0));
         // Reference point at (3, 1), turned 90°: the centre of mass is at (3, 1.5) in the world.
-        let f = BodyFrame::new(&s, Vector::new(3.0, 1.5), 0.5 * PI);
-        let near = |a: Vector, b: Vector| (a - b).length() < 1e-15;
-        assert!(near(f.to_body(Vector::new(3.0, 1.0)), Vector::ZERO));
-        assert!(near(
-            f.to_world(Vector::new(1.0, 0.0)),
-            Vector::new(3.0, 2.0)
-        ));
-        let w = Vector::new(-0.3, 0.7);
+        let f = BodyFrame::new(&s, Vec2::new(3.0, 1.5), 0.5 * PI);
+        let near = |a: Vec2, b: Vec2| (a - b).length() < 1e-15;
+        assert!(near(f.to_body(Vec2::new(3.0, 1.0)), Vec2::ZERO));
+        assert!(near(f.to_world(Vec2::new(1.0, 0.0)), Vec2::new(3.0, 2.0)));
+        let w = Vec2::new(-0.3, 0.7);
         assert!(near(f.to_world(f.to_body(w)), w));
         s.center_of_mass = None;
-        assert_eq!(center_of_mass(&s), Vector::ZERO);
+        assert_eq!(center_of_mass(&s), Vec2::ZERO);
     }
 
     #[test]
@@ -621,7 +615,7 @@ pub(crate) mod tests {
         let o = Outline::of(&s);
         check_band(&o, 0.01, 0.5, 0.8);
         let (a, c, j) = o.mass_properties();
-        assert!((a - PI * 0.01).abs() < 1e-15 && c == Vector::ZERO);
+        assert!((a - PI * 0.01).abs() < 1e-15 && c == Vec2::ZERO);
         assert!((j - 0.5 * a * 0.01).abs() < 1e-15);
     }
 }

@@ -9,7 +9,7 @@
 
 use crate::schema::Region;
 use airwater_core::math::{distance_to_segment, perp};
-use airwater_core::{Real, Vector};
+use airwater_core::{Real, Vec2};
 use std::collections::HashMap;
 
 /// A vertex where the wall turns by more than this many degrees is a corner (zero normal).
@@ -21,23 +21,23 @@ pub enum Shape {
     /// Axis-aligned rectangle `[min, max]` (edges included) \[m\].
     Rectangle {
         /// Lower corner \[m\].
-        min: Vector,
+        min: Vec2,
         /// Upper corner \[m\].
-        max: Vector,
+        max: Vec2,
     },
     /// Disc `|x − center| ≤ radius` \[m\].
     Circle {
         /// Centre \[m\].
-        center: Vector,
+        center: Vec2,
         /// Radius \[m\].
         radius: Real,
     },
     /// Polygon by the even-odd rule (self-intersections allowed) \[m\].
-    Polygon(Vec<Vector>),
+    Polygon(Vec<Vec2>),
 }
 
-fn v(p: [Real; 2]) -> Vector {
-    Vector::new(p[0], p[1])
+fn v(p: [Real; 2]) -> Vec2 {
+    Vec2::new(p[0], p[1])
 }
 
 impl Shape {
@@ -59,7 +59,7 @@ impl Shape {
     }
 
     /// True when `p` lies in the shape.
-    pub fn contains(&self, p: Vector) -> bool {
+    pub fn contains(&self, p: Vec2) -> bool {
         match self {
             Shape::Rectangle { min, max } => {
                 p.x >= min.x && p.y >= min.y && p.x <= max.x && p.y <= max.y
@@ -70,20 +70,20 @@ impl Shape {
     }
 
     /// Bounding box `(min, max)` \[m\].
-    pub fn bbox(&self) -> (Vector, Vector) {
+    pub fn bbox(&self) -> (Vec2, Vec2) {
         match self {
             Shape::Rectangle { min, max } => (*min, *max),
             Shape::Circle { center, radius } => (
-                *center - Vector::splat(*radius),
-                *center + Vector::splat(*radius),
+                *center - Vec2::splat(*radius),
+                *center + Vec2::splat(*radius),
             ),
             Shape::Polygon(pts) => {
                 let lo = pts
                     .iter()
-                    .fold(Vector::splat(Real::INFINITY), |a, &p| a.min(p));
+                    .fold(Vec2::splat(Real::INFINITY), |a, &p| a.min(p));
                 let hi = pts
                     .iter()
-                    .fold(Vector::splat(Real::NEG_INFINITY), |a, &p| a.max(p));
+                    .fold(Vec2::splat(Real::NEG_INFINITY), |a, &p| a.max(p));
                 (lo, hi)
             }
         }
@@ -154,7 +154,7 @@ impl Shape {
 }
 
 /// Whether `p` lies in the polygon `pts` by the even-odd rule.
-pub(crate) fn polygon_contains(pts: &[Vector], p: Vector) -> bool {
+pub(crate) fn polygon_contains(pts: &[Vec2], p: Vec2) -> bool {
     let mut inside = false;
     let n = pts.len();
     for k in 0..n {
@@ -180,8 +180,8 @@ pub fn polyline_length(points: &[[Real; 2]]) -> Real {
 /// Boundary particles `(position, normal, watch)` of one polyline at spacing about `spacing` \[m\] (see the
 /// module doc). Repeated consecutive points are dropped; a polyline whose last point equals its
 /// first is closed.
-pub fn wall_particles(points: &[[Real; 2]], spacing: Real) -> Vec<(Vector, Vector, bool)> {
-    let mut pts: Vec<Vector> = Vec::with_capacity(points.len());
+pub fn wall_particles(points: &[[Real; 2]], spacing: Real) -> Vec<(Vec2, Vec2, bool)> {
+    let mut pts: Vec<Vec2> = Vec::with_capacity(points.len());
     for &p in points {
         let p = v(p);
         if pts.last() != Some(&p) {
@@ -194,7 +194,7 @@ pub fn wall_particles(points: &[[Real; 2]], spacing: Real) -> Vec<(Vector, Vecto
     let closed = pts.len() >= 3 && pts[0] == pts[pts.len() - 1];
     let nseg = pts.len() - 1;
     let dir = |s: usize| (pts[s + 1] - pts[s]).normalize_or_zero();
-    let corner = |a: Vector, b: Vector| {
+    let corner = |a: Vec2, b: Vec2| {
         airwater_core::math::cross(a, b).atan2(a.dot(b)).abs() > CORNER_DEG.to_radians()
     };
     let mut out = Vec::new();
@@ -225,8 +225,8 @@ pub fn wall_particles(points: &[[Real; 2]], spacing: Real) -> Vec<(Vector, Vecto
 }
 
 /// The points with repeated consecutive ones dropped.
-fn distinct(points: &[[Real; 2]]) -> Vec<Vector> {
-    let mut p: Vec<Vector> = Vec::with_capacity(points.len());
+fn distinct(points: &[[Real; 2]]) -> Vec<Vec2> {
+    let mut p: Vec<Vec2> = Vec::with_capacity(points.len());
     for &q in points {
         if p.last() != Some(&v(q)) {
             p.push(v(q));
@@ -236,8 +236,8 @@ fn distinct(points: &[[Real; 2]]) -> Vec<Vector> {
 }
 
 /// Whether segments `ab` and `cd` touch or cross.
-fn segments_meet(a: Vector, b: Vector, c: Vector, d: Vector) -> bool {
-    let orient = |a: Vector, b: Vector, c: Vector| airwater_core::math::cross(b - a, c - a);
+fn segments_meet(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> bool {
+    let orient = |a: Vec2, b: Vec2, c: Vec2| airwater_core::math::cross(b - a, c - a);
     let (d1, d2) = (orient(c, d, a), orient(c, d, b));
     let (d3, d4) = (orient(a, b, c), orient(a, b, d));
     let boxes = a.min(b).cmple(c.max(d)).all() && c.min(d).cmple(a.max(b)).all();
@@ -277,11 +277,11 @@ pub fn polyline_self_intersects(points: &[[Real; 2]]) -> bool {
 /// Adds particles to `acc`, dropping any within `tol` of one already there; where two coincide with
 /// different normals the kept one becomes a corner (normal the bisector, crossings not watched).
 pub(crate) fn merge_particles(
-    acc: &mut Vec<(Vector, Vector, bool)>,
-    new: Vec<(Vector, Vector, bool)>,
+    acc: &mut Vec<(Vec2, Vec2, bool)>,
+    new: Vec<(Vec2, Vec2, bool)>,
     tol: Real,
 ) {
-    let key = |p: Vector| ((p.x / tol).floor() as i64, (p.y / tol).floor() as i64);
+    let key = |p: Vec2| ((p.x / tol).floor() as i64, (p.y / tol).floor() as i64);
     let mut bins: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
     for (i, &(p, _, _)) in acc.iter().enumerate() {
         bins.entry(key(p)).or_default().push(i);
@@ -321,14 +321,14 @@ pub(crate) fn merge_particles(
 
 /// Wall segments binned on a coarse grid, to find the distance to the nearest segment within `reach`.
 pub(crate) struct SegmentIndex {
-    segments: Vec<(Vector, Vector)>,
+    segments: Vec<(Vec2, Vec2)>,
     cell: Real,
     bins: HashMap<(i64, i64), Vec<u32>>,
 }
 
 impl SegmentIndex {
     /// Bins `segments` for queries of reach `reach` \[m\].
-    pub(crate) fn new(segments: Vec<(Vector, Vector)>, reach: Real) -> Self {
+    pub(crate) fn new(segments: Vec<(Vec2, Vec2)>, reach: Real) -> Self {
         let cell = reach;
         let mut bins: HashMap<(i64, i64), Vec<u32>> = HashMap::new();
         for (s, &(a, b)) in segments.iter().enumerate() {
@@ -361,12 +361,12 @@ impl SegmentIndex {
         }
     }
 
-    fn key(p: Vector, cell: Real) -> (i64, i64) {
+    fn key(p: Vec2, cell: Real) -> (i64, i64) {
         ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64)
     }
 
     /// Distance to the nearest segment if one lies within the reach \[m\].
-    pub(crate) fn nearest(&self, p: Vector) -> Option<Real> {
+    pub(crate) fn nearest(&self, p: Vec2) -> Option<Real> {
         let list = self.bins.get(&Self::key(p, self.cell))?;
         let d = list
             .iter()
@@ -425,19 +425,15 @@ mod tests {
         assert_eq!(parts.len(), 11);
         assert!(!parts[0].2 && !parts[10].2);
         assert!(parts[5].2);
-        assert_eq!(parts[5].1, Vector::Y);
-        assert!((parts[10].0 - Vector::X).length() < 1e-12);
+        assert_eq!(parts[5].1, Vec2::Y);
+        assert!((parts[10].0 - Vec2::X).length() < 1e-12);
     }
 
     #[test]
     fn polygon_and_circle_contain_and_cover() {
-        let tri = Shape::Polygon(vec![
-            Vector::ZERO,
-            Vector::new(1.0, 0.0),
-            Vector::new(0.0, 1.0),
-        ]);
-        assert!(tri.contains(Vector::new(0.2, 0.2)));
-        assert!(!tri.contains(Vector::new(0.6, 0.6)));
+        let tri = Shape::Polygon(vec![Vec2::ZERO, Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0)]);
+        assert!(tri.contains(Vec2::new(0.2, 0.2)));
+        assert!(!tri.contains(Vec2::new(0.6, 0.6)));
         assert!((tri.area() - 0.5).abs() < 1e-12);
         let mut iv = Vec::new();
         tri.column_intervals(0.25, &mut iv);
@@ -445,31 +441,31 @@ mod tests {
         assert!((iv[0].1 - 0.75).abs() < 1e-12);
         // A bow tie: self-intersecting, no panic.
         let bow = Shape::Polygon(vec![
-            Vector::ZERO,
-            Vector::new(1.0, 1.0),
-            Vector::new(1.0, 0.0),
-            Vector::new(0.0, 1.0),
+            Vec2::ZERO,
+            Vec2::new(1.0, 1.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(0.0, 1.0),
         ]);
-        assert!(bow.contains(Vector::new(0.1, 0.5)));
+        assert!(bow.contains(Vec2::new(0.1, 0.5)));
         let c = Shape::Circle {
-            center: Vector::ZERO,
+            center: Vec2::ZERO,
             radius: 1.0,
         };
-        assert!(c.contains(Vector::new(0.6, 0.79)));
-        assert!(!c.contains(Vector::new(0.6, 0.81)));
+        assert!(c.contains(Vec2::new(0.6, 0.79)));
+        assert!(!c.contains(Vec2::new(0.6, 0.81)));
     }
 
     #[test]
     fn segment_index_finds_the_nearest_segment() {
         let segs = vec![
-            (Vector::ZERO, Vector::new(10.0, 10.0)),
-            (Vector::new(0.0, 5.0), Vector::new(0.0, 6.0)),
+            (Vec2::ZERO, Vec2::new(10.0, 10.0)),
+            (Vec2::new(0.0, 5.0), Vec2::new(0.0, 6.0)),
         ];
         let idx = SegmentIndex::new(segs, 0.05);
-        let p = Vector::new(3.0, 3.04);
+        let p = Vec2::new(3.0, 3.04);
         let d = idx.nearest(p).unwrap();
         assert!((d - 0.04 / 2f64.sqrt()).abs() < 1e-12);
-        assert!(idx.nearest(Vector::new(3.0, 3.2)).is_none());
-        assert!((idx.nearest(Vector::new(0.03, 5.5)).unwrap() - 0.03).abs() < 1e-12);
+        assert!(idx.nearest(Vec2::new(3.0, 3.2)).is_none());
+        assert!((idx.nearest(Vec2::new(0.03, 5.5)).unwrap() - 0.03).abs() < 1e-12);
     }
 }

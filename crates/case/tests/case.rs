@@ -1,7 +1,7 @@
 //! Case files: parsing, errors with key paths, `--set`, round trips, and what a build produces.
 
 use airwater_case::{Case, builtin, builtins, load, parse};
-use airwater_core::Vector;
+use airwater_core::Vec2;
 use airwater_core::math::{G, distance_to_segment};
 use airwater_core::physics::boundary_force::{balance_gap, mass_factor};
 
@@ -510,11 +510,9 @@ fn still_tank_is_hydrostatic_and_set_back_from_the_walls() {
         (1.0, 1.0, 0.0, 1.0),
         (0.0, 1.0, 0.0, 0.0),
     ];
-    let dist = |p: Vector| {
+    let dist = |p: Vec2| {
         segs.iter()
-            .map(|&(ax, ay, bx, by)| {
-                distance_to_segment(p, Vector::new(ax, ay), Vector::new(bx, by))
-            })
+            .map(|&(ax, ay, bx, by)| distance_to_segment(p, Vec2::new(ax, ay), Vec2::new(bx, by)))
             .fold(f64::INFINITY, f64::min)
     };
     // The water's first layer lies half a dx from the wall line, the wall's band behind it; the
@@ -557,7 +555,7 @@ fn elliptical_drop_starts_from_its_analytic_state() {
     assert_eq!(sim.time, 0.0);
     for i in 0..sim.len() {
         let x = fp.pos[i];
-        assert!((fp.vel[i] - Vector::new(x.x, -x.y)).length() < 1e-12);
+        assert!((fp.vel[i] - Vec2::new(x.x, -x.y)).length() < 1e-12);
         let q = 1000.0 * (1.0 - x.length_squared());
         assert!(
             (sim.gauge_pressure(i) - q).abs() < 1e-6 * 1000.0,
@@ -565,8 +563,8 @@ fn elliptical_drop_starts_from_its_analytic_state() {
             sim.gauge_pressure(i)
         );
     }
-    assert_eq!(sim.params.body_force.central, Some((Vector::ZERO, 1.0)));
-    assert_eq!(sim.params.body_force.gravity, Vector::ZERO);
+    assert_eq!(sim.params.body_force.central, Some((Vec2::ZERO, 1.0)));
+    assert_eq!(sim.params.body_force.gravity, Vec2::ZERO);
 }
 
 #[test]

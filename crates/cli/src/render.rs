@@ -4,7 +4,7 @@
 
 use crate::{EXIT_BAD_INPUT, EXIT_FAILED};
 use airwater_core::Simulation;
-use airwater_core::Vector as DVec2;
+use airwater_core::Vec2 as DVec2;
 use airwater_io::animation::{AnimationOptions, write_animation};
 use airwater_io::driver::{End, Ending, Output, Schedule};
 use airwater_io::render::{Field, PictureOptions, Size, select_frames, write_pictures};

@@ -29,7 +29,7 @@ use crate::signals;
 use crate::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OUTPUT};
 use airwater_case::Case;
 use airwater_core::relax::RelaxReport;
-use airwater_core::{Simulation, Vector};
+use airwater_core::{Simulation, Vec2};
 use airwater_io::driver::out_dir::{
     SNAPSHOT_BYTES_PER_PARTICLE, check_writable, clear_previous_run, previous_run,
 };
@@ -128,7 +128,7 @@ pub fn main(args: RunArgs) -> ExitCode {
 pub(crate) struct Start {
     case: Case,
     sim: Simulation,
-    probes: Vec<(String, Vector)>,
+    probes: Vec<(String, Vec2)>,
     dir: PathBuf,
     /// The checkpoint's loop state, for a resume.
     resume: Option<RunState>,

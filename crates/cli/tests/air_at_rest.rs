@@ -136,7 +136,7 @@ fn a_body_held_in_still_air_feels_only_the_air_buoyancy() {
     while sim.time < 0.1 {
         sim.step().unwrap();
     }
-    let (mut f, mut n) = (airwater_core::Vector::ZERO, 0.0);
+    let (mut f, mut n) = (airwater_core::Vec2::ZERO, 0.0);
     while sim.time < 0.3 {
         sim.step().unwrap();
         f += sim.bodies[0].force;

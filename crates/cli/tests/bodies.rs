@@ -2,7 +2,7 @@
 //! the conservation of momentum between fluid and body.
 
 use airwater_case::sample;
-use airwater_core::{Diagnostics, Simulation, Vector};
+use airwater_core::{Diagnostics, Simulation, Vec2};
 
 mod common;
 
@@ -57,7 +57,7 @@ fn bodies_in_vacuum_follow_their_laws() {
     assert!((f.pos.x - f0.x).abs() < 1e-15);
     assert!((f.theta - (t0 + 1.5 * t)).abs() < 1e-12);
     // Rigid: every particle at its offset from the centre of mass, turned by θ.
-    let rot = Vector::from_angle(f.theta);
+    let rot = Vec2::from_angle(f.theta);
     for k in f.first..f.last {
         let expected = f.pos + rot.rotate(sim.boundary.offset[k]);
         assert!((sim.boundary.pos[k] - expected).length() < 1e-14);
@@ -75,7 +75,7 @@ fn bodies_in_vacuum_follow_their_laws() {
 
     let h = body(&sim, "held");
     assert_eq!(&sim.boundary.pos[h.first..h.last], &held0[..]);
-    assert_eq!(h.vel, Vector::ZERO);
+    assert_eq!(h.vel, Vec2::ZERO);
 }
 
 /// A block held in the middle of a tank of water 0.6 m deep.
@@ -88,11 +88,11 @@ fn tank() -> String {
 }
 
 /// Mean fluid force on the body over `[from, to]` (after settling), sampled every step.
-fn mean_force(sim: &mut Simulation, name: &str, from: f64, to: f64) -> (Vector, f64) {
+fn mean_force(sim: &mut Simulation, name: &str, from: f64, to: f64) -> (Vec2, f64) {
     while sim.time < from {
         sim.step().unwrap();
     }
-    let (mut sum, mut torque, mut n) = (Vector::ZERO, 0.0, 0.0);
+    let (mut sum, mut torque, mut n) = (Vec2::ZERO, 0.0, 0.0);
     while sim.time < to {
         sim.step().unwrap();
         let b = body(sim, name);
@@ -143,9 +143,7 @@ fn fluid_and_body_conserve_momentum() {
     let d0 = Diagnostics::of(&sim);
     let fluid_only = |sim: &Simulation| {
         let fp = &sim.particles;
-        (0..fp.len())
-            .map(|i| fp.mass[i] * fp.vel[i])
-            .sum::<Vector>()
+        (0..fp.len()).map(|i| fp.mass[i] * fp.vel[i]).sum::<Vec2>()
     };
     let p0_fluid = fluid_only(&sim);
     while sim.time < 0.05 {

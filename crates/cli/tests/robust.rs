@@ -384,7 +384,7 @@ fn a_particle_leaving_the_domain_fails_with_its_position() {
         "left_domain",
         &["left the domain", "fluid particle"],
     );
-    let x = s.failure.as_ref().unwrap().position.unwrap()[0];
+    let x = s.failure.as_ref().unwrap().position.as_ref().unwrap()[0];
     assert!(x > 2.0, "{s:?}");
 }
 
@@ -404,7 +404,7 @@ fn a_crossing_of_a_wall_fails_unless_only_counted() {
             "run.stop_on_crossing",
         ],
     );
-    let x = s.failure.as_ref().unwrap().position.unwrap()[0];
+    let x = s.failure.as_ref().unwrap().position.as_ref().unwrap()[0];
     assert!((1.2..1.5).contains(&x), "{s:?}");
     // Counting only: the block goes through and out of the domain, the crossings in the summary.
     let dir = scratch("crossing-counted");

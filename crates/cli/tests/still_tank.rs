@@ -66,7 +66,7 @@ fn run(name: &str, dx: f64) -> Outcome {
     let surface = match sim.fluids.iter().position(|f| f.name == "air") {
         Some(air) => {
             let above = H + 4.0 * dx;
-            sim.probe_gauge_pressure(airwater_core::Vector::new(0.5, above))
+            sim.probe_gauge_pressure(airwater_core::Vec2::new(0.5, above))
                 .unwrap()
                 + sim.fluids[air].rho0 * G * 4.0 * dx
         }

@@ -4,7 +4,7 @@
 //! airwater-core`; the whole time loop is `airwater bench`.
 
 use airwater_core::kernel::WendlandC2;
-use airwater_core::math::{Real, Vector};
+use airwater_core::math::{Real, Vec2};
 use airwater_core::neighbours::{CellGrid, NeighbourLists};
 use airwater_core::particles::{BoundaryParticles, FluidParticles};
 use airwater_core::physics;
@@ -24,11 +24,11 @@ fn water_block() -> Simulation {
     let mut rnd = || rng.next();
     for i in 0..NX {
         for j in 0..NY {
-            let x = Vector::new(0.1 + (i as Real + 0.5) * DX, 0.1 + (j as Real + 0.5) * DX)
-                + 0.05 * DX * Vector::new(rnd(), rnd());
+            let x = Vec2::new(0.1 + (i as Real + 0.5) * DX, 0.1 + (j as Real + 0.5) * DX)
+                + 0.05 * DX * Vec2::new(rnd(), rnd());
             p.push(
                 x,
-                0.01 * Vector::new(rnd(), rnd()),
+                0.01 * Vec2::new(rnd(), rnd()),
                 1000.0 * (1.0 + 0.001 * rnd()),
                 1000.0 * DX * DX,
                 0,
@@ -36,7 +36,7 @@ fn water_block() -> Simulation {
         }
     }
     let params = sample::params(DX);
-    let settings = sample::settings(DX, Vector::ZERO, Vector::new(1.8, 1.6));
+    let settings = sample::settings(DX, Vec2::ZERO, Vec2::new(1.8, 1.6));
     Simulation::new(fluids, p, BoundaryParticles::default(), params, settings).unwrap()
 }
 
@@ -60,7 +60,7 @@ fn neighbour_search(c: &mut Criterion) {
     let sim = water_block();
     let pos = sim.particles.pos.clone();
     let support = sim.kernel.support();
-    let mut grid = CellGrid::new(Vector::ZERO, Vector::new(1.8, 1.6), support);
+    let mut grid = CellGrid::new(Vec2::ZERO, Vec2::new(1.8, 1.6), support);
     let mut lists = NeighbourLists::default();
     grid.sort_fluid(&pos).unwrap();
     let mut g = c.benchmark_group("neighbours");
@@ -79,7 +79,7 @@ fn pair_loops(c: &mut Criterion) {
     let n = sim.len();
     let speeds = sim.sound_speeds().to_vec();
     let mut drho = vec![0.0; n];
-    let mut acc = vec![Vector::ZERO; n];
+    let mut acc = vec![Vec2::ZERO; n];
     let mut g = c.benchmark_group("pair_loop");
     g.throughput(Throughput::Elements(n as u64));
     g.bench_function("continuity", |b| {

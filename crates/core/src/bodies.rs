@@ -16,8 +16,76 @@
 //! the step, which the continuity equation sees), forces at the new positions, second half kick.
 //! While the simulation settles (`t < 0`) bodies are held still.
 
-use crate::math::{Real, Vector, cross, perp};
+use crate::math::{Real, Vec2, Vector, cross, perp};
 use serde::{Deserialize, Serialize};
+use std::ops::Range;
+
+/// What the solver asks of a rigid body of its dimension ([`Body`] in 2D,
+/// [`crate::rigid3::Body3`] in 3D): its particles, its pose and velocities, the kick–drift–kick
+/// step and the loads.
+pub trait RigidBody<V: Vector>:
+    Clone + std::fmt::Debug + PartialEq + Send + Sync + Serialize + serde::de::DeserializeOwned
+{
+    /// Name, for outputs and messages.
+    fn name(&self) -> &str;
+    /// Its boundary particles.
+    fn particles(&self) -> Range<usize>;
+    /// Why its mass or inertia cannot move it, if they cannot.
+    fn invalid(&self) -> Option<String>;
+    /// Centre of mass \[m\].
+    fn position(&self) -> V;
+    /// Velocity of the centre of mass [m/s].
+    fn velocity(&self) -> V;
+    /// Angular velocity [rad/s].
+    fn angular_velocity(&self) -> V::Spin;
+    /// Acceleration of the centre of mass [m/s²].
+    fn acceleration(&self) -> V;
+    /// Mass [kg, or kg/m in 2D].
+    fn mass(&self) -> Real;
+    /// Kinetic energy, translation and rotation [J, or J/m in 2D].
+    fn kinetic_energy(&self) -> Real;
+    /// Angular momentum about the origin.
+    fn angular_momentum(&self) -> V::Spin;
+    /// Velocities at the start of the motion (t = 0).
+    fn start(&mut self);
+    /// Accelerations from the last loads and `gravity` at `t`; zero while `held`.
+    fn update_acceleration(&mut self, gravity: V, t: Real, held: bool);
+    /// Half kick of the free degrees of freedom.
+    fn kick(&mut self, dt_half: Real);
+    /// Drift from `t` to `t + dt`; the mean velocity and angular velocity over the step.
+    fn drift(&mut self, t: Real, dt: Real) -> (V, V::Spin);
+    /// Prescribed velocities at `t` (after the second kick).
+    fn prescribe_velocity(&mut self, t: Real);
+    /// World position of the body-frame offset `s` \[m\].
+    fn place(&self, s: V) -> V;
+    /// A body-frame direction turned into the world frame.
+    fn turn(&self, v: V) -> V;
+    /// Velocity of the body point at `r` moving with `vel` and `omega` [m/s].
+    fn point_velocity(&self, r: V, vel: V, omega: V::Spin) -> V;
+    /// Sets the fluids' force and torque about the centre of mass.
+    fn set_loads(&mut self, force: V, torque: V::Spin);
+    /// The fluids' force and torque.
+    fn loads(&self) -> (V, V::Spin);
+
+    /// Sums the reaction forces on the body's particles into the force and torque, in index order
+    /// (deterministic); `f[k − base]` is the force on boundary particle `k` at `pos[k]`.
+    fn sum_loads(&mut self, pos: &[V], f: &[V], base: usize) {
+        let (mut force, mut torque) = (V::ZERO, V::SPIN_ZERO);
+        let x = self.position();
+        for k in self.particles() {
+            force += f[k - base];
+            torque += (pos[k] - x).cross(f[k - base]);
+        }
+        self.set_loads(force, torque);
+    }
+
+    /// Adds the force `f` at `at` to the loads.
+    fn add_load(&mut self, at: V, f: V) {
+        let (force, torque) = self.loads();
+        let torque = torque + (at - self.position()).cross(f);
+        self.set_loads(force + f, torque);
+    }
+}
 
 /// A velocity prescribed as a function of time (from `t = 0`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -149,27 +217,27 @@ pub struct Body {
     /// Motion of x, y and the rotation.
     pub motion: [Motion; 3],
     /// Centre of mass at t = 0 \[m\].
-    pub pos0: Vector,
+    pub pos0: Vec2,
     /// Angle at t = 0 \[rad\].
     pub theta0: Real,
     /// Velocity given to the free degrees of freedom at t = 0 [m/s].
-    pub vel0: Vector,
+    pub vel0: Vec2,
     /// Angular velocity given at t = 0 when the rotation is free [rad/s].
     pub omega0: Real,
     /// Centre of mass \[m\].
-    pub pos: Vector,
+    pub pos: Vec2,
     /// Angle \[rad\].
     pub theta: Real,
     /// Velocity of the centre of mass [m/s].
-    pub vel: Vector,
+    pub vel: Vec2,
     /// Angular velocity [rad/s].
     pub omega: Real,
     /// Force of the fluids on the body, without gravity [N/m].
-    pub force: Vector,
+    pub force: Vec2,
     /// Torque of the fluids about the centre of mass [N m/m].
     pub torque: Real,
     /// Acceleration of the centre of mass [m/s²].
-    pub acc: Vector,
+    pub acc: Vec2,
     /// Angular acceleration [rad/s²].
     pub alpha: Real,
     /// First boundary particle of the body.
@@ -186,9 +254,9 @@ impl Body {
         mass: Real,
         inertia: Real,
         motion: [Motion; 3],
-        pos0: Vector,
+        pos0: Vec2,
         theta0: Real,
-        vel0: Vector,
+        vel0: Vec2,
         omega0: Real,
         first: usize,
         last: usize,
@@ -204,11 +272,11 @@ impl Body {
             omega0,
             pos: pos0,
             theta: theta0,
-            vel: Vector::ZERO,
+            vel: Vec2::ZERO,
             omega: 0.0,
-            force: Vector::ZERO,
+            force: Vec2::ZERO,
             torque: 0.0,
-            acc: Vector::ZERO,
+            acc: Vec2::ZERO,
             alpha: 0.0,
             first,
             last,
@@ -227,13 +295,13 @@ impl Body {
                 Motion::Prescribed(law) => law.velocity(0.0),
             };
         }
-        self.vel = Vector::new(out[0], out[1]);
+        self.vel = Vec2::new(out[0], out[1]);
         self.omega = out[2];
     }
 
     /// Accelerations of the free degrees of freedom from the last force; prescribed ones from
     /// their law at `t`; zero while `held`.
-    pub fn update_acceleration(&mut self, gravity: Vector, t: Real, held: bool) {
+    pub fn update_acceleration(&mut self, gravity: Vec2, t: Real, held: bool) {
         let free = [
             self.force.x / self.mass + gravity.x,
             self.force.y / self.mass + gravity.y,
@@ -251,7 +319,7 @@ impl Body {
                 (false, Motion::Prescribed(law)) => law.acceleration(t),
             };
         }
-        self.acc = Vector::new(a[0], a[1]);
+        self.acc = Vec2::new(a[0], a[1]);
         self.alpha = a[2];
     }
 
@@ -271,7 +339,7 @@ impl Body {
     /// Drift from time `t` to `t + dt` (t ≥ 0): free degrees of freedom with their velocity,
     /// prescribed ones to the exact integral of their law. Returns the mean velocity and angular
     /// velocity over the step, which the boundary particles move with.
-    pub fn drift(&mut self, t: Real, dt: Real) -> (Vector, Real) {
+    pub fn drift(&mut self, t: Real, dt: Real) -> (Vec2, Real) {
         let q0 = [self.pos0.x, self.pos0.y, self.theta0];
         let mut q = [self.pos.x, self.pos.y, self.theta];
         let v = [self.vel.x, self.vel.y, self.omega];
@@ -285,9 +353,9 @@ impl Body {
             };
             mean[d] = (q[d] - before) / dt;
         }
-        self.pos = Vector::new(q[0], q[1]);
+        self.pos = Vec2::new(q[0], q[1]);
         self.theta = q[2];
-        (Vector::new(mean[0], mean[1]), mean[2])
+        (Vec2::new(mean[0], mean[1]), mean[2])
     }
 
     /// Sets prescribed velocities to their law at `t` (after the second kick).
@@ -306,26 +374,14 @@ impl Body {
 
     /// Position of a body-frame offset `s` \[m\].
     #[inline]
-    pub fn place(&self, s: Vector) -> Vector {
-        self.pos + Vector::from_angle(self.theta).rotate(s)
+    pub fn place(&self, s: Vec2) -> Vec2 {
+        self.pos + Vec2::from_angle(self.theta).rotate(s)
     }
 
     /// Velocity of the body point at `r` with the given velocity and angular velocity [m/s].
     #[inline]
-    pub fn point_velocity(&self, r: Vector, vel: Vector, omega: Real) -> Vector {
+    pub fn point_velocity(&self, r: Vec2, vel: Vec2, omega: Real) -> Vec2 {
         vel + omega * perp(r - self.pos)
-    }
-
-    /// Sums the reaction forces on the body's particles into the force and torque, in index order
-    /// (deterministic); `f[k − base]` is the force on boundary particle `k` at `pos[k]`.
-    pub fn sum_loads(&mut self, pos: &[Vector], f: &[Vector], base: usize) {
-        let (mut force, mut torque) = (Vector::ZERO, 0.0);
-        for k in self.first..self.last {
-            force += f[k - base];
-            torque += cross(pos[k] - self.pos, f[k - base]);
-        }
-        self.force = force;
-        self.torque = torque;
     }
 
     /// The row of `bodies.csv` after `time, body`: x, y, θ, vx, vy, ω, ax, ay, fx, fy, torque.
@@ -346,9 +402,78 @@ impl Body {
     }
 }
 
+impl RigidBody<Vec2> for Body {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn particles(&self) -> Range<usize> {
+        self.first..self.last
+    }
+    fn invalid(&self) -> Option<String> {
+        (!(self.mass > 0.0 && self.mass.is_finite() && self.inertia >= 0.0)).then(|| {
+            format!(
+                "mass {} and inertia {} must be positive",
+                self.mass, self.inertia
+            )
+        })
+    }
+    fn position(&self) -> Vec2 {
+        self.pos
+    }
+    fn velocity(&self) -> Vec2 {
+        self.vel
+    }
+    fn angular_velocity(&self) -> Real {
+        self.omega
+    }
+    fn acceleration(&self) -> Vec2 {
+        self.acc
+    }
+    fn mass(&self) -> Real {
+        self.mass
+    }
+    fn kinetic_energy(&self) -> Real {
+        0.5 * (self.mass * self.vel.length_squared() + self.inertia * self.omega * self.omega)
+    }
+    fn angular_momentum(&self) -> Real {
+        self.mass * cross(self.pos, self.vel) + self.inertia * self.omega
+    }
+    fn start(&mut self) {
+        Body::start(self)
+    }
+    fn update_acceleration(&mut self, gravity: Vec2, t: Real, held: bool) {
+        Body::update_acceleration(self, gravity, t, held)
+    }
+    fn kick(&mut self, dt_half: Real) {
+        Body::kick(self, dt_half)
+    }
+    fn drift(&mut self, t: Real, dt: Real) -> (Vec2, Real) {
+        Body::drift(self, t, dt)
+    }
+    fn prescribe_velocity(&mut self, t: Real) {
+        Body::prescribe_velocity(self, t)
+    }
+    fn place(&self, s: Vec2) -> Vec2 {
+        Body::place(self, s)
+    }
+    fn turn(&self, v: Vec2) -> Vec2 {
+        Vec2::from_angle(self.theta).rotate(v)
+    }
+    fn point_velocity(&self, r: Vec2, vel: Vec2, omega: Real) -> Vec2 {
+        Body::point_velocity(self, r, vel, omega)
+    }
+    fn set_loads(&mut self, force: Vec2, torque: Real) {
+        self.force = force;
+        self.torque = torque;
+    }
+    fn loads(&self) -> (Vec2, Real) {
+        (self.force, self.torque)
+    }
+}
+
 /// Area \[m²\], centroid \[m\] and polar moment of area about the centroid \[m⁴\] of a simple polygon
 /// (either orientation).
-pub fn polygon_mass_properties(points: &[Vector]) -> (Real, Vector, Real) {
+pub fn polygon_mass_properties(points: &[Vec2]) -> (Real, Vec2, Real) {
     let n = points.len();
     let (mut a2, mut cx, mut cy, mut ixx, mut iyy) = (0.0, 0.0, 0.0, 0.0, 0.0);
     for i in 0..n {
@@ -362,9 +487,9 @@ pub fn polygon_mass_properties(points: &[Vector]) -> (Real, Vector, Real) {
     }
     let area = 0.5 * a2;
     if area == 0.0 {
-        return (0.0, points.first().copied().unwrap_or(Vector::ZERO), 0.0);
+        return (0.0, points.first().copied().unwrap_or(Vec2::ZERO), 0.0);
     }
-    let centroid = Vector::new(cx, cy) / (3.0 * a2);
+    let centroid = Vec2::new(cx, cy) / (3.0 * a2);
     // Second moments about the origin, then moved to the centroid (signs cancel for clockwise).
     let j_origin = (ixx + iyy) / 12.0;
     let j = j_origin - area * centroid.length_squared();
@@ -398,16 +523,16 @@ mod tests {
     fn rectangle_mass_properties() {
         let (w, h) = (2.0, 0.5);
         let pts = [
-            Vector::new(1.0, 1.0),
-            Vector::new(1.0 + w, 1.0),
-            Vector::new(1.0 + w, 1.0 + h),
-            Vector::new(1.0, 1.0 + h),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(1.0 + w, 1.0),
+            Vec2::new(1.0 + w, 1.0 + h),
+            Vec2::new(1.0, 1.0 + h),
         ];
         let (a, c, j) = polygon_mass_properties(&pts);
         assert!((a - 1.0).abs() < 1e-14);
-        assert!((c - Vector::new(2.0, 1.25)).length() < 1e-14);
+        assert!((c - Vec2::new(2.0, 1.25)).length() < 1e-14);
         assert!((j - w * h * (w * w + h * h) / 12.0).abs() < 1e-14);
-        let rev: Vec<Vector> = pts.iter().rev().copied().collect();
+        let rev: Vec<Vec2> = pts.iter().rev().copied().collect();
         let (a2, c2, j2) = polygon_mass_properties(&rev);
         assert!((a2 - a).abs() < 1e-14 && (c2 - c).length() < 1e-14 && (j2 - j).abs() < 1e-14);
     }

@@ -19,18 +19,20 @@
 //! each body and place its boundary particles (or keep restoring `boundary_pos` / `boundary_vel`,
 //! which already hold them). Bump `FORMAT_VERSION` in airwater-io's checkpoint module then.
 
-use crate::math::{Real, Vector};
+use crate::bodies::RigidBody;
+use crate::math::{Real, Vec2, Vector};
 use crate::particles::FluidParticles;
 use crate::simulation::Simulation;
 use serde::{Deserialize, Serialize};
 
 /// Every field of the fluid particles, in their current (cell-sorted) order.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct ParticleState {
+#[serde(bound = "")]
+pub struct ParticleState<V: Vector = Vec2> {
     /// Position \[m\].
-    pub pos: Vec<Vector>,
+    pub pos: Vec<V>,
     /// Velocity [m/s].
-    pub vel: Vec<Vector>,
+    pub vel: Vec<V>,
     /// Density [kg/m³].
     pub rho: Vec<Real>,
     /// Mass [kg/m].
@@ -40,7 +42,7 @@ pub struct ParticleState {
     /// Particle id.
     pub id: Vec<u32>,
     /// Acceleration of the last force evaluation [m/s²].
-    pub acc: Vec<Vector>,
+    pub acc: Vec<V>,
     /// Absolute pressure of the last force evaluation \[Pa\].
     pub p: Vec<Real>,
     /// Density rate of the last continuity pass [kg/m³/s].
@@ -49,12 +51,13 @@ pub struct ParticleState {
     pub c: Vec<Real>,
     /// Position at the last cell sort \[m\]: the neighbour lists are kept over several steps (see
     /// [`crate::neighbours`]), and a restored run sorts and lists by these, as the saved run did.
-    pub build_pos: Vec<Vector>,
+    pub build_pos: Vec<V>,
 }
 
 /// The dynamic state of a simulation (see the module doc).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct SimState {
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct SimState<V: Vector = Vec2> {
     /// Simulated time \[s\].
     pub time: Real,
     /// Steps taken.
@@ -70,34 +73,47 @@ pub struct SimState {
     /// Number of fluids (a check against the rebuilt simulation).
     pub fluids: u32,
     /// The fluid particles.
-    pub particles: ParticleState,
+    pub particles: ParticleState<V>,
     /// Boundary particle positions \[m\].
-    pub boundary_pos: Vec<Vector>,
+    pub boundary_pos: Vec<V>,
     /// Boundary particle velocities [m/s].
-    pub boundary_vel: Vec<Vector>,
+    pub boundary_vel: Vec<V>,
     /// Boundary particles' normals (bodies turn them).
-    pub boundary_normal: Vec<Vector>,
+    pub boundary_normal: Vec<V>,
     /// The rigid bodies: pose, velocities, loads, accelerations.
-    pub bodies: Vec<crate::bodies::Body>,
+    pub bodies: Vec<V::Body>,
+}
+
+impl<V: Vector> Default for SimState<V> {
+    fn default() -> Self {
+        Self {
+            time: 0.0,
+            step_count: 0,
+            force_evaluations: 0,
+            dt: 0.0,
+            crossings: 0,
+            dt_floor: 0.0,
+            fluids: 0,
+            particles: ParticleState::default(),
+            boundary_pos: Vec::new(),
+            boundary_vel: Vec::new(),
+            boundary_normal: Vec::new(),
+            bodies: Vec::new(),
+        }
+    }
 }
 
 /// The fields a restore swaps in before its sort.
-type SortedFields = (
-    FluidParticles,
-    Vec<Real>,
-    Vec<Vector>,
-    Vec<Vector>,
-    Vec<Vector>,
-);
+type SortedFields<V> = (FluidParticles<V>, Vec<Real>, Vec<V>, Vec<V>, Vec<V>);
 
 /// Why a state does not fit a simulation.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("the checkpoint does not fit the case: {0}")]
 pub struct RestoreError(pub String);
 
-impl Simulation {
+impl<V: Vector> Simulation<V> {
     /// The dynamic state, to continue from with [`Simulation::restore`].
-    pub fn state(&self) -> SimState {
+    pub fn state(&self) -> SimState<V> {
         let fp = &self.particles;
         SimState {
             time: self.time,
@@ -130,7 +146,7 @@ impl Simulation {
     /// Replaces the dynamic state by `state`, taken from a simulation built from the same case.
     /// Checks that it fits (counts, lengths, fluid indices, ids a permutation, positions inside the
     /// domain) and leaves `self` unchanged when it does not.
-    pub fn restore(&mut self, state: SimState) -> Result<(), RestoreError> {
+    pub fn restore(&mut self, state: SimState<V>) -> Result<(), RestoreError> {
         self.check_fits(&state)?;
         let err = |m: String| Err(RestoreError(m));
         let ps = state.particles;
@@ -162,6 +178,13 @@ impl Simulation {
         self.follow_sort_permutation();
         self.boundary.normal = state.boundary_normal;
         self.bodies = state.bodies;
+        // The mirror vectors turn with their body, as its normals do.
+        let bp = &mut self.boundary;
+        for body in &self.bodies {
+            for k in body.particles() {
+                bp.mirror[k] = body.turn(bp.local_mirror[k]);
+            }
+        }
         self.time = state.time;
         self.step_count = state.step_count;
         self.force_evaluations = state.force_evaluations;
@@ -173,7 +196,7 @@ impl Simulation {
 
     /// Swaps the fields a restore sets before its sort (the fluid particles, their sound speeds,
     /// the boundary positions and velocities, the positions at the last sort) with `other`.
-    fn swap_sorted_fields(&mut self, other: &mut SortedFields) {
+    fn swap_sorted_fields(&mut self, other: &mut SortedFields<V>) {
         std::mem::swap(&mut self.particles, &mut other.0);
         std::mem::swap(&mut self.c, &mut other.1);
         std::mem::swap(&mut self.boundary.pos, &mut other.2);
@@ -182,7 +205,7 @@ impl Simulation {
     }
 
     /// Checks that `state` fits this simulation (see [`Simulation::restore`]).
-    fn check_fits(&self, state: &SimState) -> Result<(), RestoreError> {
+    fn check_fits(&self, state: &SimState<V>) -> Result<(), RestoreError> {
         let err = |m: String| Err(RestoreError(m));
         let n = self.len();
         let ps = &state.particles;
@@ -230,7 +253,7 @@ impl Simulation {
                 .bodies
                 .iter()
                 .zip(&self.bodies)
-                .any(|(a, b)| a.name != b.name || a.first != b.first || a.last != b.last)
+                .any(|(a, b)| a.name() != b.name() || a.particles() != b.particles())
         {
             return err(format!(
                 "{} bodies that do not match the case's {}",
@@ -282,15 +305,15 @@ pub(crate) mod tests {
         let mut fp = FluidParticles::default();
         for i in 0..8 {
             for j in 0..6 {
-                let x = Vector::new((i as Real + 0.5) * dx, (j as Real + 0.5) * dx);
+                let x = Vec2::new((i as Real + 0.5) * dx, (j as Real + 0.5) * dx);
                 // A swirl, so that particles change cells.
-                let v = Vector::new(-(x.y - 0.3), x.x - 0.4) * 5.0;
+                let v = Vec2::new(-(x.y - 0.3), x.x - 0.4) * 5.0;
                 fp.push(x, v, 1000.0, 1000.0 * dx * dx, 0);
             }
         }
         let mut bp = BoundaryParticles::default();
         for i in 0..20 {
-            bp.push_wall(Vector::new(i as Real * 0.05, -0.05), Vector::Y, true);
+            bp.push_wall(Vec2::new(i as Real * 0.05, -0.05), Vec2::Y, true);
         }
         let params = PhysicsParams {
             alpha: 0.05,
@@ -301,7 +324,7 @@ pub(crate) mod tests {
         };
         let settings = Settings {
             dt_floor_fraction: 0.0,
-            ..sample::settings(dx, Vector::new(-1.0, -1.0), Vector::new(2.0, 2.0))
+            ..sample::settings(dx, Vec2::new(-1.0, -1.0), Vec2::new(2.0, 2.0))
         };
         Simulation::new(vec![water], fp, bp, params, settings).unwrap()
     }
@@ -341,7 +364,7 @@ pub(crate) mod tests {
         s.particles.c.pop();
         assert!(a.restore(s).unwrap_err().0.contains("`c`"));
         let mut s = before.clone();
-        s.particles.pos[0] = Vector::new(5.0, 0.5);
+        s.particles.pos[0] = Vec2::new(5.0, 0.5);
         assert!(a.restore(s).unwrap_err().0.contains("left the domain"));
         let mut s = before.clone();
         s.fluids = 2;

@@ -1,7 +1,8 @@
 //! Global diagnostics of a simulation: energies, momenta, mass per fluid, extreme densities and speeds,
 //! and crossings of boundary lines. Computed on demand (at output times), never inside the step.
 
-use crate::math::{Real, Vector, cross};
+use crate::bodies::RigidBody;
+use crate::math::{Real, Vec2, Vector};
 use crate::simulation::Simulation;
 
 /// Per-fluid figures.
@@ -19,7 +20,7 @@ pub struct FluidDiagnostics {
 
 /// A snapshot of the global state.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Diagnostics {
+pub struct Diagnostics<V: Vector = Vec2> {
     /// Simulated time \[s\].
     pub time: Real,
     /// Steps taken.
@@ -33,9 +34,9 @@ pub struct Diagnostics {
     /// Elastic energy of the fluids `Σ m ∫ (P − P_bg)/ρ² dρ` [J/m].
     pub internal_energy: Real,
     /// `Σ m v` of the fluids plus `Σ M V` of the bodies [kg/s].
-    pub momentum: Vector,
+    pub momentum: V,
     /// `Σ m r × v` about the origin, plus `M R × V + I Ω` of the bodies [kg m/s].
-    pub angular_momentum: Real,
+    pub angular_momentum: V::Spin,
     /// Largest fluid speed [m/s].
     pub max_speed: Real,
     /// Boundary-line crossings since the start.
@@ -44,9 +45,9 @@ pub struct Diagnostics {
     pub fluids: Vec<FluidDiagnostics>,
 }
 
-impl Diagnostics {
+impl<V: Vector> Diagnostics<V> {
     /// Gathers the diagnostics of `sim`.
-    pub fn of(sim: &Simulation) -> Self {
+    pub fn of(sim: &Simulation<V>) -> Self {
         let fp = &sim.particles;
         let mut fluids: Vec<FluidDiagnostics> = sim
             .fluids
@@ -59,7 +60,7 @@ impl Diagnostics {
             })
             .collect();
         let (mut ke, mut pe, mut ie, mut mom, mut ang, mut vmax) =
-            (0.0, 0.0, 0.0, Vector::ZERO, 0.0, 0.0);
+            (0.0, 0.0, 0.0, V::ZERO, V::SPIN_ZERO, 0.0);
         // Sum in particle-id order so the figures do not depend on the cell ordering.
         for i in sim.id_order() {
             let i = i as usize;
@@ -68,8 +69,8 @@ impl Diagnostics {
             ke += 0.5 * m * v.length_squared();
             pe += m * sim.params.body_force.potential(x);
             ie += m * elastic_energy_per_mass(fl, rho);
-            mom += m * v;
-            ang += m * cross(x, v);
+            mom += v * m;
+            ang += x.cross(v) * m;
             vmax = Real::max(vmax, v.length());
             let d = &mut fluids[fp.fluid[i] as usize];
             d.mass += m;
@@ -78,10 +79,10 @@ impl Diagnostics {
             d.count += 1;
         }
         for b in &sim.bodies {
-            ke += 0.5 * (b.mass * b.vel.length_squared() + b.inertia * b.omega * b.omega);
-            pe -= b.mass * sim.params.body_force.gravity.dot(b.pos);
-            mom += b.mass * b.vel;
-            ang += b.mass * cross(b.pos, b.vel) + b.inertia * b.omega;
+            ke += b.kinetic_energy();
+            pe -= b.mass() * sim.params.body_force.gravity.dot(b.position());
+            mom += b.velocity() * b.mass();
+            ang += b.angular_momentum();
         }
         Self {
             time: sim.time,

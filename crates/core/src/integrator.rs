@@ -18,7 +18,7 @@ use crate::math::{Real, Vector};
 use rayon::prelude::*;
 
 /// The largest stable time step for the current sound speeds, velocities and accelerations \[s\].
-pub fn stable_dt(h: Real, cfl: Real, c: &[Real], vel: &[Vector], acc: &[Vector]) -> Real {
+pub fn stable_dt<V: Vector>(h: Real, cfl: Real, c: &[Real], vel: &[V], acc: &[V]) -> Real {
     let (wave, force) = c
         .par_iter()
         .zip(vel.par_iter())
@@ -36,11 +36,11 @@ pub fn stable_dt(h: Real, cfl: Real, c: &[Real], vel: &[Vector], acc: &[Vector])
 }
 
 /// `v += dt_half · a`, and reports whether every velocity stays finite.
-pub fn kick(vel: &mut [Vector], acc: &[Vector], dt_half: Real) -> bool {
+pub fn kick<V: Vector>(vel: &mut [V], acc: &[V], dt_half: Real) -> bool {
     vel.par_iter_mut()
         .zip(acc.par_iter())
         .map(|(v, a)| {
-            *v += dt_half * *a;
+            *v += *a * dt_half;
             v.is_finite()
         })
         .reduce(|| true, |x, y| x && y)
@@ -50,10 +50,10 @@ pub fn kick(vel: &mut [Vector], acc: &[Vector], dt_half: Real) -> bool {
 /// `x += dt · v` (one fork–join and one read of `v` less than two passes). A particle whose
 /// velocity became non-finite keeps its position (so the error can say where it was); reports
 /// whether every velocity stays finite.
-pub fn kick_drift(
-    pos: &mut [Vector],
-    vel: &mut [Vector],
-    acc: &[Vector],
+pub fn kick_drift<V: Vector>(
+    pos: &mut [V],
+    vel: &mut [V],
+    acc: &[V],
     dt_half: Real,
     dt: Real,
 ) -> bool {
@@ -61,10 +61,10 @@ pub fn kick_drift(
         .zip(vel.par_iter_mut())
         .zip(acc.par_iter())
         .map(|((x, v), a)| {
-            *v += dt_half * *a;
+            *v += *a * dt_half;
             let finite = v.is_finite();
             if finite {
-                *x += dt * *v;
+                *x += *v * dt;
             }
             finite
         })
@@ -84,6 +84,7 @@ pub fn advanced_density(rho: Real, drho: Real, floor: Real, dt: Real) -> Real {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::Vec2;
 
     #[test]
     fn time_step_takes_the_tighter_limit() {
@@ -91,32 +92,26 @@ mod tests {
             0.01,
             0.25,
             &[10.0, 20.0],
-            &[Vector::ZERO, Vector::new(0.0, 5.0)],
-            &[Vector::ZERO; 2],
+            &[Vec2::ZERO, Vec2::new(0.0, 5.0)],
+            &[Vec2::ZERO; 2],
         );
         assert!((dt - 0.25 * 0.01 / 25.0).abs() < 1e-15);
-        let dt = stable_dt(
-            0.01,
-            0.25,
-            &[10.0],
-            &[Vector::ZERO],
-            &[Vector::new(1e6, 0.0)],
-        );
+        let dt = stable_dt(0.01, 0.25, &[10.0], &[Vec2::ZERO], &[Vec2::new(1e6, 0.0)]);
         assert!((dt - 0.25 * (0.01f64 / 1e6).sqrt()).abs() < 1e-15);
     }
 
     #[test]
     fn kick_drift_is_the_kick_then_the_drift_and_holds_a_blown_up_particle() {
         let pos = vec![
-            Vector::new(0.1, 0.2),
-            Vector::new(-0.3, 0.7),
-            Vector::new(1.0, 1.0),
+            Vec2::new(0.1, 0.2),
+            Vec2::new(-0.3, 0.7),
+            Vec2::new(1.0, 1.0),
         ];
-        let vel = vec![Vector::new(1.5, -2.0), Vector::new(0.25, 3.0), Vector::ZERO];
+        let vel = vec![Vec2::new(1.5, -2.0), Vec2::new(0.25, 3.0), Vec2::ZERO];
         let acc = vec![
-            Vector::new(-9.81, 3.3),
-            Vector::new(7.0, -1e3),
-            Vector::new(1.0, 2.0),
+            Vec2::new(-9.81, 3.3),
+            Vec2::new(7.0, -1e3),
+            Vec2::new(1.0, 2.0),
         ];
         let (dt_half, dt) = (0.37e-3, 0.74e-3);
         let (mut p1, mut v1) = (pos.clone(), vel.clone());
@@ -126,7 +121,7 @@ mod tests {
         assert!(kick_drift(&mut p2, &mut v2, &acc, dt_half, dt));
         assert_eq!((p1, v1), (p2, v2), "bit for bit");
         let mut bad = acc.clone();
-        bad[1] = Vector::new(Real::INFINITY, 0.0);
+        bad[1] = Vec2::new(Real::INFINITY, 0.0);
         let (mut p3, mut v3) = (pos.clone(), vel.clone());
         assert!(!kick_drift(&mut p3, &mut v3, &bad, dt_half, dt));
         assert_eq!(p3[1], pos[1], "the blown-up particle stays where it was");

@@ -38,6 +38,15 @@ impl WendlandC2 {
         }
     }
 
+    /// The kernel of smoothing length `h` \[m\] in the space of `V` (its normalisation).
+    pub fn of<V: Vector>(h: Real) -> Self {
+        if V::DIM == 3 {
+            Self::new_3d(h)
+        } else {
+            Self::new(h)
+        }
+    }
+
     /// Support radius `2h` \[m\].
     #[inline]
     pub fn support(&self) -> Real {
@@ -110,15 +119,9 @@ impl WendlandC2 {
         r * self.dw_dr_over_r(r)
     }
 
-    /// `∇_a W_ab` for `r_ab = r_a − r_b` [1/m³].
+    /// `∇_a W_ab` for `r_ab = r_a − r_b` [1/m³ in 2D].
     #[inline]
-    pub fn grad_w(&self, r_ab: Vector) -> Vector {
-        r_ab * self.dw_dr_over_r(r_ab.length())
-    }
-
-    /// `∇_a W_ab` of the 3D kernel for `r_ab = r_a − r_b` [1/m⁴].
-    #[inline]
-    pub fn grad_w3(&self, r_ab: glam::DVec3) -> glam::DVec3 {
+    pub fn grad_w<V: Vector>(&self, r_ab: V) -> V {
         r_ab * self.dw_dr_over_r(r_ab.length())
     }
 }
@@ -126,18 +129,19 @@ impl WendlandC2 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::Vec2;
 
     /// Σ_b V_b W_ab and Σ_b V_b ∇W_ab over a full square lattice around a particle.
-    fn lattice_moments(h_over_dx: Real) -> (Real, Vector) {
+    fn lattice_moments(h_over_dx: Real) -> (Real, Vec2) {
         let dx = 0.01;
         let k = WendlandC2::new(h_over_dx * dx);
         let n = (2.0 * h_over_dx).ceil() as i32 + 2;
-        let a = Vector::ZERO;
+        let a = Vec2::ZERO;
         let mut sum = 0.0;
-        let mut grad = Vector::ZERO;
+        let mut grad = Vec2::ZERO;
         for i in -n..=n {
             for j in -n..=n {
-                let b = Vector::new(i as Real, j as Real) * dx;
+                let b = Vec2::new(i as Real, j as Real) * dx;
                 let r_ab = a - b;
                 sum += dx * dx * k.w(r_ab.length());
                 grad += dx * dx * k.grad_w(r_ab);
@@ -177,7 +181,7 @@ mod tests {
                     let r_ab = -DVec3::new(i as Real, j as Real, l as Real) * dx;
                     let v = dx * dx * dx;
                     sum += v * k.w(r_ab.length());
-                    div += v * r_ab.dot(k.grad_w3(r_ab));
+                    div += v * r_ab.dot(k.grad_w(r_ab));
                     neighbours += usize::from(r_ab.length() < k.support() && r_ab != DVec3::ZERO);
                 }
             }

@@ -24,6 +24,6 @@ pub mod timing;
 pub use checkpoint::{ParticleState, RestoreError, SimState};
 pub use diagnostics::Diagnostics;
 pub use fluid::{Eos, Fluid};
-pub use math::{Real, Vector};
+pub use math::{Real, Vec2, Vec3, Vector};
 pub use simulation::{Settings, SetupError, Simulation, StepError};
 pub use timing::PhaseTimes;

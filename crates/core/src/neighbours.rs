@@ -1,9 +1,10 @@
 //! Cell-linked list by counting sort (Green 2010; the layout of DualSPHysics and SPHinXsys).
 //!
-//! The domain is cut into square cells of side `2h / REACH` (a little more, for round-off), so a
-//! particle's neighbours lie within `REACH` cells of its own: the `(2 REACH + 1)²` block around it.
-//! Fluid particles are sorted by cell and all their fields reordered, so the `2 REACH + 1` cells of a
-//! row are one contiguous range in memory. Boundary particles keep their order (a body's particles
+//! The domain is cut into square (cubic) cells of side `2h / REACH` (a little more, for round-off),
+//! so a particle's neighbours lie within `REACH` cells of its own: the `(2 REACH + 1)^d` block around
+//! it. Fluid particles are sorted by cell (x fastest, then y, then z) and all their fields reordered,
+//! so the `2 REACH + 1` cells of a row along x are one contiguous range in memory: the block is
+//! `2 REACH + 1` rows in 2D, `(2 REACH + 1)²` in 3D. Boundary particles keep their order (a body's particles
 //! stay together); the grid holds a sorted index list.
 //!
 //! Cell size (ours, measured with `airwater bench`): with cells of half the support (`REACH = 2`) the
@@ -66,7 +67,7 @@
 //! cheap when nothing moved: it compares each boundary particle's cell with the last binning's and
 //! rebuilds only when one changed (walls never; bodies when they cross a cell edge).
 
-use crate::math::{Real, Vector};
+use crate::math::{Real, Vec2, Vector};
 use rayon::prelude::*;
 use std::ops::Range;
 
@@ -83,11 +84,11 @@ pub const ROWS: usize = 2 * REACH + 1;
 /// block around any interior cell stays in the grid, and a support wider still, so that boundary
 /// particles set just outside the domain are binned too.
 #[derive(Clone, Debug)]
-pub struct CellGrid {
+pub struct CellGrid<V: Vector = Vec2> {
     /// The domain fluid particles must stay in \[m\].
-    domain: (Vector, Vector),
+    domain: (V, V),
     /// Lower corner of the grid, guard cells included \[m\].
-    pub min: Vector,
+    pub min: V,
     /// Cell side \[m\].
     pub cell: Real,
     inv_cell: Real,
@@ -95,7 +96,11 @@ pub struct CellGrid {
     pub nx: usize,
     /// Number of cells along y.
     pub ny: usize,
-    /// For each cell, the start of its range of sorted fluid particles; `nx·ny + 1` entries.
+    /// Number of cells along z (1 in 2D).
+    pub nz: usize,
+    /// Cells per layer of constant z: `nx·ny` in 3D, 0 in 2D (the stride of z in a cell's index).
+    layer: usize,
+    /// For each cell, the start of its range of sorted fluid particles; `nx·ny·nz + 1` entries.
     pub fluid_start: Vec<u32>,
     /// The cell of each sorted fluid particle.
     pub fluid_cell: Vec<u32>,
@@ -113,11 +118,11 @@ pub struct CellGrid {
 
 /// A position outside the grid: the particle has left the domain.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct OutOfGrid {
+pub struct OutOfGrid<V: Vector = Vec2> {
     /// Index of the offending particle (in the order before sorting).
     pub index: usize,
     /// Its position \[m\].
-    pub pos: Vector,
+    pub pos: V,
 }
 
 /// Number of cells along an axis of length `length` \[m\] for a kernel support `support` \[m\]: what
@@ -134,39 +139,43 @@ fn cell_side(support: Real) -> (Real, Real) {
     (cell, 1.0 / cell)
 }
 
-impl CellGrid {
+impl<V: Vector> CellGrid<V> {
     /// A grid covering `[min, max]` for a kernel of support `support` \[m\].
-    pub fn new(domain_min: Vector, domain_max: Vector, support: Real) -> Self {
+    pub fn new(domain_min: V, domain_max: V, support: Real) -> Self {
         Self::covering(domain_min, domain_max, domain_min, domain_max, support)
     }
 
     /// A grid whose fluid must stay in `[domain_min, domain_max]` and whose cells cover at least
     /// `[cover_min, cover_max]` too (boundary particles behind the domain's edge).
     pub fn covering(
-        domain_min: Vector,
-        domain_max: Vector,
-        cover_min: Vector,
-        cover_max: Vector,
+        domain_min: V,
+        domain_max: V,
+        cover_min: V,
+        cover_max: V,
         support: Real,
     ) -> Self {
         let (min, max) = (
-            domain_min.min(cover_min) - Vector::splat(support),
-            domain_max.max(cover_max) + Vector::splat(support),
+            domain_min.min(cover_min) - V::splat(support),
+            domain_max.max(cover_max) + V::splat(support),
         );
         let (cell, inv_cell) = cell_side(support);
         let size = max - min;
-        let nx = cells_along(size.x - 2.0 * support, support);
-        let ny = cells_along(size.y - 2.0 * support, support);
+        let along = |i: usize| cells_along(size.axis(i) - 2.0 * support, support);
+        let (nx, ny) = (along(0), along(1));
+        let nz = if V::DIM == 3 { along(2) } else { 1 };
+        let layer = if V::DIM == 3 { nx * ny } else { 0 };
         Self {
             domain: (domain_min, domain_max),
-            min: min - Vector::splat(REACH as Real * cell),
+            min: min - V::splat(REACH as Real * cell),
             cell,
             inv_cell,
             nx,
             ny,
-            fluid_start: vec![0; nx * ny + 1],
+            nz,
+            layer,
+            fluid_start: vec![0; nx * ny * nz + 1],
             fluid_cell: Vec::new(),
-            boundary_start: vec![0; nx * ny + 1],
+            boundary_start: vec![0; nx * ny * nz + 1],
             boundary_order: Vec::new(),
             boundary_cell: Vec::new(),
             cell_of: Vec::new(),
@@ -174,9 +183,9 @@ impl CellGrid {
         }
     }
 
-    /// Cell coordinates of a position, or `None` outside the interior cells.
+    /// The index of the cell of a position, or `None` outside the interior cells.
     #[inline]
-    pub fn coords(&self, p: Vector) -> Option<(usize, usize)> {
+    pub fn coords(&self, p: V) -> Option<usize> {
         let s = (p - self.min) * self.inv_cell;
         let (lo, hx, hy) = (
             REACH as Real,
@@ -184,25 +193,32 @@ impl CellGrid {
             (self.ny - REACH) as Real,
         );
         // NaN fails both comparisons.
-        if s.x >= lo && s.y >= lo && s.x < hx && s.y < hy {
-            Some((s.x as usize, s.y as usize))
-        } else {
-            None
+        let (x, y) = (s.axis(0), s.axis(1));
+        if !(x >= lo && y >= lo && x < hx && y < hy) {
+            return None;
         }
+        let plane = y as usize * self.nx + x as usize;
+        if V::DIM == 3 {
+            let z = s.axis(2);
+            if !(z >= lo && z < (self.nz - REACH) as Real) {
+                return None;
+            }
+            return Some(z as usize * self.layer + plane);
+        }
+        Some(plane)
     }
 
     /// Cells of `pos` into `cell_of`; fluid must also stay in the domain proper.
-    fn bin(&mut self, pos: &[Vector], fluid: bool) -> Result<(), OutOfGrid> {
+    fn bin(&mut self, pos: &[V], fluid: bool) -> Result<(), OutOfGrid<V>> {
         self.cell_of.resize(pos.len(), 0);
         let (lo, hi) = self.domain;
         for (i, &p) in pos.iter().enumerate() {
             // NaN fails the comparisons.
-            let inside = p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y;
-            if fluid && !inside {
+            if fluid && !p.within(lo, hi) {
                 return Err(OutOfGrid { index: i, pos: p });
             }
-            let (cx, cy) = self.coords(p).ok_or(OutOfGrid { index: i, pos: p })?;
-            self.cell_of[i] = (cy * self.nx + cx) as u32;
+            let c = self.coords(p).ok_or(OutOfGrid { index: i, pos: p })?;
+            self.cell_of[i] = c as u32;
         }
         Ok(())
     }
@@ -210,7 +226,7 @@ impl CellGrid {
     /// Counting sort of `cell_of` into cells: fills `starts` and `order` (indices sorted by cell,
     /// stable, so equal cells keep their previous order) and, for the fluid, the sorted cells.
     fn counting_sort(&mut self, which: Which) {
-        let ncell = self.nx * self.ny;
+        let ncell = self.nx * self.ny * self.nz;
         let (starts, order) = match which {
             Which::Fluid => (&mut self.fluid_start, &mut self.perm),
             Which::Boundary => (&mut self.boundary_start, &mut self.boundary_order),
@@ -242,7 +258,7 @@ impl CellGrid {
     }
 
     /// Sorts fluid positions by cell; afterwards `perm` holds the permutation to apply to every field.
-    pub fn sort_fluid(&mut self, pos: &[Vector]) -> Result<(), OutOfGrid> {
+    pub fn sort_fluid(&mut self, pos: &[V]) -> Result<(), OutOfGrid<V>> {
         self.bin(pos, true)?;
         self.counting_sort(Which::Fluid);
         Ok(())
@@ -252,13 +268,11 @@ impl CellGrid {
     /// does) and returns the largest squared displacement `|pos − build|²` since the positions
     /// `build` of the last sort (infinite when `build` does not hold one per particle). Parallel, and
     /// exact in any order (a maximum; the offending particle is the first in order).
-    pub fn check_fluid(&self, pos: &[Vector], build: &[Vector]) -> Result<Real, OutOfGrid> {
+    pub fn check_fluid(&self, pos: &[V], build: &[V]) -> Result<Real, OutOfGrid<V>> {
         const BLOCK: usize = 4096;
         let (lo, hi) = self.domain;
-        let inside = |p: Vector| {
-            // NaN fails the comparisons.
-            p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y && self.coords(p).is_some()
-        };
+        // NaN fails the comparisons.
+        let inside = |p: V| p.within(lo, hi) && self.coords(p).is_some();
         let fresh = build.len() != pos.len();
         let build = if fresh { pos } else { build };
         let (moved2, first_out) = pos
@@ -287,7 +301,7 @@ impl CellGrid {
 
     /// Bins boundary particles by cell (their storage order is kept). Cheap when no boundary particle
     /// changed cell since the last call: the sort is redone only then.
-    pub fn bin_boundary(&mut self, pos: &[Vector]) -> Result<(), OutOfGrid> {
+    pub fn bin_boundary(&mut self, pos: &[V]) -> Result<(), OutOfGrid<V>> {
         self.bin(pos, false)?;
         if self.cell_of == self.boundary_cell {
             return Ok(());
@@ -299,25 +313,25 @@ impl CellGrid {
 
     /// The contiguous fluid ranges of the rows of cells around `p` (which must be inside).
     #[inline]
-    pub fn fluid_ranges(&self, p: Vector) -> [Range<usize>; ROWS] {
+    pub fn fluid_ranges(&self, p: V) -> V::Rows {
         self.rows(self.cell_at(p), &self.fluid_start)
     }
 
     /// The ranges into `boundary_order` of the rows of cells around `p`.
     #[inline]
-    pub fn boundary_ranges(&self, p: Vector) -> [Range<usize>; ROWS] {
+    pub fn boundary_ranges(&self, p: V) -> V::Rows {
         self.rows(self.cell_at(p), &self.boundary_start)
     }
 
     /// The contiguous ranges of sorted fluid particles in the rows of cells around cell `c`.
     #[inline]
-    pub fn fluid_rows(&self, c: u32) -> [Range<usize>; ROWS] {
+    pub fn fluid_rows(&self, c: u32) -> V::Rows {
         self.rows(c as usize, &self.fluid_start)
     }
 
     /// The ranges into `boundary_order` of the rows of cells around cell `c`.
     #[inline]
-    pub fn boundary_rows(&self, c: u32) -> [Range<usize>; ROWS] {
+    pub fn boundary_rows(&self, c: u32) -> V::Rows {
         self.rows(c as usize, &self.boundary_start)
     }
 
@@ -325,23 +339,29 @@ impl CellGrid {
     /// between its first and its last cell in cell order).
     #[inline]
     pub fn boundary_near(&self, c: u32) -> bool {
-        let (first, last) = (
-            c as usize - REACH * self.nx - REACH,
-            c as usize + REACH * self.nx + REACH + 1,
-        );
+        let reach = REACH * self.layer + REACH * self.nx + REACH;
+        let (first, last) = (c as usize - reach, c as usize + reach + 1);
         self.boundary_start[first] != self.boundary_start[last]
     }
 
     #[inline]
-    fn cell_at(&self, p: Vector) -> usize {
+    fn cell_at(&self, p: V) -> usize {
         let s = (p - self.min) * self.inv_cell;
-        s.y as usize * self.nx + s.x as usize
+        let plane = s.axis(1) as usize * self.nx + s.axis(0) as usize;
+        if V::DIM == 3 {
+            s.axis(2) as usize * self.layer + plane
+        } else {
+            plane
+        }
     }
 
+    /// The rows of the block around cell `c`: along x, for each y (and each z in 3D), row `k` at
+    /// `y − REACH + k % ROWS` and `z − REACH + k / ROWS`.
     #[inline]
-    fn rows(&self, c: usize, starts: &[u32]) -> [Range<usize>; ROWS] {
-        std::array::from_fn(|k| {
-            let first = c + k * self.nx - REACH * self.nx - REACH;
+    fn rows(&self, c: usize, starts: &[u32]) -> V::Rows {
+        let back = REACH * self.layer + REACH * self.nx + REACH;
+        V::rows(|k| {
+            let first = c + (k / ROWS) * self.layer + (k % ROWS) * self.nx - back;
             starts[first] as usize..starts[first + ROWS] as usize
         })
     }
@@ -376,10 +396,10 @@ impl ChunkNeighbours {
 
     /// Lists the neighbours of particles `range`.
     #[inline(never)]
-    fn build(
+    fn build<V: Vector>(
         &mut self,
-        grid: &CellGrid,
-        pos: &[Vector],
+        grid: &CellGrid<V>,
+        pos: &[V],
         cells: &[u32],
         range: Range<usize>,
         support2: Real,
@@ -390,7 +410,7 @@ impl ChunkNeighbours {
         for a in range {
             let x_a = pos[a];
             let rows = grid.fluid_rows(cells[a]);
-            let need = len + rows.iter().map(Range::len).sum::<usize>();
+            let need = len + rows.as_ref().iter().map(Range::len).sum::<usize>();
             if self.index.len() < need {
                 // Rare after the first steps: a little room to grow (the lists take most of the memory
                 // a particle needs, so no doubling).
@@ -418,7 +438,7 @@ impl ChunkNeighbours {
 
 impl NeighbourLists {
     /// Lists the neighbours closer than `support` \[m\] of every particle of `pos`, sorted by `grid`.
-    pub fn build(&mut self, grid: &CellGrid, pos: &[Vector], support: Real) {
+    pub fn build<V: Vector>(&mut self, grid: &CellGrid<V>, pos: &[V], support: Real) {
         let n = pos.len();
         self.len = n;
         self.chunks.resize_with(n.div_ceil(CHUNK), Default::default);
@@ -479,16 +499,16 @@ mod tests {
 
     #[test]
     fn sorted_ranges_contain_every_neighbour() {
-        let min = Vector::new(0.0, 0.0);
-        let max = Vector::new(1.0, 0.7);
+        let min = Vec2::new(0.0, 0.0);
+        let max = Vec2::new(1.0, 0.7);
         let support = 0.09;
         let mut grid = CellGrid::new(min, max, support);
         assert!(grid.cell * REACH as Real >= support);
         // A pseudo-random cloud.
         let mut rnd = uniform(12345);
-        let pos: Vec<Vector> = (0..2000).map(|_| Vector::new(rnd(), 0.7 * rnd())).collect();
+        let pos: Vec<Vec2> = (0..2000).map(|_| Vec2::new(rnd(), 0.7 * rnd())).collect();
         grid.sort_fluid(&pos).unwrap();
-        let sorted: Vec<Vector> = grid.perm.iter().map(|&j| pos[j as usize]).collect();
+        let sorted: Vec<Vec2> = grid.perm.iter().map(|&j| pos[j as usize]).collect();
         for (a, &pa) in sorted.iter().enumerate() {
             assert_eq!(grid.fluid_rows(grid.fluid_cell[a]), grid.fluid_ranges(pa));
         }
@@ -514,37 +534,34 @@ mod tests {
         }
         // Boundary binning: a second call with the same positions keeps the bins; a moved particle
         // is rebinned.
-        let wall: Vec<Vector> = (0..50)
-            .map(|i| Vector::new(0.02 * i as Real, -0.01))
+        let wall: Vec<Vec2> = (0..50)
+            .map(|i| Vec2::new(0.02 * i as Real, -0.01))
             .collect();
         grid.bin_boundary(&wall).unwrap();
-        let near = |grid: &CellGrid, p: Vector| {
-            let (cx, cy) = grid.coords(p).unwrap();
-            grid.boundary_near((cy * grid.nx + cx) as u32)
-        };
-        assert!(near(&grid, Vector::new(0.5, 0.05)));
-        assert!(!near(&grid, Vector::new(0.5, 0.5)));
-        let count = |grid: &CellGrid, p: Vector| -> usize {
+        let near = |grid: &CellGrid, p: Vec2| grid.boundary_near(grid.coords(p).unwrap() as u32);
+        assert!(near(&grid, Vec2::new(0.5, 0.05)));
+        assert!(!near(&grid, Vec2::new(0.5, 0.5)));
+        let count = |grid: &CellGrid, p: Vec2| -> usize {
             grid.boundary_ranges(p)
                 .into_iter()
                 .flat_map(|r| grid.boundary_order[r].to_vec())
                 .filter(|&k| (wall[k as usize] - p).length() < support)
                 .count()
         };
-        assert_eq!(count(&grid, Vector::new(0.5, 0.05)), 7);
+        assert_eq!(count(&grid, Vec2::new(0.5, 0.05)), 7);
         grid.bin_boundary(&wall).unwrap();
-        assert_eq!(count(&grid, Vector::new(0.5, 0.05)), 7);
+        assert_eq!(count(&grid, Vec2::new(0.5, 0.05)), 7);
         let mut moved = wall.clone();
         for p in &mut moved {
             p.y += 0.5;
         }
         grid.bin_boundary(&moved).unwrap();
-        assert!(near(&grid, Vector::new(0.5, 0.5)));
-        assert!(!near(&grid, Vector::new(0.5, 0.05)));
-        assert!(grid.coords(Vector::new(-0.2, 0.1)).is_none());
-        assert!(grid.coords(Vector::new(Real::NAN, 0.1)).is_none());
+        assert!(near(&grid, Vec2::new(0.5, 0.5)));
+        assert!(!near(&grid, Vec2::new(0.5, 0.05)));
+        assert!(grid.coords(Vec2::new(-0.2, 0.1)).is_none());
+        assert!(grid.coords(Vec2::new(Real::NAN, 0.1)).is_none());
         let err = grid
-            .sort_fluid(&[Vector::new(0.5, 0.5), Vector::new(5.0, 0.5)])
+            .sort_fluid(&[Vec2::new(0.5, 0.5), Vec2::new(5.0, 0.5)])
             .unwrap_err();
         assert_eq!(err.index, 1);
     }
@@ -555,21 +572,21 @@ mod tests {
     /// cell at the sort hold every boundary particle now within its support.
     #[test]
     fn lists_with_a_skin_cover_moves_of_half_the_skin() {
-        let (min, max) = (Vector::new(0.0, 0.0), Vector::new(1.0, 0.7));
+        let (min, max) = (Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.7));
         let (support, skin) = (0.09, 0.1 * 0.045);
         let mut grid = CellGrid::new(min, max, support + skin);
         let mut rnd = uniform(777);
-        let pos: Vec<Vector> = (0..3000)
-            .map(|_| Vector::new(0.05 + 0.9 * rnd(), 0.05 + 0.6 * rnd()))
+        let pos: Vec<Vec2> = (0..3000)
+            .map(|_| Vec2::new(0.05 + 0.9 * rnd(), 0.05 + 0.6 * rnd()))
             .collect();
         grid.sort_fluid(&pos).unwrap();
-        let build: Vec<Vector> = grid.perm.iter().map(|&j| pos[j as usize]).collect();
+        let build: Vec<Vec2> = grid.perm.iter().map(|&j| pos[j as usize]).collect();
         let mut lists = NeighbourLists::default();
         lists.build(&grid, &build, support + skin);
         // Every particle moves by just under half the skin, in a random direction.
-        let moved: Vec<Vector> = build
+        let moved: Vec<Vec2> = build
             .iter()
-            .map(|&p| p + 0.4999 * skin * Vector::from_angle(std::f64::consts::TAU * rnd()))
+            .map(|&p| p + 0.4999 * skin * Vec2::from_angle(std::f64::consts::TAU * rnd()))
             .collect();
         let d2 = grid.check_fluid(&moved, &build).unwrap();
         assert!(
@@ -577,17 +594,20 @@ mod tests {
             "{d2}"
         );
         assert_eq!(grid.check_fluid(&moved, &[]).unwrap(), Real::INFINITY);
-        let wall: Vec<Vector> = (0..100)
-            .map(|i| Vector::new(0.01 * i as Real, 0.04))
+        let wall: Vec<Vec2> = (0..100)
+            .map(|i| Vec2::new(0.01 * i as Real, 0.04))
             .collect();
         grid.bin_boundary(&wall).unwrap();
         for (a, &pa) in moved.iter().enumerate() {
-            let within = |b: &Vector| (*b - pa).length_squared() < support * support;
+            let within = |b: &Vec2| (*b - pa).length_squared() < support * support;
             let listed: Vec<usize> = lists.of(a).iter().map(|&b| b as usize).collect();
             for b in (0..moved.len()).filter(|&b| within(&moved[b])) {
                 assert!(listed.contains(&b), "pair ({a}, {b}) not listed");
                 assert!(
-                    grid.fluid_ranges(pa).iter().any(|r| r.contains(&b)),
+                    grid.fluid_ranges(pa)
+                        .as_ref()
+                        .iter()
+                        .any(|r| r.contains(&b)),
                     "{b} not in the rows around {a}"
                 );
             }

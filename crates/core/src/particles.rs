@@ -6,15 +6,15 @@
 //! volume is one fluid layer per length of boundary (`dx²/β`), and a body's particles are placed from
 //! the body's pose (`owner`, `offset`), never integrated on their own.
 
-use crate::math::{Real, Vector};
+use crate::math::{Real, Vec2, Vector};
 
 /// Fluid particles: state, derived fields and rates, one entry per particle.
 #[derive(Clone, Debug, Default)]
-pub struct FluidParticles {
+pub struct FluidParticles<V: Vector = Vec2> {
     /// Position \[m\].
-    pub pos: Vec<Vector>,
+    pub pos: Vec<V>,
     /// Velocity [m/s].
-    pub vel: Vec<Vector>,
+    pub vel: Vec<V>,
     /// Density [kg/m³].
     pub rho: Vec<Real>,
     /// Mass [kg/m].
@@ -24,14 +24,14 @@ pub struct FluidParticles {
     /// Original particle number (stable across reordering).
     pub id: Vec<u32>,
     /// Acceleration from the last force evaluation [m/s²].
-    pub acc: Vec<Vector>,
+    pub acc: Vec<V>,
     /// Absolute pressure from the last force evaluation \[Pa\].
     pub p: Vec<Real>,
     /// Density rate from the last continuity pass [kg/m³/s].
     pub drho: Vec<Real>,
 }
 
-impl FluidParticles {
+impl<V: Vector> FluidParticles<V> {
     /// Number of particles.
     pub fn len(&self) -> usize {
         self.pos.len()
@@ -43,14 +43,14 @@ impl FluidParticles {
     }
 
     /// Adds a particle at rest-state values; rates start at zero.
-    pub fn push(&mut self, pos: Vector, vel: Vector, rho: Real, mass: Real, fluid: u16) {
+    pub fn push(&mut self, pos: V, vel: V, rho: Real, mass: Real, fluid: u16) {
         self.id.push(self.pos.len() as u32);
         self.pos.push(pos);
         self.vel.push(vel);
         self.rho.push(rho);
         self.mass.push(mass);
         self.fluid.push(fluid);
-        self.acc.push(Vector::ZERO);
+        self.acc.push(V::ZERO);
         self.p.push(0.0);
         self.drho.push(0.0);
     }
@@ -61,28 +61,30 @@ pub const WALL: u32 = u32::MAX;
 
 /// Boundary force particles of walls and bodies.
 #[derive(Clone, Debug, Default)]
-pub struct BoundaryParticles {
+pub struct BoundaryParticles<V: Vector = Vec2> {
     /// Position \[m\].
-    pub pos: Vec<Vector>,
+    pub pos: Vec<V>,
     /// Velocity [m/s] (zero on walls).
-    pub vel: Vec<Vector>,
+    pub vel: Vec<V>,
     /// Unit normal of the boundary line at the particle (the bisector at a corner); its sign is free.
-    pub normal: Vec<Vector>,
+    pub normal: Vec<V>,
     /// Whether crossings of the line through this particle are counted (not at corners, line ends or
     /// the second row of a wall).
     pub watch: Vec<bool>,
     /// [`WALL`] or the index of the owning body.
     pub owner: Vec<u32>,
     /// Position in the owner's body frame, relative to its centre of mass \[m\] (walls: the position).
-    pub offset: Vec<Vector>,
+    pub offset: Vec<V>,
     /// Normal in the owner's body frame (walls: the normal).
-    pub local_normal: Vec<Vector>,
+    pub local_normal: Vec<V>,
     /// From the particle to its mirror image across the boundary line, in the owner's body frame
     /// \[m\]: twice the vector to the nearest point of the line (zero: no image, e.g. a row on the line).
-    pub local_mirror: Vec<Vector>,
+    pub local_mirror: Vec<V>,
+    /// `local_mirror` in the world frame, turned with the owner when it is placed \[m\].
+    pub mirror: Vec<V>,
 }
 
-impl BoundaryParticles {
+impl<V: Vector> BoundaryParticles<V> {
     /// Number of boundary particles.
     pub fn len(&self) -> usize {
         self.pos.len()
@@ -94,52 +96,36 @@ impl BoundaryParticles {
     }
 
     /// Adds a wall particle.
-    pub fn push_wall(&mut self, pos: Vector, normal: Vector, watch: bool) {
+    pub fn push_wall(&mut self, pos: V, normal: V, watch: bool) {
         self.pos.push(pos);
-        self.vel.push(Vector::ZERO);
+        self.vel.push(V::ZERO);
         self.normal.push(normal);
         self.watch.push(watch);
         self.owner.push(WALL);
         self.offset.push(pos);
         self.local_normal.push(normal);
-        self.local_mirror.push(Vector::ZERO);
+        self.local_mirror.push(V::ZERO);
+        self.mirror.push(V::ZERO);
     }
 
     /// Adds a particle of body `owner` at `pos`, body-frame offset `offset` from the centre of mass,
     /// body-frame `normal`; its position and velocity are set again whenever the body is placed.
-    pub fn push_body(
-        &mut self,
-        owner: u32,
-        pos: Vector,
-        offset: Vector,
-        normal: Vector,
-        watch: bool,
-    ) {
+    pub fn push_body(&mut self, owner: u32, pos: V, offset: V, normal: V, watch: bool) {
         self.pos.push(pos);
-        self.vel.push(Vector::ZERO);
+        self.vel.push(V::ZERO);
         self.normal.push(normal);
         self.watch.push(watch);
         self.owner.push(owner);
         self.offset.push(offset);
         self.local_normal.push(normal);
-        self.local_mirror.push(Vector::ZERO);
+        self.local_mirror.push(V::ZERO);
+        self.mirror.push(V::ZERO);
     }
 
-    /// Sets the vector from particle `k` to its mirror image, in the owner's body frame \[m\].
-    pub fn set_mirror(&mut self, k: usize, local: Vector) {
+    /// Sets the vector from particle `k` to its mirror image, in the owner's body frame \[m\] (and
+    /// in the world frame, where the owner stands now: a body places it again when it moves).
+    pub fn set_mirror(&mut self, k: usize, local: V) {
         self.local_mirror[k] = local;
-    }
-
-    /// The vector from particle `k` to its mirror image in the world frame \[m\]: `local_mirror`
-    /// turned as the owner has turned `local_normal` into `normal`.
-    #[inline]
-    pub fn mirror(&self, k: usize) -> Vector {
-        let lm = self.local_mirror[k];
-        if self.owner[k] == WALL || lm == Vector::ZERO {
-            return lm;
-        }
-        let (n, ln) = (self.normal[k], self.local_normal[k]);
-        let rot = Vector::new(n.x * ln.x + n.y * ln.y, n.y * ln.x - n.x * ln.y);
-        rot.rotate(lm)
+        self.mirror[k] = local;
     }
 }

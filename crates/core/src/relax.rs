@@ -38,7 +38,7 @@
 //!   lattice, whose start was sped up by air fingers); relaxing the interface too: 10.76.
 
 use crate::kernel::WendlandC2;
-use crate::math::{Real, Vector};
+use crate::math::{Real, Vec2};
 use rayon::prelude::*;
 
 /// Largest initial displacement of a moving particle \[dx\].
@@ -83,11 +83,11 @@ pub struct RelaxReport {
 /// smoothing length.
 #[allow(clippy::too_many_arguments)]
 pub fn relax(
-    pos: &mut [Vector],
+    pos: &mut [Vec2],
     fluid: &[u16],
     moves: &[bool],
     volume: &[Real],
-    fixed: &[Vector],
+    fixed: &[Vec2],
     fixed_volume: Real,
     dx: Real,
     h: Real,
@@ -100,7 +100,7 @@ pub fn relax(
     }
     let fixed_bins = (!fixed.is_empty()).then(|| Bins::new(fixed, kernel.support()));
     let gap2 = (WALL_GAP * dx).powi(2);
-    let near_wall = |p: Vector| {
+    let near_wall = |p: Vec2| {
         fixed_bins
             .as_ref()
             .is_some_and(|f| f.any_within(p, fixed, gap2, |_| true))
@@ -119,7 +119,7 @@ pub fn relax(
     if ids.is_empty() {
         return RelaxReport::default();
     }
-    let origin: Vec<Vector> = ids.iter().map(|&a| pos[a]).collect();
+    let origin: Vec<Vec2> = ids.iter().map(|&a| pos[a]).collect();
     for (k, &a) in ids.iter().enumerate() {
         let p = pos[a] + jitter(k as u64) * (JITTER * dx);
         if !near_wall(p) {
@@ -127,7 +127,7 @@ pub fn relax(
         }
     }
     // Every point: fluid particles first, then the fixed ones.
-    let mut points: Vec<Vector> = pos.iter().chain(fixed).copied().collect();
+    let mut points: Vec<Vec2> = pos.iter().chain(fixed).copied().collect();
     let vols: Vec<Real> = volume
         .iter()
         .copied()
@@ -162,11 +162,11 @@ pub fn relax(
 /// full support (fluid and fixed particles together).
 #[allow(clippy::too_many_arguments)]
 fn interior(
-    pos: &[Vector],
+    pos: &[Vec2],
     fluid: &[u16],
     moves: &[bool],
     volume: &[Real],
-    fixed: &[Vector],
+    fixed: &[Vec2],
     fixed_volume: Real,
     fixed_bins: Option<&Bins>,
     dx: Real,
@@ -198,7 +198,7 @@ fn interior(
 /// volumes `vols`).
 struct Descent<'a> {
     ids: &'a [usize],
-    origin: &'a [Vector],
+    origin: &'a [Vec2],
     vols: &'a [Real],
     kernel: &'a WendlandC2,
     dx: Real,
@@ -207,7 +207,7 @@ struct Descent<'a> {
 
 impl Descent<'_> {
     /// The gradient sum on every moving particle.
-    fn sum(&self, grid: &Bins, points: &[Vector], force: &mut [Vector]) {
+    fn sum(&self, grid: &Bins, points: &[Vec2], force: &mut [Vec2]) {
         force.par_iter_mut().enumerate().for_each(|(k, f)| {
             let a = self.ids[k];
             *f = grid.gradient_sum(a, points, self.vols, self.kernel);
@@ -215,7 +215,7 @@ impl Descent<'_> {
     }
 
     /// The largest and the rms of `h |force|`.
-    fn residual(&self, force: &[Vector]) -> (Real, Real) {
+    fn residual(&self, force: &[Vec2]) -> (Real, Real) {
         let (mut max, mut sq) = (0.0 as Real, 0.0);
         for f in force {
             let r = f.length() * self.h;
@@ -228,14 +228,14 @@ impl Descent<'_> {
     /// Runs `iterations` iterations on `points`; the residuals before and after.
     fn run(
         &self,
-        points: &mut [Vector],
+        points: &mut [Vec2],
         iterations: usize,
-        near_wall: impl Fn(Vector) -> bool,
+        near_wall: impl Fn(Vec2) -> bool,
     ) -> ((Real, Real), (Real, Real)) {
         let (ids, origin, dx, h) = (self.ids, self.origin, self.dx, self.h);
         let mut grid = Bins::new(points, self.kernel.support());
-        let mut u = vec![Vector::ZERO; ids.len()];
-        let mut force = vec![Vector::ZERO; ids.len()];
+        let mut u = vec![Vec2::ZERO; ids.len()];
+        let mut force = vec![Vec2::ZERO; ids.len()];
         self.sum(&grid, points, &mut force);
         let residual_start = self.residual(&force);
         let step = KAPPA * h * h;
@@ -274,14 +274,14 @@ fn lattice_sum(k: &WendlandC2, dx: Real) -> Real {
     let mut sum = 0.0;
     for i in -n..=n {
         for j in -n..=n {
-            sum += dx * dx * k.w(dx * Vector::new(i as Real, j as Real).length());
+            sum += dx * dx * k.w(dx * Vec2::new(i as Real, j as Real).length());
         }
     }
     sum
 }
 
 /// A deterministic displacement in the unit disc for particle `k` (splitmix64).
-fn jitter(k: u64) -> Vector {
+fn jitter(k: u64) -> Vec2 {
     let mut s = k
         .wrapping_mul(0x9E37_79B9_7F4A_7C15)
         .wrapping_add(0x2545_F491_4F6C_DD1D);
@@ -293,12 +293,12 @@ fn jitter(k: u64) -> Vector {
         ((z ^ (z >> 31)) >> 11) as Real / (1u64 << 53) as Real
     };
     let (r, t) = (next().sqrt(), next() * std::f64::consts::TAU);
-    Vector::new(r * t.cos(), r * t.sin())
+    Vec2::new(r * t.cos(), r * t.sin())
 }
 
 /// Points binned by square cells of the support's size (a counting sort).
 struct Bins {
-    lo: Vector,
+    lo: Vec2,
     cell: Real,
     nx: usize,
     ny: usize,
@@ -307,13 +307,13 @@ struct Bins {
 }
 
 impl Bins {
-    fn new(points: &[Vector], cell: Real) -> Self {
+    fn new(points: &[Vec2], cell: Real) -> Self {
         let (lo, hi) = points.iter().fold(
-            (Vector::splat(Real::MAX), Vector::splat(Real::MIN)),
+            (Vec2::splat(Real::MAX), Vec2::splat(Real::MIN)),
             |(l, h), &p| (l.min(p), h.max(p)),
         );
         // A cell of room below; points beyond the grid are binned into its edge cells.
-        let lo = lo - Vector::splat(cell);
+        let lo = lo - Vec2::splat(cell);
         let nx = ((hi.x - lo.x) / cell) as usize + 2;
         let ny = ((hi.y - lo.y) / cell) as usize + 2;
         let mut b = Self {
@@ -328,7 +328,7 @@ impl Bins {
         b
     }
 
-    fn coords(&self, p: Vector) -> (usize, usize) {
+    fn coords(&self, p: Vec2) -> (usize, usize) {
         let c = (p - self.lo) / self.cell;
         (
             (c.x.max(0.0) as usize).min(self.nx - 1),
@@ -336,7 +336,7 @@ impl Bins {
         )
     }
 
-    fn rebin(&mut self, points: &[Vector]) {
+    fn rebin(&mut self, points: &[Vec2]) {
         self.start.fill(0);
         for &p in points {
             let (i, j) = self.coords(p);
@@ -355,7 +355,7 @@ impl Bins {
     }
 
     /// The points in the 3 × 3 cells around `p`, as three rows of contiguous cells.
-    fn rows(&self, p: Vector) -> impl Iterator<Item = &[u32]> + '_ {
+    fn rows(&self, p: Vec2) -> impl Iterator<Item = &[u32]> + '_ {
         let (i, j) = self.coords(p);
         (j.saturating_sub(1)..=(j + 1).min(self.ny - 1)).map(move |jj| {
             let row = jj * self.nx;
@@ -365,13 +365,7 @@ impl Bins {
     }
 
     /// Whether some point `b` with `pick(b)` lies nearer than `sqrt(r2)` to `p`.
-    fn any_within(
-        &self,
-        p: Vector,
-        points: &[Vector],
-        r2: Real,
-        pick: impl Fn(usize) -> bool,
-    ) -> bool {
+    fn any_within(&self, p: Vec2, points: &[Vec2], r2: Real, pick: impl Fn(usize) -> bool) -> bool {
         self.rows(p).flatten().any(|&b| {
             let b = b as usize;
             pick(b) && (p - points[b]).length_squared() < r2
@@ -381,8 +375,8 @@ impl Bins {
     /// `Σ_b vol(b) W(|p − x_b|)` over every point `b`.
     fn kernel_sum(
         &self,
-        p: Vector,
-        points: &[Vector],
+        p: Vec2,
+        points: &[Vec2],
         vol: impl Fn(usize) -> Real,
         k: &WendlandC2,
     ) -> Real {
@@ -397,10 +391,10 @@ impl Bins {
     }
 
     /// `Σ_b V_b ∇_a W_ab` over every point `b ≠ a`.
-    fn gradient_sum(&self, a: usize, points: &[Vector], vols: &[Real], k: &WendlandC2) -> Vector {
+    fn gradient_sum(&self, a: usize, points: &[Vec2], vols: &[Real], k: &WendlandC2) -> Vec2 {
         let p = points[a];
         let s2 = k.support() * k.support();
-        let mut f = Vector::ZERO;
+        let mut f = Vec2::ZERO;
         for row in self.rows(p) {
             for &b in row {
                 let b = b as usize;
@@ -420,11 +414,11 @@ mod tests {
     use super::*;
 
     /// A block of particles inside a band of fixed ones three layers deep, all on one lattice.
-    pub(super) fn boxed(n: usize, dx: Real) -> (Vec<Vector>, Vec<Vector>) {
+    pub(super) fn boxed(n: usize, dx: Real) -> (Vec<Vec2>, Vec<Vec2>) {
         let (mut inner, mut band) = (Vec::new(), Vec::new());
         for i in -3..(n as i64 + 3) {
             for j in -3..(n as i64 + 3) {
-                let p = Vector::new(i as Real + 0.5, j as Real + 0.5) * dx;
+                let p = Vec2::new(i as Real + 0.5, j as Real + 0.5) * dx;
                 if (0..n as i64).contains(&i) && (0..n as i64).contains(&j) {
                     inner.push(p);
                 } else {
@@ -436,9 +430,9 @@ mod tests {
     }
 
     fn block_relax(
-        pos: &mut [Vector],
+        pos: &mut [Vec2],
         fluid: &[u16],
-        band: &[Vector],
+        band: &[Vec2],
         dx: Real,
         it: usize,
     ) -> RelaxReport {
@@ -482,7 +476,7 @@ mod tests {
         // Fluid 0 (held) in the lowest 10 rows, fluid 1 above; the band's top rows taken away, so
         // that fluid 1 has a free surface at the top.
         let fluid: Vec<u16> = lattice.iter().map(|p| u16::from(p.y > 10.0 * dx)).collect();
-        let band: Vec<Vector> = band.into_iter().filter(|p| p.y < 30.0 * dx).collect();
+        let band: Vec<Vec2> = band.into_iter().filter(|p| p.y < 30.0 * dx).collect();
         let mut pos = lattice.clone();
         let r = block_relax(&mut pos, &fluid, &band, dx, 200);
         let support = 3.2 * dx;

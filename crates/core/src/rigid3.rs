@@ -20,12 +20,14 @@
 //! `a` is kicked by `τ·a`, and the body turns by `dt L_a / I_a` with `I_a = aᵀ R I Rᵀ a`, which a
 //! turn about `a` leaves as it is), or prescribed about one axis by a velocity law.
 
-use crate::bodies::{Motion, VelocityLaw};
+use crate::bodies::{Motion, RigidBody, VelocityLaw};
 use crate::math::Real;
 use glam::{DMat3, DQuat, DVec3};
+use serde::{Deserialize, Serialize};
+use std::ops::Range;
 
 /// How the rotation of a 3D body moves.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Rotation {
     /// Turned by the torques.
     Free,
@@ -38,7 +40,7 @@ pub enum Rotation {
 }
 
 /// A rigid body with six degrees of freedom.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RigidBody3 {
     /// Mass \[kg\].
     pub mass: Real,
@@ -174,6 +176,154 @@ impl RigidBody3 {
         // The world angular momentum is unchanged by a free rotation, so it is kept as it was
         // (not carried back as `q π q⁻¹`, which would differ by round-off).
         self.q = q.normalize();
+    }
+}
+
+/// A 3D body of the solver: a [`RigidBody3`] with its name, its boundary particles, the velocities
+/// it starts with and the fluids' loads. `rigid.force` and `rigid.torque` are what its kicks take:
+/// the fluids' loads and gravity, zero while it is held.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Body3 {
+    /// Name, for outputs and messages.
+    pub name: String,
+    /// The dynamics.
+    pub rigid: RigidBody3,
+    /// Velocity given to the free translations at t = 0 [m/s].
+    pub vel0: DVec3,
+    /// Angular velocity given to a free rotation at t = 0, world frame [rad/s].
+    pub omega0: DVec3,
+    /// Force of the fluids, without gravity \[N\].
+    pub force: DVec3,
+    /// Torque of the fluids about the centre of mass \[N m\].
+    pub torque: DVec3,
+    /// Acceleration of the centre of mass [m/s²].
+    pub acc: DVec3,
+    /// First boundary particle of the body.
+    pub first: usize,
+    /// One past its last boundary particle.
+    pub last: usize,
+}
+
+impl Body3 {
+    /// A body of `rigid` at rest; `first..last` are its boundary particles.
+    pub fn new(name: String, rigid: RigidBody3, first: usize, last: usize) -> Self {
+        Self {
+            name,
+            rigid,
+            vel0: DVec3::ZERO,
+            omega0: DVec3::ZERO,
+            force: DVec3::ZERO,
+            torque: DVec3::ZERO,
+            acc: DVec3::ZERO,
+            first,
+            last,
+        }
+    }
+}
+
+impl RigidBody<DVec3> for Body3 {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn particles(&self) -> Range<usize> {
+        self.first..self.last
+    }
+    fn invalid(&self) -> Option<String> {
+        let (m, i) = (self.rigid.mass, self.rigid.inertia);
+        (!(m > 0.0 && m.is_finite() && i.min_element() >= 0.0 && i.is_finite()))
+            .then(|| format!("mass {m} and inertia {i} must be positive"))
+    }
+    fn position(&self) -> DVec3 {
+        self.rigid.pos
+    }
+    fn velocity(&self) -> DVec3 {
+        self.rigid.vel
+    }
+    fn angular_velocity(&self) -> DVec3 {
+        if self.rigid.inertia.min_element() > 0.0 {
+            self.rigid.omega()
+        } else {
+            DVec3::ZERO
+        }
+    }
+    fn acceleration(&self) -> DVec3 {
+        self.acc
+    }
+    fn mass(&self) -> Real {
+        self.rigid.mass
+    }
+    fn kinetic_energy(&self) -> Real {
+        self.rigid.kinetic_energy()
+    }
+    fn angular_momentum(&self) -> DVec3 {
+        let r = &self.rigid;
+        r.mass * r.pos.cross(r.vel) + r.angular_momentum
+    }
+    fn start(&mut self) {
+        let r = &mut self.rigid;
+        for d in 0..3 {
+            r.vel[d] = match &r.translation[d] {
+                Motion::Free => self.vel0[d],
+                Motion::Fixed => 0.0,
+                Motion::Prescribed(law) => law.velocity(0.0),
+            };
+        }
+        let omega = match &r.rotation {
+            Rotation::Free => self.omega0,
+            Rotation::About(axis) => self.omega0.dot(*axis) * *axis,
+            Rotation::Fixed => DVec3::ZERO,
+            Rotation::Prescribed(axis, law) => law.velocity(0.0) * *axis,
+        };
+        r.set_omega(omega);
+    }
+    fn update_acceleration(&mut self, gravity: DVec3, t: Real, held: bool) {
+        let r = &mut self.rigid;
+        if held {
+            (r.force, r.torque, self.acc) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
+            return;
+        }
+        r.force = self.force + r.mass * gravity;
+        r.torque = self.torque;
+        for d in 0..3 {
+            self.acc[d] = match &r.translation[d] {
+                Motion::Free => r.force[d] / r.mass,
+                Motion::Fixed => 0.0,
+                Motion::Prescribed(law) => law.acceleration(t),
+            };
+        }
+    }
+    fn kick(&mut self, dt_half: Real) {
+        self.rigid.kick(dt_half)
+    }
+    fn drift(&mut self, t: Real, dt: Real) -> (DVec3, DVec3) {
+        let q0 = self.rigid.q;
+        let v = self.rigid.drift(t, dt);
+        // The mean angular velocity of the turn over the step.
+        let (axis, angle) = (self.rigid.q * q0.inverse()).to_axis_angle();
+        let angle = if angle > std::f64::consts::PI {
+            angle - std::f64::consts::TAU
+        } else {
+            angle
+        };
+        (v, axis * (angle / dt))
+    }
+    fn prescribe_velocity(&mut self, t: Real) {
+        self.rigid.prescribe_velocity(t)
+    }
+    fn place(&self, s: DVec3) -> DVec3 {
+        self.rigid.pos + self.rigid.q * s
+    }
+    fn turn(&self, v: DVec3) -> DVec3 {
+        self.rigid.q * v
+    }
+    fn point_velocity(&self, r: DVec3, vel: DVec3, omega: DVec3) -> DVec3 {
+        vel + omega.cross(r - self.rigid.pos)
+    }
+    fn set_loads(&mut self, force: DVec3, torque: DVec3) {
+        (self.force, self.torque) = (force, torque);
+    }
+    fn loads(&self) -> (DVec3, DVec3) {
+        (self.force, self.torque)
     }
 }
 

@@ -2,7 +2,7 @@
 //! written once (each caller changes what its own test is about with `..` struct updates).
 
 use crate::fluid::{Eos, Fluid};
-use crate::math::{Real, Vector};
+use crate::math::{Real, Vec2};
 use crate::particles::BoundaryParticles;
 use crate::physics::PhysicsParams;
 use crate::physics::body_force::BodyForce;
@@ -59,7 +59,7 @@ pub fn params(dx: Real) -> PhysicsParams {
         viscosity_pairs: ViscosityPairs::All,
         epsilon: 0.0,
         body_force: BodyForce {
-            gravity: Vector::new(0.0, -9.81),
+            gravity: Vec2::new(0.0, -9.81),
             central: None,
         },
         beta: 2.0,
@@ -76,7 +76,7 @@ pub fn params(dx: Real) -> PhysicsParams {
 
 /// The settings at the spacing `dx` \[m\] in the domain from `min` to `max`: h = 1.6 dx, CFL 0.25,
 /// no settling, a time step floor of 1e-6 of the first step.
-pub fn settings(dx: Real, min: Vector, max: Vector) -> Settings {
+pub fn settings(dx: Real, min: Vec2, max: Vec2) -> Settings {
     Settings {
         dx,
         h_over_dx: 1.6,
@@ -97,12 +97,8 @@ pub fn floor(dx: Real, columns: std::ops::Range<i32>) -> BoundaryParticles {
         let depth = (row as Real + 0.5) * dx;
         for i in columns.clone() {
             let k = b.len();
-            b.push_wall(
-                Vector::new((i as Real + 0.5) * dx, -depth),
-                Vector::Y,
-                row == 0,
-            );
-            b.set_mirror(k, Vector::new(0.0, 2.0 * depth));
+            b.push_wall(Vec2::new((i as Real + 0.5) * dx, -depth), Vec2::Y, row == 0);
+            b.set_mirror(k, Vec2::new(0.0, 2.0 * depth));
         }
     }
     b

@@ -3,7 +3,7 @@
 //! the mass, in force and in torque, to round-off — with the repulsion, the hard core and the
 //! wall band (own and interpolated images, with and without a background pressure) all acting.
 
-use airwater_core::math::{Real, Vector, cross};
+use airwater_core::math::{Real, Vec2, cross};
 use airwater_core::particles::FluidParticles;
 use airwater_core::physics::momentum::PressureReference;
 use airwater_core::physics::{
@@ -28,11 +28,11 @@ fn tank(p_bg: Real, interpolate: bool) -> Simulation {
     for i in 0..20 {
         for j in 0..12 {
             let f = usize::from(j >= 9);
-            let x = Vector::new((i as Real + 0.5) * DX, (j as Real + 0.5) * DX)
-                + 0.4 * DX * Vector::new(rnd(), rnd());
+            let x = Vec2::new((i as Real + 0.5) * DX, (j as Real + 0.5) * DX)
+                + 0.4 * DX * Vec2::new(rnd(), rnd());
             let rho = fluids[f].rho0 * (1.0 + 0.004 * rnd());
             let m = fluids[f].rho0 * DX * DX;
-            p.push(x, Vector::new(rnd(), rnd()), rho, m, f as u16);
+            p.push(x, Vec2::new(rnd(), rnd()), rho, m, f as u16);
         }
     }
     let b = sample::floor(DX, -4..24);
@@ -47,7 +47,7 @@ fn tank(p_bg: Real, interpolate: bool) -> Simulation {
         wall_interpolation: interpolate,
         ..sample::params(DX)
     };
-    let settings = sample::settings(DX, Vector::new(-0.1, -0.1), Vector::new(0.3, 0.3));
+    let settings = sample::settings(DX, Vec2::new(-0.1, -0.1), Vec2::new(0.3, 0.3));
     Simulation::new(fluids, p, b, params, settings).unwrap()
 }
 
@@ -57,7 +57,7 @@ fn body_reaction_is_minus_the_fluids_boundary_acceleration_times_mass() {
         let sim = tank(p_bg, interpolate);
         let input = sim.input();
         let n = sim.len();
-        let mut acc = vec![Vector::ZERO; n];
+        let mut acc = vec![Vec2::ZERO; n];
         momentum_pass(&input, sim.sound_speeds(), &mut acc);
         // The same pass with the boundary terms' strengths and the band's volume at zero: the fluid
         // pairs and the body force alone.
@@ -79,20 +79,20 @@ fn body_reaction_is_minus_the_fluids_boundary_acceleration_times_mass() {
             fluids: &fluids,
             ..sim.input()
         };
-        let mut acc0 = vec![Vector::ZERO; n];
+        let mut acc0 = vec![Vec2::ZERO; n];
         momentum_pass(&without, sim.sound_speeds(), &mut acc0);
-        let mut loads = vec![Vector::ZERO; sim.boundary.len()];
+        let mut loads = vec![Vec2::ZERO; sim.boundary.len()];
         body_reaction_pass(&input, Reacting::Range(0), &mut loads);
 
         let fp = &sim.particles;
-        let (mut action, mut torque_a, mut scale) = (Vector::ZERO, 0.0, 0.0);
+        let (mut action, mut torque_a, mut scale) = (Vec2::ZERO, 0.0, 0.0);
         for a in 0..n {
             let f = fp.mass[a] * (acc[a] - acc0[a]);
             action += f;
             torque_a += cross(fp.pos[a], f);
             scale += fp.mass[a] * (acc[a].length() + acc0[a].length());
         }
-        let reaction: Vector = loads.iter().sum();
+        let reaction: Vec2 = loads.iter().sum();
         let torque_r: Real = (0..loads.len())
             .map(|k| cross(sim.boundary.pos[k], loads[k]))
             .sum();

@@ -1,7 +1,7 @@
 //! Every pair term conserves linear and angular momentum: a free cloud of water and air particles
 //! with random velocities, no gravity, no walls, pressure, interface and viscosity terms all on.
 
-use airwater_core::math::{Real, Vector, cross};
+use airwater_core::math::{Real, Vec2, cross};
 use airwater_core::particles::{BoundaryParticles, FluidParticles};
 use airwater_core::physics::PhysicsParams;
 use airwater_core::physics::body_force::BodyForce;
@@ -19,30 +19,30 @@ fn cloud(viscosity_pairs: ViscosityPairs) -> Simulation {
     let mut rnd = || rng.next();
     for i in 0..20 {
         for j in 0..20 {
-            let x = Vector::new(0.5 + i as Real * dx, 0.5 + j as Real * dx)
-                + 0.1 * dx * Vector::new(rnd(), rnd());
+            let x = Vec2::new(0.5 + i as Real * dx, 0.5 + j as Real * dx)
+                + 0.1 * dx * Vec2::new(rnd(), rnd());
             let fluid = if j < 10 { 0 } else { 1 };
             let rho = fluids[fluid].rho0 * (1.0 + 0.001 * rnd());
             let m = fluids[fluid].rho0 * dx * dx;
-            p.push(x, Vector::new(rnd(), rnd()), rho, m, fluid as u16);
+            p.push(x, Vec2::new(rnd(), rnd()), rho, m, fluid as u16);
         }
     }
     let params = PhysicsParams {
         viscosity_pairs,
         epsilon: 0.3,
         body_force: BodyForce {
-            gravity: Vector::ZERO,
+            gravity: Vec2::ZERO,
             central: None,
         },
         ..sample::params(dx)
     };
-    let settings = sample::settings(dx, Vector::ZERO, Vector::splat(1.5));
+    let settings = sample::settings(dx, Vec2::ZERO, Vec2::splat(1.5));
     Simulation::new(fluids, p, BoundaryParticles::default(), params, settings).unwrap()
 }
 
-fn momenta(sim: &Simulation) -> (Vector, Real, Real) {
+fn momenta(sim: &Simulation) -> (Vec2, Real, Real) {
     let fp = &sim.particles;
-    let mut mom = Vector::ZERO;
+    let mut mom = Vec2::ZERO;
     let mut ang = 0.0;
     let mut scale = 0.0;
     for i in 0..fp.len() {

@@ -2,7 +2,7 @@
 //! deep suction leaves the acceleration of every particle beyond its kernel support bit for bit as
 //! it was. Under the default, the least gas pressure of the domain, it moves them all.
 
-use airwater_core::math::{Real, Vector};
+use airwater_core::math::{Real, Vec2};
 use airwater_core::particles::FluidParticles;
 use airwater_core::physics::momentum::PressureReference;
 use airwater_core::physics::{PassInput, PhysicsParams, momentum_pass};
@@ -21,9 +21,9 @@ fn strip(reference: PressureReference) -> Simulation {
     for i in 0..60 {
         for j in 0..10 {
             let f = usize::from(j >= 5);
-            let x = Vector::new((i as Real + 0.5) * DX, (j as Real + 0.5) * DX);
+            let x = Vec2::new((i as Real + 0.5) * DX, (j as Real + 0.5) * DX);
             let m = fluids[f].rho0 * DX * DX;
-            p.push(x, Vector::ZERO, fluids[f].rho0, m, f as u16);
+            p.push(x, Vec2::ZERO, fluids[f].rho0, m, f as u16);
         }
     }
     let b = sample::floor(DX, -4..64);
@@ -34,13 +34,13 @@ fn strip(reference: PressureReference) -> Simulation {
         pressure_reference: reference,
         ..sample::params(DX)
     };
-    let settings = sample::settings(DX, Vector::new(-0.1, -0.1), Vector::new(0.7, 0.3));
+    let settings = sample::settings(DX, Vec2::new(-0.1, -0.1), Vec2::new(0.7, 0.3));
     Simulation::new(fluids, p, b, params, settings).unwrap()
 }
 
 /// The accelerations of the momentum pass, with the pressure of the air particle nearest `at`
 /// set to `p` (when given); and that particle's position.
-fn accelerations(sim: &Simulation, at: Vector, p: Option<Real>) -> (Vec<Vector>, Vector) {
+fn accelerations(sim: &Simulation, at: Vec2, p: Option<Real>) -> (Vec<Vec2>, Vec2) {
     let mut particles = sim.particles.clone();
     let nearest = (0..particles.len())
         .filter(|&i| particles.fluid[i] == 1)
@@ -56,7 +56,7 @@ fn accelerations(sim: &Simulation, at: Vector, p: Option<Real>) -> (Vec<Vector>,
         particles: &particles,
         ..sim.input()
     };
-    let mut acc = vec![Vector::ZERO; particles.len()];
+    let mut acc = vec![Vec2::ZERO; particles.len()];
     momentum_pass(&input, sim.sound_speeds(), &mut acc);
     (acc, particles.pos[nearest])
 }
@@ -64,7 +64,7 @@ fn accelerations(sim: &Simulation, at: Vector, p: Option<Real>) -> (Vec<Vector>,
 /// How many particles beyond `reach` of `x0` the suction of one particle there moved.
 fn moved_far_away(reference: PressureReference) -> (usize, usize) {
     let sim = strip(reference);
-    let at = Vector::new(0.02, 0.07);
+    let at = Vec2::new(0.02, 0.07);
     let (before, x0) = accelerations(&sim, at, None);
     let (after, _) = accelerations(&sim, at, Some(0.5 * P_ATM));
     let reach = sim.kernel.support();

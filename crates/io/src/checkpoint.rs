@@ -181,7 +181,7 @@ pub fn read_checkpoint(dir: &Path) -> Result<Checkpoint, IoError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use airwater_core::{ParticleState, Vector};
+    use airwater_core::{ParticleState, Vec2};
 
     fn sample() -> Checkpoint {
         Checkpoint {
@@ -193,10 +193,7 @@ mod tests {
                 dt: 1e-4,
                 fluids: 1,
                 particles: ParticleState {
-                    pos: vec![
-                        Vector::new(0.1, f64::MIN_POSITIVE),
-                        Vector::new(-0.0, 1e300),
-                    ],
+                    pos: vec![Vec2::new(0.1, f64::MIN_POSITIVE), Vec2::new(-0.0, 1e300)],
                     rho: vec![1000.0, f64::NAN],
                     id: vec![1, 0],
                     ..Default::default()

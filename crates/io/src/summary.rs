@@ -36,7 +36,7 @@ pub struct Failure {
     pub particle: Option<String>,
     /// Its position \[m\], when known.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub position: Option<[f64; 2]>,
+    pub position: Option<Vec<f64>>,
 }
 
 /// The summary of a run.

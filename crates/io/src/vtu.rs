@@ -26,7 +26,7 @@
 use crate::error::IoError;
 use crate::fsutil::{write_atomically, xml_escape};
 use airwater_core::particles::WALL;
-use airwater_core::{Simulation, Vector};
+use airwater_core::{Simulation, Vec2};
 use base64::engine::general_purpose::STANDARD;
 use base64::write::EncoderWriter;
 use std::io::{self, Write};
@@ -165,8 +165,8 @@ fn write_points_and_cells<W: Write>(
     w: &mut W,
     buf: &mut Vec<u8>,
     order: &[u32],
-    fluid: &[Vector],
-    boundary: &[Vector],
+    fluid: &[Vec2],
+    boundary: &[Vec2],
 ) -> io::Result<()> {
     let n = order.len() + boundary.len();
     writeln!(w, "      <Points>")?;
@@ -209,8 +209,8 @@ fn vector_array<W: Write>(
     buf: &mut Vec<u8>,
     name: &str,
     order: &[u32],
-    fluid: &[Vector],
-    boundary: &[Vector],
+    fluid: &[Vec2],
+    boundary: &[Vec2],
 ) -> io::Result<()> {
     binary_array(w, buf, "Float64", Some(name), 3, |b| {
         let fluid = order.iter().map(|&i| fluid[i as usize]);

@@ -3,7 +3,7 @@
 
 use airwater_core::math::P_ATM;
 use airwater_core::particles::{BoundaryParticles, FluidParticles};
-use airwater_core::{Diagnostics, Settings, Simulation, Vector, sample};
+use airwater_core::{Diagnostics, Settings, Simulation, Vec2, sample};
 use airwater_io::*;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -32,33 +32,33 @@ fn tiny_sim() -> Simulation {
     let mut fp = FluidParticles::default();
     for j in 0..5 {
         for i in 0..5 {
-            let x = Vector::new(0.3 + dx * i as f64, 0.2 + dx * j as f64);
+            let x = Vec2::new(0.3 + dx * i as f64, 0.2 + dx * j as f64);
             fp.push(
                 x,
-                Vector::new(0.01 * i as f64, -0.02 * j as f64),
+                Vec2::new(0.01 * i as f64, -0.02 * j as f64),
                 1000.0 + j as f64,
                 1000.0 * dx * dx,
                 0,
             );
         }
     }
-    fp.push(Vector::new(0.45, 0.85), Vector::ZERO, 1.2, 1.2 * dx * dx, 1);
-    fp.push(Vector::new(0.55, 0.85), Vector::ZERO, 1.2, 1.2 * dx * dx, 1);
+    fp.push(Vec2::new(0.45, 0.85), Vec2::ZERO, 1.2, 1.2 * dx * dx, 1);
+    fp.push(Vec2::new(0.55, 0.85), Vec2::ZERO, 1.2, 1.2 * dx * dx, 1);
     let mut bp = BoundaryParticles::default();
-    bp.push_wall(Vector::new(0.05, 0.05), Vector::Y, true);
-    bp.push_wall(Vector::new(0.95, 0.05), Vector::Y, true);
+    bp.push_wall(Vec2::new(0.05, 0.05), Vec2::Y, true);
+    bp.push_wall(Vec2::new(0.95, 0.05), Vec2::Y, true);
     // A body particle (owner 0), as the body code will add them.
-    bp.pos.push(Vector::new(0.9, 0.9));
-    bp.vel.push(Vector::new(0.5, -0.25));
-    bp.normal.push(Vector::ZERO);
+    bp.pos.push(Vec2::new(0.9, 0.9));
+    bp.vel.push(Vec2::new(0.5, -0.25));
+    bp.normal.push(Vec2::ZERO);
     bp.watch.push(false);
     bp.owner.push(0);
-    bp.offset.push(Vector::ZERO);
+    bp.offset.push(Vec2::ZERO);
     let params = sample::params(dx);
     let settings = Settings {
         h_over_dx: 1.3,
         cfl: 0.2,
-        ..sample::settings(dx, Vector::ZERO, Vector::ONE)
+        ..sample::settings(dx, Vec2::ZERO, Vec2::ONE)
     };
     let mut sim = Simulation::new(vec![water, air], fp, bp, params, settings).unwrap();
     sim.step().unwrap();
@@ -532,7 +532,7 @@ fn snapshots_read_back_for_pictures() {
     );
     let body = snap.kind.iter().position(|&k| k == Kind::Body).unwrap();
     assert_eq!(snap.body[body], 0);
-    assert_eq!(snap.vel[body], Vector::new(0.5, -0.25));
+    assert_eq!(snap.vel[body], Vec2::new(0.5, -0.25));
     for (n, &i) in sim.id_order().iter().enumerate() {
         let i = i as usize;
         assert_eq!(snap.pos[n], sim.particles.pos[i]);
@@ -687,7 +687,7 @@ fn drive(dir: &Path, mut sim: Simulation, monitor: &mut dyn driver::Monitor) -> 
         sim.restore(c.sim).unwrap();
         c.run
     });
-    let probes = vec![("p".to_string(), Vector::new(0.5, 0.3))];
+    let probes = vec![("p".to_string(), Vec2::new(0.5, 0.3))];
     let setup = driver::Setup {
         dir,
         sim: &sim,

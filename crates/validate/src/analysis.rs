@@ -21,7 +21,7 @@
 //! These are kept apart from [`crate::theory`] because they know nothing of the physics: they work on
 //! any series, the theory's as well as the solver's.
 
-use airwater_core::math::{Real, Vector};
+use airwater_core::math::{Real, Vec2};
 
 /// A least-squares polynomial `y = c0 + c1 t + c2 t²` (degree ≤ 2).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -320,7 +320,7 @@ pub fn amplitude_decay(t: &[Real], y: &[Real], n_periods: usize) -> Option<Real>
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Circle {
     /// Centre \[m\].
-    pub center: Vector,
+    pub center: Vec2,
     /// Radius \[m\].
     pub radius: Real,
     /// Root-mean-square distance of the points from the circle \[m\].
@@ -329,12 +329,12 @@ pub struct Circle {
 
 /// The algebraic (Kåsa 1976) least-squares circle through `points` \[m\]; `None` with fewer than three
 /// points or when they are collinear.
-pub fn fit_circle(points: &[Vector]) -> Option<Circle> {
+pub fn fit_circle(points: &[Vec2]) -> Option<Circle> {
     if points.len() < 3 {
         return None;
     }
     let n = points.len() as Real;
-    let centroid = points.iter().copied().sum::<Vector>() / n;
+    let centroid = points.iter().copied().sum::<Vec2>() / n;
     // Centre and scale the points so that the normal equations are well conditioned.
     let scale = (points
         .iter()
@@ -364,7 +364,7 @@ pub fn fit_circle(points: &[Vector]) -> Option<Circle> {
     if r2.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
         return None;
     }
-    let center = centroid + scale * Vector::new(-0.5 * d, -0.5 * e);
+    let center = centroid + scale * Vec2::new(-0.5 * d, -0.5 * e);
     let radius = scale * r2.sqrt();
     let rms_residual = (points
         .iter()
@@ -480,7 +480,7 @@ pub fn force_noise(t: &[Real], f: &[Real], t0: Real) -> Option<Noise> {
 /// The connected groups of `points`: two points belong together when closer than `link` \[m\]
 /// (directly or through others). Returns a group label per point, labels numbered from 0 in order
 /// of decreasing group size (ties by first point), so label 0 is the largest group.
-pub fn clusters(points: &[Vector], link: Real) -> Vec<usize> {
+pub fn clusters(points: &[Vec2], link: Real) -> Vec<usize> {
     let n = points.len();
     let mut parent: Vec<usize> = (0..n).collect();
     fn root(parent: &mut [usize], mut i: usize) -> usize {
@@ -490,7 +490,7 @@ pub fn clusters(points: &[Vector], link: Real) -> Vec<usize> {
         }
         i
     }
-    let cell = |p: Vector| ((p.x / link).floor() as i64, (p.y / link).floor() as i64);
+    let cell = |p: Vec2| ((p.x / link).floor() as i64, (p.y / link).floor() as i64);
     let mut cells: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
     for (i, &p) in points.iter().enumerate() {
         cells.entry(cell(p)).or_default().push(i);
@@ -638,18 +638,18 @@ mod tests {
     #[test]
     fn circle_through_an_arc() {
         // 25 points on 120° of the circle centre (1, 2), radius 0.3: exact.
-        let c = Vector::new(1.0, 2.0);
-        let pts: Vec<Vector> = (0..25)
+        let c = Vec2::new(1.0, 2.0);
+        let pts: Vec<Vec2> = (0..25)
             .map(|i| {
                 let a = (30.0 + 5.0 * i as Real).to_radians();
-                c + 0.3 * Vector::new(a.cos(), a.sin())
+                c + 0.3 * Vec2::new(a.cos(), a.sin())
             })
             .collect();
         let fit = fit_circle(&pts).unwrap();
         assert!((fit.radius - 0.3).abs() < 1e-12 && (fit.center - c).length() < 1e-12);
         assert!(fit.rms_residual < 1e-12);
         // Radial noise of ±0.1 mm (alternating): the radius within a fraction of it.
-        let noisy: Vec<Vector> = pts
+        let noisy: Vec<Vec2> = pts
             .iter()
             .enumerate()
             .map(|(i, &p)| p + (p - c).normalize() * if i % 2 == 0 { 1e-4 } else { -1e-4 })
@@ -658,8 +658,8 @@ mod tests {
         assert!((fit.radius - 0.3).abs() < 1e-4, "{fit:?}");
         assert!((fit.rms_residual - 1e-4).abs() < 2e-5);
         // Collinear points have no circle.
-        let line: Vec<Vector> = (0..5)
-            .map(|i| Vector::new(i as Real, 2.0 * i as Real))
+        let line: Vec<Vec2> = (0..5)
+            .map(|i| Vec2::new(i as Real, 2.0 * i as Real))
             .collect();
         assert!(fit_circle(&line).is_none());
     }
@@ -721,13 +721,13 @@ mod tests {
         let mut pts = vec![];
         for i in 0..4 {
             for j in 0..3 {
-                pts.push(Vector::new(i as Real, j as Real) * 0.01);
+                pts.push(Vec2::new(i as Real, j as Real) * 0.01);
             }
         }
         for i in 0..2 {
-            pts.push(Vector::new(0.07 + 0.01 * i as Real, 0.0));
+            pts.push(Vec2::new(0.07 + 0.01 * i as Real, 0.0));
         }
-        pts.push(Vector::new(0.5, 0.5));
+        pts.push(Vec2::new(0.5, 0.5));
         let l = clusters(&pts, 0.015);
         assert!(l[..12].iter().all(|&k| k == 0));
         assert_eq!(&l[12..], &[1, 1, 2]);

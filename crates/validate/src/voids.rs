@@ -10,7 +10,7 @@
 use crate::check::{Check, percent};
 use crate::run::{BodySeries, Run};
 use airwater_case::hulls::{BodyFrame, Outline};
-use airwater_core::math::{Real, Vector};
+use airwater_core::math::{Real, Vec2};
 use airwater_io::snapshot_read::{Kind, Snapshot, SnapshotReader};
 use anyhow::{Result, anyhow};
 
@@ -45,18 +45,18 @@ impl VoidCount {
 /// the centres of its cells) among those where `counted` holds, for `particles` (position, whether
 /// it is air) of spacing `dx` \[m\].
 pub fn count_voids(
-    lo: Vector,
-    hi: Vector,
+    lo: Vec2,
+    hi: Vec2,
     dx: Real,
-    particles: &[(Vector, bool)],
-    counted: impl Fn(Vector) -> bool,
+    particles: &[(Vec2, bool)],
+    counted: impl Fn(Vec2) -> bool,
 ) -> VoidCount {
     let g = 0.5 * dx;
     let (nx, ny) = (
         ((hi.x - lo.x) / g).round().max(0.0) as usize,
         ((hi.y - lo.y) / g).round().max(0.0) as usize,
     );
-    let point = |i: usize, j: usize| lo + Vector::new((i as Real + 0.5) * g, (j as Real + 0.5) * g);
+    let point = |i: usize, j: usize| lo + Vec2::new((i as Real + 0.5) * g, (j as Real + 0.5) * g);
     let reach = AIR_REACH * dx;
     // Per point: the squared distance to the nearest particle within reach, whether it is air, and
     // whether any air particle lies within reach.
@@ -111,8 +111,8 @@ pub(crate) fn check(run: &Run) -> Result<Option<Check>> {
     let s = BodySeries::of(run)?;
     let outline = Outline::of(spec);
     let (dmin, dmax) = (
-        Vector::from(run.case.domain.min),
-        Vector::from(run.case.domain.max),
+        Vec2::from(run.case.domain.min),
+        Vec2::from(run.case.domain.max),
     );
     let (mut reader, mut snap) = (SnapshotReader::new(), Snapshot::default());
     let (mut worst, mut at, mut snapshots) = (VoidCount::default(), f64::NAN, 0);
@@ -129,16 +129,16 @@ pub(crate) fn check(run: &Run) -> Result<Option<Check>> {
             };
             crate::analysis::interpolate(&s.t, y, snap.time).unwrap_or(end)
         };
-        let frame = BodyFrame::new(spec, Vector::new(pose(&s.x), pose(&s.y)), pose(&s.theta));
+        let frame = BodyFrame::new(spec, Vec2::new(pose(&s.x), pose(&s.y)), pose(&s.theta));
         // The outline's box in the world, widened by NEAR, on the domain's grid of dx/2.
         let corners = box_of(&outline, &frame);
         let g = 0.5 * run.dx;
         let snap_to = |v: Real, o: Real, f: fn(Real) -> Real| o + f((v - o) / g) * g;
-        let lo = Vector::new(
+        let lo = Vec2::new(
             snap_to((corners.0.x - NEAR).max(dmin.x), dmin.x, Real::floor),
             snap_to((corners.0.y - NEAR).max(dmin.y), dmin.y, Real::floor),
         );
-        let hi = Vector::new(
+        let hi = Vec2::new(
             snap_to((corners.1.x + NEAR).min(dmax.x), dmin.x, Real::ceil),
             snap_to((corners.1.y + NEAR).min(dmax.y), dmin.y, Real::ceil),
         );
@@ -181,16 +181,16 @@ pub(crate) fn check(run: &Run) -> Result<Option<Check>> {
 }
 
 /// The world box (lower and upper corner) of `outline` posed by `frame` \[m\].
-fn box_of(outline: &Outline, frame: &BodyFrame) -> (Vector, Vector) {
-    let pts: Vec<Vector> = match outline {
+fn box_of(outline: &Outline, frame: &BodyFrame) -> (Vec2, Vec2) {
+    let pts: Vec<Vec2> = match outline {
         Outline::Polygon(p) => p.iter().map(|&q| frame.to_world(q)).collect(),
         Outline::Circle(r) => {
-            let c = frame.to_world(Vector::ZERO);
-            vec![c - Vector::splat(*r), c + Vector::splat(*r)]
+            let c = frame.to_world(Vec2::ZERO);
+            vec![c - Vec2::splat(*r), c + Vec2::splat(*r)]
         }
     };
-    let lo = pts.iter().copied().fold(Vector::INFINITY, Vector::min);
-    let hi = pts.iter().copied().fold(Vector::NEG_INFINITY, Vector::max);
+    let lo = pts.iter().copied().fold(Vec2::INFINITY, Vec2::min);
+    let hi = pts.iter().copied().fold(Vec2::NEG_INFINITY, Vec2::max);
     (lo, hi)
 }
 
@@ -209,14 +209,14 @@ mod tests {
         let mut particles = vec![];
         for j in 0..100 {
             for i in 0..100 {
-                let p = Vector::new(i as Real + 0.5, j as Real + 0.5) * dx;
+                let p = Vec2::new(i as Real + 0.5, j as Real + 0.5) * dx;
                 let hole = (0.40..0.46).contains(&p.x) && (0.40..0.46).contains(&p.y);
                 if !hole {
                     particles.push((p, p.y > 0.3));
                 }
             }
         }
-        let (lo, hi) = (Vector::ZERO, Vector::ONE);
+        let (lo, hi) = (Vec2::ZERO, Vec2::ONE);
         let all = count_voids(lo, hi, dx, &particles, |_| true);
         assert_eq!(
             all,

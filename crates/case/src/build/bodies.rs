@@ -6,17 +6,17 @@ use crate::hulls::Outline;
 use crate::schema::Case;
 use airwater_core::bodies::{Body, Motion, VelocityLaw};
 use airwater_core::particles::{BoundaryParticles, WALL};
-use airwater_core::{Real, Vector};
+use airwater_core::{Real, Vec2};
 
-fn v(p: [Real; 2]) -> Vector {
-    Vector::new(p[0], p[1])
+fn v(p: [Real; 2]) -> Vec2 {
+    Vec2::new(p[0], p[1])
 }
 
 /// A body with its outline placed in the world, for the fluid's setback.
 pub(super) struct Placed {
     pub(super) body: Body,
     outline: Outline,
-    origin: Vector,
+    origin: Vec2,
     angle: Real,
 }
 
@@ -27,9 +27,9 @@ impl Placed {
     /// outline whatever the body's angle and offset to the lattice: leaving such points out would
     /// leave a void up to a dx thick that the body carries as extra displaced volume (a block held at
     /// mid-depth, 5 dx high, felt +17 % buoyancy with its faces a quarter of a dx off the lattice).
-    pub(super) fn setback(&self, p: &mut Vector, dx: Real) -> bool {
-        let rot = Vector::from_angle(self.angle);
-        let q = Vector::from_angle(-self.angle).rotate(*p - self.origin);
+    pub(super) fn setback(&self, p: &mut Vec2, dx: Real) -> bool {
+        let rot = Vec2::from_angle(self.angle);
+        let q = Vec2::from_angle(-self.angle).rotate(*p - self.origin);
         if self.outline.contains(q) {
             return true;
         }
@@ -41,7 +41,7 @@ impl Placed {
                 (q - near) / d
             } else {
                 // On the outline: outward from the body's reference point.
-                q.normalize_or(Vector::Y)
+                q.normalize_or(Vec2::Y)
             };
             *p = self.origin + rot.rotate(near + dir * min);
         }
@@ -73,7 +73,7 @@ pub(super) fn place_bodies(case: &Case, boundary: &mut BoundaryParticles) -> Vec
         let angle = spec.angle_deg.to_radians();
         let origin = v(spec.position);
         let first = boundary.len();
-        let rot = Vector::from_angle(angle);
+        let rot = Vec2::from_angle(angle);
         for (p, n, watch) in outline.band(dx) {
             boundary.push_body(i as u32, origin + rot.rotate(p), p - com, n, watch);
             // Its mirror image across the nearest point of the outline, in the body frame.
@@ -88,7 +88,7 @@ pub(super) fn place_bodies(case: &Case, boundary: &mut BoundaryParticles) -> Vec
                 dof(&spec.motion.y),
                 dof(&spec.motion.rotation),
             ],
-            origin + Vector::from_angle(angle).rotate(com),
+            origin + Vec2::from_angle(angle).rotate(com),
             angle,
             v(spec.velocity),
             spec.angular_velocity,
@@ -134,7 +134,7 @@ pub(super) fn check_clearance(
     origin: &str,
 ) -> Result<(), crate::error::CaseError> {
     let reach = 0.75 * case.resolution.dx;
-    let key = |p: Vector| ((p.x / reach).floor() as i64, (p.y / reach).floor() as i64);
+    let key = |p: Vec2| ((p.x / reach).floor() as i64, (p.y / reach).floor() as i64);
     let mut bins: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
     for (k, &p) in boundary.pos.iter().enumerate() {
         bins.entry(key(p)).or_default().push(k);
@@ -172,7 +172,7 @@ pub(super) fn check_clearance(
 }
 
 /// `wall[M]`, the wall whose line lies nearest to `p`.
-fn nearest_wall(case: &Case, p: Vector) -> String {
+fn nearest_wall(case: &Case, p: Vec2) -> String {
     let distance = |w: &crate::schema::Wall| {
         w.polyline()
             .windows(2)

@@ -8,7 +8,7 @@ use crate::limits::MAX_PARTICLES;
 use crate::schema::Case;
 use crate::shapes::{SegmentIndex, Shape};
 use airwater_core::particles::FluidParticles;
-use airwater_core::{Fluid, Real, Vector};
+use airwater_core::{Fluid, Real, Vec2};
 
 /// Fluid lattice points closer than this to a wall line are left out [dx] (a lattice aligned with the
 /// wall has its first layer at 0.5 dx in front of the line, the wall's first row 0.5 dx behind it).
@@ -16,13 +16,13 @@ const SETBACK: Real = 0.35;
 /// Fluid points farther than this from every wall are never set back [dx].
 const SETBACK_REACH: Real = 2.5;
 
-fn v(p: [Real; 2]) -> Vector {
-    Vector::new(p[0], p[1])
+fn v(p: [Real; 2]) -> Vec2 {
+    Vec2::new(p[0], p[1])
 }
 
 /// A filled lattice point before the setback.
 pub(super) struct Candidate {
-    pos: Vector,
+    pos: Vec2,
     fluid: u16,
     region: usize,
     gauge: Real,
@@ -31,7 +31,7 @@ pub(super) struct Candidate {
 /// The regions' shapes and bounding boxes and the index of each one's fluid.
 pub(super) struct Regions {
     pub(super) shapes: Vec<Shape>,
-    bboxes: Vec<(Vector, Vector)>,
+    bboxes: Vec<(Vec2, Vec2)>,
     fluid: Vec<u16>,
 }
 
@@ -103,7 +103,7 @@ pub(super) fn candidates(
         let mut next_j = i64::MIN;
         for &(a, b) in &js {
             for j in a.max(next_j)..=b {
-                let pos = Vector::new(x, domain_min.y + (j as Real + 0.5) * dx);
+                let pos = Vec2::new(x, domain_min.y + (j as Real + 0.5) * dx);
                 // The last region containing the point wins.
                 if let Some(r) = (0..shapes.len()).rev().find(|&r| shapes[r].contains(pos)) {
                     column.push((j, r));
@@ -162,7 +162,7 @@ fn hydrostatic_column(
         };
         prev = Some((j, rho0));
         out.push(Candidate {
-            pos: Vector::new(x, domain_min.y + (j as Real + 0.5) * dx),
+            pos: Vec2::new(x, domain_min.y + (j as Real + 0.5) * dx),
             fluid: f,
             region: r,
             gauge,
@@ -176,7 +176,7 @@ pub(super) fn particles(
     case: &Case,
     candidates: Vec<Candidate>,
     fluids: &[Fluid],
-    segments: Vec<(Vector, Vector)>,
+    segments: Vec<(Vec2, Vec2)>,
     placed: &[Placed],
 ) -> FluidParticles {
     let dx = case.resolution.dx;
@@ -199,7 +199,7 @@ pub(super) fn particles(
         let region = &case.regions[c.region];
         let mut vel = v(region.velocity);
         if let Some(g) = region.velocity_gradient {
-            vel += Vector::new(
+            vel += Vec2::new(
                 g[0][0] * c.pos.x + g[0][1] * c.pos.y,
                 g[1][0] * c.pos.x + g[1][1] * c.pos.y,
             );

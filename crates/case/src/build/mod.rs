@@ -28,7 +28,7 @@ use airwater_core::physics::PhysicsParams;
 use airwater_core::physics::body_force::BodyForce;
 use airwater_core::physics::boundary_force;
 use airwater_core::relax::RelaxReport;
-use airwater_core::{Real, Settings, Simulation, Vector};
+use airwater_core::{Real, Settings, Simulation, Vec2};
 
 /// Iterations of the relaxed start ([`airwater_core::relax`]).
 const RELAX_ITERATIONS: usize = 1_000;
@@ -39,13 +39,13 @@ pub struct Built {
     /// The simulation at its start (initial forces evaluated).
     pub simulation: Simulation,
     /// Pressure probes: name and position \[m\].
-    pub probes: Vec<(String, Vector)>,
+    pub probes: Vec<(String, Vec2)>,
     /// What the relaxed start did (`resolution.relax`).
     pub relaxed: RelaxReport,
 }
 
-fn v(p: [Real; 2]) -> Vector {
-    Vector::new(p[0], p[1])
+fn v(p: [Real; 2]) -> Vec2 {
+    Vec2::new(p[0], p[1])
 }
 
 impl Case {
@@ -264,7 +264,7 @@ fn check_finite(particles: &FluidParticles, origin: &str) -> Result<(), CaseErro
 #[cfg(test)]
 mod tests {
     use crate::{parse, sample};
-    use airwater_core::Vector;
+    use airwater_core::Vec2;
 
     #[test]
     fn a_box_wall_is_the_mirror_band_of_the_fluid_lattice() {
@@ -286,7 +286,7 @@ mod tests {
         let b = &sim.boundary;
         assert_eq!(b.len(), 16 * 16 - 10 * 10 - 4);
         for &p in &b.pos {
-            let q = (p / 0.02) - Vector::splat(0.5);
+            let q = (p / 0.02) - Vec2::splat(0.5);
             assert!((q - q.round()).length() < 1e-9, "{p:?} off the lattice");
             let outside = p.x < 0.0 || p.y < 0.0 || p.x > 0.2 || p.y > 0.2;
             assert!(

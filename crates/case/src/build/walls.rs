@@ -9,15 +9,15 @@ use crate::schema::Case;
 use crate::shapes::{Shape, merge_particles, wall_particles};
 use airwater_core::math::{cross, distance_to_segment, perp};
 use airwater_core::particles::BoundaryParticles;
-use airwater_core::{Real, Vector};
+use airwater_core::{Real, Vec2};
 use std::collections::{HashMap, HashSet};
 
-fn v(p: [Real; 2]) -> Vector {
-    Vector::new(p[0], p[1])
+fn v(p: [Real; 2]) -> Vec2 {
+    Vec2::new(p[0], p[1])
 }
 
 /// A particle `(position, normal, watch)` before it joins the boundary.
-type Particle = (Vector, Vector, bool);
+type Particle = (Vec2, Vec2, bool);
 
 /// The walls' particles so far: the particles, the lattice cells the bands took, and the mirror
 /// vector of each band particle by its position's bits.
@@ -25,10 +25,10 @@ type Particle = (Vector, Vector, bool);
 struct Walls {
     particles: Vec<Particle>,
     taken: HashSet<(i64, i64)>,
-    mirrors: HashMap<(u64, u64), Vector>,
+    mirrors: HashMap<(u64, u64), Vec2>,
 }
 
-fn bits(p: Vector) -> (u64, u64) {
+fn bits(p: Vec2) -> (u64, u64) {
     (p.x.to_bits(), p.y.to_bits())
 }
 
@@ -37,20 +37,20 @@ fn bits(p: Vector) -> (u64, u64) {
 pub(super) fn wall_boundary(
     case: &Case,
     shapes: &[Shape],
-) -> (BoundaryParticles, Vec<(Vector, Vector)>) {
+) -> (BoundaryParticles, Vec<(Vec2, Vec2)>) {
     let dx = case.resolution.dx;
     let step = dx / case.resolution.boundary_ratio;
     let mut walls = Walls::default();
     let mut segments = Vec::new();
-    let wet = |p: Vector| shapes.iter().any(|s| s.contains(p));
+    let wet = |p: Vec2| shapes.iter().any(|s| s.contains(p));
     for w in &case.walls {
-        let mut line: Vec<Vector> = Vec::new();
+        let mut line: Vec<Vec2> = Vec::new();
         for p in w.polyline() {
             if line.last() != Some(&v(p)) {
                 line.push(v(p));
             }
         }
-        let segs: Vec<(Vector, Vector)> = line.windows(2).map(|s| (s[0], s[1])).collect();
+        let segs: Vec<(Vec2, Vec2)> = line.windows(2).map(|s| (s[0], s[1])).collect();
         segments.extend(segs.iter().copied());
         let solid = solid_sides(&line, &segs, &wet, dx);
         if !case.physics.wall_pressure {
@@ -84,9 +84,9 @@ pub(super) fn wall_boundary(
 
 /// The solid side of each segment relative to its normal perp(b − a): +1, −1, or 0 (none).
 fn solid_sides(
-    line: &[Vector],
-    segs: &[(Vector, Vector)],
-    wet: &impl Fn(Vector) -> bool,
+    line: &[Vec2],
+    segs: &[(Vec2, Vec2)],
+    wet: &impl Fn(Vec2) -> bool,
     dx: Real,
 ) -> Vec<Real> {
     let mut solid: Vec<Real> = segs
@@ -118,9 +118,9 @@ fn solid_sides(
 impl Walls {
     /// The band behind the wetted segments of one wall: the lattice cells of each segment's band,
     /// visited by sampling its strip at half a dx.
-    fn band(&mut self, segs: &[(Vector, Vector)], solid: &[Real], domain_min: Vector, dx: Real) {
-        let index = |p: Vector| {
-            let q = (p - domain_min) / dx - Vector::splat(0.5);
+    fn band(&mut self, segs: &[(Vec2, Vec2)], solid: &[Real], domain_min: Vec2, dx: Real) {
+        let index = |p: Vec2| {
+            let q = (p - domain_min) / dx - Vec2::splat(0.5);
             (q.x.round() as i64, q.y.round() as i64)
         };
         for (k, &(a, b)) in segs.iter().enumerate() {
@@ -142,7 +142,7 @@ impl Walls {
                     if self.taken.contains(&(i, j)) {
                         continue;
                     }
-                    let p = domain_min + Vector::new(i as Real + 0.5, j as Real + 0.5) * dx;
+                    let p = domain_min + Vec2::new(i as Real + 0.5, j as Real + 0.5) * dx;
                     self.band_point(segs, solid, (i, j), p, dx);
                 }
             }
@@ -153,10 +153,10 @@ impl Walls {
     /// solid side of its nearest wetted segment.
     fn band_point(
         &mut self,
-        segs: &[(Vector, Vector)],
+        segs: &[(Vec2, Vec2)],
         solid: &[Real],
         ij: (i64, i64),
-        p: Vector,
+        p: Vec2,
         dx: Real,
     ) {
         let nearest = segs

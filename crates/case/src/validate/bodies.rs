@@ -7,7 +7,7 @@ use crate::contact::WorldOutline;
 use crate::error::CaseError;
 use crate::hulls::Outline;
 use crate::schema::Case;
-use airwater_core::Vector;
+use airwater_core::Vec2;
 
 impl Case {
     /// `[[body]]`.
@@ -44,8 +44,8 @@ impl Case {
         if area.is_nan() || area <= 0.0 {
             return Err(c.err(format!("body[{i}]"), "the shape has zero area"));
         }
-        let rot = Vector::from_angle(b.angle_deg.to_radians());
-        let origin = Vector::new(b.position[0], b.position[1]);
+        let rot = Vec2::from_angle(b.angle_deg.to_radians());
+        let origin = Vec2::new(b.position[0], b.position[1]);
         for (a, _) in outline.segments(dx) {
             let w = origin + rot.rotate(a);
             if !(w.x >= lo[0] && w.y >= lo[1] && w.x <= hi[0] && w.y <= hi[1]) {
@@ -65,11 +65,7 @@ impl Case {
         let tol = 1e-3 * dx;
         let placed = WorldOutline::of(b);
         for (m, w) in self.walls.iter().enumerate() {
-            let line: Vec<Vector> = w
-                .polyline()
-                .iter()
-                .map(|p| Vector::new(p[0], p[1]))
-                .collect();
+            let line: Vec<Vec2> = w.polyline().iter().map(|p| Vec2::new(p[0], p[1])).collect();
             if let Some(p) = line
                 .windows(2)
                 .find_map(|s| placed.segment_inside(s[0], s[1], tol))

@@ -5,29 +5,30 @@
 //! gravity `g` and optionally a central force (the elliptical-drop test of Monaghan & Rafiee 2013,
 //! appendix). Defaults: `physics.gravity = [0, −9.81]` m/s², no `physics.central_force`.
 
-use crate::math::{Real, Vector};
+use crate::math::{Real, Vec2, Vector};
 
 /// Body force field.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct BodyForce {
+#[serde(bound = "")]
+pub struct BodyForce<V: Vector = Vec2> {
     /// Gravity [m/s²].
-    pub gravity: Vector,
+    pub gravity: V,
     /// Optional central force: centre \[m\] and Ω² [1/s²].
-    pub central: Option<(Vector, Real)>,
+    pub central: Option<(V, Real)>,
 }
 
-impl BodyForce {
+impl<V: Vector> BodyForce<V> {
     /// Acceleration at position `x` [m/s²].
     #[inline(always)]
-    pub fn at(&self, x: Vector) -> Vector {
+    pub fn at(&self, x: V) -> V {
         match self.central {
             None => self.gravity,
-            Some((c, omega2)) => self.gravity - omega2 * (x - c),
+            Some((c, omega2)) => self.gravity - (x - c) * omega2,
         }
     }
 
     /// Potential energy per unit mass at `x` [J/kg], zero at the origin.
-    pub fn potential(&self, x: Vector) -> Real {
+    pub fn potential(&self, x: V) -> Real {
         let mut u = -self.gravity.dot(x);
         if let Some((c, omega2)) = self.central {
             u += 0.5 * omega2 * (x - c).length_squared();
@@ -43,17 +44,17 @@ mod tests {
     /// The force is minus the gradient of the potential, with and without the central force.
     #[test]
     fn force_is_minus_the_gradient_of_the_potential() {
-        let g = Vector::new(0.3, -9.81);
-        for central in [None, Some((Vector::new(0.5, 0.2), 4.0))] {
+        let g = Vec2::new(0.3, -9.81);
+        for central in [None, Some((Vec2::new(0.5, 0.2), 4.0))] {
             let f = BodyForce {
                 gravity: g,
                 central,
             };
-            let x = Vector::new(0.7, -0.4);
+            let x = Vec2::new(0.7, -0.4);
             let e = 1e-6;
-            let grad = Vector::new(
-                f.potential(x + Vector::X * e) - f.potential(x - Vector::X * e),
-                f.potential(x + Vector::Y * e) - f.potential(x - Vector::Y * e),
+            let grad = Vec2::new(
+                f.potential(x + Vec2::X * e) - f.potential(x - Vec2::X * e),
+                f.potential(x + Vec2::Y * e) - f.potential(x - Vec2::Y * e),
             ) / (2.0 * e);
             assert!(
                 (f.at(x) + grad).length() < 1e-6,
@@ -65,6 +66,6 @@ mod tests {
             gravity: g,
             central: None,
         };
-        assert_eq!(plain.at(Vector::new(3.0, 4.0)), g);
+        assert_eq!(plain.at(Vec2::new(3.0, 4.0)), g);
     }
 }

@@ -23,7 +23,7 @@
 use super::fluid_constants::FluidConstants;
 use super::params::{MirrorFields, PhysicsParams};
 use crate::kernel::WendlandC2;
-use crate::math::{Real, Vector};
+use crate::math::{Real, Vec2, Vector};
 
 /// Depth of the band of boundary particles behind a wall line or inside a body outline \[dx\]: three
 /// lattice layers, as far as the kernel support (3.2 dx at h = 1.6 dx) reaches from the first fluid
@@ -121,7 +121,7 @@ pub fn phi(q: Real) -> Real {
 
 /// `f_ak / (K/β · mass factor)`: `(r_ak/r²) Φ(r/h)` [1/m]; zero outside the support.
 #[inline(always)]
-pub fn shape(r_ak: Vector, r2: Real, inv_h: Real) -> Vector {
+pub fn shape<V: Vector>(r_ak: V, r2: Real, inv_h: Real) -> V {
     let r = r2.sqrt();
     r_ak * (phi(r * inv_h) / r2)
 }
@@ -134,13 +134,13 @@ pub fn mass_factor(m_a: Real, m_k: Real) -> Real {
 
 /// The fluid particle `a` a boundary particle acts on, as the boundary terms see it.
 #[derive(Clone, Copy, Debug)]
-pub struct FluidSide {
+pub struct FluidSide<V: Vector = Vec2> {
     /// `P_a⁺ = max(P_a, 0)` \[Pa\]: a wall pushes but never pulls in absolute terms.
     pub p_pos: Real,
     /// `ρ_a` [kg/m³].
     pub rho: Real,
     /// The body force at `a` [m/s²] (the image's hydrostatic difference).
-    pub g: Vector,
+    pub g: V,
     /// `2 P_ref` of the band's term \[Pa\].
     pub offset2: Real,
 }
@@ -163,13 +163,13 @@ pub fn band_pressure(p_a_pos: Real, p_k: Real, offset2: Real) -> Real {
 /// pressure at the mirror point ([`super::mirror_pass`]) or, without one, `a`'s own, plus the
 /// hydrostatic difference to the particle.
 #[inline(always)]
-pub fn mirror_pressure(
-    mirror: &MirrorFields,
+pub fn mirror_pressure<V: Vector>(
+    mirror: &MirrorFields<V>,
     k: usize,
     p_a_pos: Real,
     rho_a: Real,
-    g_a: Vector,
-    r_ak: Vector,
+    g_a: V,
+    r_ak: V,
 ) -> Real {
     let p_m = mirror.p[k];
     if p_m.is_nan() {
@@ -198,7 +198,7 @@ pub struct BoundaryTerms {
 
 impl BoundaryTerms {
     /// The terms with `kernel` and the case's `params`.
-    pub fn new(kernel: WendlandC2, params: &PhysicsParams) -> Self {
+    pub fn new<V: Vector>(kernel: WendlandC2, params: &PhysicsParams<V>) -> Self {
         let (core2, inv_core_h) = if params.core_h > 0.0 {
             (4.0 * params.core_h * params.core_h, 1.0 / params.core_h)
         } else {
@@ -223,14 +223,14 @@ impl BoundaryTerms {
     /// [`Self::support2`], before the strengths ([`BoundaryStrength`]); `mirror` gives the image's
     /// pressure ([`mirror_pressure`]).
     #[inline(always)]
-    pub fn pair(
+    pub fn pair<V: Vector>(
         &self,
-        mirror: &MirrorFields,
+        mirror: &MirrorFields<V>,
         k: usize,
-        r_ak: Vector,
+        r_ak: V,
         r2: Real,
-        a: &FluidSide,
-    ) -> BoundaryPair {
+        a: &FluidSide<V>,
+    ) -> BoundaryPair<V> {
         let p_k = mirror_pressure(mirror, k, a.p_pos, a.rho, a.g, r_ak);
         BoundaryPair {
             repulsion: shape(r_ak, r2, self.inv_h),
@@ -242,7 +242,12 @@ impl BoundaryTerms {
 
     /// The strengths of the terms on a particle of mass `m_a` and density `rho_a` of fluid `consts`.
     #[inline(always)]
-    pub fn strength(&self, consts: &FluidConstants, m_a: Real, rho_a: Real) -> BoundaryStrength {
+    pub fn strength<V: Vector>(
+        &self,
+        consts: &FluidConstants<V>,
+        m_a: Real,
+        rho_a: Real,
+    ) -> BoundaryStrength {
         BoundaryStrength {
             mass_factor: mass_factor(m_a, self.m_k),
             k_over_beta: consts.k_over_beta,
@@ -254,11 +259,11 @@ impl BoundaryTerms {
 
 /// The boundary terms of one pair before the strengths ([`BoundaryTerms::pair`]).
 #[derive(Clone, Copy, Debug)]
-pub struct BoundaryPair {
+pub struct BoundaryPair<V: Vector = Vec2> {
     /// `(r_ak/r²) Φ(r/h)` [1/m].
-    pub repulsion: Vector,
+    pub repulsion: V,
     /// `(r_ak/r²) Φ(r/h_c)` within the hard core's range `2 h_c` [1/m].
-    pub core: Option<Vector>,
+    pub core: Option<V>,
     /// `P_a⁺ + P_k − 2 P_ref` ([`band_pressure`]) \[Pa\].
     pub band: Real,
     /// `(1/r) dW/dr` [1/m⁴].
@@ -278,35 +283,35 @@ pub struct BoundaryStrength {
     pub band_volume_over_rho: Real,
 }
 
-impl BoundaryPair {
+impl<V: Vector> BoundaryPair<V> {
     /// `f_ak` [m/s²]: the acceleration of the fluid particle from this pair, the strengths applied
     /// per pair (the body-reaction pass; the momentum pass sums the pairs first, [`BoundarySums`]).
     #[inline(always)]
-    pub fn acceleration(&self, s: &BoundaryStrength, r_ak: Vector) -> Vector {
-        let mut repulsion = s.k_over_beta * self.repulsion;
+    pub fn acceleration(&self, s: &BoundaryStrength, r_ak: V) -> V {
+        let mut repulsion = self.repulsion * s.k_over_beta;
         if let Some(core) = self.core {
-            repulsion += s.k_core_over_beta * core;
+            repulsion += core * s.k_core_over_beta;
         }
         let band = s.band_volume_over_rho * self.band * self.grad;
-        s.mass_factor * repulsion - band * r_ak
+        repulsion * s.mass_factor - r_ak * band
     }
 }
 
 /// The sums of the boundary terms of one fluid particle over its boundary neighbours, the strengths
 /// factored out (the momentum pass: one multiplication per particle, not per pair).
 #[derive(Clone, Copy, Debug, Default)]
-pub struct BoundarySums {
-    repulsion: Vector,
-    core: Vector,
-    band: Vector,
+pub struct BoundarySums<V: Vector = Vec2> {
+    repulsion: V,
+    core: V,
+    band: V,
 }
 
-impl BoundarySums {
+impl<V: Vector> BoundarySums<V> {
     /// Adds pair `t` at `r_ak`.
     #[inline(always)]
-    pub fn add(&mut self, t: &BoundaryPair, r_ak: Vector) {
+    pub fn add(&mut self, t: &BoundaryPair<V>, r_ak: V) {
         self.repulsion += t.repulsion;
-        self.band += (t.band * t.grad) * r_ak;
+        self.band += r_ak * (t.band * t.grad);
         if let Some(core) = t.core {
             self.core += core;
         }
@@ -314,9 +319,9 @@ impl BoundarySums {
 
     /// `acc + Σ_k f_ak` [m/s²] with the strengths `s` (in this order of operations).
     #[inline(always)]
-    pub fn add_to(&self, acc: Vector, s: &BoundaryStrength) -> Vector {
-        acc + s.mass_factor * (s.k_over_beta * self.repulsion + s.k_core_over_beta * self.core)
-            - s.band_volume_over_rho * self.band
+    pub fn add_to(&self, acc: V, s: &BoundaryStrength) -> V {
+        acc + (self.repulsion * s.k_over_beta + self.core * s.k_core_over_beta) * s.mass_factor
+            - self.band * s.band_volume_over_rho
     }
 }
 
@@ -334,12 +339,12 @@ pub fn balance_ratio(gap: Real, h_over_dx: Real, beta: Real, wall_pressure: bool
     let mut ratio = 0.0;
     for o in 0..offsets {
         let xa = (o as Real + 0.5) / offsets as Real * dx / beta;
-        let a = Vector::new(xa, gap * dx);
+        let a = Vec2::new(xa, gap * dx);
         // Fluid: the half lattice y = gap + j dx, j ≥ 0, x = xa + i dx.
         let mut grad_y = 0.0;
         for j in 0..=reach {
             for i in -reach..=reach {
-                let b = Vector::new(xa + i as Real * dx, (gap + j as Real) * dx);
+                let b = Vec2::new(xa + i as Real * dx, (gap + j as Real) * dx);
                 let r_ab = a - b;
                 if r_ab.length_squared() > 0.0 {
                     grad_y += dx * dx * k.grad_w(r_ab).y;
@@ -350,14 +355,14 @@ pub fn balance_ratio(gap: Real, h_over_dx: Real, beta: Real, wall_pressure: bool
         let mut wall_y = 0.0;
         let nb = (reach as Real * beta).ceil() as i32 + 2;
         for n in -nb..=nb {
-            let r_ak = a - Vector::new(n as Real * dx / beta, 0.0);
+            let r_ak = a - Vec2::new(n as Real * dx / beta, 0.0);
             wall_y += shape(r_ak, r_ak.length_squared(), 1.0 / k.h).y / beta;
         }
         if wall_pressure {
             // The band: lattice rows at y = 0, −dx, −2dx under the wall's repulsive row, spacing dx.
             for row in 0..3 {
                 for i in -reach..=reach {
-                    let r_ak = a - Vector::new(xa + i as Real * dx, -(row as Real) * dx);
+                    let r_ak = a - Vec2::new(xa + i as Real * dx, -(row as Real) * dx);
                     grad_y += dx * dx * k.grad_w(r_ak).y;
                 }
             }

@@ -18,21 +18,21 @@
 //! Default `physics.density_diffusion` δ = 0.2, and 0 on `pressure_reference = "minimum"` (which does
 //! not resist the slow compaction the diffusion causes).
 
-use super::lanes::VecX2;
+use super::lanes::LaneOps;
 use crate::kernel::WendlandC2;
 use crate::math::{Real, Vector};
 use wide::f64x2;
 
 /// One neighbour's contribution to `dρ_a/dt / ρ_a`: `V_b (v_a − v_b)·∇_a W_ab` [1/s].
 #[inline(always)]
-pub fn divergence_term(volume_b: Real, v_ab: Vector, grad_w: Vector) -> Real {
+pub fn divergence_term<V: Vector>(volume_b: Real, v_ab: V, grad_w: V) -> Real {
     volume_b * v_ab.dot(grad_w)
 }
 
 /// [`divergence_term`] of two fluid neighbours over `grad_scale`: `V_b grad_shape(r_ab) (v_ab·r_ab)`,
 /// with `vb_shape = V_b grad_shape(r_ab)`; held to the scalar form by a unit test.
 #[inline(always)]
-pub fn divergence_term_x2(vb_shape: f64x2, v_ab: VecX2, r_ab: VecX2) -> f64x2 {
+pub fn divergence_term_x2<L: LaneOps>(vb_shape: f64x2, v_ab: L, r_ab: L) -> f64x2 {
     vb_shape * v_ab.dot(r_ab)
 }
 
@@ -46,13 +46,13 @@ pub fn mirror_factor(wall_pressure: bool) -> Real {
 /// band's image has an interpolated velocity `image_v` ([`super::mirror_pass`]), of volume `V_k` at
 /// that velocity.
 #[inline(always)]
-pub fn boundary_term(
+pub fn boundary_term<V: Vector>(
     volume_k: Real,
     mirror_factor: Real,
-    v_a: Vector,
-    v_k: Vector,
-    image_v: Option<Vector>,
-    grad_w: Vector,
+    v_a: V,
+    v_k: V,
+    image_v: Option<V>,
+    grad_w: V,
 ) -> Real {
     match image_v {
         None => divergence_term(mirror_factor * volume_k, v_a - v_k, grad_w),
@@ -63,12 +63,12 @@ pub fn boundary_term(
 /// One same-fluid neighbour's term of the diffusion sum: `V_b (ρ_b − ρ_a − G·r_ba) grad_shape`,
 /// `G = ρ0 g/c0²`, `r_ba = r_b − r_a`, `shape = grad_shape(r_ba)`.
 #[inline(always)]
-pub fn diffusion_term(
+pub fn diffusion_term<V: Vector>(
     vol_b: Real,
     rho_a: Real,
     rho_b: Real,
-    g: Vector,
-    r_ba: Vector,
+    g: V,
+    r_ba: V,
     shape: Real,
 ) -> Real {
     let jump = rho_b - rho_a - g.dot(r_ba);
@@ -78,12 +78,12 @@ pub fn diffusion_term(
 /// [`diffusion_term`] of two neighbours: `vb_shape ((ρ_b − ρ_a) + G·r_ab)` with `vb_shape = V_b
 /// grad_shape(r_ab)` (`r_ba = −r_ab`); held to the scalar form by a unit test.
 #[inline(always)]
-pub fn diffusion_term_x2(
+pub fn diffusion_term_x2<L: LaneOps>(
     vb_shape: f64x2,
     rho_a: f64x2,
     rho_b: f64x2,
-    g: VecX2,
-    r_ab: VecX2,
+    g: L,
+    r_ab: L,
 ) -> f64x2 {
     vb_shape * ((rho_b - rho_a) + g.dot(r_ab))
 }
@@ -93,12 +93,12 @@ pub fn diffusion_term_x2(
 /// `−2 δ h c0 · grad_scale` it is the density diffusion `D_a` (module doc). Fields as
 /// `(pos, rho, vol, fluid)`. The scalar statement of the sum; the continuity pass evaluates it with
 /// [`diffusion_term_x2`] in the same two-lane loop as the divergence, held to this by a unit test.
-pub fn fluid_diffusion(
+pub fn fluid_diffusion<V: Vector>(
     kernel: WendlandC2,
     a: usize,
     list: &[u32],
-    hydrostatic_gradient: Vector,
-    (pos, rho, vol, fluid): (&[Vector], &[Real], &[Real], &[u16]),
+    hydrostatic_gradient: V,
+    (pos, rho, vol, fluid): (&[V], &[Real], &[Real], &[u16]),
 ) -> Real {
     let (x_a, rho_a, f_a) = (pos[a], rho[a], fluid[a]);
     let mut sum = 0.0;
@@ -117,20 +117,22 @@ pub fn fluid_diffusion(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::Vec2;
+    use crate::physics::lanes::{Lanes, VecX2};
 
     /// A 9 × 9 lattice (spacing `dx`, h = 1.6 dx) with density `rho(x)`, all of fluid 0 except where
     /// `fluid(x)` says otherwise; returns the diffusion sum of particle `a` (40 the centre, 76 the
     /// middle of the top row, whose support the lattice cuts in half like a free surface).
     fn diffusion_sum(
         a: usize,
-        rho: impl Fn(Vector) -> Real,
-        fluid: impl Fn(Vector) -> u16,
-        gradient: Vector,
+        rho: impl Fn(Vec2) -> Real,
+        fluid: impl Fn(Vec2) -> u16,
+        gradient: Vec2,
     ) -> Real {
         let dx = 0.01;
         let kernel = WendlandC2::new(1.6 * dx);
-        let pos: Vec<Vector> = (0..81)
-            .map(|i| Vector::new((i % 9) as Real - 4.0, (i / 9) as Real - 4.0) * dx)
+        let pos: Vec<Vec2> = (0..81)
+            .map(|i| Vec2::new((i % 9) as Real - 4.0, (i / 9) as Real - 4.0) * dx)
             .collect();
         let rho: Vec<Real> = pos.iter().map(|&x| rho(x)).collect();
         let vol: Vec<Real> = rho.iter().map(|r| 1000.0 * dx * dx / r).collect();
@@ -144,11 +146,11 @@ mod tests {
     #[test]
     fn diffusion_leaves_the_hydrostatic_gradient_and_damps_a_checkerboard() {
         // ρ0 g/c0² for water with c0 = 30 m/s: 1000 · (−9.81)/900 per metre upwards.
-        let g = Vector::new(0.0, -1000.0 * 9.81 / 900.0);
-        let hydrostatic = |x: Vector| 1003.0 + g.dot(x);
+        let g = Vec2::new(0.0, -1000.0 * 9.81 / 900.0);
+        let hydrostatic = |x: Vec2| 1003.0 + g.dot(x);
         // Without the correction the top row of the column diffuses towards the denser rows below
         // (sum > 0, so D > 0: the column would expand and lift its surface) ...
-        let uncorrected = diffusion_sum(76, hydrostatic, |_| 0, Vector::ZERO);
+        let uncorrected = diffusion_sum(76, hydrostatic, |_| 0, Vec2::ZERO);
         assert!(uncorrected > 0.0, "uncorrected: {uncorrected}");
         // ... with it, neither the top row nor the interior (where a linear field has no
         // diffusion anyway) moves, to round-off.
@@ -161,11 +163,11 @@ mod tests {
         }
         // A checkerboard: the centre (even) particle is denser than its odd neighbours, so D_a < 0
         // (the sum times −2δhc0·grad_scale > 0 has the sign of the sum: negative).
-        let checker = |x: Vector| {
+        let checker = |x: Vec2| {
             let (i, j) = ((x.x / 0.01).round() as i64, (x.y / 0.01).round() as i64);
             1000.0 + if (i + j) % 2 == 0 { 1.0 } else { -1.0 }
         };
-        assert!(diffusion_sum(40, checker, |_| 0, Vector::ZERO) < 0.0);
+        assert!(diffusion_sum(40, checker, |_| 0, Vec2::ZERO) < 0.0);
     }
 
     /// The two-lane divergence and diffusion terms are the scalar ones, lane by lane, to round-off.
@@ -174,13 +176,13 @@ mod tests {
         let mut rnd = crate::math::uniform(11);
         let kernel = WendlandC2::new(0.016);
         for _ in 0..200 {
-            let r = [0, 1].map(|_| Vector::new(rnd() - 0.5, rnd() - 0.5) * 0.06);
-            let dv = [0, 1].map(|_| Vector::new(rnd() - 0.5, rnd() - 0.5));
+            let r = [0, 1].map(|_| Vec2::new(rnd() - 0.5, rnd() - 0.5) * 0.06);
+            let dv = [0, 1].map(|_| Vec2::new(rnd() - 0.5, rnd() - 0.5));
             let vol = [0, 1].map(|_| 1e-4 * (1.0 + rnd()));
             let rho = [0, 1].map(|_| 1000.0 * (1.0 + 0.01 * rnd()));
-            let (rho_a, g) = (1000.0 * (1.0 + 0.01 * rnd()), Vector::new(0.3, -10.9));
+            let (rho_a, g) = (1000.0 * (1.0 + 0.01 * rnd()), Vec2::new(0.3, -10.9));
             let x2 = |f: &dyn Fn(usize) -> Real| f64x2::new([f(0), f(1)]);
-            let vec2 = |v: &[Vector; 2]| VecX2 {
+            let vec2 = |v: &[Vec2; 2]| VecX2 {
                 x: x2(&|i| v[i].x),
                 y: x2(&|i| v[i].y),
             };
@@ -200,7 +202,7 @@ mod tests {
                 let grad = if inside {
                     kernel.grad_w(r[i])
                 } else {
-                    Vector::ZERO
+                    Vec2::ZERO
                 };
                 let want = divergence_term(vol[i], dv[i], grad) / kernel.grad_scale();
                 let s = if inside {
@@ -228,9 +230,9 @@ mod tests {
     #[test]
     fn diffusion_ignores_other_fluids() {
         // Air above y > 0.005 m: the 1000:1 jump must not diffuse.
-        let rho = |x: Vector| if x.y > 0.005 { 1.2 } else { 1000.0 };
-        let fluid = |x: Vector| u16::from(x.y > 0.005);
-        let s = diffusion_sum(40, rho, fluid, Vector::ZERO);
+        let rho = |x: Vec2| if x.y > 0.005 { 1.2 } else { 1000.0 };
+        let fluid = |x: Vec2| u16::from(x.y > 0.005);
+        let s = diffusion_sum(40, rho, fluid, Vec2::ZERO);
         assert!(s.abs() < 1e-12, "{s}");
     }
 }

@@ -1,11 +1,11 @@
 //! The per-fluid constants the passes read, resolved once from the fluids and the case.
 
 use crate::fluid::EosConstants;
-use crate::math::{Real, Vector};
+use crate::math::{Real, Vec2, Vector};
 
 /// Per-fluid constants the passes need.
 #[derive(Clone, Copy, Debug)]
-pub struct FluidConstants {
+pub struct FluidConstants<V: Vector = Vec2> {
     /// EOS constants.
     pub eos: EosConstants,
     /// Background pressure \[Pa\].
@@ -17,7 +17,7 @@ pub struct FluidConstants {
     /// `2 δ h c0` of the density diffusion [m²/s] (0 without it).
     pub diffusion: Real,
     /// `ρ0 g / c0²` [kg/m⁴]: the hydrostatic density gradient the diffusion leaves alone.
-    pub hydrostatic_gradient: Vector,
+    pub hydrostatic_gradient: V,
     /// An ideal gas (the adiabatic equation of state): the particles whose minimum or mean the
     /// optional reference pressures `"background-or-gas-minimum"` and `"-mean"` take.
     pub gas: bool,
@@ -41,7 +41,7 @@ pub(crate) fn test_constants(rho0: Real, eos: crate::fluid::Eos, p_bg: Real) -> 
         k_over_beta: 0.0,
         k_core_over_beta: 0.0,
         diffusion: 0.0,
-        hydrostatic_gradient: Vector::ZERO,
+        hydrostatic_gradient: Vec2::ZERO,
         gas: matches!(eos, crate::fluid::Eos::Adiabatic { .. }),
     }
 }

@@ -70,11 +70,11 @@ pub enum PressureReference {
 /// lower, their mean pressure. A minimum is exact in any order and the mean is summed in order, so
 /// the result does not depend on the number of threads. A uniform pressure has no net force on a
 /// complete support, so one value for all fluids is what keeps the pair term antisymmetric.
-pub fn pressure_offset(
+pub fn pressure_offset<V: crate::math::Vector>(
     reference: PressureReference,
     margin: Real,
     wall_pressure: bool,
-    fluids: &[FluidConstants],
+    fluids: &[FluidConstants<V>],
     p: &[Real],
     fluid: &[u16],
 ) -> Real {

@@ -6,13 +6,14 @@ use super::fluid_constants::FluidConstants;
 use super::momentum::PressureReference;
 use super::viscosity::ViscosityPairs;
 use crate::kernel::WendlandC2;
-use crate::math::{Real, Vector};
+use crate::math::{Real, Vec2, Vector};
 use crate::neighbours::{CellGrid, NeighbourLists};
 use crate::particles::{BoundaryParticles, FluidParticles};
 
 /// Parameters of the force terms, resolved from the case.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct PhysicsParams {
+#[serde(bound = "")]
+pub struct PhysicsParams<V: Vector = Vec2> {
     /// Artificial viscosity α.
     pub alpha: Real,
     /// The pairs α acts on.
@@ -20,7 +21,7 @@ pub struct PhysicsParams {
     /// Interface coefficient ε.
     pub epsilon: Real,
     /// Gravity and other body forces.
-    pub body_force: BodyForce,
+    pub body_force: BodyForce<V>,
     /// β: fluid spacing / boundary particle spacing.
     pub beta: Real,
     /// Volume of a boundary particle \[m²\] ([`super::boundary_force::boundary_volume`]).
@@ -47,18 +48,18 @@ pub struct PhysicsParams {
 }
 
 /// Everything a pass reads.
-pub struct PassInput<'a> {
+pub struct PassInput<'a, V: Vector = Vec2> {
     /// The kernel.
     pub kernel: WendlandC2,
     /// Force parameters.
-    pub params: &'a PhysicsParams,
+    pub params: &'a PhysicsParams<V>,
     /// Per fluid.
-    pub fluids: &'a [FluidConstants],
+    pub fluids: &'a [FluidConstants<V>],
     /// The cell grid, sorted at positions within half the lists' skin of the current ones (see
     /// [`crate::neighbours`]).
-    pub grid: &'a CellGrid,
+    pub grid: &'a CellGrid<V>,
     /// Fluid particles (sorted by cell).
-    pub particles: &'a FluidParticles,
+    pub particles: &'a FluidParticles<V>,
     /// Volume `m/ρ` of every fluid particle at its current density \[m²\].
     pub volume: &'a [Real],
     /// The fluid neighbours of every fluid particle within the support plus the skin at the last
@@ -66,20 +67,20 @@ pub struct PassInput<'a> {
     /// term).
     pub neighbours: &'a NeighbourLists,
     /// Boundary particles.
-    pub boundary: &'a BoundaryParticles,
+    pub boundary: &'a BoundaryParticles<V>,
     /// The fluid at each boundary particle's mirror image ([`super::mirror_pass`]).
-    pub mirror: &'a MirrorFields,
+    pub mirror: &'a MirrorFields<V>,
 }
 
 /// The fluid's pressure and velocity at the mirror image of every boundary particle (see
 /// [`super::mirror_pass`]); `p` is NaN where a particle has none (then the fluid particle's own are
 /// used).
 #[derive(Clone, Debug, Default)]
-pub struct MirrorFields {
+pub struct MirrorFields<V: Vector = Vec2> {
     /// Absolute pressure at the mirror point \[Pa\].
     pub p: Vec<Real>,
     /// The mirror image's velocity: the fluid's at the mirror point, reflected across the line [m/s].
-    pub v: Vec<Vector>,
+    pub v: Vec<V>,
     /// From the mirror point to the boundary particle \[m\].
-    pub r: Vec<Vector>,
+    pub r: Vec<V>,
 }

@@ -8,7 +8,7 @@ use crate::math::{Real, Vector};
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum StepError {
     /// A particle left the domain.
-    #[error("at t = {time:.6} s (step {step}) {what} left the domain at ({x:.4}, {y:.4}) m")]
+    #[error("at t = {time:.6} s (step {step}) {what} left the domain at {at} m")]
     LeftDomain {
         /// Time \[s\].
         time: Real,
@@ -17,9 +17,7 @@ pub enum StepError {
         /// Which particle ("fluid particle 12 (water)").
         what: String,
         /// Where \[m\].
-        x: Real,
-        /// Where \[m\].
-        y: Real,
+        at: Place,
     },
     /// A velocity or density became NaN, infinite or non-positive.
     #[error("at t = {time:.6} s (step {step}) {what}")]
@@ -50,7 +48,7 @@ pub enum StepError {
     /// A fluid particle crossed a boundary line while [`Simulation::stop_on_crossing`] is set (the
     /// step is complete: the state is consistent).
     #[error(
-        "at t = {time:.6} s (step {step}) {what} crossed a boundary line at ({x:.4}, {y:.4}) m (the line through {boundary}; {crossings} crossing(s) in this step; set run.stop_on_crossing = false to count them only)"
+        "at t = {time:.6} s (step {step}) {what} crossed a boundary line at {at} m (the line through {boundary}; {crossings} crossing(s) in this step; set run.stop_on_crossing = false to count them only)"
     )]
     Crossed {
         /// Time \[s\] (after the step).
@@ -62,14 +60,12 @@ pub enum StepError {
         /// Which boundary particle's line ("boundary particle 345 at (1.2000, 0.5000) m").
         boundary: String,
         /// Where the fluid particle is \[m\].
-        x: Real,
-        /// Where \[m\].
-        y: Real,
+        at: Place,
         /// Crossings counted in the step.
         crossings: u64,
     },
     /// A body overlaps a wall or another body.
-    #[error("at t = {time:.6} s (step {step}) {what} at ({x:.4}, {y:.4}) m")]
+    #[error("at t = {time:.6} s (step {step}) {what} at {at} m")]
     BodyOverlap {
         /// Time \[s\].
         time: Real,
@@ -78,25 +74,40 @@ pub enum StepError {
         /// Which body and what it hit.
         what: String,
         /// Where \[m\].
-        x: Real,
-        /// Where \[m\].
-        y: Real,
+        at: Place,
     },
+}
+
+/// A point named in an error: its coordinates \[m\], printed `(x, y)` or `(x, y, z)` to 0.1 mm.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Place(pub Vec<Real>);
+
+impl Place {
+    /// The place of `p`.
+    pub fn of<V: Vector>(p: V) -> Self {
+        Self((0..V::DIM).map(|i| p.axis(i)).collect())
+    }
+}
+
+impl std::fmt::Display for Place {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let parts: Vec<String> = self.0.iter().map(|x| format!("{x:.4}")).collect();
+        write!(f, "({})", parts.join(", "))
+    }
 }
 
 impl StepError {
     /// A body came too close to a wall or another body.
-    pub(super) fn overlap(time: Real, step: u64, what: String, at: Vector) -> Self {
+    pub(super) fn overlap<V: Vector>(time: Real, step: u64, what: String, at: V) -> Self {
         Self::BodyOverlap {
             time,
             step,
             what,
-            x: at.x,
-            y: at.y,
+            at: Place::of(at),
         }
     }
 }
-impl Simulation {
+impl<V: Vector> Simulation<V> {
     pub(super) fn crossed(&self, found: Option<(usize, usize)>, crossings: u64) -> StepError {
         let fp = &self.particles;
         let (what, boundary, x) = match found {
@@ -106,15 +117,15 @@ impl Simulation {
                     fp.id[a], self.fluids[fp.fluid[a] as usize].name
                 ),
                 format!(
-                    "boundary particle {k} at ({:.4}, {:.4}) m",
-                    self.boundary.pos[k].x, self.boundary.pos[k].y
+                    "boundary particle {k} at {} m",
+                    Place::of(self.boundary.pos[k])
                 ),
                 fp.pos[a],
             ),
             None => (
                 "a fluid particle".to_owned(),
                 "a boundary particle".to_owned(),
-                Vector::NAN,
+                V::splat(Real::NAN),
             ),
         };
         StepError::Crossed {
@@ -122,8 +133,7 @@ impl Simulation {
             step: self.step_count,
             what,
             boundary,
-            x: x.x,
-            y: x.y,
+            at: Place::of(x),
             crossings,
         }
     }
@@ -133,14 +143,15 @@ impl Simulation {
             .find(|&i| !(fp.vel[i].is_finite() && fp.rho[i].is_finite() && fp.rho[i] > 0.0));
         let whereabouts = match bad {
             Some(i) => format!(
-                ": fluid particle {} ({}) at ({:.4}, {:.4}) m, ρ = {:.4e}, v = ({:.3e}, {:.3e})",
+                ": fluid particle {} ({}) at {} m, ρ = {:.4e}, v = ({})",
                 fp.id[i],
                 self.fluids[fp.fluid[i] as usize].name,
-                fp.pos[i].x,
-                fp.pos[i].y,
+                Place::of(fp.pos[i]),
                 fp.rho[i],
-                fp.vel[i].x,
-                fp.vel[i].y
+                (0..V::DIM)
+                    .map(|d| format!("{:.3e}", fp.vel[i].axis(d)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ),
             None => String::new(),
         };
@@ -163,12 +174,11 @@ impl Simulation {
             })
             .unwrap_or(0);
         format!(
-            "largest acceleration {:.3e} m/s² on fluid particle {} ({}) at ({:.4}, {:.4}) m",
+            "largest acceleration {:.3e} m/s² on fluid particle {} ({}) at {} m",
             fp.acc[i].length(),
             fp.id[i],
             self.fluids[fp.fluid[i] as usize].name,
-            fp.pos[i].x,
-            fp.pos[i].y
+            Place::of(fp.pos[i])
         )
     }
 }

@@ -13,13 +13,13 @@ mod sort;
 #[cfg(test)]
 mod tests;
 
-pub use errors::StepError;
+pub use errors::{Place, StepError};
 
-use crate::bodies::Body;
+use crate::bodies::RigidBody;
 use crate::fluid::Fluid;
 use crate::integrator;
 use crate::kernel::WendlandC2;
-use crate::math::{Real, Vector, cross};
+use crate::math::{Real, Vec2, Vector};
 use crate::neighbours::{self, CellGrid, NeighbourLists};
 use crate::particles::{BoundaryParticles, FluidParticles};
 use crate::physics::{self, FluidConstants, MirrorFields, PassInput, PhysicsParams};
@@ -27,7 +27,8 @@ use crate::timing::{Lap, PhaseTimes};
 
 /// Numerical settings of a simulation.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Settings {
+#[serde(bound = "")]
+pub struct Settings<V: Vector = Vec2> {
     /// Fluid lattice spacing \[m\].
     pub dx: Real,
     /// Smoothing length over spacing.
@@ -35,9 +36,9 @@ pub struct Settings {
     /// Courant number.
     pub cfl: Real,
     /// Lower corner of the domain \[m\].
-    pub domain_min: Vector,
+    pub domain_min: V,
     /// Upper corner of the domain \[m\].
-    pub domain_max: Vector,
+    pub domain_max: V,
     /// Duration of the damped settling phase before t = 0 \[s\].
     pub settle_time: Real,
     /// Damping rate γ during settling [1/s].
@@ -60,19 +61,19 @@ pub enum SetupError {
     Invalid(String),
 }
 
-/// A two-phase SPH simulation.
+/// A two-phase SPH simulation in the space of `V` ([`Vec2`] or [`crate::math::Vec3`]).
 #[derive(Clone, Debug)]
-pub struct Simulation {
+pub struct Simulation<V: Vector = Vec2> {
     /// The fluids, indexed by `particles.fluid`.
     pub fluids: Vec<Fluid>,
     /// Fluid particles (sorted by cell).
-    pub particles: FluidParticles,
+    pub particles: FluidParticles<V>,
     /// Wall and body particles.
-    pub boundary: BoundaryParticles,
+    pub boundary: BoundaryParticles<V>,
     /// Force parameters.
-    pub params: PhysicsParams,
+    pub params: PhysicsParams<V>,
     /// Numerical settings.
-    pub settings: Settings,
+    pub settings: Settings<V>,
     /// The kernel.
     pub kernel: WendlandC2,
     /// Simulated time \[s\] (negative while settling).
@@ -91,24 +92,24 @@ pub struct Simulation {
     /// Time-step floor \[s\].
     pub dt_floor: Real,
     /// Rigid bodies; their boundary particles are `boundary[first..last]`, after the walls'.
-    pub bodies: Vec<Body>,
+    pub bodies: Vec<V::Body>,
     /// Reaction of the fluid on each boundary particle of a body (indexed from the first body
     /// particle) [N/m].
-    body_loads: Vec<Vector>,
+    body_loads: Vec<V>,
     /// Wall particles whose wall-line point lies on a body's outline, with that body
     /// ([`Simulation::adopt_wall_particles`]), and the fluid's reaction on them [N/m].
     adopted: Vec<u32>,
     adopted_body: Vec<u32>,
-    adopted_loads: Vec<Vector>,
+    adopted_loads: Vec<V>,
     /// A step in which a fluid particle crosses a boundary line ends with [`StepError::Crossed`]
     /// (default false; the case's `run.stop_on_crossing` sets it).
     pub stop_on_crossing: bool,
     /// Wall-clock time per phase of [`Simulation::step`], accumulated when `Some` (off by default).
     pub phase_times: Option<PhaseTimes>,
-    pub(crate) grid: CellGrid,
+    pub(crate) grid: CellGrid<V>,
     /// The fluid neighbours of every fluid particle, rebuilt by [`Simulation::sort`].
     neighbours: NeighbourLists,
-    consts: Vec<FluidConstants>,
+    consts: Vec<FluidConstants<V>>,
     /// Density of zero absolute pressure of each fluid [kg/m³].
     rho_floor: Vec<Real>,
     /// Sound speed of each particle at the last force evaluation [m/s].
@@ -117,10 +118,10 @@ pub struct Simulation {
     /// the equation of state).
     volume: Vec<Real>,
     /// The fluid at the boundary particles' mirror images (see [`physics::mirror_pass`]).
-    mirror: MirrorFields,
+    mirror: MirrorFields<V>,
     /// The fluid positions at the last sort, in the sorted order (the scratch of the sort's
     /// permutation of positions and velocities).
-    pub(crate) build_pos: Vec<Vector>,
+    pub(crate) build_pos: Vec<V>,
     /// The skin of the neighbour lists \[m\] ([`crate::neighbours::SKIN_OVER_H`] times h).
     skin: Real,
     scratch_real: Vec<Real>,
@@ -128,14 +129,14 @@ pub struct Simulation {
     scratch_u32: Vec<u32>,
 }
 
-impl Simulation {
+impl<V: Vector> Simulation<V> {
     /// Builds a simulation and evaluates the initial forces.
     pub fn new(
         fluids: Vec<Fluid>,
-        particles: FluidParticles,
-        boundary: BoundaryParticles,
-        params: PhysicsParams,
-        settings: Settings,
+        particles: FluidParticles<V>,
+        boundary: BoundaryParticles<V>,
+        params: PhysicsParams<V>,
+        settings: Settings<V>,
     ) -> Result<Self, SetupError> {
         if particles.is_empty() && boundary.owner.iter().all(|&o| o == crate::particles::WALL) {
             return Err(SetupError::NoParticles);
@@ -145,7 +146,7 @@ impl Simulation {
                 "dx, h_over_dx and cfl must be positive".into(),
             ));
         }
-        let kernel = WendlandC2::new(settings.h_over_dx * settings.dx);
+        let kernel = WendlandC2::of::<V>(settings.h_over_dx * settings.dx);
         let list_skin = neighbours::SKIN_OVER_H * kernel.h;
         let grid = Self::grid(&settings, &boundary, kernel.support() + list_skin);
         let consts = fluids
@@ -156,7 +157,7 @@ impl Simulation {
                 k_over_beta: f.k_wall / params.beta,
                 k_core_over_beta: f.k_core / params.beta,
                 diffusion: 2.0 * params.density_diffusion * kernel.h * f.c0(),
-                hydrostatic_gradient: f.rho0 * params.body_force.gravity / (f.c0() * f.c0()),
+                hydrostatic_gradient: params.body_force.gravity * f.rho0 / (f.c0() * f.c0()),
                 gas: f.is_gas(),
             })
             .collect();
@@ -198,9 +199,7 @@ impl Simulation {
             mirror: MirrorFields::default(),
         };
         let (lo, hi) = (sim.settings.domain_min, sim.settings.domain_max);
-        let inside = |p: Vector, m: Real| {
-            p.x >= lo.x - m && p.y >= lo.y - m && p.x <= hi.x + m && p.y <= hi.y + m
-        };
+        let inside = |p: V, m: Real| p.within(lo - V::splat(m), hi + V::splat(m));
         if let Some(i) = sim.particles.pos.iter().position(|&p| !inside(p, 0.0)) {
             return Err(SetupError::Outside(format!(
                 "fluid particle {i} at {:?}",
@@ -232,12 +231,12 @@ impl Simulation {
     }
 
     /// The cell grid for neighbours within `radius` \[m\] (the support and the lists' skin).
-    fn grid(settings: &Settings, boundary: &BoundaryParticles, radius: Real) -> CellGrid {
+    fn grid(settings: &Settings<V>, boundary: &BoundaryParticles<V>, radius: Real) -> CellGrid<V> {
         // A fluid particle may run half a dx past the domain's edge: a wall there has its first row of
         // particles that far behind the line, and a fast jet reaches the line itself.
         // The grid also covers every boundary particle: a wall's band lies up to 2.5 dx behind the
         // line, beyond that margin (a small h/dx made the wall of `dam-break` fall outside the grid).
-        let margin = Vector::splat(0.5 * settings.dx);
+        let margin = V::splat(0.5 * settings.dx);
         let (domain_min, domain_max) = (settings.domain_min - margin, settings.domain_max + margin);
         let (cover_min, cover_max) = boundary
             .pos
@@ -310,11 +309,11 @@ impl Simulation {
             &self.particles.acc,
         );
         for b in &self.bodies {
-            let speed = b.vel.length();
+            let speed = b.velocity().length();
             if speed > 0.0 {
                 dt = dt.min(self.settings.cfl * h / speed);
             }
-            let a = b.acc.length();
+            let a = b.acceleration().length();
             if a > 0.0 {
                 dt = dt.min(0.25 * (h / a).sqrt());
             }
@@ -327,7 +326,7 @@ impl Simulation {
     }
 
     /// What the passes read, at the current state (for benchmarks and tools that call a pass alone).
-    pub fn input(&self) -> PassInput<'_> {
+    pub fn input(&self) -> PassInput<'_, V> {
         PassInput {
             kernel: self.kernel,
             params: &self.params,
@@ -369,13 +368,13 @@ impl Simulation {
         self.particles.acc = acc;
         self.force_evaluations += self.len() as u64;
         if let (Some(first), Some(last)) = (self.bodies.first(), self.bodies.last()) {
-            let (first, last) = (first.first, last.last);
+            let (first, last) = (first.particles().start, last.particles().end);
             let mut loads = std::mem::take(&mut self.body_loads);
-            loads.resize(last - first, Vector::ZERO);
+            loads.resize(last - first, V::ZERO);
             physics::body_reaction_pass(&self.input(), physics::Reacting::Range(first), &mut loads);
             self.adopt_wall_particles();
             let mut adopted_loads = std::mem::take(&mut self.adopted_loads);
-            adopted_loads.resize(self.adopted.len(), Vector::ZERO);
+            adopted_loads.resize(self.adopted.len(), V::ZERO);
             physics::body_reaction_pass(
                 &self.input(),
                 physics::Reacting::List(&self.adopted),
@@ -387,9 +386,7 @@ impl Simulation {
                 body.sum_loads(&self.boundary.pos, &loads, first);
                 for (j, &k) in self.adopted.iter().enumerate() {
                     if self.adopted_body[j] == i as u32 {
-                        let f = adopted_loads[j];
-                        body.force += f;
-                        body.torque += cross(self.boundary.pos[k as usize] - body.pos, f);
+                        body.add_load(self.boundary.pos[k as usize], adopted_loads[j]);
                     }
                 }
                 body.update_acceleration(gravity, t, held);
@@ -479,13 +476,11 @@ impl Simulation {
             // Within round-off of t = 0 the settling is over (a step of 1e-14 s would trip the floor).
             if self.time >= -1e-6 * dt {
                 self.time = 0.0;
-                self.particles
-                    .vel
-                    .iter_mut()
-                    .for_each(|v| *v = Vector::ZERO);
+                self.particles.vel.iter_mut().for_each(|v| *v = V::ZERO);
                 for i in 0..self.bodies.len() {
                     self.bodies[i].start();
-                    let (v, w) = (self.bodies[i].vel, self.bodies[i].omega);
+                    let b = &self.bodies[i];
+                    let (v, w) = (b.velocity(), b.angular_velocity());
                     // The same pose, so the same cells: the boundary binning stays valid.
                     self.place_body(i, v, w);
                 }

@@ -2,10 +2,10 @@
 //! checking their clearance and adopting the wall particles on their outline.
 
 use super::{SetupError, Simulation, StepError};
-use crate::bodies::Body;
+use crate::bodies::RigidBody;
 use crate::math::{Real, Vector};
 
-impl Simulation {
+impl<V: Vector> Simulation<V> {
     /// Finds the wall particles whose wall-line point (half way to their mirror image) lies on a
     /// body's outline: within 0.75 dx of one of the body's first-layer particles (which lie 0.5 dx
     /// inside the outline, at most dx apart, so a point of the outline is within 0.71 dx of one and
@@ -21,21 +21,18 @@ impl Simulation {
         let reach2 = (0.75 * dx) * (0.75 * dx);
         let bp = &self.boundary;
         for (b, body) in self.bodies.iter().enumerate() {
-            let first_layer = || (body.first..body.last).filter(|&k| bp.watch[k]);
+            let first_layer = || body.particles().filter(|&k| bp.watch[k]);
             let (lo, hi) = first_layer().fold(
-                (
-                    Vector::splat(Real::INFINITY),
-                    Vector::splat(Real::NEG_INFINITY),
-                ),
+                (V::splat(Real::INFINITY), V::splat(Real::NEG_INFINITY)),
                 |(lo, hi), k| (lo.min(bp.pos[k]), hi.max(bp.pos[k])),
             );
-            let (lo, hi) = (lo - Vector::splat(dx), hi + Vector::splat(dx));
+            let (lo, hi) = (lo - V::splat(dx), hi + V::splat(dx));
             for k in 0..bp.len() {
                 if bp.owner[k] != crate::particles::WALL {
                     continue;
                 }
-                let s = bp.pos[k] + 0.5 * bp.mirror(k);
-                if s.x < lo.x || s.y < lo.y || s.x > hi.x || s.y > hi.y {
+                let s = bp.pos[k] + bp.mirror[k] * 0.5;
+                if !s.within(lo, hi) {
                     continue;
                 }
                 if first_layer().any(|j| (bp.pos[j] - s).length_squared() <= reach2) {
@@ -48,23 +45,26 @@ impl Simulation {
 
     /// Adds rigid bodies whose boundary particles are already in `boundary` (their `first..last`),
     /// places them at their initial pose and evaluates the initial forces again.
-    pub fn with_bodies(mut self, bodies: Vec<Body>) -> Result<Self, SetupError> {
-        let mut next = bodies.first().map_or(0, |b| b.first);
+    pub fn with_bodies(mut self, bodies: Vec<V::Body>) -> Result<Self, SetupError> {
+        let mut next = bodies.first().map_or(0, |b| b.particles().start);
         for (i, b) in bodies.iter().enumerate() {
-            let owned = (b.first..b.last).all(|k| self.boundary.owner[k] == i as u32);
-            if b.first != next || b.last > self.boundary.len() || !owned {
+            let range = b.particles();
+            let owned = range.clone().all(|k| self.boundary.owner[k] == i as u32);
+            if range.start != next || range.end > self.boundary.len() || !owned {
                 return Err(SetupError::Invalid(format!(
                     "body {} ({}): its boundary particles must follow the previous body's",
-                    i, b.name
+                    i,
+                    b.name()
                 )));
             }
-            if !(b.mass > 0.0 && b.mass.is_finite() && b.inertia >= 0.0) {
+            if let Some(why) = b.invalid() {
                 return Err(SetupError::Invalid(format!(
-                    "body {} ({}): mass {} and inertia {} must be positive",
-                    i, b.name, b.mass, b.inertia
+                    "body {} ({}): {why}",
+                    i,
+                    b.name()
                 )));
             }
-            next = b.last;
+            next = range.end;
         }
         if !bodies.is_empty() && next != self.boundary.len() {
             return Err(SetupError::Invalid(
@@ -73,10 +73,11 @@ impl Simulation {
         }
         self.bodies = bodies;
         if self.time >= 0.0 {
-            self.bodies.iter_mut().for_each(Body::start);
+            self.bodies.iter_mut().for_each(RigidBody::start);
         }
         for i in 0..self.bodies.len() {
-            let (v, w) = (self.bodies[i].vel, self.bodies[i].omega);
+            let b = &self.bodies[i];
+            let (v, w) = (b.velocity(), b.angular_velocity());
             self.place_body(i, v, w);
         }
         self.sort()
@@ -90,15 +91,15 @@ impl Simulation {
     }
 
     /// Places body `i`'s boundary particles from its pose, moving with `vel` and `omega`.
-    pub(super) fn place_body(&mut self, i: usize, vel: Vector, omega: Real) {
+    pub(super) fn place_body(&mut self, i: usize, vel: V, omega: V::Spin) {
         let body = &self.bodies[i];
         let bp = &mut self.boundary;
-        let rot = Vector::from_angle(body.theta);
-        for k in body.first..body.last {
+        for k in body.particles() {
             let r = body.place(bp.offset[k]);
             bp.pos[k] = r;
             bp.vel[k] = body.point_velocity(r, vel, omega);
-            bp.normal[k] = rot.rotate(bp.local_normal[k]);
+            bp.normal[k] = body.turn(bp.local_normal[k]);
+            bp.mirror[k] = body.turn(bp.local_mirror[k]);
         }
     }
 
@@ -108,7 +109,7 @@ impl Simulation {
         let limit2 = (0.75 * self.settings.dx).powi(2);
         let bp = &self.boundary;
         for (i, body) in self.bodies.iter().enumerate() {
-            for k in (body.first..body.last).filter(|&k| bp.watch[k]) {
+            for k in body.particles().filter(|&k| bp.watch[k]) {
                 let x = bp.pos[k];
                 for range in self.grid.boundary_ranges(x) {
                     for &j in &self.grid.boundary_order[range] {
@@ -116,13 +117,13 @@ impl Simulation {
                         let owner = bp.owner[j];
                         if owner != i as u32 && (bp.pos[j] - x).length_squared() < limit2 {
                             let other = match self.bodies.get(owner as usize) {
-                                Some(b) => format!("body \"{}\"", b.name),
+                                Some(b) => format!("body \"{}\"", b.name()),
                                 None => "a wall".to_string(),
                             };
                             return Err(StepError::overlap(
                                 self.time,
                                 self.step_count,
-                                format!("body \"{}\" overlaps {other}", body.name),
+                                format!("body \"{}\" overlaps {other}", body.name()),
                                 x,
                             ));
                         }

@@ -4,10 +4,10 @@
 use super::Simulation;
 use crate::math::{Real, Vector};
 
-impl Simulation {
+impl<V: Vector> Simulation<V> {
     /// Gauge pressure `P − P_bg` at a point by Shepard-normalised SPH interpolation \[Pa\], or `None`
     /// when no fluid particle is within the kernel support or the point is outside the domain.
-    pub fn probe_gauge_pressure(&self, x: Vector) -> Option<Real> {
+    pub fn probe_gauge_pressure(&self, x: V) -> Option<Real> {
         self.grid.coords(x)?;
         let fp = &self.particles;
         let (mut num, mut den) = (0.0, 0.0);

@@ -1,10 +1,12 @@
 //! Keeping the cell sort and the neighbour lists valid for the current positions.
 
-use super::{Simulation, StepError};
+use super::{Place, Simulation, StepError};
+use crate::bodies::RigidBody;
+use crate::math::Vector;
 use crate::neighbours::permute;
 use rayon::prelude::*;
 
-impl Simulation {
+impl<V: Vector> Simulation<V> {
     /// Keeps the cell sort and the neighbour lists valid for the current positions (see
     /// [`crate::neighbours`], "Verlet lists"): checks that every fluid particle is inside the domain,
     /// sorts the fluid by cell again (reordering every field) and lists the neighbours within the
@@ -31,8 +33,7 @@ impl Simulation {
                     time: self.time,
                     step: self.step_count,
                     what: format!("fluid particle {} ({fluid})", fp.id[e.index]),
-                    x: e.pos.x,
-                    y: e.pos.y,
+                    at: Place::of(e.pos),
                 });
             }
         };
@@ -88,11 +89,10 @@ impl Simulation {
                 time: self.time,
                 step: self.step_count,
                 what: match self.bodies.get(self.boundary.owner[e.index] as usize) {
-                    Some(b) => format!("body \"{}\" (its boundary particle {})", b.name, e.index),
+                    Some(b) => format!("body \"{}\" (its boundary particle {})", b.name(), e.index),
                     None => format!("boundary particle {}", e.index),
                 },
-                x: e.pos.x,
-                y: e.pos.y,
+                at: Place::of(e.pos),
             });
         }
         Ok(())

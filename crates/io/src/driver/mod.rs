@@ -24,7 +24,7 @@ pub use summary_output::{results, signal_name};
 use crate::checkpoint::RunState;
 use crate::error::IoError;
 use crate::snapshots::SnapshotFormat;
-use airwater_core::{Simulation, StepError, Vector};
+use airwater_core::{Simulation, StepError, Vec2};
 use std::path::Path;
 use std::time::Instant;
 
@@ -110,7 +110,7 @@ pub struct Setup<'a> {
     /// The resolved case as TOML (`case.toml`, and the checkpoint's copy).
     pub case_toml: &'a str,
     /// The probes: name and point.
-    pub probes: &'a [(String, Vector)],
+    pub probes: &'a [(String, Vec2)],
     /// The snapshot format.
     pub snapshots: SnapshotFormat,
     /// The checkpoint's loop state, when the run resumes.

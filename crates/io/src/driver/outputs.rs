@@ -9,7 +9,7 @@ use crate::error::IoError;
 use crate::fsutil::{remove_stale_temporaries, write_file_atomically};
 use crate::series::{BodiesWriter, DiagnosticsWriter, ProbesWriter, SeriesFile};
 use crate::snapshots::{SnapshotFormat, SnapshotWriter, TIMES_FILE};
-use airwater_core::{Diagnostics, Simulation, Vector};
+use airwater_core::{Diagnostics, Simulation, Vec2};
 use std::io;
 use std::path::{Path, PathBuf};
 
@@ -147,7 +147,7 @@ fn open_probes(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
         None => ProbesWriter::new(s.dir, &names)?,
         Some(r) => ProbesWriter::reopen(s.dir, &names, recorded(s.dir, r, ProbesWriter::FILE)?)?,
     };
-    let points: Vec<Vector> = s.probes.iter().map(|(_, x)| *x).collect();
+    let points: Vec<Vec2> = s.probes.iter().map(|(_, x)| *x).collect();
     series_output(w, s, Schedule::Output, move |w, sim| {
         let values: Vec<Option<f64>> = points
             .iter()

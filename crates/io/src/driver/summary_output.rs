@@ -4,7 +4,8 @@
 use super::{End, Ending, Output, Setup};
 use crate::error::IoError;
 use crate::summary::{Failure, Status, Summary};
-use airwater_core::{Diagnostics, Simulation, StepError, Vector};
+use airwater_core::simulation::Place;
+use airwater_core::{Diagnostics, Simulation, StepError, Vec2};
 use std::path::{Path, PathBuf};
 
 /// The name of signal `sig` (SIGINT, SIGTERM).
@@ -68,9 +69,9 @@ fn failure_of(e: &StepError) -> Failure {
         step,
         ..Default::default()
     };
-    let placed = |kind: &str, time: f64, step: u64, what: &str, x: f64, y: f64| Failure {
+    let placed = |kind: &str, time: f64, step: u64, what: &str, place: &Place| Failure {
         particle: Some(what.to_owned()),
-        position: Some([x, y]),
+        position: Some(place.0.clone()),
         ..at(kind, time, step)
     };
     match e {
@@ -78,33 +79,30 @@ fn failure_of(e: &StepError) -> Failure {
             time,
             step,
             what,
-            x,
-            y,
-        } => placed("left_domain", *time, *step, what, *x, *y),
+            at,
+        } => placed("left_domain", *time, *step, what, at),
         StepError::NonFinite { time, step, .. } => at("non_finite", *time, *step),
         StepError::TimeStepTooSmall { time, step, .. } => at("time_step", *time, *step),
         StepError::Crossed {
             time,
             step,
             what,
-            x,
-            y,
+            at,
             ..
-        } => placed("crossing", *time, *step, what, *x, *y),
+        } => placed("crossing", *time, *step, what, at),
         StepError::BodyOverlap {
             time,
             step,
             what,
-            x,
-            y,
-        } => placed("body_overlap", *time, *step, what, *x, *y),
+            at,
+        } => placed("body_overlap", *time, *step, what, at),
     }
 }
 
 /// The key results of `summary.json`.
 pub fn results(
     sim: &Simulation,
-    probes: &[(String, Vector)],
+    probes: &[(String, Vec2)],
 ) -> serde_json::Map<String, serde_json::Value> {
     let diag = Diagnostics::of(sim);
     let mut results = serde_json::Map::new();
@@ -137,7 +135,7 @@ pub fn results(
 struct SummaryFile {
     dir: PathBuf,
     case: String,
-    probes: Vec<(String, Vector)>,
+    probes: Vec<(String, Vec2)>,
 }
 
 pub(super) fn open_summary(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {

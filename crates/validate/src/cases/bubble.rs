@@ -5,7 +5,7 @@
 use crate::check::Plot;
 use crate::run::{Analysis, Run};
 use crate::theory::bubble;
-use airwater_core::Vector;
+use airwater_core::Vec2;
 use airwater_io::plot::{LinePlot, Series};
 use airwater_io::snapshot_read::{Kind, Snapshot, SnapshotReader};
 use anyhow::{Context, Result};
@@ -49,7 +49,7 @@ fn bubble_samples(run: &Run, radius: f64) -> Result<Vec<BubbleSample>> {
         if pts.is_empty() {
             continue;
         }
-        let mean = |p: &[Vector]| p.iter().copied().sum::<Vector>() / p.len() as f64;
+        let mean = |p: &[Vec2]| p.iter().copied().sum::<Vec2>() / p.len() as f64;
         let c = mean(&pts);
         let labels = crate::analysis::clusters(&pts, 1.5 * dx);
         let main: Vec<_> = pts
@@ -60,7 +60,7 @@ fn bubble_samples(run: &Run, radius: f64) -> Result<Vec<BubbleSample>> {
             .collect();
         let mc = mean(&main);
         // The upper surface: the highest main-body particle of each lattice column near the axis.
-        let mut tops: std::collections::BTreeMap<i64, Vector> = Default::default();
+        let mut tops: std::collections::BTreeMap<i64, Vec2> = Default::default();
         for p in main.iter().filter(|p| (p.x - mc.x).abs() < radius) {
             let e = tops.entry((p.x / dx).round() as i64).or_insert(*p);
             if p.y > e.y {
@@ -125,10 +125,10 @@ pub(super) fn bubble_rise(run: &Run) -> Analysis {
     let t: Vec<f64> = b.iter().map(|b| b.t).collect();
     let yc: Vec<f64> = b.iter().map(|b| b.centroid).collect();
     let g = 9.81;
-    let (lo, hi) = (Vector::from(tank.min), Vector::from(tank.max));
+    let (lo, hi) = (Vec2::from(tank.min), Vec2::from(tank.max));
     // Where the bubble starts at t = 0 (it drifts up during the settling before).
-    let centre = b.first().map_or(Vector::from(circle.center), |b| {
-        Vector::new(b.centroid_x, b.centroid)
+    let centre = b.first().map_or(Vec2::from(circle.center), |b| {
+        Vec2::new(b.centroid_x, b.centroid)
     });
     let a0 = bubble::initial_acceleration_in_tank(lo, hi, centre, radius, 1000.0, 1.2, g);
     let open = bubble::initial_acceleration(1000.0, 1.2, g);

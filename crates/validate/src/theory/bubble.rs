@@ -17,7 +17,7 @@
 //!   `2 U² θ² = g R_c θ²/2`, hence `U = ½ √(g R_c)` (the same steps with a sphere, `q = (3/2) U sin θ`,
 //!   give their 3D `(2/3) √(g R_c)`).
 
-use airwater_core::math::{Real, Vector};
+use airwater_core::math::{Real, Vec2};
 
 /// Initial centroid acceleration `g (ρ_w − ρ_a)/(ρ_w + ρ_a)` [m/s²] of a 2D bubble of density `rho_air`
 /// [kg/m³] in water of density `rho_water` [kg/m³] under gravity `g` [m/s²], upward.
@@ -60,27 +60,22 @@ pub fn cap_rise_speed(nose_radius: Real, g: Real) -> Real {
 /// conditions are met in least squares at three points per source. Checked against the image
 /// lattice (to 10⁻⁶ for a bubble at the centre of a square tank, R up to a tenth of its side) and
 /// the open-water limit; a bubble nearer a wall than about its radius is not checked.
-pub fn added_mass_coefficient_in_tank(
-    lo: Vector,
-    hi: Vector,
-    centre: Vector,
-    radius: Real,
-) -> Real {
+pub fn added_mass_coefficient_in_tank(lo: Vec2, hi: Vec2, centre: Vec2, radius: Real) -> Real {
     use std::f64::consts::TAU;
     let size = hi - lo;
     let (n_in, n_side) = (48usize, 64usize);
     let margin = 0.3 * size.min_element();
     // Sources: inside the bubble, then around the tank (a rectangle `margin` outside it).
-    let mut sources: Vec<Vector> = (0..n_in)
+    let mut sources: Vec<Vec2> = (0..n_in)
         .map(|j| {
             let a = TAU * j as Real / n_in as Real;
-            centre + 0.5 * radius * Vector::new(a.cos(), a.sin())
+            centre + 0.5 * radius * Vec2::new(a.cos(), a.sin())
         })
         .collect();
-    let ring = |n: usize, off: Real| -> Vec<(Vector, Vector, Real)> {
+    let ring = |n: usize, off: Real| -> Vec<(Vec2, Vec2, Real)> {
         // `n` points per side on the rectangle `off` outside the tank: (point, outward normal, length).
-        let (a, b) = (lo - Vector::splat(off), hi + Vector::splat(off));
-        let corners = [a, Vector::new(b.x, a.y), b, Vector::new(a.x, b.y)];
+        let (a, b) = (lo - Vec2::splat(off), hi + Vec2::splat(off));
+        let corners = [a, Vec2::new(b.x, a.y), b, Vec2::new(a.x, b.y)];
         (0..4)
             .flat_map(|s| {
                 let (p, q) = (corners[s], corners[(s + 1) % 4]);
@@ -101,7 +96,7 @@ pub fn added_mass_coefficient_in_tank(
     let w = (TAU * radius / n_c as Real).sqrt();
     for i in 0..n_c {
         let t = TAU * (i as Real + 0.5) / n_c as Real;
-        let x = centre + radius * Vector::new(t.cos(), t.sin());
+        let x = centre + radius * Vec2::new(t.cos(), t.sin());
         let row = &mut a[i * cols..(i + 1) * cols];
         for (r, s) in row.iter_mut().zip(&sources) {
             *r = w * (x - *s).length().ln();
@@ -123,7 +118,7 @@ pub fn added_mass_coefficient_in_tank(
     let mut acc = 0.0;
     for i in 0..m {
         let t = TAU * i as Real / m as Real;
-        let e = Vector::new(t.cos(), t.sin());
+        let e = Vec2::new(t.cos(), t.sin());
         let x = centre + radius * e;
         let dpsi_dr: Real = sources
             .iter()
@@ -140,9 +135,9 @@ pub fn added_mass_coefficient_in_tank(
 /// with the air's own mass: `(ρ_a + C ρ_w) a0 = (ρ_w − ρ_a) g` (which is [`initial_acceleration`]
 /// for `C = 1`).
 pub fn initial_acceleration_in_tank(
-    lo: Vector,
-    hi: Vector,
-    centre: Vector,
+    lo: Vec2,
+    hi: Vec2,
+    centre: Vec2,
     radius: Real,
     rho_water: Real,
     rho_air: Real,
@@ -190,7 +185,7 @@ mod tests {
                     })
                     .sum::<Real>();
         assert!((s - 3.437_593).abs() < 1e-6);
-        let (lo, hi, c) = (Vector::ZERO, Vector::ONE, Vector::splat(0.5));
+        let (lo, hi, c) = (Vec2::ZERO, Vec2::ONE, Vec2::splat(0.5));
         for (a, tol) in [(0.05, 1e-4), (0.1, 1e-3)] {
             let e = s * a * a;
             let images = (1.0 + e) / (1.0 - e);
@@ -209,14 +204,14 @@ mod tests {
             "{far} vs {images}"
         );
         let moved = added_mass_coefficient_in_tank(
-            Vector::new(-3.0, 2.0),
-            Vector::new(-1.0, 4.0),
-            Vector::new(-2.0, 3.0),
+            Vec2::new(-3.0, 2.0),
+            Vec2::new(-1.0, 4.0),
+            Vec2::new(-2.0, 3.0),
             0.2,
         );
         assert!((moved - added_mass_coefficient_in_tank(lo, hi, c, 0.1)).abs() < 1e-9);
         // Nearer the bottom the start is slower still; the air's mass enters as in open water.
-        let low = added_mass_coefficient_in_tank(lo, hi, Vector::new(0.5, 0.3), 0.1);
+        let low = added_mass_coefficient_in_tank(lo, hi, Vec2::new(0.5, 0.3), 0.1);
         assert!(low > added_mass_coefficient_in_tank(lo, hi, c, 0.1));
         let a0 = initial_acceleration_in_tank(lo, hi, c, 0.01, 2.0, 1.0, 9.0);
         assert!((a0 / (9.0 / (1.0 + 2.0 * far)) - 1.0).abs() < 1e-12);

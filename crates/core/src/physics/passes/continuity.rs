@@ -7,7 +7,7 @@ use crate::neighbours::CHUNK;
 use crate::particles::BoundaryParticles;
 use crate::physics::continuity;
 use crate::physics::fluid_constants::FluidConstants;
-use crate::physics::lanes::{VecX2, for_lane_pairs, lanes};
+use crate::physics::lanes::{LaneOps, Lanes, for_lane_pairs, lanes};
 use crate::physics::params::PassInput;
 use rayon::prelude::*;
 use wide::f64x2;
@@ -15,7 +15,12 @@ use wide::f64x2;
 /// Continuity pass: writes `dρ/dt` of every fluid particle at the current positions and velocities.
 /// Also counts boundary-line crossings over the last drift of length `dt` (positions were
 /// `x − dt v` before it); `spacing` is the boundary-particle spacing.
-pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: Real) -> u64 {
+pub fn continuity_pass<V: Vector>(
+    input: &PassInput<V>,
+    drho: &mut [Real],
+    dt: Real,
+    spacing: Real,
+) -> u64 {
     let PassInput {
         kernel,
         grid,
@@ -57,18 +62,18 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
                 let list = list.of(i);
                 let [fluid_div, diffusion] = match (diffusing, mixed) {
                     (true, true) => {
-                        fluid_density_rate::<true, true>(kernel, a, list, &fields, consts)
+                        fluid_density_rate::<V, true, true>(kernel, a, list, &fields, consts)
                     }
                     (true, false) => {
-                        fluid_density_rate::<true, false>(kernel, a, list, &fields, consts)
+                        fluid_density_rate::<V, true, false>(kernel, a, list, &fields, consts)
                     }
                     (false, _) => {
-                        fluid_density_rate::<false, false>(kernel, a, list, &fields, consts)
+                        fluid_density_rate::<V, false, false>(kernel, a, list, &fields, consts)
                     }
                 };
                 let mut div = grad_scale * fluid_div;
                 let mut crossings = 0;
-                let x_old = x_a - dt * v_a;
+                let x_old = x_a - v_a * dt;
                 super::for_boundary_neighbours(grid, bp, cell, x_a, support2, |k, r_ak, r2| {
                     let grad = r_ak * kernel.dw_dr_over_r(r2.sqrt());
                     // The image's interpolated velocity, where it has one.
@@ -91,24 +96,28 @@ pub fn continuity_pass(input: &PassInput, drho: &mut [Real], dt: Real, spacing: 
 /// Whether a fluid particle now at `bp.pos[k] + r_ak`, at `x_old` before the last drift of length
 /// `dt`, crossed the line through boundary particle `k` within half a spacing (`half`) of it.
 #[inline]
-fn crosses(
-    bp: &BoundaryParticles,
+fn crosses<V: Vector>(
+    bp: &BoundaryParticles<V>,
     k: usize,
-    x_old: Vector,
-    r_ak: Vector,
+    x_old: V,
+    r_ak: V,
     dt: Real,
     half: Real,
 ) -> bool {
     let n = bp.normal[k];
-    let old = (x_old - (bp.pos[k] - dt * bp.vel[k])).dot(n);
+    let old = (x_old - (bp.pos[k] - bp.vel[k] * dt)).dot(n);
     let new = r_ak.dot(n);
-    (old > 0.0) != (new > 0.0) && crate::math::cross(n, r_ak).abs() <= half
+    (old > 0.0) != (new > 0.0) && n.cross_length(r_ak) <= half
 }
 
 /// The first (fluid particle, boundary particle) pair, in particle order, that the crossing count of
 /// [`continuity_pass`] counted over the last drift of length `dt`: the same test, serially. Only
 /// called to explain a failure.
-pub fn first_crossing(input: &PassInput, dt: Real, spacing: Real) -> Option<(usize, usize)> {
+pub fn first_crossing<V: Vector>(
+    input: &PassInput<V>,
+    dt: Real,
+    spacing: Real,
+) -> Option<(usize, usize)> {
     let PassInput {
         kernel,
         grid,
@@ -120,7 +129,7 @@ pub fn first_crossing(input: &PassInput, dt: Real, spacing: Real) -> Option<(usi
     let half = 0.5 * spacing;
     (0..fp.len()).find_map(|a| {
         let x_a = fp.pos[a];
-        let x_old = x_a - dt * fp.vel[a];
+        let x_old = x_a - fp.vel[a] * dt;
         // The rows of the particle's cell, as the pass takes them.
         let cell = grid.fluid_cell[a];
         grid.boundary_rows(cell).into_iter().find_map(|range| {
@@ -137,9 +146,9 @@ pub fn first_crossing(input: &PassInput, dt: Real, spacing: Real) -> Option<(usi
 }
 
 /// The fluid particles' fields the continuity pass reads, all of the same length.
-struct DensityView<'a> {
-    pos: &'a [Vector],
-    vel: &'a [Vector],
+struct DensityView<'a, V: Vector> {
+    pos: &'a [V],
+    vel: &'a [V],
     vol: &'a [Real],
     rho: &'a [Real],
     fluid: &'a [u16],
@@ -151,26 +160,26 @@ struct DensityView<'a> {
 /// (else 0; [`continuity::diffusion_term_x2`]), in the same loop (one square root per pair for
 /// both). Not inlined, like the momentum pass's fluid loop.
 #[inline(never)]
-fn fluid_density_rate<const DIFFUSE: bool, const MIXED: bool>(
+fn fluid_density_rate<V: Vector, const DIFFUSE: bool, const MIXED: bool>(
     kernel: WendlandC2,
     a: usize,
     list: &[u32],
-    f: &DensityView,
-    consts: &FluidConstants,
+    f: &DensityView<V>,
+    consts: &FluidConstants<V>,
 ) -> [Real; 2] {
     let n = f.pos.len();
     let (pos, vel, vol, rho, fluid) = (f.pos, &f.vel[..n], &f.vol[..n], &f.rho[..n], &f.fluid[..n]);
     let (rho_a, f_a) = (rho[a], fluid[a]);
     // Two neighbours per step (`for_lane_pairs!`; `a` itself is its own fluid with no density jump).
-    let (xa, va) = (VecX2::splat(pos[a]), VecX2::splat(vel[a]));
+    let (xa, va) = (V::X2::splat(pos[a]), V::X2::splat(vel[a]));
     let (g, rhoa) = (
-        VecX2::splat(consts.hydrostatic_gradient),
+        V::X2::splat(consts.hydrostatic_gradient),
         f64x2::splat(rho_a),
     );
     let (mut div, mut diff) = (f64x2::ZERO, f64x2::ZERO);
     for_lane_pairs!(list, a, |b0, b1| {
-        let r = xa - VecX2::gather(pos, b0, b1);
-        let dv = va - VecX2::gather(vel, b0, b1);
+        let r = xa - V::X2::gather(pos, b0, b1);
+        let dv = va - V::X2::gather(vel, b0, b1);
         let w = lanes!(b0, b1, |b| vol[b]) * kernel.grad_shape_x2(r.dot(r).sqrt());
         div += continuity::divergence_term_x2(w, dv, r);
         if DIFFUSE {
@@ -192,6 +201,7 @@ fn fluid_density_rate<const DIFFUSE: bool, const MIXED: bool>(
 mod tests {
     use super::*;
     use crate::fluid::Eos;
+    use crate::math::Vec2;
     use crate::math::uniform;
     use crate::physics::fluid_constants::test_constants as constants;
 
@@ -203,8 +213,8 @@ mod tests {
         let mut rnd = uniform(7);
         let n = 40;
         let kernel = WendlandC2::new(0.016);
-        let pos: Vec<Vector> = (0..n).map(|_| Vector::new(rnd(), rnd()) * 0.02).collect();
-        let vel: Vec<Vector> = (0..n).map(|_| Vector::new(rnd(), rnd()) - 0.5).collect();
+        let pos: Vec<Vec2> = (0..n).map(|_| Vec2::new(rnd(), rnd()) * 0.02).collect();
+        let vel: Vec<Vec2> = (0..n).map(|_| Vec2::new(rnd(), rnd()) - 0.5).collect();
         let fluid: Vec<u16> = (0..n).map(|i| (i % 3 == 0) as u16).collect();
         let rho: Vec<Real> = (0..n)
             .map(|i| [1000.0, 1.2][fluid[i] as usize] * (1.0 + 0.01 * rnd()))
@@ -223,7 +233,7 @@ mod tests {
         };
         let consts = FluidConstants {
             diffusion: 1.0,
-            hydrostatic_gradient: Vector::new(0.3, -24.5),
+            hydrostatic_gradient: Vec2::new(0.3, -24.5),
             ..constants(1000.0, water, 0.0)
         };
         for a in [1, 3] {
@@ -247,16 +257,20 @@ mod tests {
                     consts.hydrostatic_gradient,
                     (&pos, &rho, &vol, &fluid),
                 );
-                let [d1, f1] = fluid_density_rate::<true, true>(kernel, a, &list, &view, &consts);
-                let [d0, f0] = fluid_density_rate::<false, false>(kernel, a, &list, &view, &consts);
+                let [d1, f1] =
+                    fluid_density_rate::<Vec2, true, true>(kernel, a, &list, &view, &consts);
+                let [d0, f0] =
+                    fluid_density_rate::<Vec2, false, false>(kernel, a, &list, &view, &consts);
                 // Over the neighbours of a's own fluid only, the one-fluid loop is the same sum.
                 let own: Vec<u32> = list
                     .iter()
                     .copied()
                     .filter(|&b| fluid[b as usize] == fluid[a])
                     .collect();
-                let [_, fm] = fluid_density_rate::<true, true>(kernel, a, &own, &view, &consts);
-                let [_, f1s] = fluid_density_rate::<true, false>(kernel, a, &own, &view, &consts);
+                let [_, fm] =
+                    fluid_density_rate::<Vec2, true, true>(kernel, a, &own, &view, &consts);
+                let [_, f1s] =
+                    fluid_density_rate::<Vec2, true, false>(kernel, a, &own, &view, &consts);
                 assert_eq!(fm, f1s, "{a} {count}");
                 let close = |x: Real, y: Real| (x - y).abs() <= 1e-12 * (1.0 + y.abs());
                 assert!(

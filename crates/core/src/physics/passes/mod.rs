@@ -16,13 +16,13 @@ use crate::particles::BoundaryParticles;
 /// the fluid particle at `x_a` in cell `cell`, in the grid's fixed order (none where the cell has no
 /// boundary particle near it).
 #[inline(always)]
-fn for_boundary_neighbours(
-    grid: &CellGrid,
-    bp: &BoundaryParticles,
+fn for_boundary_neighbours<V: Vector>(
+    grid: &CellGrid<V>,
+    bp: &BoundaryParticles<V>,
     cell: u32,
-    x_a: Vector,
+    x_a: V,
     support2: Real,
-    mut f: impl FnMut(usize, Vector, Real),
+    mut f: impl FnMut(usize, V, Real),
 ) {
     let near = grid.boundary_near(cell);
     for range in grid.boundary_rows(cell).into_iter().filter(|_| near) {

@@ -8,7 +8,7 @@ use crate::neighbours::{CHUNK, CellGrid};
 use crate::particles::{BoundaryParticles, FluidParticles};
 use crate::physics::boundary_force::{BoundarySums, BoundaryTerms, FluidSide};
 use crate::physics::fluid_constants::FluidConstants;
-use crate::physics::lanes::{VecX2, for_lane_pairs, lanes};
+use crate::physics::lanes::{LaneOps, Lanes, for_lane_pairs, lanes};
 use crate::physics::momentum;
 use crate::physics::params::{MirrorFields, PassInput};
 use crate::physics::viscosity::{self, ViscosityPairs};
@@ -16,9 +16,9 @@ use rayon::prelude::*;
 use wide::f64x2;
 
 /// The fluid particles' fields a pair loop reads, all of the same length.
-struct FluidView<'a> {
-    pos: &'a [Vector],
-    vel: &'a [Vector],
+struct FluidView<'a, V: Vector> {
+    pos: &'a [V],
+    vel: &'a [V],
     rho: &'a [Real],
     p: &'a [Real],
     mass: &'a [Real],
@@ -27,8 +27,8 @@ struct FluidView<'a> {
     c: &'a [Real],
 }
 
-impl<'a> FluidView<'a> {
-    fn new(fp: &'a FluidParticles, volume: &'a [Real], c: &'a [Real]) -> Self {
+impl<'a, V: Vector> FluidView<'a, V> {
+    fn new(fp: &'a FluidParticles<V>, volume: &'a [Real], c: &'a [Real]) -> Self {
         let n = fp.len();
         Self {
             pos: &fp.pos[..n],
@@ -44,7 +44,7 @@ impl<'a> FluidView<'a> {
 }
 
 /// The constants of the fluid–fluid momentum terms.
-struct PairConstants<'a> {
+struct PairConstants<'a, V: Vector> {
     kernel: WendlandC2,
     /// α h \[m\].
     alpha_h: Real,
@@ -54,7 +54,7 @@ struct PairConstants<'a> {
     eps: Real,
     /// Subtracted from every absolute pressure in the pressure term \[Pa\] ([`momentum::pressure_offset`]).
     p_offset: Real,
-    fluids: &'a [FluidConstants],
+    fluids: &'a [FluidConstants<V>],
 }
 
 /// The fluid–fluid loop of the momentum equation for particle `a` over its neighbours `list`:
@@ -66,12 +66,12 @@ struct PairConstants<'a> {
 /// Not inlined on purpose: inlined into the pass's closure, the loop spilled registers and cost 2,990
 /// instructions per particle against 2,096 as a function of its own (dam-break, callgrind).
 #[inline(never)]
-fn fluid_momentum<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
-    f: &FluidView,
-    k: &PairConstants,
+fn fluid_momentum<V: Vector, const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
+    f: &FluidView<V>,
+    k: &PairConstants<V>,
     a: usize,
     list: &[u32],
-) -> (Vector, Vector) {
+) -> (V, V) {
     let n = f.pos.len();
     let (pos, vel, rho, p, mass, fluid, vol, c) = (
         f.pos,
@@ -84,7 +84,7 @@ fn fluid_momentum<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         &f.c[..n],
     );
     let (kernel, f_a) = (k.kernel, fluid[a]);
-    let (xa, va) = (VecX2::splat(pos[a]), VecX2::splat(vel[a]));
+    let (xa, va) = (V::X2::splat(pos[a]), V::X2::splat(vel[a]));
     // The pressure the pressure term sees: relative to the reference ([`momentum::pressure_offset`]).
     let pfa = f64x2::splat(p[a] - k.p_offset);
     let offset = f64x2::splat(k.p_offset);
@@ -93,11 +93,10 @@ fn fluid_momentum<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
     let (alpha_h, eta2) = (f64x2::splat(k.alpha_h), f64x2::splat(k.eta2));
     let eps = f64x2::splat(k.eps);
     let pga = f64x2::splat(p[a] - k.fluids[f_a as usize].p_bg);
-    let zero = f64x2::ZERO;
-    let (mut spx, mut spy, mut svx, mut svy) = (zero, zero, zero, zero);
+    let (mut sp, mut sv) = (V::X2::ZERO, V::X2::ZERO);
     for_lane_pairs!(list, a, |b0, b1| {
-        let r = xa - VecX2::gather(pos, b0, b1);
-        let dv = va - VecX2::gather(vel, b0, b1);
+        let r = xa - V::X2::gather(pos, b0, b1);
+        let dv = va - V::X2::gather(vel, b0, b1);
         let vb = lanes!(b0, b1, |b| vol[b]);
         let r2 = r.dot(r);
         let w = kernel.grad_shape_x2(r2.sqrt());
@@ -117,35 +116,30 @@ fn fluid_momentum<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         }
         let bw = bracket * w;
         let vw = mpi * w;
-        spx += bw * r.x;
-        spy += bw * r.y;
-        svx += vw * r.x;
-        svy += vw * r.y;
+        sp = sp.add_scaled(bw, r);
+        sv = sv.add_scaled(vw, r);
     });
-    (
-        Vector::new(spx.reduce_add(), spy.reduce_add()),
-        Vector::new(svx.reduce_add(), svy.reduce_add()),
-    )
+    (sp.reduce(), sv.reduce())
 }
 
 /// Momentum pass: writes `dv/dt` of every fluid particle from the current positions, densities,
 /// pressures (`particles.p`), sound speeds `c` and velocities.
-pub fn momentum_pass(input: &PassInput, c: &[Real], acc: &mut [Vector]) {
+pub fn momentum_pass<V: Vector>(input: &PassInput<V>, c: &[Real], acc: &mut [V]) {
     let same_fluid_visc = input.params.viscosity_pairs == ViscosityPairs::SameFluid;
     // One fluid has no interface: its pairs would all add exactly zero.
     let interface = input.params.epsilon != 0.0 && input.fluids.len() > 1;
     match (same_fluid_visc, interface) {
-        (false, false) => momentum_impl::<false, false>(input, c, acc),
-        (false, true) => momentum_impl::<false, true>(input, c, acc),
-        (true, false) => momentum_impl::<true, false>(input, c, acc),
-        (true, true) => momentum_impl::<true, true>(input, c, acc),
+        (false, false) => momentum_impl::<V, false, false>(input, c, acc),
+        (false, true) => momentum_impl::<V, false, true>(input, c, acc),
+        (true, false) => momentum_impl::<V, true, false>(input, c, acc),
+        (true, true) => momentum_impl::<V, true, true>(input, c, acc),
     }
 }
 
-fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
-    input: &PassInput,
+fn momentum_impl<V: Vector, const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
+    input: &PassInput<V>,
     c: &[Real],
-    acc: &mut [Vector],
+    acc: &mut [V],
 ) {
     let PassInput {
         kernel,
@@ -188,8 +182,8 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
                 let a = ci * CHUNK + i;
                 let (x_a, rho_a) = (pos[a], rho[a]);
                 let (sum_p, sum_v) =
-                    fluid_momentum::<SAME_FLUID_VISC, INTERFACE>(&view, &pair, a, list.of(i));
-                let sum = -grad_scale * (sum_p / rho_a + sum_v);
+                    fluid_momentum::<V, SAME_FLUID_VISC, INTERFACE>(&view, &pair, a, list.of(i));
+                let sum = (sum_p / rho_a + sum_v) * -grad_scale;
                 let g_a = body_force.at(x_a);
                 // The band's terms take pressures less the reference pressure ([`momentum`]).
                 let side = FluidSide {
@@ -209,15 +203,15 @@ fn momentum_impl<const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
 /// The boundary terms of the fluid particle at `x_a` in cell `cell` over the boundary particles
 /// near it, summed ([`BoundarySums`]).
 #[inline(always)]
-fn boundary_sums(
+fn boundary_sums<V: Vector>(
     terms: &BoundaryTerms,
-    grid: &CellGrid,
-    bp: &BoundaryParticles,
-    mirror: &MirrorFields,
+    grid: &CellGrid<V>,
+    bp: &BoundaryParticles<V>,
+    mirror: &MirrorFields<V>,
     cell: u32,
-    x_a: Vector,
-    side: &FluidSide,
-) -> BoundarySums {
+    x_a: V,
+    side: &FluidSide<V>,
+) -> BoundarySums<V> {
     let mut sums = BoundarySums::default();
     super::for_boundary_neighbours(grid, bp, cell, x_a, terms.support2, |k, r_ak, r2| {
         sums.add(&terms.pair(mirror, k, r_ak, r2, side), r_ak);
@@ -229,6 +223,7 @@ fn boundary_sums(
 mod tests {
     use super::*;
     use crate::fluid::Eos;
+    use crate::math::Vec2;
     use crate::math::uniform;
     use crate::physics::fluid_constants::test_constants as constants;
 
@@ -250,8 +245,8 @@ mod tests {
         let mut rnd = uniform(3);
         let n = 40;
         let h = 0.016;
-        let pos: Vec<Vector> = (0..n).map(|_| Vector::new(rnd(), rnd()) * 0.02).collect();
-        let vel: Vec<Vector> = (0..n).map(|_| Vector::new(rnd(), rnd()) - 0.5).collect();
+        let pos: Vec<Vec2> = (0..n).map(|_| Vec2::new(rnd(), rnd()) * 0.02).collect();
+        let vel: Vec<Vec2> = (0..n).map(|_| Vec2::new(rnd(), rnd()) - 0.5).collect();
         let fluid: Vec<u16> = (0..n).map(|i| (i % 3 == 0) as u16).collect();
         let rho: Vec<Real> = (0..n)
             .map(|i| [1000.0, 1.2][fluid[i] as usize] * (1.0 + 0.01 * rnd()))
@@ -283,12 +278,12 @@ mod tests {
             let list: Vec<u32> = (1..=count as u32).collect();
             for (same, interface) in [(false, false), (false, true), (true, false), (true, true)] {
                 let got = match (same, interface) {
-                    (false, false) => fluid_momentum::<false, false>(&view, &pair, a, &list),
-                    (false, true) => fluid_momentum::<false, true>(&view, &pair, a, &list),
-                    (true, false) => fluid_momentum::<true, false>(&view, &pair, a, &list),
-                    (true, true) => fluid_momentum::<true, true>(&view, &pair, a, &list),
+                    (false, false) => fluid_momentum::<Vec2, false, false>(&view, &pair, a, &list),
+                    (false, true) => fluid_momentum::<Vec2, false, true>(&view, &pair, a, &list),
+                    (true, false) => fluid_momentum::<Vec2, true, false>(&view, &pair, a, &list),
+                    (true, true) => fluid_momentum::<Vec2, true, true>(&view, &pair, a, &list),
                 };
-                let (mut sp, mut sv) = (Vector::ZERO, Vector::ZERO);
+                let (mut sp, mut sv) = (Vec2::ZERO, Vec2::ZERO);
                 let (mut scale_p, mut scale_v) = (0.0, 0.0);
                 for &b in &list {
                     let b = b as usize;

@@ -16,7 +16,7 @@ use rayon::prelude::*;
 /// on the discrete band (its residue would be a spurious load of a few 0.1 % of `P_bg`), and a face
 /// with no fluid beside it (the top of a piston in the open) must feel the atmosphere's `−P_bg`
 /// from outside: gauge pressures do both.
-pub fn body_reaction_pass(input: &PassInput, which: Reacting, out: &mut [Vector]) {
+pub fn body_reaction_pass<V: Vector>(input: &PassInput<V>, which: Reacting, out: &mut [V]) {
     let PassInput {
         kernel,
         grid,
@@ -31,7 +31,7 @@ pub fn body_reaction_pass(input: &PassInput, which: Reacting, out: &mut [Vector]
     let body_force = params.body_force;
     let reaction = |k: usize| {
         let x_k = bp.pos[k];
-        let mut sum = Vector::ZERO;
+        let mut sum = V::ZERO;
         for range in grid.fluid_ranges(x_k) {
             for a in range {
                 // r_ak is x_a − x_k, as in the momentum pass.
@@ -52,7 +52,7 @@ pub fn body_reaction_pass(input: &PassInput, which: Reacting, out: &mut [Vector]
                 let f_ak = terms
                     .pair(mirror, k, r_ak, r2, &side)
                     .acceleration(&strength, r_ak);
-                sum -= m_a * f_ak;
+                sum -= f_ak * m_a;
             }
         }
         sum

@@ -1,16 +1,16 @@
 //! The per-particle pass: the equation of state ([`crate::fluid`]) of every particle, optionally
 //! after its density step.
 
-use crate::math::Real;
+use crate::math::{Real, Vector};
 use crate::particles::FluidParticles;
 use crate::physics::fluid_constants::FluidConstants;
 use rayon::prelude::*;
 
 /// Updates the absolute pressure `p` and writes the sound speed `c` and the volume `m/ρ` of every
 /// particle.
-pub fn equation_of_state(
-    fluids: &[FluidConstants],
-    fp: &mut FluidParticles,
+pub fn equation_of_state<V: Vector>(
+    fluids: &[FluidConstants<V>],
+    fp: &mut FluidParticles<V>,
     c: &mut [Real],
     volume: &mut [Real],
 ) {
@@ -26,7 +26,7 @@ pub fn equation_of_state(
 
 /// One particle's absolute pressure, sound speed and volume `m/ρ` at density `rho`.
 #[inline]
-fn state(consts: &FluidConstants, rho: Real, mass: Real) -> (Real, Real, Real) {
+fn state<V: Vector>(consts: &FluidConstants<V>, rho: Real, mass: Real) -> (Real, Real, Real) {
     let (p, c) = consts.eos.pressure_and_sound_speed(rho);
     (p, c, mass / rho)
 }
@@ -34,9 +34,9 @@ fn state(consts: &FluidConstants, rho: Real, mass: Real) -> (Real, Real, Real) {
 /// `ρ += dt · Dρ` held at `floor[fluid]` ([`crate::integrator::advanced_density`]), then the
 /// [`equation_of_state`], in one pass over the particles (one fork–join and one read of the fields
 /// less than two passes). Reports whether every density stays finite and positive.
-pub fn advance_density_and_state(
-    fluids: &[FluidConstants],
-    fp: &mut FluidParticles,
+pub fn advance_density_and_state<V: Vector>(
+    fluids: &[FluidConstants<V>],
+    fp: &mut FluidParticles<V>,
     c: &mut [Real],
     volume: &mut [Real],
     floor: &[Real],

@@ -12,7 +12,7 @@ use crate::check::Plot;
 use crate::run::{Analysis, BodySeries, Run};
 use crate::theory::pocket;
 use airwater_case::hulls::{BodyFrame, Pocket};
-use airwater_core::Vector;
+use airwater_core::Vec2;
 use airwater_io::plot::{LinePlot, Series};
 use airwater_io::snapshot_read::{Kind, Snapshot, SnapshotReader};
 use anyhow::{Context, Result, bail};
@@ -172,7 +172,7 @@ fn pocket_samples(run: &Run, s: &BodySeries) -> Result<Vec<PocketSample>> {
                 e.path.display()
             );
         }
-        let frame = BodyFrame::new(spec, Vector::new(x, y), theta);
+        let frame = BodyFrame::new(spec, Vec2::new(x, y), theta);
         samples.push(PocketSample {
             t: snap.time,
             keels_under: pocket.keels().iter().all(|&k| frame.to_world(k).y < level),
@@ -335,16 +335,16 @@ mod tests {
             keel: 0.25,
         };
         let frame = BodyFrame {
-            com_body: Vector::new(0.0, 0.12),
-            com_world: Vector::new(1.2, 1.12),
+            com_body: Vec2::new(0.0, 0.12),
+            com_world: Vec2::new(1.2, 1.12),
             angle: 0.0,
         };
         (pocket, frame)
     }
 
     fn push(s: &mut Snapshot, at: (f64, f64), fluid: i32, kind: Kind, rho_p_m: (f64, f64, f64)) {
-        s.pos.push(Vector::new(at.0, at.1));
-        s.vel.push(Vector::ZERO);
+        s.pos.push(Vec2::new(at.0, at.1));
+        s.vel.push(Vec2::ZERO);
         s.rho.push(rho_p_m.0);
         s.p.push(rho_p_m.1);
         s.mass.push(rho_p_m.2);
@@ -383,7 +383,7 @@ mod tests {
         push(&mut s, (1.3, 1.09), water, fluid, (1000.0, 0.0, 0.1));
         assert!(pocket_air(&s, air, &pocket, &frame, bg, 0.02).deck_wet);
         let aside = BodyFrame {
-            com_world: frame.com_world + Vector::new(1.0, 0.0),
+            com_world: frame.com_world + Vec2::new(1.0, 0.0),
             ..frame
         };
         let none = pocket_air(&s, air, &pocket, &aside, bg, 0.02);

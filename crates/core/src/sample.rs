@@ -2,7 +2,7 @@
 //! written once (each caller changes what its own test is about with `..` struct updates).
 
 use crate::fluid::{Eos, Fluid};
-use crate::math::{Real, Vec2};
+use crate::math::{Real, Vec2, Vec3, Vector};
 use crate::particles::BoundaryParticles;
 use crate::physics::PhysicsParams;
 use crate::physics::body_force::BodyForce;
@@ -76,7 +76,7 @@ pub fn params(dx: Real) -> PhysicsParams {
 
 /// The settings at the spacing `dx` \[m\] in the domain from `min` to `max`: h = 1.6 dx, CFL 0.25,
 /// no settling, a time step floor of 1e-6 of the first step.
-pub fn settings(dx: Real, min: Vec2, max: Vec2) -> Settings {
+pub fn settings<V: Vector>(dx: Real, min: V, max: V) -> Settings<V> {
     Settings {
         dx,
         h_over_dx: 1.6,
@@ -99,6 +99,58 @@ pub fn floor(dx: Real, columns: std::ops::Range<i32>) -> BoundaryParticles {
             let k = b.len();
             b.push_wall(Vec2::new((i as Real + 0.5) * dx, -depth), Vec2::Y, row == 0);
             b.set_mirror(k, Vec2::new(0.0, 2.0 * depth));
+        }
+    }
+    b
+}
+
+/// [`params`] in three dimensions: gravity 9.81 m/s² along −z, the band's volume `dx³` and the
+/// mass of water in it.
+pub fn params_3d(dx: Real) -> PhysicsParams<Vec3> {
+    let p = params(dx);
+    PhysicsParams {
+        alpha: p.alpha,
+        viscosity_pairs: p.viscosity_pairs,
+        epsilon: p.epsilon,
+        body_force: BodyForce {
+            gravity: Vec3::new(0.0, 0.0, -9.81),
+            central: None,
+        },
+        beta: p.beta,
+        boundary_volume: dx * dx * dx,
+        boundary_mass: 1000.0 * dx * dx * dx,
+        wall_pressure: true,
+        core_h: p.core_h,
+        pressure_reference: p.pressure_reference,
+        tension_margin: p.tension_margin,
+        wall_interpolation: p.wall_interpolation,
+        density_diffusion: p.density_diffusion,
+    }
+}
+
+/// The wall band around the closed box from `lo` to `hi` (each side a whole number of `dx`): the
+/// lattice points `lo + (i + ½) dx` outside the box and within three spacings of it, each with its
+/// mirror image across the nearest point of the box and the normal towards it; the first layer of
+/// a face (not an edge or a corner) counts crossings.
+pub fn box_walls(dx: Real, lo: Vec3, hi: Vec3) -> BoundaryParticles<Vec3> {
+    let mut b = BoundaryParticles::default();
+    let n = ((hi - lo) / dx).round();
+    let (nx, ny, nz) = (n.x as i32, n.y as i32, n.z as i32);
+    for k in -3..nz + 3 {
+        for j in -3..ny + 3 {
+            for i in -3..nx + 3 {
+                let p = lo + Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * dx;
+                let q = p.clamp(lo, hi);
+                let d = q - p;
+                if d == Vec3::ZERO {
+                    continue;
+                }
+                let outside = [d.x, d.y, d.z].iter().filter(|c| **c != 0.0).count();
+                let watch = outside == 1 && d.length() < dx;
+                let idx = b.len();
+                b.push_wall(p, d.normalize(), watch);
+                b.set_mirror(idx, 2.0 * d);
+            }
         }
     }
     b

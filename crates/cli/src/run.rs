@@ -33,7 +33,7 @@ use airwater_core::{Simulation, Vec2};
 use airwater_io::driver::out_dir::{
     SNAPSHOT_BYTES_PER_PARTICLE, check_writable, clear_previous_run, previous_run,
 };
-use airwater_io::driver::outputs::STANDARD;
+use airwater_io::driver::outputs::standard;
 use airwater_io::driver::{self, Driver, End, Plan, Report, Setup};
 use airwater_io::summary::Status;
 use airwater_io::{RunState, SnapshotFormat, read_checkpoint};
@@ -324,7 +324,7 @@ fn prepare(start: &Start, case_toml: &str, quiet: bool) -> Result<Driver, StartE
         ),
         None => output(&e),
     };
-    let mut outputs = driver::open(&setup, &STANDARD).map_err(refused)?;
+    let mut outputs = driver::open(&setup, &standard()).map_err(refused)?;
     if start.pictures {
         outputs.push(Box::new(crate::render::Pictures::new(dir, quiet)));
     }

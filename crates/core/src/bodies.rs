@@ -66,6 +66,9 @@ pub trait RigidBody<V: Vector>:
     fn set_loads(&mut self, force: V, torque: V::Spin);
     /// The fluids' force and torque.
     fn loads(&self) -> (V, V::Spin);
+    /// The row of `bodies.csv` after `time, body`: 2D `x, y, θ, vx, vy, ω, ax, ay, fx, fy, torque`;
+    /// 3D `x, y, z`, the quaternion `qw, qx, qy, qz`, `v`, `ω`, `a`, `f` and `torque` by component.
+    fn row(&self) -> Vec<Real>;
 
     /// Sums the reaction forces on the body's particles into the force and torque, in index order
     /// (deterministic); `f[k − base]` is the force on boundary particle `k` at `pos[k]`.
@@ -468,6 +471,9 @@ impl RigidBody<Vec2> for Body {
     }
     fn loads(&self) -> (Vec2, Real) {
         (self.force, self.torque)
+    }
+    fn row(&self) -> Vec<Real> {
+        Body::row(self).to_vec()
     }
 }
 

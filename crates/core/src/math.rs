@@ -107,6 +107,8 @@ pub trait Vector:
     fn from_axes(f: impl FnMut(usize) -> Real) -> Self;
     /// `a × b`.
     fn cross(self, o: Self) -> Self::Spin;
+    /// Component `i` of an angular quantity (2D: only z, `i = 2`, is not zero).
+    fn spin_axis(s: Self::Spin, i: usize) -> Real;
     /// `|a × b|`: `|b|` times the distance of `b` from the line along a unit `a`.
     fn cross_length(self, o: Self) -> Real;
     /// `ω × r`: the velocity of the point `r` of a body turning at `ω` about the origin.
@@ -183,6 +185,9 @@ impl Vector for Vec2 {
     fn cross_length(self, o: Self) -> Real {
         cross(self, o).abs()
     }
+    fn spin_axis(s: Real, i: usize) -> Real {
+        if i == 2 { s } else { 0.0 }
+    }
     #[inline(always)]
     fn spin_cross(w: Real, r: Self) -> Self {
         w * perp(r)
@@ -217,6 +222,9 @@ impl Vector for Vec3 {
     #[inline(always)]
     fn cross_length(self, o: Self) -> Real {
         Vec3::cross(self, o).length()
+    }
+    fn spin_axis(s: Vec3, i: usize) -> Real {
+        s[i]
     }
     #[inline(always)]
     fn spin_cross(w: Vec3, r: Self) -> Self {

@@ -325,6 +325,17 @@ impl RigidBody<DVec3> for Body3 {
     fn loads(&self) -> (DVec3, DVec3) {
         (self.force, self.torque)
     }
+    fn row(&self) -> Vec<Real> {
+        let r = &self.rigid;
+        let q = r.q;
+        let w = self.angular_velocity();
+        let mut row = r.pos.to_array().to_vec();
+        row.extend([q.w, q.x, q.y, q.z]);
+        for v in [r.vel, w, self.acc, self.force, self.torque] {
+            row.extend(v.to_array());
+        }
+        row
+    }
 }
 
 /// The principal moments `(I₁, I₂, I₃)` (ascending) of a symmetric inertia tensor and the rotation

@@ -28,7 +28,7 @@
 
 use crate::error::IoError;
 use crate::fsutil::write_atomically;
-use airwater_core::SimState;
+use airwater_core::{SimState, Vec2, Vector};
 use serde::{Deserialize, Serialize};
 use std::io::{self, Write};
 use std::path::Path;
@@ -85,13 +85,14 @@ impl RunState {
 
 /// A checkpoint: the case, the simulation state and the run loop's state.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Checkpoint {
+#[serde(bound = "")]
+pub struct Checkpoint<V: Vector = Vec2> {
     /// The program that wrote it (`airwater 0.1.0`), for messages.
     pub writer: String,
     /// The resolved case as TOML (what `case.toml` holds).
     pub case_toml: String,
     /// The simulation's dynamic state.
-    pub sim: SimState,
+    pub sim: SimState<V>,
     /// The run loop's state.
     pub run: RunState,
 }
@@ -104,7 +105,7 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 }
 
 /// The bytes of a checkpoint file.
-pub fn encode(c: &Checkpoint) -> Result<Vec<u8>, String> {
+pub fn encode<V: Vector>(c: &Checkpoint<V>) -> Result<Vec<u8>, String> {
     let payload = postcard::to_allocvec(c).map_err(|e| format!("cannot encode: {e}"))?;
     let mut out = Vec::with_capacity(HEADER + payload.len());
     out.extend_from_slice(&MAGIC);
@@ -116,7 +117,7 @@ pub fn encode(c: &Checkpoint) -> Result<Vec<u8>, String> {
 }
 
 /// Decodes the bytes of a checkpoint file; the error says what is wrong with them.
-pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
+pub fn decode<V: Vector>(bytes: &[u8]) -> Result<Checkpoint<V>, String> {
     if bytes.len() < 8 || bytes[..8] != MAGIC {
         return Err("not an airwater checkpoint (no AIRWCKPT header)".into());
     }
@@ -144,7 +145,7 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
     if fnv1a(payload) != hash {
         return Err("damaged: the payload does not match its hash".into());
     }
-    let (c, rest) = postcard::take_from_bytes::<Checkpoint>(payload)
+    let (c, rest) = postcard::take_from_bytes::<Checkpoint<V>>(payload)
         .map_err(|e| format!("cannot decode the payload: {e}"))?;
     if !rest.is_empty() {
         return Err(format!("{} bytes left over after the payload", rest.len()));
@@ -153,7 +154,7 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
 }
 
 /// Writes `dir/checkpoint.bin` atomically (temporary sibling, renamed).
-pub fn write_checkpoint(dir: &Path, c: &Checkpoint) -> Result<(), IoError> {
+pub fn write_checkpoint<V: Vector>(dir: &Path, c: &Checkpoint<V>) -> Result<(), IoError> {
     let path = dir.join(CHECKPOINT_FILE);
     let bytes = encode(c).map_err(|m| {
         IoError::new(
@@ -166,7 +167,7 @@ pub fn write_checkpoint(dir: &Path, c: &Checkpoint) -> Result<(), IoError> {
 }
 
 /// Reads `dir/checkpoint.bin`.
-pub fn read_checkpoint(dir: &Path) -> Result<Checkpoint, IoError> {
+pub fn read_checkpoint<V: Vector>(dir: &Path) -> Result<Checkpoint<V>, IoError> {
     let path = dir.join(CHECKPOINT_FILE);
     let bytes = std::fs::read(&path).map_err(|e| IoError::new("read", &path, e))?;
     decode(&bytes).map_err(|m| {
@@ -216,7 +217,7 @@ mod tests {
     fn round_trips_bit_for_bit_and_refuses_damage() {
         let c = sample();
         let bytes = encode(&c).unwrap();
-        let back = decode(&bytes).unwrap();
+        let back: Checkpoint = decode(&bytes).unwrap();
         assert_eq!(back.run, c.run);
         assert_eq!(back.sim.particles.pos, c.sim.particles.pos);
         assert!(back.sim.particles.rho[1].is_nan());
@@ -225,19 +226,27 @@ mod tests {
             (-0.0f64).to_bits(),
             "the sign of zero survives"
         );
-        assert!(decode(b"hello").unwrap_err().contains("not an airwater"));
         assert!(
-            decode(&bytes[..bytes.len() - 1])
+            decode::<Vec2>(b"hello")
+                .unwrap_err()
+                .contains("not an airwater")
+        );
+        assert!(
+            decode::<Vec2>(&bytes[..bytes.len() - 1])
                 .unwrap_err()
                 .contains("truncated")
         );
-        assert!(decode(&bytes[..20]).unwrap_err().contains("truncated"));
+        assert!(
+            decode::<Vec2>(&bytes[..20])
+                .unwrap_err()
+                .contains("truncated")
+        );
         let mut bad = bytes.clone();
         *bad.last_mut().unwrap() ^= 1;
-        assert!(decode(&bad).unwrap_err().contains("damaged"));
+        assert!(decode::<Vec2>(&bad).unwrap_err().contains("damaged"));
         let mut old = bytes.clone();
         old[8] = 9;
-        assert!(decode(&old).unwrap_err().contains("version 9"));
+        assert!(decode::<Vec2>(&old).unwrap_err().contains("version 9"));
         // A payload that claims a huge vector, with a matching header: an error, no allocation.
         let mut payload = vec![4, b't', b'e', b's', b't'];
         payload.extend_from_slice(&[0xff, 0xff, 0xff, 0xff, 0x0f]);
@@ -247,6 +256,10 @@ mod tests {
         forged.extend_from_slice(&(payload.len() as u64).to_le_bytes());
         forged.extend_from_slice(&fnv1a(&payload).to_le_bytes());
         forged.extend_from_slice(&payload);
-        assert!(decode(&forged).unwrap_err().contains("cannot decode"));
+        assert!(
+            decode::<Vec2>(&forged)
+                .unwrap_err()
+                .contains("cannot decode")
+        );
     }
 }

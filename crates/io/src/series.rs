@@ -13,7 +13,7 @@
 
 use crate::error::IoError;
 use crate::fsutil::{append_at, create, csv_field, open_to_resume, resume_error};
-use airwater_core::Diagnostics;
+use airwater_core::{Diagnostics, Vector};
 use std::fmt::Write as _;
 use std::fs::File;
 use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
@@ -24,6 +24,8 @@ pub const DIAGNOSTICS_COLUMNS: &str = "time,step,dt,kinetic_energy,potential_ene
 
 /// The header of `bodies.csv`.
 pub const BODIES_HEADER: &str = "time,body,x,y,theta,vx,vy,omega,ax,ay,fx,fy,torque";
+/// The header of a 3D run's `bodies.csv` (the quaternion turns the body frame into the world's).
+pub const BODIES_HEADER_3D: &str = "time,body,x,y,z,qw,qx,qy,qz,vx,vy,vz,omega_x,omega_y,omega_z,ax,ay,az,fx,fy,fz,torque_x,torque_y,torque_z";
 
 /// A writer of a series file, for the run's outputs.
 pub(crate) trait SeriesFile {
@@ -68,6 +70,7 @@ macro_rules! series_writer {
             }
 
             #[doc = concat!("Checks `dir/", $file, "` for a resume like `resume`, but cuts nothing until [`Self::cut`].")]
+            #[allow(dead_code, reason = "a writer whose header depends on the dimension reopens by its `open_in`")]
             pub(crate) fn reopen(dir: &Path, len: u64) -> Result<Self, IoError> {
                 Self::open(dir, Open::Reopen(len))
             }
@@ -102,6 +105,7 @@ macro_rules! series_writer {
             }
 
             #[doc = concat!("Checks `dir/", $file, "` for a resume like `resume`, but cuts nothing until [`Self::cut`].")]
+            #[allow(dead_code, reason = "a writer whose header depends on the dimension reopens by its `open_in`")]
             pub(crate) fn reopen<I, S>(dir: &Path, names: I, len: u64) -> Result<Self, IoError>
             where
                 I: IntoIterator<Item = S>,
@@ -266,7 +270,33 @@ series_writer!(
     fluids
 );
 
+/// The columns a 3D run's `diagnostics.csv` adds after every 2D one: the z component of the momentum
+/// and the x and y components of the angular momentum (whose z component is `angular_momentum`).
+pub const DIAGNOSTICS_COLUMNS_3D: &str = "momentum_z,angular_momentum_x,angular_momentum_y";
+
 impl DiagnosticsWriter {
+    /// Creates (truncates) `dir/diagnostics.csv` of a run in `dim` dimensions (2 or 3, which adds
+    /// [`DIAGNOSTICS_COLUMNS_3D`] at the end) for the fluids `names`; for a resume, `len` bytes are
+    /// checked and kept (cut by [`SeriesFile::cut`]).
+    pub fn open_in(
+        dim: usize,
+        dir: &Path,
+        names: &[&str],
+        len: Option<u64>,
+    ) -> Result<Self, IoError> {
+        let names: Vec<String> = names.iter().map(|s| s.to_string()).collect();
+        let mut header = Self::header(&names);
+        if dim == 3 {
+            header.push(',');
+            header.push_str(DIAGNOSTICS_COLUMNS_3D);
+        }
+        let how = len.map_or(Open::Create, Open::Reopen);
+        Ok(Self {
+            series: Series::open(dir.join(Self::FILE), &header, how)?,
+            fluids: names.len(),
+        })
+    }
+
     fn header(fluid_names: &[String]) -> String {
         let mut header = String::from(DIAGNOSTICS_COLUMNS);
         for name in fluid_names {
@@ -280,7 +310,7 @@ impl DiagnosticsWriter {
 
     /// Appends one row and flushes it. Fails (naming the file) when `d` has another number of fluids
     /// than the header.
-    pub fn row(&mut self, d: &Diagnostics) -> Result<(), IoError> {
+    pub fn row<V: Vector>(&mut self, d: &Diagnostics<V>) -> Result<(), IoError> {
         if d.fluids.len() != self.fluids {
             let what = format!(
                 "diagnostics of {} fluids for a header of {}",
@@ -300,13 +330,18 @@ impl DiagnosticsWriter {
             d.potential_energy,
             d.internal_energy,
             d.max_speed,
-            d.momentum.x,
-            d.momentum.y,
-            d.angular_momentum,
+            d.momentum.axis(0),
+            d.momentum.axis(1),
+            V::spin_axis(d.angular_momentum, 2),
             d.crossings
         );
         for f in &d.fluids {
             let _ = write!(line, ",{},{},{},{}", f.mass, f.rho_min, f.rho_max, f.count);
+        }
+        if V::DIM == 3 {
+            let l = d.angular_momentum;
+            let (lx, ly) = (V::spin_axis(l, 0), V::spin_axis(l, 1));
+            let _ = write!(line, ",{},{lx},{ly}", d.momentum.axis(2));
         }
         self.series.emit()
     }
@@ -362,14 +397,29 @@ series_writer!(
 
 impl BodiesWriter {
     fn open(dir: &Path, how: Open) -> Result<Self, IoError> {
+        Self::open_header(dir, BODIES_HEADER, how)
+    }
+
+    fn open_header(dir: &Path, header: &str, how: Open) -> Result<Self, IoError> {
         Ok(Self {
-            series: Series::open(dir.join(Self::FILE), BODIES_HEADER, how)?,
+            series: Series::open(dir.join(Self::FILE), header, how)?,
         })
+    }
+
+    /// `bodies.csv` of a run in `dim` dimensions ([`BODIES_HEADER`] or [`BODIES_HEADER_3D`]),
+    /// created, or for a resume checked with its first `len` bytes kept.
+    pub fn open_in(dim: usize, dir: &Path, len: Option<u64>) -> Result<Self, IoError> {
+        let header = if dim == 3 {
+            BODIES_HEADER_3D
+        } else {
+            BODIES_HEADER
+        };
+        Self::open_header(dir, header, len.map_or(Open::Create, Open::Reopen))
     }
 
     /// Appends the state of body `name` at `time` \[s\]: `values` are `x, y, theta, vx, vy, omega,
     /// ax, ay, fx, fy, torque` in the units of the header. Flushes.
-    pub fn row(&mut self, time: f64, name: &str, values: &[f64; 11]) -> Result<(), IoError> {
+    pub fn row(&mut self, time: f64, name: &str, values: &[f64]) -> Result<(), IoError> {
         let line = &mut self.series.line;
         let _ = write!(line, "{time},{}", csv_field(name));
         for v in values {

@@ -17,7 +17,7 @@ use crate::error::IoError;
 use crate::fsutil::{self, create, create_dir};
 use crate::pvd::write_pvd;
 use crate::vtu::write_vtu;
-use airwater_core::Simulation;
+use airwater_core::{Simulation, Vector};
 use std::fmt;
 use std::fs::File;
 use std::io::{BufRead, BufReader, BufWriter, Read, Write};
@@ -238,7 +238,7 @@ impl SnapshotWriter {
 
     /// Writes the next snapshot of `sim` and records it in `times.csv` (and `particles.pvd` for
     /// VTU). Returns the snapshot's path, or `None` for [`SnapshotFormat::None`].
-    pub fn write(&mut self, sim: &Simulation) -> Result<Option<PathBuf>, IoError> {
+    pub fn write<V: Vector>(&mut self, sim: &Simulation<V>) -> Result<Option<PathBuf>, IoError> {
         let (Some(ext), Some((times, times_path))) = (self.format.extension(), self.times.as_mut())
         else {
             return Ok(None);

@@ -26,7 +26,7 @@
 use crate::error::IoError;
 use crate::fsutil::{write_atomically, xml_escape};
 use airwater_core::particles::WALL;
-use airwater_core::{Simulation, Vec2};
+use airwater_core::{Simulation, Vector};
 use base64::engine::general_purpose::STANDARD;
 use base64::write::EncoderWriter;
 use std::io::{self, Write};
@@ -37,12 +37,12 @@ use std::path::Path;
 const VTK_VERTEX: u8 = 1;
 
 /// Writes the snapshot of `sim` to `path` (a `.vtu` file), atomically.
-pub fn write_vtu(path: &Path, sim: &Simulation) -> Result<(), IoError> {
+pub fn write_vtu<V: Vector>(path: &Path, sim: &Simulation<V>) -> Result<(), IoError> {
     write_atomically(path, |w| write_vtu_to(w, sim))
 }
 
 /// Writes the `.vtu` document of `sim` to `w`.
-pub fn write_vtu_to<W: Write>(w: &mut W, sim: &Simulation) -> io::Result<()> {
+pub fn write_vtu_to<W: Write, V: Vector>(w: &mut W, sim: &Simulation<V>) -> io::Result<()> {
     let order = sim.id_order();
     let n = order.len() + sim.boundary.len();
     write_header(w, sim, n)?;
@@ -58,7 +58,7 @@ pub fn write_vtu_to<W: Write>(w: &mut W, sim: &Simulation) -> io::Result<()> {
 
 /// The XML declaration, the comment, the field data (time and fluid names) and the opening
 /// `<Piece>` of `n` points.
-fn write_header<W: Write>(w: &mut W, sim: &Simulation, n: usize) -> io::Result<()> {
+fn write_header<W: Write, V: Vector>(w: &mut W, sim: &Simulation<V>, n: usize) -> io::Result<()> {
     let bp = &sim.boundary;
     let nf = n - bp.len();
     writeln!(w, "<?xml version=\"1.0\"?>")?;
@@ -109,10 +109,10 @@ fn write_header<W: Write>(w: &mut W, sim: &Simulation, n: usize) -> io::Result<(
 }
 
 /// The `<PointData>`: fluid particles in `order`, then the boundary particles.
-fn write_point_data<W: Write>(
+fn write_point_data<W: Write, V: Vector>(
     w: &mut W,
     buf: &mut Vec<u8>,
-    sim: &Simulation,
+    sim: &Simulation<V>,
     order: &[u32],
 ) -> io::Result<()> {
     let fp = &sim.particles;
@@ -161,12 +161,12 @@ fn write_point_data<W: Write>(
 
 /// The `<Points>` (the fluid particles at `fluid` in `order`, then the boundary particles at
 /// `boundary`) and the `<Cells>`, one `VTK_VERTEX` per point.
-fn write_points_and_cells<W: Write>(
+fn write_points_and_cells<W: Write, V: Vector>(
     w: &mut W,
     buf: &mut Vec<u8>,
     order: &[u32],
-    fluid: &[Vec2],
-    boundary: &[Vec2],
+    fluid: &[V],
+    boundary: &[V],
 ) -> io::Result<()> {
     let n = order.len() + boundary.len();
     writeln!(w, "      <Points>")?;
@@ -203,19 +203,20 @@ fn put_i32(b: &mut Vec<u8>, v: i32) {
     b.extend_from_slice(&v.to_le_bytes());
 }
 
-/// A three-component `Float64` array named `name`: `fluid` in `order`, then `boundary`, z = 0.
-fn vector_array<W: Write>(
+/// A three-component `Float64` array named `name`: `fluid` in `order`, then `boundary` (z = 0 in 2D).
+fn vector_array<W: Write, V: Vector>(
     w: &mut W,
     buf: &mut Vec<u8>,
     name: &str,
     order: &[u32],
-    fluid: &[Vec2],
-    boundary: &[Vec2],
+    fluid: &[V],
+    boundary: &[V],
 ) -> io::Result<()> {
     binary_array(w, buf, "Float64", Some(name), 3, |b| {
         let fluid = order.iter().map(|&i| fluid[i as usize]);
         for v in fluid.chain(boundary.iter().copied()) {
-            put_f64s(b, [v.x, v.y, 0.0]);
+            let z = if V::DIM == 3 { v.axis(2) } else { 0.0 };
+            put_f64s(b, [v.axis(0), v.axis(1), z]);
         }
     })
 }

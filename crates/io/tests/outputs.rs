@@ -653,7 +653,7 @@ fn checkpoint_file_round_trips() {
             ..Default::default()
         },
     };
-    let e = read_checkpoint(&dir).unwrap_err();
+    let e = read_checkpoint::<airwater_core::Vec2>(&dir).unwrap_err();
     assert_names(&e, &dir.join(CHECKPOINT_FILE));
     write_checkpoint(&dir, &c).unwrap();
     assert_eq!(read_checkpoint(&dir).unwrap(), c);
@@ -697,7 +697,7 @@ fn drive(dir: &Path, mut sim: Simulation, monitor: &mut dyn driver::Monitor) -> 
         snapshots: SnapshotFormat::Csv,
         resume: resume.as_ref(),
     };
-    let outputs = driver::open(&setup, &driver::outputs::STANDARD).unwrap();
+    let outputs = driver::open(&setup, &driver::outputs::standard()).unwrap();
     let plan = driver::Plan {
         end_time: 0.01,
         output_interval: 0.003,

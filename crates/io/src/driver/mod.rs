@@ -11,9 +11,9 @@
 //! resume continues exactly).
 //!
 //! Every output is one [`Output`]: opened fresh or for a resume by an [`Open`] function (the
-//! standard ones: [`outputs::STANDARD`]), it writes on its schedule, records its resume bookkeeping
+//! standard ones: [`outputs::standard`]), it writes on its schedule, records its resume bookkeeping
 //! in the [`RunState`] of a checkpoint ([`Output::mark`]) and finishes at the end. A new output
-//! format is one file with one `Open` function, and one line in [`outputs::STANDARD`].
+//! format is one file with one `Open` function, and one line in [`outputs::standard`].
 
 pub mod out_dir;
 pub mod outputs;
@@ -24,7 +24,7 @@ pub use summary_output::{results, signal_name};
 use crate::checkpoint::RunState;
 use crate::error::IoError;
 use crate::snapshots::SnapshotFormat;
-use airwater_core::{Simulation, StepError, Vec2};
+use airwater_core::{Simulation, StepError, Vec2, Vector};
 use std::path::Path;
 use std::time::Instant;
 
@@ -63,7 +63,7 @@ pub enum Schedule {
 
 /// One output of a run. Every method but [`Output::name`] has a default that does nothing (the
 /// schedule's, [`Schedule::End`], calls no [`Output::write`]).
-pub trait Output {
+pub trait Output<V: Vector = Vec2> {
     /// A short name for messages ("diagnostics.csv", "checkpoint", "pictures").
     fn name(&self) -> &'static str;
 
@@ -81,7 +81,7 @@ pub trait Output {
 
     /// Writes at one time of its schedule. `state` is the loop's state; its marks (series lengths,
     /// snapshot list, wall time) are filled for [`Schedule::Checkpoint`] only.
-    fn write(&mut self, sim: &Simulation, state: &RunState) -> Result<(), IoError> {
+    fn write(&mut self, sim: &Simulation<V>, state: &RunState) -> Result<(), IoError> {
         let _ = (sim, state);
         Ok(())
     }
@@ -92,7 +92,7 @@ pub trait Output {
     }
 
     /// At the end of the run, whatever the end.
-    fn finish(&mut self, sim: &Simulation, ending: &Ending<'_>) -> Result<(), IoError> {
+    fn finish(&mut self, sim: &Simulation<V>, ending: &Ending<'_>) -> Result<(), IoError> {
         let _ = (sim, ending);
         Ok(())
     }
@@ -100,17 +100,17 @@ pub trait Output {
 
 /// What the outputs of a run are opened with.
 #[derive(Clone, Copy, Debug)]
-pub struct Setup<'a> {
+pub struct Setup<'a, V: Vector = Vec2> {
     /// The output directory.
     pub dir: &'a Path,
     /// The simulation as built (or restored).
-    pub sim: &'a Simulation,
+    pub sim: &'a Simulation<V>,
     /// The case's name.
     pub case_name: &'a str,
     /// The resolved case as TOML (`case.toml`, and the checkpoint's copy).
     pub case_toml: &'a str,
     /// The probes: name and point.
-    pub probes: &'a [(String, Vec2)],
+    pub probes: &'a [(String, V)],
     /// The snapshot format.
     pub snapshots: SnapshotFormat,
     /// The checkpoint's loop state, when the run resumes.
@@ -119,11 +119,14 @@ pub struct Setup<'a> {
 
 /// Opens one output for `setup` (fresh, or for a resume); `None` where the run has nothing for it
 /// (no probes, no bodies, no snapshots).
-pub type Open = fn(&Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError>;
+pub type Open<V = Vec2> = fn(&Setup<'_, V>) -> Result<Option<Box<dyn Output<V>>>, IoError>;
 
 /// Opens the outputs `opens` in order. Nothing is changed on disk before [`Driver::start`] for a
 /// resume; a fresh output may create its file here.
-pub fn open(setup: &Setup<'_>, opens: &[Open]) -> Result<Vec<Box<dyn Output>>, IoError> {
+pub fn open<V: Vector>(
+    setup: &Setup<'_, V>,
+    opens: &[Open<V>],
+) -> Result<Vec<Box<dyn Output<V>>>, IoError> {
     let mut v = Vec::with_capacity(opens.len());
     for open in opens {
         if let Some(o) = open(setup)? {
@@ -160,14 +163,14 @@ pub struct Ending<'a> {
 }
 
 /// Asked by the driver between steps.
-pub trait Monitor {
+pub trait Monitor<V: Vector = Vec2> {
     /// A signal number when the run should stop now.
     fn stop(&mut self) -> Option<i32> {
         None
     }
 
     /// After each step, `steps` of them in this session.
-    fn progress(&mut self, sim: &Simulation, steps: u64) {
+    fn progress(&mut self, sim: &Simulation<V>, steps: u64) {
         let _ = (sim, steps);
     }
 }
@@ -176,7 +179,7 @@ pub trait Monitor {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Unmonitored;
 
-impl Monitor for Unmonitored {}
+impl<V: Vector> Monitor<V> for Unmonitored {}
 
 /// What a run did.
 #[derive(Debug)]
@@ -204,18 +207,18 @@ impl Report {
 }
 
 /// The time loop with its clocks and its outputs.
-pub struct Driver {
+pub struct Driver<V: Vector = Vec2> {
     plan: Plan,
-    outputs: Vec<Box<dyn Output>>,
+    outputs: Vec<Box<dyn Output<V>>>,
     /// The loop's indices and last output times (marks filled on demand).
     state: RunState,
     wall_before: f64,
     session: Instant,
 }
 
-impl Driver {
+impl<V: Vector> Driver<V> {
     /// A driver for `outputs` from the checkpoint's state `resume`, or from the start.
-    pub fn new(plan: Plan, outputs: Vec<Box<dyn Output>>, resume: Option<&RunState>) -> Self {
+    pub fn new(plan: Plan, outputs: Vec<Box<dyn Output<V>>>, resume: Option<&RunState>) -> Self {
         let mut state = resume.cloned().unwrap_or_default();
         state.resumes += u32::from(resume.is_some());
         // The marks are the outputs' own, gathered at each checkpoint.
@@ -246,7 +249,7 @@ impl Driver {
     }
 
     /// Writes the outputs on `schedule`.
-    fn write(&mut self, sim: &Simulation, schedule: Schedule) -> Result<(), IoError> {
+    fn write(&mut self, sim: &Simulation<V>, schedule: Schedule) -> Result<(), IoError> {
         let full = (schedule == Schedule::Checkpoint).then(|| self.run_state());
         let Self { outputs, state, .. } = self;
         let given = full.as_ref().unwrap_or(state);
@@ -262,7 +265,7 @@ impl Driver {
     }
 
     /// Writes the outputs on [`Schedule::Steps`] due after `steps` steps.
-    fn write_steps(&mut self, sim: &Simulation, steps: u64) -> Result<(), IoError> {
+    fn write_steps(&mut self, sim: &Simulation<V>, steps: u64) -> Result<(), IoError> {
         let Self { outputs, state, .. } = self;
         for o in outputs.iter_mut() {
             if let Schedule::Steps(k) = o.schedule()
@@ -280,7 +283,7 @@ impl Driver {
     }
 
     /// The output and body clocks at the current time.
-    fn clocks(&mut self, sim: &Simulation) -> Result<(), IoError> {
+    fn clocks(&mut self, sim: &Simulation<V>) -> Result<(), IoError> {
         if sim.settling() {
             return Ok(());
         }
@@ -300,7 +303,7 @@ impl Driver {
     }
 
     /// The checkpoint clock at the current time.
-    fn checkpoint_clock(&mut self, sim: &Simulation) -> Result<(), IoError> {
+    fn checkpoint_clock(&mut self, sim: &Simulation<V>) -> Result<(), IoError> {
         if sim.settling() || sim.time < self.state.next_checkpoint - SLACK {
             return Ok(());
         }
@@ -314,7 +317,7 @@ impl Driver {
     }
 
     /// Runs from the current state of `sim` to the end and finishes every output.
-    pub fn run(mut self, sim: &mut Simulation, monitor: &mut dyn Monitor) -> Report {
+    pub fn run(mut self, sim: &mut Simulation<V>, monitor: &mut dyn Monitor<V>) -> Report {
         let steps_at_start = sim.step_count;
         let mut evaluations_at_start = sim.force_evaluations;
         let mut timed_from = Instant::now();
@@ -374,7 +377,7 @@ impl Driver {
 
     /// The final checkpoint, the row and snapshot at an end time off the grid, then every other
     /// output's [`Output::finish`].
-    fn finish(&mut self, sim: &Simulation, end: End, rate: f64) -> Report {
+    fn finish(&mut self, sim: &Simulation<V>, end: End, rate: f64) -> Report {
         let mut errors = Vec::new();
         let state = self.run_state();
         let ending = |wall: f64| Ending {

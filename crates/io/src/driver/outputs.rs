@@ -9,20 +9,23 @@ use crate::error::IoError;
 use crate::fsutil::{remove_stale_temporaries, write_file_atomically};
 use crate::series::{BodiesWriter, DiagnosticsWriter, ProbesWriter, SeriesFile};
 use crate::snapshots::{SnapshotFormat, SnapshotWriter, TIMES_FILE};
-use airwater_core::{Diagnostics, Simulation, Vec2};
+use airwater_core::bodies::RigidBody;
+use airwater_core::{Diagnostics, Simulation, Vector};
 use std::io;
 use std::path::{Path, PathBuf};
 
 /// The outputs of every run, in the order they are written at one time.
-pub const STANDARD: [Open; 7] = [
-    open_case_file,
-    open_diagnostics,
-    open_probes,
-    open_snapshots,
-    open_bodies,
-    open_checkpoint,
-    open_summary,
-];
+pub fn standard<V: Vector>() -> [Open<V>; 7] {
+    [
+        open_case_file,
+        open_diagnostics,
+        open_probes,
+        open_snapshots,
+        open_bodies,
+        open_checkpoint,
+        open_summary,
+    ]
+}
 
 /// The length of series `file` the checkpoint recorded.
 fn recorded(dir: &Path, state: &RunState, file: &str) -> Result<u64, IoError> {
@@ -46,7 +49,7 @@ struct CaseFile {
     resumed: bool,
 }
 
-fn open_case_file(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
+fn open_case_file<V: Vector>(s: &Setup<'_, V>) -> Result<Option<Box<dyn Output<V>>>, IoError> {
     Ok(Some(Box::new(CaseFile {
         path: s.dir.join("case.toml"),
         toml: s.case_toml.to_owned(),
@@ -54,7 +57,7 @@ fn open_case_file(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
     })))
 }
 
-impl Output for CaseFile {
+impl<V: Vector> Output<V> for CaseFile {
     fn name(&self) -> &'static str {
         "case.toml"
     }
@@ -73,23 +76,23 @@ impl Output for CaseFile {
 
 /// A series file as an output: cut back to the checkpoint's length on a resumed start, its length
 /// marked for the next checkpoint; `row` writes its rows at one time.
-struct SeriesOutput<W> {
+struct SeriesOutput<W, V: Vector> {
     w: W,
     resumed: bool,
     schedule: Schedule,
-    row: Box<RowWriter<W>>,
+    row: Box<RowWriter<W, V>>,
 }
 
 /// What writes the rows of a series at one time.
-type RowWriter<W> = dyn Fn(&mut W, &Simulation) -> Result<(), IoError>;
+type RowWriter<W, V> = dyn Fn(&mut W, &Simulation<V>) -> Result<(), IoError>;
 
 /// The output of the series file `w` (opened for the resume `s.resume`, if any).
-fn series_output<W: SeriesFile + 'static>(
+fn series_output<W: SeriesFile + 'static, V: Vector>(
     w: W,
-    s: &Setup<'_>,
+    s: &Setup<'_, V>,
     schedule: Schedule,
-    row: impl Fn(&mut W, &Simulation) -> Result<(), IoError> + 'static,
-) -> Result<Option<Box<dyn Output>>, IoError> {
+    row: impl Fn(&mut W, &Simulation<V>) -> Result<(), IoError> + 'static,
+) -> Result<Option<Box<dyn Output<V>>>, IoError> {
     Ok(Some(Box::new(SeriesOutput {
         w,
         resumed: s.resume.is_some(),
@@ -98,7 +101,7 @@ fn series_output<W: SeriesFile + 'static>(
     })))
 }
 
-impl<W: SeriesFile> Output for SeriesOutput<W> {
+impl<W: SeriesFile, V: Vector> Output<V> for SeriesOutput<W, V> {
     fn name(&self) -> &'static str {
         W::FILE
     }
@@ -111,7 +114,7 @@ impl<W: SeriesFile> Output for SeriesOutput<W> {
         if self.resumed { self.w.cut() } else { Ok(()) }
     }
 
-    fn write(&mut self, sim: &Simulation, _: &RunState) -> Result<(), IoError> {
+    fn write(&mut self, sim: &Simulation<V>, _: &RunState) -> Result<(), IoError> {
         (self.row)(&mut self.w, sim)
     }
 
@@ -124,21 +127,20 @@ impl<W: SeriesFile> Output for SeriesOutput<W> {
 }
 
 /// `diagnostics.csv`: one row of [`Diagnostics`] per output time.
-fn open_diagnostics(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
+fn open_diagnostics<V: Vector>(s: &Setup<'_, V>) -> Result<Option<Box<dyn Output<V>>>, IoError> {
     let names: Vec<&str> = s.sim.fluids.iter().map(|f| f.name.as_str()).collect();
-    let w = match s.resume {
-        None => DiagnosticsWriter::new(s.dir, &names)?,
-        Some(r) => {
-            DiagnosticsWriter::reopen(s.dir, &names, recorded(s.dir, r, DiagnosticsWriter::FILE)?)?
-        }
+    let len = match s.resume {
+        None => None,
+        Some(r) => Some(recorded(s.dir, r, DiagnosticsWriter::FILE)?),
     };
+    let w = DiagnosticsWriter::open_in(V::DIM, s.dir, &names, len)?;
     series_output(w, s, Schedule::Output, |w, sim| {
         w.row(&Diagnostics::of(sim))
     })
 }
 
 /// `probes.csv`: gauge pressure at the probes per output time (a run without probes has none).
-fn open_probes(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
+fn open_probes<V: Vector>(s: &Setup<'_, V>) -> Result<Option<Box<dyn Output<V>>>, IoError> {
     if s.probes.is_empty() {
         return Ok(None);
     }
@@ -147,7 +149,7 @@ fn open_probes(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
         None => ProbesWriter::new(s.dir, &names)?,
         Some(r) => ProbesWriter::reopen(s.dir, &names, recorded(s.dir, r, ProbesWriter::FILE)?)?,
     };
-    let points: Vec<Vec2> = s.probes.iter().map(|(_, x)| *x).collect();
+    let points: Vec<V> = s.probes.iter().map(|(_, x)| *x).collect();
     series_output(w, s, Schedule::Output, move |w, sim| {
         let values: Vec<Option<f64>> = points
             .iter()
@@ -160,7 +162,7 @@ fn open_probes(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
 /// The snapshots in `particles/` with `times.csv` (and `particles.pvd`), per output time.
 struct Snapshots(SnapshotWriter, bool);
 
-fn open_snapshots(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
+fn open_snapshots<V: Vector>(s: &Setup<'_, V>) -> Result<Option<Box<dyn Output<V>>>, IoError> {
     if s.snapshots == SnapshotFormat::None {
         return Ok(None);
     }
@@ -177,7 +179,7 @@ fn open_snapshots(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
     Ok(Some(Box::new(Snapshots(w, s.resume.is_some()))))
 }
 
-impl Output for Snapshots {
+impl<V: Vector> Output<V> for Snapshots {
     fn name(&self) -> &'static str {
         "snapshots"
     }
@@ -190,7 +192,7 @@ impl Output for Snapshots {
         if self.1 { self.0.cut() } else { Ok(()) }
     }
 
-    fn write(&mut self, sim: &Simulation, _: &RunState) -> Result<(), IoError> {
+    fn write(&mut self, sim: &Simulation<V>, _: &RunState) -> Result<(), IoError> {
         self.0.write(sim).map(|_| ())
     }
 
@@ -204,17 +206,18 @@ impl Output for Snapshots {
 }
 
 /// `bodies.csv`: one row per body per body time (a run without bodies has none).
-fn open_bodies(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
+fn open_bodies<V: Vector>(s: &Setup<'_, V>) -> Result<Option<Box<dyn Output<V>>>, IoError> {
     if s.sim.bodies.is_empty() {
         return Ok(None);
     }
-    let w = match s.resume {
-        None => BodiesWriter::new(s.dir)?,
-        Some(r) => BodiesWriter::reopen(s.dir, recorded(s.dir, r, BodiesWriter::FILE)?)?,
+    let len = match s.resume {
+        None => None,
+        Some(r) => Some(recorded(s.dir, r, BodiesWriter::FILE)?),
     };
-    series_output(w, s, Schedule::Bodies, |w, sim| {
+    let w = BodiesWriter::open_in(V::DIM, s.dir, len)?;
+    series_output(w, s, Schedule::Bodies, |w, sim: &Simulation<V>| {
         for b in &sim.bodies {
-            w.row(sim.time, &b.name, &b.row())?;
+            w.row(sim.time, b.name(), &b.row())?;
         }
         Ok(())
     })
@@ -227,7 +230,7 @@ struct CheckpointFile {
     case_toml: String,
 }
 
-fn open_checkpoint(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
+fn open_checkpoint<V: Vector>(s: &Setup<'_, V>) -> Result<Option<Box<dyn Output<V>>>, IoError> {
     Ok(Some(Box::new(CheckpointFile {
         dir: s.dir.to_path_buf(),
         case_toml: s.case_toml.to_owned(),
@@ -235,7 +238,7 @@ fn open_checkpoint(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
 }
 
 impl CheckpointFile {
-    fn save(&self, sim: &Simulation, state: &RunState) -> Result<(), IoError> {
+    fn save<V: Vector>(&self, sim: &Simulation<V>, state: &RunState) -> Result<(), IoError> {
         write_checkpoint(
             &self.dir,
             &Checkpoint {
@@ -248,7 +251,7 @@ impl CheckpointFile {
     }
 }
 
-impl Output for CheckpointFile {
+impl<V: Vector> Output<V> for CheckpointFile {
     fn name(&self) -> &'static str {
         "checkpoint"
     }
@@ -257,11 +260,11 @@ impl Output for CheckpointFile {
         Schedule::Checkpoint
     }
 
-    fn write(&mut self, sim: &Simulation, state: &RunState) -> Result<(), IoError> {
+    fn write(&mut self, sim: &Simulation<V>, state: &RunState) -> Result<(), IoError> {
         self.save(sim, state)
     }
 
-    fn finish(&mut self, sim: &Simulation, ending: &Ending<'_>) -> Result<(), IoError> {
+    fn finish(&mut self, sim: &Simulation<V>, ending: &Ending<'_>) -> Result<(), IoError> {
         match ending.end {
             End::Output(_) => Ok(()),
             _ => self.save(sim, ending.state),

@@ -4,8 +4,9 @@
 use super::{End, Ending, Output, Setup};
 use crate::error::IoError;
 use crate::summary::{Failure, Status, Summary};
+use airwater_core::bodies::RigidBody;
 use airwater_core::simulation::Place;
-use airwater_core::{Diagnostics, Simulation, StepError, Vec2};
+use airwater_core::{Diagnostics, Simulation, StepError, Vector};
 use std::path::{Path, PathBuf};
 
 /// The name of signal `sig` (SIGINT, SIGTERM).
@@ -29,7 +30,7 @@ impl End {
 
     /// Why the run stopped, in words (none for a completed run); `dir` is the output directory,
     /// named for the resume.
-    pub fn reason(&self, sim: &Simulation, dir: &Path) -> Option<String> {
+    pub fn reason<V: Vector>(&self, sim: &Simulation<V>, dir: &Path) -> Option<String> {
         match self {
             End::Completed => None,
             End::Failed(e) => Some(e.to_string()),
@@ -45,7 +46,7 @@ impl End {
     }
 
     /// The same for scripts.
-    pub fn failure(&self, sim: &Simulation) -> Option<Failure> {
+    pub fn failure<V: Vector>(&self, sim: &Simulation<V>) -> Option<Failure> {
         let at = |kind: &str| Failure {
             kind: kind.into(),
             time: sim.time,
@@ -100,9 +101,9 @@ fn failure_of(e: &StepError) -> Failure {
 }
 
 /// The key results of `summary.json`.
-pub fn results(
-    sim: &Simulation,
-    probes: &[(String, Vec2)],
+pub fn results<V: Vector>(
+    sim: &Simulation<V>,
+    probes: &[(String, V)],
 ) -> serde_json::Map<String, serde_json::Value> {
     let diag = Diagnostics::of(sim);
     let mut results = serde_json::Map::new();
@@ -120,25 +121,35 @@ pub fn results(
             results.insert(format!("probe_{name}"), p.into());
         }
     }
+    // 2D: x, y, θ, v_y and f_y; 3D: x, y, z, v_z and f_z (the vertical is the last axis).
+    let up = V::DIM - 1;
+    let names = if V::DIM == 3 {
+        ["x", "y", "z", "vz", "fz"]
+    } else {
+        ["x", "y", "theta", "vy", "fy"]
+    };
     for b in &sim.bodies {
-        let n = &b.name;
-        results.insert(format!("body_{n}_x"), b.pos.x.into());
-        results.insert(format!("body_{n}_y"), b.pos.y.into());
-        results.insert(format!("body_{n}_theta"), b.theta.into());
-        results.insert(format!("body_{n}_vy"), b.vel.y.into());
-        results.insert(format!("body_{n}_fy"), b.force.y.into());
+        let n = b.name();
+        let (x, v, (f, _)) = (b.position(), b.velocity(), b.loads());
+        let third = if V::DIM == 3 { x.axis(2) } else { b.row()[2] };
+        let values = [x.axis(0), x.axis(1), third, v.axis(up), f.axis(up)];
+        for (key, value) in names.iter().zip(values) {
+            results.insert(format!("body_{n}_{key}"), value.into());
+        }
     }
     results
 }
 
 /// `summary.json`.
-struct SummaryFile {
+struct SummaryFile<V> {
     dir: PathBuf,
     case: String,
-    probes: Vec<(String, Vec2)>,
+    probes: Vec<(String, V)>,
 }
 
-pub(super) fn open_summary(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoError> {
+pub(super) fn open_summary<V: Vector>(
+    s: &Setup<'_, V>,
+) -> Result<Option<Box<dyn Output<V>>>, IoError> {
     Ok(Some(Box::new(SummaryFile {
         dir: s.dir.to_path_buf(),
         case: s.case_name.to_owned(),
@@ -146,12 +157,12 @@ pub(super) fn open_summary(s: &Setup<'_>) -> Result<Option<Box<dyn Output>>, IoE
     })))
 }
 
-impl Output for SummaryFile {
+impl<V: Vector> Output<V> for SummaryFile<V> {
     fn name(&self) -> &'static str {
         "summary.json"
     }
 
-    fn finish(&mut self, sim: &Simulation, ending: &Ending<'_>) -> Result<(), IoError> {
+    fn finish(&mut self, sim: &Simulation<V>, ending: &Ending<'_>) -> Result<(), IoError> {
         let end = ending.end;
         Summary {
             case: self.case.clone(),

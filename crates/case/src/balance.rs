@@ -40,7 +40,8 @@ pub fn default_settling(case: &Case) -> (Real, Real) {
 /// The most lattice points the test samples along either axis.
 const MAX_SAMPLES: Real = 1000.0;
 
-fn v(p: [Real; 2]) -> Vec2 {
+fn v(p: impl AsRef<[Real]>) -> Vec2 {
+    let p = p.as_ref();
     Vec2::new(p[0], p[1])
 }
 
@@ -48,9 +49,72 @@ fn v(p: [Real; 2]) -> Vec2 {
 /// (faces against walls and bodies aside).
 pub fn starts_balanced(case: &Case) -> bool {
     let at_rest = case.regions.iter().all(|r| {
-        r.velocity == [0.0, 0.0] && r.velocity_gradient.is_none() && r.pressure_paraboloid.is_none()
+        r.velocity.iter().all(|&v| v == 0.0)
+            && r.velocity_gradient.is_none()
+            && r.pressure_paraboloid.is_none()
     });
+    if case.dimension() == 3 {
+        return at_rest && !has_open_face_3d(case);
+    }
     at_rest && first_open_face(case).is_none()
+}
+
+/// Whether two neighbouring sample points of a 3D case, side by side along x or y, hold other
+/// contents (another fluid, or fluid beside none) with no wall box between them: a face that is
+/// not horizontal. At most 100 samples along an axis.
+fn has_open_face_3d(case: &Case) -> bool {
+    use glam::DVec3;
+    let (lo, hi) = (
+        DVec3::from_array(case.domain.min.xyz()),
+        DVec3::from_array(case.domain.max.xyz()),
+    );
+    let span = (hi - lo).max_element();
+    let dx = case.resolution.dx.max(span / 100.0);
+    if !(dx.is_finite() && dx > 0.0 && span.is_finite()) {
+        return false;
+    }
+    let solids: Vec<_> = case
+        .regions
+        .iter()
+        .map(|r| crate::validate::region_solid(r).ok())
+        .collect();
+    let walls: Vec<(DVec3, DVec3)> = case
+        .walls
+        .iter()
+        .filter_map(|w| w.r#box.as_ref())
+        .map(|b| {
+            (
+                DVec3::from_array(b.min.xyz()),
+                DVec3::from_array(b.max.xyz()),
+            )
+        })
+        .collect();
+    let content = |p: DVec3| -> Option<&str> {
+        let r = solids
+            .iter()
+            .rposition(|s| s.is_some_and(|s| s.depth(p).is_some()))?;
+        Some(case.regions[r].fluid.as_str())
+    };
+    let inside = |p: DVec3, (a, b): (DVec3, DVec3)| p.cmpge(a).all() && p.cmple(b).all();
+    let n = ((hi - lo) / dx).floor();
+    for k in 0..n.z as usize {
+        for j in 0..n.y as usize {
+            for i in 0..n.x as usize {
+                let p = lo + (DVec3::new(i as Real, j as Real, k as Real) + 0.5) * dx;
+                for step in [DVec3::X, DVec3::Y] {
+                    let q = p + step * dx;
+                    if q.cmpgt(hi).any() {
+                        continue;
+                    }
+                    let walled = walls.iter().any(|&w| inside(p, w) != inside(q, w));
+                    if !walled && content(p) != content(q) {
+                        return true;
+                    }
+                }
+            }
+        }
+    }
+    false
 }
 
 /// The first lattice point (row by row from the bottom) whose right-hand neighbour holds other

@@ -23,6 +23,11 @@ const BUILTINS: &[Builtin] = &[
         toml: include_str!("../../../cases/still-tank-water.toml"),
     },
     Builtin {
+        name: "still-tank-3d",
+        description: "3D: 0.24 m of water under air at rest in a closed box: stays at rest, hydrostatic pressure",
+        toml: include_str!("../../../cases/still-tank-3d.toml"),
+    },
+    Builtin {
         name: "elliptical-drop",
         description: "Monaghan & Rafiee (2013) elliptical drop: a stretching drop under a central force, a ≈ 1.93 m at t ≈ 1.21 s",
         toml: include_str!("../../../cases/elliptical-drop.toml"),

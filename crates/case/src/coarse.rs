@@ -34,8 +34,8 @@ pub fn coarse_features(case: &Case) -> Vec<String> {
             shape => {
                 let (lo, hi) = shape.bbox();
                 let (lo, hi) = (
-                    lo.max(case.domain.min.into()),
-                    hi.min(case.domain.max.into()),
+                    lo.max(case.domain.min.xy().into()),
+                    hi.min(case.domain.max.xy().into()),
                 );
                 let e = hi - lo;
                 check(what, e.x.min(e.y), "smallest extent");

@@ -60,6 +60,29 @@ impl Case {
         })
     }
 
+    /// The defaults of a 3D case's coordinates where the file leaves them out (`table` is the file
+    /// as written): gravity `[0, 0, −9.81]` and region velocities `[0, 0, 0]`; a 2D case keeps
+    /// its `[0, −9.81]` and `[0, 0]`.
+    pub(crate) fn dimension_defaults(&mut self, table: &toml::Table) {
+        if self.dimension() != 3 {
+            return;
+        }
+        let physics = table.get("physics").and_then(|p| p.as_table());
+        if physics.is_none_or(|p| !p.contains_key("gravity")) {
+            self.physics.gravity = [0.0, 0.0, -airwater_core::math::G].into();
+        }
+        let regions = table.get("region").and_then(|r| r.as_array());
+        for (i, r) in self.regions.iter_mut().enumerate() {
+            let given = regions
+                .and_then(|a| a.get(i))
+                .and_then(|t| t.as_table())
+                .is_some_and(|t| t.contains_key("velocity"));
+            if !given {
+                r.velocity = [0.0, 0.0, 0.0].into();
+            }
+        }
+    }
+
     /// The default boundary-force strength K of a fluid [m²/s²]
     /// ([`airwater_core::physics::boundary_force::default_wall_strength`]): zero with the wall
     /// pressure model (`physics.wall_pressure`, default); without it the K that holds the first
@@ -72,11 +95,21 @@ impl Case {
             .iter()
             .filter(|r| r.fluid == f.name)
             .map(|r| {
-                let (lo, hi) = crate::shapes::Shape::of(r).bbox();
-                hi.y - lo.y
+                if self.dimension() == 3 {
+                    let solid = crate::validate::region_solid(r).ok();
+                    solid.map_or(0.0, |s| s.bounds().1.z - s.bounds().0.z)
+                } else {
+                    let (lo, hi) = crate::shapes::Shape::of(r).bbox();
+                    hi.y - lo.y
+                }
             })
             .fold(0.0, Real::max);
-        let g = self.physics.gravity[0].hypot(self.physics.gravity[1]);
+        let gravity = &self.physics.gravity;
+        let g = if gravity.len() == 3 {
+            gravity.iter().map(|c| c * c).sum::<Real>().sqrt()
+        } else {
+            gravity[0].hypot(gravity[1])
+        };
         default_wall_strength(&WallSetting {
             wall_pressure: self.physics.wall_pressure,
             dx: self.resolution.dx,

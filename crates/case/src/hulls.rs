@@ -27,7 +27,8 @@ pub enum Outline {
     Circle(Real),
 }
 
-fn v(p: [Real; 2]) -> Vec2 {
+fn v(p: impl AsRef<[Real]>) -> Vec2 {
+    let p = p.as_ref();
     Vec2::new(p[0], p[1])
 }
 

@@ -15,6 +15,7 @@ mod build;
 mod builtins;
 pub mod coarse;
 mod contact;
+mod coords;
 mod defaults;
 mod error;
 pub mod hulls;
@@ -265,8 +266,9 @@ pub fn parse(text: &str, origin: &str, overrides: &[String]) -> Result<Case, Cas
     }
     let de = toml::Deserializer::parse(text)
         .map_err(|e| CaseError::whole(origin, e.message().to_owned()))?;
-    let written: Case =
+    let mut written: Case =
         serde_path_to_error::deserialize(de).map_err(|e| de_error(origin, Some(text), e))?;
+    written.dimension_defaults(&table);
     let case = written.resolved();
     if overrides.is_empty() {
         case.validate(origin)?;

@@ -12,6 +12,7 @@
 //! Bodies (`[[body]]`): [`BodySpec`], in `body.rs`.
 
 use crate::body::BodySpec;
+pub use crate::coords::Coords;
 use airwater_core::Real;
 use airwater_core::physics::viscosity::ViscosityPairs as CorePairs;
 use serde::{Deserialize, Serialize};
@@ -163,9 +164,9 @@ pub enum Snapshots {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Physics {
-    /// Gravity [m/s²].
+    /// Gravity [m/s²] (default `[0, −9.81]` in 2D, `[0, 0, −9.81]` in 3D).
     #[serde(default = "default_gravity")]
-    pub gravity: [Real; 2],
+    pub gravity: Coords,
     /// Background pressure P_bg added to every fluid \[Pa\]; `None` is `"auto"`.
     #[serde(default, with = "auto_or_number")]
     pub background_pressure: Option<Real>,
@@ -331,12 +332,24 @@ pub struct Region {
     /// A circle.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub circle: Option<Circle>,
+    /// A box (3D) \[m\].
+    #[serde(default, rename = "box", skip_serializing_if = "Option::is_none")]
+    pub r#box: Option<Rect>,
+    /// A sphere (3D) \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sphere: Option<Sphere>,
+    /// A cylinder (3D) \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cylinder: Option<Cylinder>,
+    /// A cone (3D) \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cone: Option<Cone>,
     /// A polygon (vertices \[m\]; even-odd rule).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub polygon: Option<Vec<[Real; 2]>>,
     /// Initial velocity [m/s].
-    #[serde(default)]
-    pub velocity: [Real; 2],
+    #[serde(default = "zero_velocity")]
+    pub velocity: Coords,
     /// Velocity gradient G [1/s]: `v = velocity + G·x`, rows `[dvx/dx, dvx/dy]`, `[dvy/dx, dvy/dy]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub velocity_gradient: Option<[[Real; 2]; 2]>,
@@ -348,14 +361,52 @@ pub struct Region {
     pub pressure_paraboloid: Option<Paraboloid>,
 }
 
-/// An axis-aligned rectangle \[m\] (a region's, a wall's box, the domain).
+/// An axis-aligned rectangle or box \[m\] (a region's, a wall's box, the domain).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Rect {
     /// Lower corner \[m\].
-    pub min: [Real; 2],
+    pub min: Coords,
     /// Upper corner \[m\].
-    pub max: [Real; 2],
+    pub max: Coords,
+}
+
+/// A sphere \[m\] (3D).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sphere {
+    /// Centre \[m\].
+    pub center: [Real; 3],
+    /// Radius \[m\].
+    pub radius: Real,
+}
+
+/// A solid circular cylinder \[m\] (3D): the disc at `base` swept `length` along `axis`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Cylinder {
+    /// Centre of one end \[m\].
+    pub base: [Real; 3],
+    /// Direction from that end to the other (any length).
+    pub axis: [Real; 3],
+    /// Length \[m\].
+    pub length: Real,
+    /// Radius \[m\].
+    pub radius: Real,
+}
+
+/// A solid circular cone \[m\] (3D): apex, axis from the apex to the base, height and base radius.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Cone {
+    /// The apex \[m\].
+    pub apex: [Real; 3],
+    /// Direction from the apex to the base (any length).
+    pub axis: [Real; 3],
+    /// Height \[m\].
+    pub height: Real,
+    /// Radius of the base \[m\].
+    pub base_radius: Real,
 }
 
 /// A circle \[m\].
@@ -399,7 +450,7 @@ impl Wall {
             (Some(p), _) => p.clone(),
             (None, Some(b)) => {
                 let (lo, hi) = (b.min, b.max);
-                vec![lo, [hi[0], lo[1]], hi, [lo[0], hi[1]], lo]
+                vec![lo.xy(), [hi[0], lo[1]], hi.xy(), [lo[0], hi[1]], lo.xy()]
             }
             (None, None) => Vec::new(),
         }
@@ -413,7 +464,7 @@ pub struct Probe {
     /// Column name in `probes.csv`.
     pub name: String,
     /// Position \[m\].
-    pub position: [Real; 2],
+    pub position: Coords,
 }
 
 fn is_zero(v: &Real) -> bool {
@@ -431,8 +482,11 @@ fn default_cfl() -> Real {
 fn default_dt_floor_fraction() -> Real {
     1e-3
 }
-fn default_gravity() -> [Real; 2] {
-    [0.0, -airwater_core::math::G]
+fn default_gravity() -> Coords {
+    [0.0, -airwater_core::math::G].into()
+}
+fn zero_velocity() -> Coords {
+    [0.0, 0.0].into()
 }
 fn default_interface_epsilon() -> Real {
     0.04

@@ -36,7 +36,8 @@ pub enum Shape {
     Polygon(Vec<Vec2>),
 }
 
-fn v(p: [Real; 2]) -> Vec2 {
+fn v(p: impl AsRef<[Real]>) -> Vec2 {
+    let p = p.as_ref();
     Vec2::new(p[0], p[1])
 }
 

@@ -36,6 +36,11 @@ fn every_builtin_parses_builds_and_round_trips() {
         if b.name == "dam-break" {
             continue; // 20k particles: built below only where cheap; covered by the same code.
         }
+        if case.dimension() == 3 {
+            let built = case.build_3d().unwrap_or_else(|e| panic!("{e}"));
+            assert!(!built.simulation.is_empty());
+            continue;
+        }
         let built = case.build().unwrap_or_else(|e| panic!("{e}"));
         assert!(!built.simulation.is_empty());
         assert_eq!(built.probes.len(), case.probes.len());
@@ -661,4 +666,51 @@ fn walled_cases_build_at_small_and_large_h_over_dx() {
             }
         }
     }
+}
+
+/// A case's dimension is the length of `domain.min`: a 3D case gets 3D defaults, keys of the
+/// other dimension are refused by name, and the built-in 3D tank is the full lattice of its box
+/// inside a band three layers deep.
+#[test]
+fn a_case_in_three_dimensions_is_told_by_its_domain() {
+    let tank = load("still-tank-3d", &[]).unwrap();
+    assert_eq!(tank.dimension(), 3);
+    assert_eq!(&*tank.physics.gravity, &[0.0, 0.0, -9.81]);
+    assert!(tank.build().is_err(), "a 3D case is not built as 2D");
+    let built = tank.build_3d().unwrap();
+    // 15 × 15 × 20 lattice points fill the box; the band is the shell three layers deep.
+    assert_eq!(built.simulation.len(), 15 * 15 * 20);
+    assert_eq!(built.simulation.boundary.len(), 21 * 21 * 26 - 15 * 15 * 20);
+    assert_eq!(built.probes.len(), 3);
+    let text = |name: &str| {
+        builtins()
+            .iter()
+            .find(|b| b.name == name)
+            .unwrap()
+            .toml
+            .to_string()
+    };
+    let three = text("still-tank-3d");
+    let flat = three.replace(
+        "box = { min = [0.0, 0.0, 0.0], max = [0.3, 0.3, 0.24] }",
+        "rectangle = { min = [0.0, 0.0], max = [0.3, 0.24] }",
+    );
+    assert_ne!(flat, three);
+    let e = parse(&flat, "t.toml", &[]).unwrap_err().to_string();
+    assert!(e.contains("region[1].rectangle") && e.contains("3D"), "{e}");
+    let short = three.replace(
+        "[[fluid]]\nname = \"water\"",
+        "[physics]\ngravity = [0.0, -9.81]\n\n[[fluid]]\nname = \"water\"",
+    );
+    assert_ne!(short, three);
+    let e = parse(&short, "t.toml", &[]).unwrap_err().to_string();
+    assert!(e.contains("physics.gravity") && e.contains("give 3"), "{e}");
+    let two = text("still-tank-water");
+    let solid = two.replace(
+        "rectangle = { min = [0.0, 0.0], max = [1.0, 0.6] }",
+        "sphere = { center = [0.5, 0.3, 0.0], radius = 0.2 }",
+    );
+    assert_ne!(solid, two);
+    let e = parse(&solid, "t.toml", &[]).unwrap_err().to_string();
+    assert!(e.contains("region[0].sphere") && e.contains("2D"), "{e}");
 }

@@ -3,6 +3,7 @@
 //! per minute: time, step, dt, particle-steps/s and ETA.
 
 use airwater_core::Simulation;
+use airwater_core::Vector;
 use airwater_io::driver::Monitor;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
@@ -56,7 +57,7 @@ impl Progress {
     }
 
     /// Updates the display after `steps` steps of this session.
-    pub fn update(&mut self, sim: &Simulation, steps: u64) {
+    pub fn update<V: Vector>(&mut self, sim: &Simulation<V>, steps: u64) {
         if self.quiet {
             return;
         }
@@ -113,12 +114,12 @@ impl Progress {
     }
 }
 
-impl Monitor for Progress {
+impl<V: Vector> Monitor<V> for Progress {
     fn stop(&mut self) -> Option<i32> {
         crate::signals::received()
     }
 
-    fn progress(&mut self, sim: &Simulation, steps: u64) {
+    fn progress(&mut self, sim: &Simulation<V>, steps: u64) {
         self.update(sim, steps);
     }
 }

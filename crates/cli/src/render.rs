@@ -3,8 +3,8 @@
 //! `run` makes at its end ([`after_run`]).
 
 use crate::{EXIT_BAD_INPUT, EXIT_FAILED};
-use airwater_core::Simulation;
 use airwater_core::Vec2 as DVec2;
+use airwater_core::{Simulation, Vector};
 use airwater_io::animation::{AnimationOptions, write_animation};
 use airwater_io::driver::{End, Ending, Output, Schedule};
 use airwater_io::render::{Field, PictureOptions, Size, select_frames, write_pictures};
@@ -206,7 +206,7 @@ impl Pictures {
     }
 }
 
-impl Output for Pictures {
+impl<V: Vector> Output<V> for Pictures {
     fn name(&self) -> &'static str {
         "pictures"
     }
@@ -217,7 +217,7 @@ impl Output for Pictures {
 
     /// Draws after a completed or failed run (not after an output error, nor after a signal,
     /// which asked the run to stop); a signal while drawing exits at once.
-    fn finish(&mut self, _: &Simulation, ending: &Ending<'_>) -> Result<(), IoError> {
+    fn finish(&mut self, _: &Simulation<V>, ending: &Ending<'_>) -> Result<(), IoError> {
         if matches!(ending.end, End::Completed | End::Failed(_)) {
             crate::signals::exit_at_once();
             if !self.quiet {

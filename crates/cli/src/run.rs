@@ -28,8 +28,9 @@ use crate::progress::Progress;
 use crate::signals;
 use crate::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OUTPUT};
 use airwater_case::Case;
+use airwater_core::math::Vec3;
 use airwater_core::relax::RelaxReport;
-use airwater_core::{Simulation, Vec2};
+use airwater_core::{Simulation, Vec2, Vector};
 use airwater_io::driver::out_dir::{
     SNAPSHOT_BYTES_PER_PARTICLE, check_writable, clear_previous_run, previous_run,
 };
@@ -112,23 +113,35 @@ pub fn main(args: RunArgs) -> ExitCode {
         None => fresh(&args),
         Some(dir) => resume(dir, &args.set),
     };
+    let fail = |(code, message): StartError| {
+        eprintln!("error: {message}");
+        ExitCode::from(code)
+    };
     match start {
-        Ok(mut start) => {
+        Ok(Started::Two(mut start)) => {
             start.pictures = !args.no_pictures;
             execute(start, args.quiet)
         }
-        Err((code, message)) => {
-            eprintln!("error: {message}");
-            ExitCode::from(code)
+        Ok(Started::Three(mut start)) => {
+            // The pictures and plots of `run` read 2D snapshots only.
+            start.pictures = false;
+            execute(start, args.quiet)
         }
+        Err(e) => fail(e),
     }
 }
 
+/// A start in the case's dimension.
+enum Started {
+    Two(Start<Vec2>),
+    Three(Start<Vec3>),
+}
+
 /// Everything a run starts from: a fresh build, or a rebuild restored from a checkpoint.
-pub(crate) struct Start {
+pub(crate) struct Start<V: Vector = Vec2> {
     case: Case,
-    sim: Simulation,
-    probes: Vec<(String, Vec2)>,
+    sim: Simulation<V>,
+    probes: Vec<(String, V)>,
     dir: PathBuf,
     /// The checkpoint's loop state, for a resume.
     resume: Option<RunState>,
@@ -142,10 +155,10 @@ pub(crate) struct Start {
 
 type StartError = (u8, String);
 
-impl Start {
+impl<V: Vector> Start<V> {
     /// A fresh run of a built case into `dir`, replacing an earlier run there (for `validate`,
     /// which owns its directories).
-    pub(crate) fn fresh(case: Case, built: airwater_case::Built, dir: PathBuf) -> Self {
+    pub(crate) fn fresh(case: Case, built: airwater_case::Built<V>, dir: PathBuf) -> Self {
         Start {
             case,
             sim: built.simulation,
@@ -195,7 +208,7 @@ fn check_out_dir(dir: &Path, case: &Case, force: bool) -> Result<(), StartError>
     check_writable(dir, bytes).map_err(|e| (EXIT_OUTPUT, e.to_string()))
 }
 
-fn fresh(args: &RunArgs) -> Result<Start, StartError> {
+fn fresh(args: &RunArgs) -> Result<Started, StartError> {
     let source = args.case.as_deref().unwrap_or("dam-break");
     let case =
         airwater_case::load(source, &args.set).map_err(|e| (EXIT_BAD_INPUT, e.to_string()))?;
@@ -209,21 +222,44 @@ fn fresh(args: &RunArgs) -> Result<Start, StartError> {
             eprintln!("warning: {line}");
         }
     }
+    let bad = |e: airwater_case::CaseError| (EXIT_BAD_INPUT, e.to_string());
+    if case.dimension() == 3 {
+        if !args.quiet {
+            eprintln!("airwater: placing the particles (3D) …");
+        }
+        let built = case.build_3d().map_err(bad)?;
+        return Ok(Started::Three(Start {
+            force: args.force,
+            ..Start::fresh(case, built, dir)
+        }));
+    }
     let built = case
         .build_observed(&mut |stage| {
             if !args.quiet {
                 eprintln!("airwater: {stage} …");
             }
         })
-        .map_err(|e| (EXIT_BAD_INPUT, e.to_string()))?;
-    Ok(Start {
+        .map_err(bad)?;
+    Ok(Started::Two(Start {
         force: args.force,
         pictures: true,
         ..Start::fresh(case, built, dir)
-    })
+    }))
 }
 
-fn resume(dir: &Path, sets: &[String]) -> Result<Start, StartError> {
+fn resume(dir: &Path, sets: &[String]) -> Result<Started, StartError> {
+    // The checkpoint of a 3D run does not decode as a 2D one (its vectors have three numbers).
+    match resume_in::<Vec2>(dir, sets) {
+        Ok(start) => Ok(Started::Two(start)),
+        Err(two) => match resume_in::<Vec3>(dir, sets) {
+            Ok(start) => Ok(Started::Three(start)),
+            Err(_) => Err(two),
+        },
+    }
+}
+
+/// A resume from the checkpoint in `dir`, read as a run in the space of `V`.
+fn resume_in<V: Vector + Built>(dir: &Path, sets: &[String]) -> Result<Start<V>, StartError> {
     let bad = |m: String| {
         (
             EXIT_BAD_INPUT,
@@ -239,11 +275,11 @@ fn resume(dir: &Path, sets: &[String]) -> Result<Start, StartError> {
             )));
         }
     }
-    let checkpoint = read_checkpoint(dir).map_err(|e| bad(e.to_string()))?;
+    let checkpoint = read_checkpoint::<V>(dir).map_err(|e| bad(e.to_string()))?;
     let origin = dir.join(airwater_io::CHECKPOINT_FILE);
     let case = airwater_case::parse(&checkpoint.case_toml, &origin.display().to_string(), sets)
         .map_err(|e| bad(e.to_string()))?;
-    let built = case.build().map_err(|e| bad(e.to_string()))?;
+    let built = V::build(&case).map_err(|e| bad(e.to_string()))?;
     let mut sim = built.simulation;
     sim.restore(checkpoint.sim)
         .map_err(|e| bad(e.to_string()))?;
@@ -296,7 +332,11 @@ pub(crate) fn plan(case: &Case) -> Plan {
 
 /// Opens the outputs of `start` into a driver, ready to run. A resume whose outputs do not fit
 /// its checkpoint is bad input (2), and has changed nothing; any other failure is exit 3.
-fn prepare(start: &Start, case_toml: &str, quiet: bool) -> Result<Driver, StartError> {
+fn prepare<V: Vector>(
+    start: &Start<V>,
+    case_toml: &str,
+    quiet: bool,
+) -> Result<Driver<V>, StartError> {
     let dir = &start.dir;
     let output = |e: &dyn std::fmt::Display| (EXIT_OUTPUT, e.to_string());
     std::fs::create_dir_all(dir).map_err(|e| {
@@ -334,7 +374,7 @@ fn prepare(start: &Start, case_toml: &str, quiet: bool) -> Result<Driver, StartE
 }
 
 /// The run's first lines.
-fn announce(start: &Start) {
+fn announce<V: Vector>(start: &Start<V>) {
     let (case, sim, relaxed) = (&start.case, &start.sim, &start.relaxed);
     eprintln!(
         "airwater: case `{}`: {} fluid and {} boundary particles, dx = {} m, settling {} s, to t = {} s -> {}{}",
@@ -368,7 +408,7 @@ fn announce(start: &Start) {
 }
 
 /// Runs from `start` to the end time, a failure or a signal, and returns the exit code.
-pub(crate) fn execute(start: Start, quiet: bool) -> ExitCode {
+pub(crate) fn execute<V: Vector>(start: Start<V>, quiet: bool) -> ExitCode {
     let case_toml = start.case.to_toml();
     let driver = match prepare(&start, &case_toml, quiet) {
         Ok(d) => d,
@@ -396,7 +436,7 @@ pub(crate) fn execute(start: Start, quiet: bool) -> ExitCode {
 }
 
 /// The last lines of a run and its exit code.
-fn conclude(report: &Report, sim: &Simulation, dir: &Path, quiet: bool) -> ExitCode {
+fn conclude<V: Vector>(report: &Report, sim: &Simulation<V>, dir: &Path, quiet: bool) -> ExitCode {
     for w in &report.warnings {
         eprintln!("warning: {w}");
     }
@@ -456,5 +496,22 @@ pub(crate) fn reusable(dir: &Path) -> Result<(), String> {
              with the same options without --reuse first",
             dir.display()
         ))
+    }
+}
+
+/// A case built in the space of `V`: [`Case::build`] in 2D, [`Case::build_3d`] in 3D.
+trait Built: Vector {
+    fn build(case: &Case) -> Result<airwater_case::Built<Self>, airwater_case::CaseError>;
+}
+
+impl Built for Vec2 {
+    fn build(case: &Case) -> Result<airwater_case::Built<Vec2>, airwater_case::CaseError> {
+        case.build()
+    }
+}
+
+impl Built for Vec3 {
+    fn build(case: &Case) -> Result<airwater_case::Built<Vec3>, airwater_case::CaseError> {
+        case.build_3d()
     }
 }

@@ -111,8 +111,8 @@ pub(crate) fn check(run: &Run) -> Result<Option<Check>> {
     let s = BodySeries::of(run)?;
     let outline = Outline::of(spec);
     let (dmin, dmax) = (
-        Vec2::from(run.case.domain.min),
-        Vec2::from(run.case.domain.max),
+        Vec2::from(run.case.domain.min.xy()),
+        Vec2::from(run.case.domain.max.xy()),
     );
     let (mut reader, mut snap) = (SnapshotReader::new(), Snapshot::default());
     let (mut worst, mut at, mut snapshots) = (VoidCount::default(), f64::NAN, 0);

@@ -8,7 +8,8 @@ use airwater_core::bodies::{Body, Motion, VelocityLaw};
 use airwater_core::particles::{BoundaryParticles, WALL};
 use airwater_core::{Real, Vec2};
 
-fn v(p: [Real; 2]) -> Vec2 {
+fn v(p: impl AsRef<[Real]>) -> Vec2 {
+    let p = p.as_ref();
     Vec2::new(p[0], p[1])
 }
 

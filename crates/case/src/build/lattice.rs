@@ -16,7 +16,8 @@ const SETBACK: Real = 0.35;
 /// Fluid points farther than this from every wall are never set back [dx].
 const SETBACK_REACH: Real = 2.5;
 
-fn v(p: [Real; 2]) -> Vec2 {
+fn v(p: impl AsRef<[Real]>) -> Vec2 {
+    let p = p.as_ref();
     Vec2::new(p[0], p[1])
 }
 

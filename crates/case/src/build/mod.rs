@@ -19,32 +19,35 @@
 
 mod bodies;
 mod lattice;
+mod three;
 mod walls;
 
 use crate::error::CaseError;
 use crate::schema::{Case, EosKind, Relax};
+use airwater_core::math::Vec3;
 use airwater_core::particles::{BoundaryParticles, FluidParticles};
 use airwater_core::physics::PhysicsParams;
 use airwater_core::physics::body_force::BodyForce;
 use airwater_core::physics::boundary_force;
 use airwater_core::relax::RelaxReport;
-use airwater_core::{Real, Settings, Simulation, Vec2};
+use airwater_core::{Real, Settings, Simulation, Vec2, Vector};
 
 /// Iterations of the relaxed start ([`airwater_core::relax`]).
 const RELAX_ITERATIONS: usize = 1_000;
 
 /// A built case: the simulation and the probes `(name, position [m])`.
 #[derive(Debug)]
-pub struct Built {
+pub struct Built<V: Vector = Vec2> {
     /// The simulation at its start (initial forces evaluated).
-    pub simulation: Simulation,
+    pub simulation: Simulation<V>,
     /// Pressure probes: name and position \[m\].
-    pub probes: Vec<(String, Vec2)>,
+    pub probes: Vec<(String, V)>,
     /// What the relaxed start did (`resolution.relax`).
     pub relaxed: RelaxReport,
 }
 
-fn v(p: [Real; 2]) -> Vec2 {
+fn v(p: impl AsRef<[Real]>) -> Vec2 {
+    let p = p.as_ref();
     Vec2::new(p[0], p[1])
 }
 
@@ -73,8 +76,29 @@ impl Case {
         let origin = format!("case \"{}\"", self.name);
         let case = self.resolved();
         case.validate(&origin)?;
+        if case.dimension() == 3 {
+            return Err(CaseError::whole(
+                &origin,
+                "a 3D case (`domain.min` has 3 numbers) is built by `Case::build_3d`",
+            ));
+        }
         case.check_memory(memory, &origin)?;
         build_resolved(&case, &origin, stage)
+    }
+
+    /// Builds a 3D case (`domain.min` of 3 numbers): validates it, places its lattice, walls and
+    /// hydrostatic start (see `build/three.rs`) and evaluates the first forces.
+    pub fn build_3d(&self) -> Result<Built<Vec3>, CaseError> {
+        let origin = format!("case \"{}\"", self.name);
+        let case = self.resolved();
+        case.validate(&origin)?;
+        if case.dimension() != 3 {
+            return Err(CaseError::whole(
+                &origin,
+                "a 2D case (`domain.min` has 2 numbers) is built by `Case::build`",
+            ));
+        }
+        three::build_3d(&case, &origin)
     }
 }
 

@@ -12,7 +12,8 @@ use airwater_core::particles::BoundaryParticles;
 use airwater_core::{Real, Vec2};
 use std::collections::{HashMap, HashSet};
 
-fn v(p: [Real; 2]) -> Vec2 {
+fn v(p: impl AsRef<[Real]>) -> Vec2 {
+    let p = p.as_ref();
     Vec2::new(p[0], p[1])
 }
 

@@ -59,13 +59,16 @@ impl Check<'_> {
         }
     }
 
-    pub(crate) fn point(&self, key: &str, p: [Real; 2]) -> Result<(), CaseError> {
+    pub(crate) fn point(&self, key: &str, p: impl AsRef<[Real]>) -> Result<(), CaseError> {
+        let p = p.as_ref();
         if p.iter().all(|c| c.is_finite()) {
             Ok(())
         } else {
+            let parts: Vec<String> = p.iter().map(|x| x.to_string()).collect();
+            let names = if p.len() == 3 { "[x, y, z]" } else { "[x, y]" };
             Err(self.err(
                 key,
-                format!("must be a finite point [x, y], got [{}, {}]", p[0], p[1]),
+                format!("must be a finite point {names}, got [{}]", parts.join(", ")),
             ))
         }
     }
@@ -156,11 +159,17 @@ pub(crate) fn num(v: Real) -> String {
 }
 
 /// A point as written in a message.
-pub(crate) fn fmt_point(p: [Real; 2]) -> String {
-    format!("[{}, {}]", num(p[0]), num(p[1]))
+pub(crate) fn fmt_point(p: impl AsRef<[Real]>) -> String {
+    let parts: Vec<String> = p.as_ref().iter().map(|&x| num(x)).collect();
+    format!("[{}]", parts.join(", "))
 }
 
 /// Whether `p` lies in the closed box `lo`–`hi`.
-pub(crate) fn inside(p: [Real; 2], lo: [Real; 2], hi: [Real; 2]) -> bool {
-    p[0] >= lo[0] && p[1] >= lo[1] && p[0] <= hi[0] && p[1] <= hi[1]
+pub(crate) fn inside(
+    p: impl AsRef<[Real]>,
+    lo: impl AsRef<[Real]>,
+    hi: impl AsRef<[Real]>,
+) -> bool {
+    let (p, lo, hi) = (p.as_ref(), lo.as_ref(), hi.as_ref());
+    (0..p.len().min(lo.len()).min(hi.len())).all(|i| p[i] >= lo[i] && p[i] <= hi[i])
 }

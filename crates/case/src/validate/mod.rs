@@ -8,7 +8,10 @@
 
 mod bodies;
 mod check;
+mod dimension;
 mod geometry;
+
+pub(crate) use dimension::region_solid;
 
 use crate::error::CaseError;
 use crate::limits::MAX_STEPS;
@@ -21,13 +24,24 @@ impl Case {
     pub(crate) fn validate(&self, origin: &str) -> Result<(), CaseError> {
         let c = Check { origin };
         self.validate_header(&c)?;
+        if !(2..=3).contains(&self.dimension()) {
+            return Err(c.err(
+                "domain.min",
+                "must hold 2 numbers (a 2D case) or 3 (a 3D case)",
+            ));
+        }
+        self.validate_dimension(&c)?;
         self.validate_domain(&c)?;
         self.validate_run(&c)?;
         self.validate_physics(&c)?;
         self.validate_fluids(&c)?;
-        self.validate_regions(&c)?;
-        self.validate_walls(&c)?;
-        self.validate_bodies(&c)?;
+        if self.dimension() == 3 {
+            self.validate_solids(&c)?;
+        } else {
+            self.validate_regions(&c)?;
+            self.validate_walls(&c)?;
+            self.validate_bodies(&c)?;
+        }
         self.validate_probes(&c)?;
         self.validate_steps(&c)
     }
@@ -51,7 +65,7 @@ impl Case {
         let (lo, hi) = (self.domain.min, self.domain.max);
         c.point("domain.min", lo)?;
         c.point("domain.max", hi)?;
-        if !(lo[0] < hi[0] && lo[1] < hi[1]) {
+        if !(0..lo.len()).all(|i| lo[i] < hi[i]) {
             return Err(c.err(
                 "domain",
                 format!(

@@ -125,7 +125,7 @@ pub(super) fn bubble_rise(run: &Run) -> Analysis {
     let t: Vec<f64> = b.iter().map(|b| b.t).collect();
     let yc: Vec<f64> = b.iter().map(|b| b.centroid).collect();
     let g = 9.81;
-    let (lo, hi) = (Vec2::from(tank.min), Vec2::from(tank.max));
+    let (lo, hi) = (Vec2::from(tank.min.xy()), Vec2::from(tank.max.xy()));
     // Where the bubble starts at t = 0 (it drifts up during the settling before).
     let centre = b.first().map_or(Vec2::from(circle.center), |b| {
         Vec2::new(b.centroid_x, b.centroid)

@@ -1,0 +1,199 @@
+//! From a 3D case to a [`Simulation<Vec3>`]: the same steps as in 2D, on the cubic lattice.
+//!
+//! - **Lattice**: points `domain.min + (i + ½, j + ½, k + ½) dx`, each of the fluid of the last
+//!   region (a box, sphere, cylinder or cone) containing it.
+//! - **Hydrostatic start**: down each vertical column from its top, as in 2D: the first filled
+//!   point after a gap has gauge pressure `ρ0 |g_z| dx/2`, each next adds `|g_z| dx (ρ0_upper +
+//!   ρ0_lower)/2`, plus the region's `pressure`; density from the inverted EOS, mass `ρ dx³`.
+//! - **Walls**: a box wall is a closed container: its band is the lattice points outside it within
+//!   `BAND_DEPTH` spacings (on every axis), each with its mirror image across the nearest point of
+//!   the box and its normal towards it; crossings are watched on the first layer of a face (not
+//!   along an edge or at a corner). Fluid points in a band are left out.
+//! - The gas is not relaxed off the lattice in 3D (the relaxed start is 2D only).
+
+use super::Built;
+use crate::error::CaseError;
+use crate::schema::Case;
+use crate::validate::region_solid;
+use airwater_core::math::Vec3;
+use airwater_core::particles::{BoundaryParticles, FluidParticles};
+use airwater_core::physics::PhysicsParams;
+use airwater_core::physics::body_force::BodyForce;
+use airwater_core::physics::boundary_force::{self, BAND_DEPTH};
+use airwater_core::{Real, Settings, Simulation};
+
+/// Builds a validated 3D case.
+pub(super) fn build_3d(case: &Case, origin: &str) -> Result<Built<Vec3>, CaseError> {
+    let dx = case.resolution.dx;
+    let p_bg = case.background_pressure();
+    let fluids: Vec<_> = case.fluids.iter().map(|f| f.to_fluid(p_bg)).collect();
+    let v = |c: &crate::schema::Coords| Vec3::from_array(c.xyz());
+    let (lo, hi) = (v(&case.domain.min), v(&case.domain.max));
+    let walls: Vec<(Vec3, Vec3)> = case
+        .walls
+        .iter()
+        .filter_map(|w| w.r#box.as_ref())
+        .map(|b| (v(&b.min), v(&b.max)))
+        .collect();
+    let boundary = box_bands(dx, lo, &walls);
+    let particles = lattice(case, dx, lo, hi, &walls, &fluids, origin)?;
+    let rho_max = fluids.iter().map(|f| f.rho0).fold(0.0, Real::max);
+    let boundary_volume = dx * dx * dx;
+    let params = PhysicsParams {
+        alpha: case.physics.viscosity_alpha,
+        viscosity_pairs: case.physics.viscosity_pairs.into(),
+        epsilon: case.physics.interface_epsilon,
+        body_force: BodyForce {
+            gravity: v(&case.physics.gravity),
+            central: None,
+        },
+        beta: case.resolution.boundary_ratio,
+        boundary_volume,
+        boundary_mass: boundary_force::boundary_mass(rho_max, boundary_volume),
+        wall_pressure: case.physics.wall_pressure,
+        core_h: boundary_force::core_h(dx),
+        pressure_reference: case.physics.pressure_reference,
+        tension_margin: case.physics.tension_margin,
+        wall_interpolation: case.physics.wall_interpolation,
+        density_diffusion: case.physics.density_diffusion(),
+    };
+    let (settle_time, settle_damping) = crate::balance::default_settling(case);
+    let settings = Settings {
+        dx,
+        h_over_dx: case.resolution.h_over_dx,
+        cfl: case.run.cfl,
+        domain_min: lo,
+        domain_max: hi,
+        settle_time: case.run.settle_time.unwrap_or(settle_time),
+        settle_damping: case.run.settle_damping.unwrap_or(settle_damping),
+        dt_floor_fraction: case.run.dt_floor_fraction,
+    };
+    let mut simulation = Simulation::new(fluids, particles, boundary, params, settings)
+        .map_err(|e| CaseError::whole(origin, format!("cannot build the simulation: {e}")))?;
+    simulation.stop_on_crossing = case.run.stop_on_crossing;
+    let probes = case
+        .probes
+        .iter()
+        .map(|p| (p.name.clone(), v(&p.position)))
+        .collect();
+    Ok(Built {
+        simulation,
+        probes,
+        relaxed: Default::default(),
+    })
+}
+
+/// The distance vector from `p` to the nearest point of the box `(a, b)` (zero inside).
+fn to_box(p: Vec3, (a, b): (Vec3, Vec3)) -> Vec3 {
+    p.clamp(a, b) - p
+}
+
+/// The bands of the box walls on the lattice of origin `lo` (see the module doc).
+fn box_bands(dx: Real, lo: Vec3, walls: &[(Vec3, Vec3)]) -> BoundaryParticles<Vec3> {
+    let mut band = BoundaryParticles::default();
+    let reach = BAND_DEPTH * dx;
+    for &(a, b) in walls {
+        let first = ((a - lo) / dx - BAND_DEPTH - 0.5).floor();
+        let last = ((b - lo) / dx + BAND_DEPTH).ceil();
+        for k in first.z as i64..=last.z as i64 {
+            for j in first.y as i64..=last.y as i64 {
+                for i in first.x as i64..=last.x as i64 {
+                    let p = lo + (Vec3::new(i as Real, j as Real, k as Real) + 0.5) * dx;
+                    let d = to_box(p, (a, b));
+                    if d == Vec3::ZERO || d.abs().max_element() > reach {
+                        continue;
+                    }
+                    let outside = d.to_array().iter().filter(|c| **c != 0.0).count();
+                    let n = band.len();
+                    band.push_wall(p, d.normalize(), outside == 1 && d.length() < dx);
+                    band.set_mirror(n, 2.0 * d);
+                }
+            }
+        }
+    }
+    band
+}
+
+/// The fluid lattice with its hydrostatic start (see the module doc).
+fn lattice(
+    case: &Case,
+    dx: Real,
+    lo: Vec3,
+    hi: Vec3,
+    walls: &[(Vec3, Vec3)],
+    fluids: &[airwater_core::Fluid],
+    origin: &str,
+) -> Result<FluidParticles<Vec3>, CaseError> {
+    let solids = case
+        .regions
+        .iter()
+        .map(region_solid)
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|m| CaseError::whole(origin, m))?;
+    // The lattice points of the domain within the regions' bounding boxes.
+    let (a, b) = solids.iter().fold(
+        (Vec3::splat(Real::INFINITY), Vec3::splat(Real::NEG_INFINITY)),
+        |(a, b), s| (a.min(s.bounds().0), b.max(s.bounds().1)),
+    );
+    let n = ((hi - lo) / dx).floor();
+    let first = ((a.max(lo) - lo) / dx - 0.5).floor().max(Vec3::ZERO);
+    let last = ((b.min(hi) - lo) / dx + 0.5).ceil().min(n);
+    let (i0, j0, k0) = (first.x as usize, first.y as usize, first.z as usize);
+    let (nx, ny, nz) = (last.x as usize, last.y as usize, last.z as usize);
+    let in_band = |p: Vec3| {
+        walls.iter().any(|&w| {
+            let d = to_box(p, w);
+            d != Vec3::ZERO && d.abs().max_element() <= BAND_DEPTH * dx
+        })
+    };
+    let g = case.physics.gravity[2].abs();
+    let mut particles = FluidParticles::default();
+    for j in j0..ny {
+        for i in i0..nx {
+            // Down the column from its top: (region, gauge pressure) of the point above.
+            let mut above: Option<(usize, Real)> = None;
+            let mut column = Vec::new();
+            for k in (k0..nz).rev() {
+                let p = lo + (Vec3::new(i as Real, j as Real, k as Real) + 0.5) * dx;
+                let region = solids.iter().rposition(|s| s.depth(p).is_some());
+                let Some(r) = region.filter(|_| !in_band(p)) else {
+                    above = None;
+                    continue;
+                };
+                let f = fluid_index(case, r);
+                let rho0 = fluids[f].rho0;
+                let hydro = match above {
+                    None => rho0 * g * 0.5 * dx,
+                    Some((ra, pa)) => {
+                        let rho_a = fluids[fluid_index(case, ra)].rho0;
+                        pa + g * dx * 0.5 * (rho_a + rho0)
+                    }
+                };
+                above = Some((r, hydro));
+                column.push((p, r, f, hydro));
+            }
+            for (p, r, f, hydro) in column.into_iter().rev() {
+                let reg = &case.regions[r];
+                let rho = fluids[f].density_at_gauge(hydro + reg.pressure);
+                let vel = Vec3::from_array(reg.velocity.xyz());
+                particles.push(p, vel, rho, rho * dx * dx * dx, f as u16);
+            }
+        }
+    }
+    if particles.is_empty() {
+        return Err(CaseError::whole(
+            origin,
+            "no lattice point lies in a region: the case has no fluid",
+        ));
+    }
+    Ok(particles)
+}
+
+/// The index of region `r`'s fluid (validated to exist).
+fn fluid_index(case: &Case, r: usize) -> usize {
+    let name = &case.regions[r].fluid;
+    case.fluids
+        .iter()
+        .position(|f| &f.name == name)
+        .unwrap_or(0)
+}

@@ -9,6 +9,7 @@
 use crate::hulls::Outline;
 use crate::schema::Case;
 use crate::shapes::Shape;
+use crate::solids::Solid;
 use airwater_core::Real;
 
 /// The fewest particles across a feature before a warning.
@@ -29,6 +30,19 @@ pub fn coarse_features(case: &Case) -> Vec<String> {
     };
     for (i, r) in case.regions.iter().enumerate() {
         let what = format!("region[{i}] ({})", r.fluid);
+        if case.dimension() == 3 {
+            match crate::validate::region_solid(r) {
+                Ok(Solid::Sphere { radius, .. }) => check(what, radius, "radius"),
+                Ok(solid) => {
+                    let (lo, hi) = solid.bounds();
+                    let (dlo, dhi) = (case.domain.min.xyz(), case.domain.max.xyz());
+                    let e = hi.min(dhi.into()) - lo.max(dlo.into());
+                    check(what, e.min_element(), "smallest extent");
+                }
+                Err(_) => {}
+            }
+            continue;
+        }
         match Shape::of(r) {
             Shape::Circle { radius, .. } => check(what, radius, "radius"),
             shape => {

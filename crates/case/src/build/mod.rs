@@ -223,19 +223,30 @@ fn relax(
 }
 
 fn physics_params(case: &Case, boundary_volume: Real, boundary_mass: Real) -> PhysicsParams {
+    let body_force = BodyForce {
+        gravity: v(case.physics.gravity),
+        central: case
+            .physics
+            .central_force
+            .as_ref()
+            .map(|cf| (v(cf.center), cf.omega * cf.omega)),
+    };
+    physics_params_with(case, body_force, boundary_volume, boundary_mass)
+}
+
+/// The force parameters of `case` with the body force `body_force` (in the case's dimension).
+fn physics_params_with<V: Vector>(
+    case: &Case,
+    body_force: BodyForce<V>,
+    boundary_volume: Real,
+    boundary_mass: Real,
+) -> PhysicsParams<V> {
     let dx = case.resolution.dx;
     PhysicsParams {
         alpha: case.physics.viscosity_alpha,
         viscosity_pairs: case.physics.viscosity_pairs.into(),
         epsilon: case.physics.interface_epsilon,
-        body_force: BodyForce {
-            gravity: v(case.physics.gravity),
-            central: case
-                .physics
-                .central_force
-                .as_ref()
-                .map(|cf| (v(cf.center), cf.omega * cf.omega)),
-        },
+        body_force,
         beta: case.resolution.boundary_ratio,
         boundary_volume,
         boundary_mass,

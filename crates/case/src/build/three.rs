@@ -17,7 +17,6 @@ use crate::schema::Case;
 use crate::validate::region_solid;
 use airwater_core::math::Vec3;
 use airwater_core::particles::{BoundaryParticles, FluidParticles};
-use airwater_core::physics::PhysicsParams;
 use airwater_core::physics::body_force::BodyForce;
 use airwater_core::physics::boundary_force::{self, BAND_DEPTH};
 use airwater_core::{Real, Settings, Simulation};
@@ -39,24 +38,12 @@ pub(super) fn build_3d(case: &Case, origin: &str) -> Result<Built<Vec3>, CaseErr
     let particles = lattice(case, dx, lo, hi, &walls, &fluids, origin)?;
     let rho_max = fluids.iter().map(|f| f.rho0).fold(0.0, Real::max);
     let boundary_volume = dx * dx * dx;
-    let params = PhysicsParams {
-        alpha: case.physics.viscosity_alpha,
-        viscosity_pairs: case.physics.viscosity_pairs.into(),
-        epsilon: case.physics.interface_epsilon,
-        body_force: BodyForce {
-            gravity: v(&case.physics.gravity),
-            central: None,
-        },
-        beta: case.resolution.boundary_ratio,
-        boundary_volume,
-        boundary_mass: boundary_force::boundary_mass(rho_max, boundary_volume),
-        wall_pressure: case.physics.wall_pressure,
-        core_h: boundary_force::core_h(dx),
-        pressure_reference: case.physics.pressure_reference,
-        tension_margin: case.physics.tension_margin,
-        wall_interpolation: case.physics.wall_interpolation,
-        density_diffusion: case.physics.density_diffusion(),
+    let body_force = BodyForce {
+        gravity: v(&case.physics.gravity),
+        central: None,
     };
+    let boundary_mass = boundary_force::boundary_mass(rho_max, boundary_volume);
+    let params = super::physics_params_with(case, body_force, boundary_volume, boundary_mass);
     let (settle_time, settle_damping) = crate::balance::default_settling(case);
     let settings = Settings {
         dx,

@@ -277,7 +277,7 @@ pub const DIAGNOSTICS_COLUMNS_3D: &str = "momentum_z,angular_momentum_x,angular_
 impl DiagnosticsWriter {
     /// Creates (truncates) `dir/diagnostics.csv` of a run in `dim` dimensions (2 or 3, which adds
     /// [`DIAGNOSTICS_COLUMNS_3D`] at the end) for the fluids `names`; for a resume, `len` bytes are
-    /// checked and kept (cut by [`SeriesFile::cut`]).
+    /// checked and kept (cut when the run starts).
     pub fn open_in(
         dim: usize,
         dir: &Path,

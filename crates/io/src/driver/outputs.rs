@@ -1,5 +1,5 @@
 //! The standard outputs of a run, each an [`Output`] opened by one [`Open`] function of
-//! [`STANDARD`]: `case.toml`, `diagnostics.csv`, `probes.csv`, the snapshots (`particles/`),
+//! [`standard`]: `case.toml`, `diagnostics.csv`, `probes.csv`, the snapshots (`particles/`),
 //! `bodies.csv`, `checkpoint.bin` and `summary.json` (in `summary_output.rs`).
 
 use super::summary_output::open_summary;

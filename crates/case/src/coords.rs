@@ -62,12 +62,6 @@ impl From<[Real; 3]> for Coords {
     }
 }
 
-impl PartialEq<[Real; 2]> for Coords {
-    fn eq(&self, o: &[Real; 2]) -> bool {
-        self.len == 2 && self.v[..2] == o[..]
-    }
-}
-
 impl Serialize for Coords {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let mut seq = s.serialize_seq(Some(self.len))?;

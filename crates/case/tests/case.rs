@@ -386,7 +386,7 @@ fn set_changes_an_existing_key() {
     )
     .unwrap();
     assert_eq!(case.fluids[1].rho0, 1.25);
-    assert_eq!(case.physics.gravity, [0.0, -1.0]);
+    assert_eq!(&*case.physics.gravity, &[0.0, -1.0]);
     // An explicit --set of a derived key sticks; an optional key the case leaves out can be added.
     let case = load(
         "still-tank",

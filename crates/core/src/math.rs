@@ -116,10 +116,7 @@ pub trait Vector:
     /// The rows of cells around a cell, the `k`-th from `f(k)`.
     fn rows(f: impl FnMut(usize) -> Range<usize>) -> Self::Rows;
     /// True when `lo ≤ self ≤ hi` in every component (false for NaN).
-    #[inline]
-    fn within(self, lo: Self, hi: Self) -> bool {
-        (0..Self::DIM).all(|i| self.axis(i) >= lo.axis(i) && self.axis(i) <= hi.axis(i))
-    }
+    fn within(self, lo: Self, hi: Self) -> bool;
 }
 
 macro_rules! glam_common {

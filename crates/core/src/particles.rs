@@ -6,7 +6,7 @@
 //! volume is one fluid layer per length of boundary (`dx²/β`), and a body's particles are placed from
 //! the body's pose (`owner`, `offset`), never integrated on their own.
 
-use crate::math::{Real, Vec2, Vector};
+use crate::math::{Real, Vec2, Vec3, Vector};
 
 /// Fluid particles: state, derived fields and rates, one entry per particle.
 #[derive(Clone, Debug, Default)]
@@ -127,5 +127,32 @@ impl<V: Vector> BoundaryParticles<V> {
     pub fn set_mirror(&mut self, k: usize, local: V) {
         self.local_mirror[k] = local;
         self.mirror[k] = local;
+    }
+}
+
+impl BoundaryParticles<Vec3> {
+    /// Adds the wall band of the closed box from `a` to `b` on the lattice `origin + (i + ½) dx`:
+    /// the lattice points outside the box within `depth` spacings of it on every axis, each with
+    /// its mirror image across the nearest point of the box and its normal towards it; the first
+    /// layer of a face (not along an edge or at a corner) counts crossings.
+    pub fn push_box_band(&mut self, dx: Real, depth: Real, origin: Vec3, (a, b): (Vec3, Vec3)) {
+        let reach = depth * dx;
+        let first = ((a - origin) / dx - depth - 0.5).floor();
+        let last = ((b - origin) / dx + depth).ceil();
+        for k in first.z as i64..=last.z as i64 {
+            for j in first.y as i64..=last.y as i64 {
+                for i in first.x as i64..=last.x as i64 {
+                    let p = origin + (Vec3::new(i as Real, j as Real, k as Real) + 0.5) * dx;
+                    let d = p.clamp(a, b) - p;
+                    if d == Vec3::ZERO || d.abs().max_element() > reach {
+                        continue;
+                    }
+                    let outside = d.to_array().iter().filter(|c| **c != 0.0).count();
+                    let n = self.len();
+                    self.push_wall(p, d.normalize(), outside == 1 && d.length() < dx);
+                    self.set_mirror(n, 2.0 * d);
+                }
+            }
+        }
     }
 }

@@ -128,30 +128,10 @@ pub fn params_3d(dx: Real) -> PhysicsParams<Vec3> {
     }
 }
 
-/// The wall band around the closed box from `lo` to `hi` (each side a whole number of `dx`): the
-/// lattice points `lo + (i + ½) dx` outside the box and within three spacings of it, each with its
-/// mirror image across the nearest point of the box and the normal towards it; the first layer of
-/// a face (not an edge or a corner) counts crossings.
+/// The wall band around the closed box from `lo` to `hi`, three layers deep, on the lattice of
+/// origin `lo` ([`BoundaryParticles::push_box_band`]).
 pub fn box_walls(dx: Real, lo: Vec3, hi: Vec3) -> BoundaryParticles<Vec3> {
     let mut b = BoundaryParticles::default();
-    let n = ((hi - lo) / dx).round();
-    let (nx, ny, nz) = (n.x as i32, n.y as i32, n.z as i32);
-    for k in -3..nz + 3 {
-        for j in -3..ny + 3 {
-            for i in -3..nx + 3 {
-                let p = lo + Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * dx;
-                let q = p.clamp(lo, hi);
-                let d = q - p;
-                if d == Vec3::ZERO {
-                    continue;
-                }
-                let outside = [d.x, d.y, d.z].iter().filter(|c| **c != 0.0).count();
-                let watch = outside == 1 && d.length() < dx;
-                let idx = b.len();
-                b.push_wall(p, d.normalize(), watch);
-                b.set_mirror(idx, 2.0 * d);
-            }
-        }
-    }
+    b.push_box_band(dx, 3.0, lo, (lo, hi));
     b
 }

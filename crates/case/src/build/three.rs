@@ -78,25 +78,8 @@ fn to_box(p: Vec3, (a, b): (Vec3, Vec3)) -> Vec3 {
 /// The bands of the box walls on the lattice of origin `lo` (see the module doc).
 fn box_bands(dx: Real, lo: Vec3, walls: &[(Vec3, Vec3)]) -> BoundaryParticles<Vec3> {
     let mut band = BoundaryParticles::default();
-    let reach = BAND_DEPTH * dx;
-    for &(a, b) in walls {
-        let first = ((a - lo) / dx - BAND_DEPTH - 0.5).floor();
-        let last = ((b - lo) / dx + BAND_DEPTH).ceil();
-        for k in first.z as i64..=last.z as i64 {
-            for j in first.y as i64..=last.y as i64 {
-                for i in first.x as i64..=last.x as i64 {
-                    let p = lo + (Vec3::new(i as Real, j as Real, k as Real) + 0.5) * dx;
-                    let d = to_box(p, (a, b));
-                    if d == Vec3::ZERO || d.abs().max_element() > reach {
-                        continue;
-                    }
-                    let outside = d.to_array().iter().filter(|c| **c != 0.0).count();
-                    let n = band.len();
-                    band.push_wall(p, d.normalize(), outside == 1 && d.length() < dx);
-                    band.set_mirror(n, 2.0 * d);
-                }
-            }
-        }
+    for &wall in walls {
+        band.push_box_band(dx, BAND_DEPTH, lo, wall);
     }
     band
 }

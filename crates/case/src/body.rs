@@ -1,12 +1,25 @@
 //! `[[body]]`: a rigid body's shape in its body frame ([`BodyShape`]), its pose, mass properties
 //! and a motion per degree of freedom. In the file the shape is one key of the body's table
-//! (`wedge = { ... }`); exactly one must be given.
+//! (`wedge = { ... }`); exactly one must be given. A 3D body is a `box`, `sphere`, `cylinder` or
+//! `cone`, given in the body frame as a 3D region is in the world.
 
+use crate::coords::Coords;
+use crate::schema::{Cone, Cylinder, Rect, Sphere};
 use airwater_core::Real;
 use serde::{Deserialize, Serialize};
 
 /// The shape keys of a `[[body]]` table, in the order they are written.
-const SHAPE_KEYS: [&str; 5] = ["polygon", "circle", "rectangle", "wedge", "catamaran"];
+const SHAPE_KEYS: [&str; 9] = [
+    "polygon",
+    "circle",
+    "rectangle",
+    "wedge",
+    "catamaran",
+    "box",
+    "sphere",
+    "cylinder",
+    "cone",
+];
 
 /// `[[body]]`: a rigid body of boundary particles moved by the fluids. Exactly one shape key; the
 /// shape is given in the body frame, whose origin (the reference point) is placed at `position` and
@@ -18,20 +31,20 @@ pub struct BodySpec {
     pub name: String,
     /// The shape, in the body frame.
     pub shape: BodyShape,
-    /// Where the reference point starts \[m\].
-    pub position: [Real; 2],
+    /// Where the reference point starts \[m\] (2 or 3 numbers).
+    pub position: Coords,
     /// Initial angle, counter-clockwise \[degrees\].
     pub angle_deg: Real,
     /// Mass per metre [kg/m] (or give `density`).
     pub mass: Option<Real>,
     /// Density [kg/m³]: mass = density × area (or give `mass`).
     pub density: Option<Real>,
-    /// Centre of mass in the body frame \[m\] (default: the shape's centroid).
+    /// Centre of mass in the body frame \[m\] (default: the shape's centroid; 2D only).
     pub center_of_mass: Option<[Real; 2]>,
     /// Moment of inertia about the centre of mass [kg m²/m] (default: uniform density).
     pub inertia: Option<Real>,
-    /// Initial velocity of the centre of mass on free degrees of freedom [m/s].
-    pub velocity: [Real; 2],
+    /// Initial velocity of the centre of mass on free degrees of freedom [m/s] (2 or 3 numbers).
+    pub velocity: Coords,
     /// Initial angular velocity when the rotation is free [rad/s].
     pub angular_velocity: Real,
     /// Motion of each degree of freedom.
@@ -51,6 +64,14 @@ pub enum BodyShape {
     Wedge(WedgeSpec),
     /// `catamaran`: a catamaran section, the reference point midway between the keels at keel level.
     Catamaran(CatamaranSpec),
+    /// `box` (3D): corners in the body frame.
+    Box(Rect),
+    /// `sphere` (3D): centre in the body frame.
+    Sphere(Sphere),
+    /// `cylinder` (3D): base and axis in the body frame.
+    Cylinder(Cylinder),
+    /// `cone` (3D): apex and axis in the body frame.
+    Cone(Cone),
 }
 
 impl BodyShape {
@@ -62,6 +83,10 @@ impl BodyShape {
             BodyShape::Rectangle(_) => 2,
             BodyShape::Wedge(_) => 3,
             BodyShape::Catamaran(_) => 4,
+            BodyShape::Box(_) => 5,
+            BodyShape::Sphere(_) => 6,
+            BodyShape::Cylinder(_) => 7,
+            BodyShape::Cone(_) => 8,
         };
         SHAPE_KEYS[i]
     }
@@ -82,7 +107,15 @@ struct BodyTable {
     wedge: Option<WedgeSpec>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     catamaran: Option<CatamaranSpec>,
-    position: [Real; 2],
+    #[serde(default, rename = "box", skip_serializing_if = "Option::is_none")]
+    r#box: Option<Rect>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    sphere: Option<Sphere>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    cylinder: Option<Cylinder>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    cone: Option<Cone>,
+    position: Coords,
     #[serde(default)]
     angle_deg: Real,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -93,8 +126,8 @@ struct BodyTable {
     center_of_mass: Option<[Real; 2]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     inertia: Option<Real>,
-    #[serde(default)]
-    velocity: [Real; 2],
+    #[serde(default = "crate::schema::zero_velocity")]
+    velocity: Coords,
     #[serde(default)]
     angular_velocity: Real,
     #[serde(default)]
@@ -121,9 +154,21 @@ impl TryFrom<BodyTable> for BodySpec {
         if let Some(c) = t.catamaran {
             shapes.push(BodyShape::Catamaran(c));
         }
+        if let Some(b) = t.r#box {
+            shapes.push(BodyShape::Box(b));
+        }
+        if let Some(b) = t.sphere {
+            shapes.push(BodyShape::Sphere(b));
+        }
+        if let Some(b) = t.cylinder {
+            shapes.push(BodyShape::Cylinder(b));
+        }
+        if let Some(b) = t.cone {
+            shapes.push(BodyShape::Cone(b));
+        }
         let keys: Vec<String> = shapes.iter().map(|s| format!("`{}`", s.key())).collect();
-        let one_of =
-            "give exactly one shape: `polygon`, `circle`, `rectangle`, `wedge` or `catamaran`";
+        let one_of = "give exactly one shape: `polygon`, `circle`, `rectangle`, `wedge` or \
+                      `catamaran` (2D); `box`, `sphere`, `cylinder` or `cone` (3D)";
         let shape = match shapes.len() {
             0 => return Err(format!("{one_of}; the body has none")),
             1 => shapes.remove(0),
@@ -154,6 +199,10 @@ impl From<BodySpec> for BodyTable {
             rectangle: None,
             wedge: None,
             catamaran: None,
+            r#box: None,
+            sphere: None,
+            cylinder: None,
+            cone: None,
             position: b.position,
             angle_deg: b.angle_deg,
             mass: b.mass,
@@ -170,6 +219,10 @@ impl From<BodySpec> for BodyTable {
             BodyShape::Rectangle(r) => t.rectangle = Some(r),
             BodyShape::Wedge(w) => t.wedge = Some(w),
             BodyShape::Catamaran(c) => t.catamaran = Some(c),
+            BodyShape::Box(b) => t.r#box = Some(b),
+            BodyShape::Sphere(b) => t.sphere = Some(b),
+            BodyShape::Cylinder(b) => t.cylinder = Some(b),
+            BodyShape::Cone(b) => t.cone = Some(b),
         }
         t
     }
@@ -240,9 +293,12 @@ pub struct MotionSpec {
     /// Horizontal motion of the centre of mass.
     #[serde(default)]
     pub x: DofMotion,
-    /// Vertical motion of the centre of mass.
+    /// Motion of the centre of mass along y (vertical in 2D).
     #[serde(default)]
     pub y: DofMotion,
+    /// Motion along z (3D only; free when not given).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub z: Option<DofMotion>,
     /// Rotation about the centre of mass.
     #[serde(default)]
     pub rotation: DofMotion,
@@ -253,6 +309,7 @@ impl Default for MotionSpec {
         Self {
             x: DofMotion::Mode(DofMode::Free),
             y: DofMotion::Mode(DofMode::Free),
+            z: None,
             rotation: DofMotion::Mode(DofMode::Free),
         }
     }

@@ -28,6 +28,11 @@ const BUILTINS: &[Builtin] = &[
         toml: include_str!("../../../cases/still-tank-3d.toml"),
     },
     Builtin {
+        name: "cone-entry",
+        description: "3D: a 30° cone driven into water at 1 m/s, without air: force against von Kármán and Wagner",
+        toml: include_str!("../../../cases/cone-entry.toml"),
+    },
+    Builtin {
         name: "elliptical-drop",
         description: "Monaghan & Rafiee (2013) elliptical drop: a stretching drop under a central force, a ≈ 1.93 m at t ≈ 1.21 s",
         toml: include_str!("../../../cases/elliptical-drop.toml"),

@@ -58,6 +58,11 @@ pub fn coarse_features(case: &Case) -> Vec<String> {
     }
     for b in &case.bodies {
         let what = format!("body `{}`", b.name);
+        if let Some(Ok(solid)) = crate::validate::body_solid(&b.shape) {
+            let (lo, hi) = solid.bounds();
+            check(what, (hi - lo).min_element(), "smallest dimension");
+            continue;
+        }
         match Outline::of(b) {
             Outline::Circle(r) => check(what, 2.0 * r, "diameter"),
             Outline::Polygon(pts) => {

@@ -61,8 +61,8 @@ impl Case {
     }
 
     /// The defaults of a 3D case's coordinates where the file leaves them out (`table` is the file
-    /// as written): gravity `[0, 0, −9.81]` and region velocities `[0, 0, 0]`; a 2D case keeps
-    /// its `[0, −9.81]` and `[0, 0]`.
+    /// as written): gravity `[0, 0, −9.81]`, region and body velocities `[0, 0, 0]`; a 2D case
+    /// keeps its `[0, −9.81]` and `[0, 0]`.
     pub(crate) fn dimension_defaults(&mut self, table: &toml::Table) {
         if self.dimension() != 3 {
             return;
@@ -79,6 +79,16 @@ impl Case {
                 .is_some_and(|t| t.contains_key("velocity"));
             if !given {
                 r.velocity = [0.0, 0.0, 0.0].into();
+            }
+        }
+        let bodies = table.get("body").and_then(|r| r.as_array());
+        for (i, b) in self.bodies.iter_mut().enumerate() {
+            let given = bodies
+                .and_then(|a| a.get(i))
+                .and_then(|t| t.as_table())
+                .is_some_and(|t| t.contains_key("velocity"));
+            if !given {
+                b.velocity = [0.0, 0.0, 0.0].into();
             }
         }
     }

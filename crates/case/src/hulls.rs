@@ -222,6 +222,12 @@ impl Outline {
             }
             BodyShape::Catamaran(c) => poly(catamaran_outline(c)),
             BodyShape::Polygon(p) => poly(p.iter().map(|&p| v(p)).collect()),
+            // A 3D shape has no outline: `validate/dimension.rs` refuses it in a 2D case, and a 3D
+            // body is built from its solid (`build/bodies3.rs`).
+            BodyShape::Box(_)
+            | BodyShape::Sphere(_)
+            | BodyShape::Cylinder(_)
+            | BodyShape::Cone(_) => Outline::Circle(0.0),
         }
     }
 
@@ -455,13 +461,13 @@ pub(crate) mod tests {
         BodySpec {
             name: "b".into(),
             shape: BodyShape::Circle(crate::body::BodyCircle { radius: 1.0 }),
-            position: [0.0, 0.0],
+            position: [0.0, 0.0].into(),
             angle_deg: 0.0,
             mass: Some(1.0),
             density: None,
             center_of_mass: None,
             inertia: None,
-            velocity: [0.0, 0.0],
+            velocity: [0.0, 0.0].into(),
             angular_velocity: 0.0,
             motion: MotionSpec::default(),
         }

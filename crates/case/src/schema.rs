@@ -485,7 +485,7 @@ fn default_dt_floor_fraction() -> Real {
 fn default_gravity() -> Coords {
     [0.0, -airwater_core::math::G].into()
 }
-fn zero_velocity() -> Coords {
+pub(crate) fn zero_velocity() -> Coords {
     [0.0, 0.0].into()
 }
 fn default_interface_epsilon() -> Real {

@@ -8,8 +8,14 @@
 //! and the end caps; a cone (apex `a`, unit axis `e`, height H, base radius `R_b`, half-angle α with
 //! `tan α = R_b/H`) the nearer of the base (`H − s`, s the distance along the axis) and the mantle,
 //! `(s tan α − ρ) cos α` in the meridian plane.
+//!
+//! Mass properties per unit density (about the centroid): a box `V (b² + c²)/12` about x and so on;
+//! a sphere `(2/5) V R²`; a cylinder `V R²/2` about its axis and `V (3R² + L²)/12` across it; a
+//! cone its centroid `3H/4` from the apex, `(3/10) V R_b²` about its axis and
+//! `V (3R_b²/20 + 3H²/80)` across it.
 
-use glam::{DVec3, IVec3};
+use crate::mesh::MassProperties;
+use glam::{DMat3, DVec2, DVec3, IVec3};
 use std::f64::consts::PI;
 
 /// A solid primitive.
@@ -96,8 +102,10 @@ impl Solid {
         }
     }
 
-    /// A box that holds the solid `(min, max)` \[m\].
+    /// The smallest axis-aligned box that holds the solid `(min, max)` \[m\] (a disc of radius R
+    /// across the unit axis e reaches `R √(1 − e_i²)` along axis i).
     pub fn bounds(&self) -> (DVec3, DVec3) {
+        let disc = |axis: DVec3, r: f64| r * (DVec3::ONE - axis * axis).max(DVec3::ZERO).sqrt();
         match *self {
             Solid::Box { min, max } => (min, max),
             Solid::Sphere { center, radius } => (center - radius, center + radius),
@@ -107,8 +115,8 @@ impl Solid {
                 length,
                 radius,
             } => {
-                let top = base + length * axis;
-                (base.min(top) - radius, base.max(top) + radius)
+                let (top, d) = (base + length * axis, disc(axis, radius));
+                (base.min(top) - d, base.max(top) + d)
             }
             Solid::Cone {
                 apex,
@@ -116,8 +124,8 @@ impl Solid {
                 height,
                 base_radius,
             } => {
-                let base = apex + height * axis;
-                (apex.min(base) - base_radius, apex.max(base) + base_radius)
+                let (base, d) = (apex + height * axis, disc(axis, base_radius));
+                (apex.min(base - d), apex.max(base + d))
             }
         }
     }
@@ -140,6 +148,191 @@ impl Solid {
         }
         points
     }
+}
+
+impl Solid {
+    /// Volume, centroid and inertia tensor about the centroid per unit density (see the module
+    /// doc).
+    pub fn mass_properties(&self) -> MassProperties {
+        let volume = self.volume();
+        // An axisymmetric tensor: `across` perpendicular to the unit `axis`, `along` about it.
+        let axisymmetric = |axis: DVec3, along: f64, across: f64| {
+            let outer = DMat3::from_cols(axis * axis.x, axis * axis.y, axis * axis.z);
+            DMat3::from_diagonal(DVec3::splat(across)) + (along - across) * outer
+        };
+        let (centroid, inertia) = match *self {
+            Solid::Box { min, max } => {
+                let e = (max - min) * (max - min) / 12.0;
+                (
+                    0.5 * (min + max),
+                    DMat3::from_diagonal(volume * DVec3::new(e.y + e.z, e.x + e.z, e.x + e.y)),
+                )
+            }
+            Solid::Sphere { center, radius } => (
+                center,
+                DMat3::from_diagonal(DVec3::splat(0.4 * volume * radius * radius)),
+            ),
+            Solid::Cylinder {
+                base,
+                axis,
+                length,
+                radius,
+            } => (
+                base + 0.5 * length * axis,
+                axisymmetric(
+                    axis,
+                    0.5 * volume * radius * radius,
+                    volume * (3.0 * radius * radius + length * length) / 12.0,
+                ),
+            ),
+            Solid::Cone {
+                apex,
+                axis,
+                height,
+                base_radius,
+            } => {
+                let r2 = base_radius * base_radius;
+                (
+                    apex + 0.75 * height * axis,
+                    axisymmetric(
+                        axis,
+                        0.3 * volume * r2,
+                        volume * (0.15 * r2 + 0.0375 * height * height),
+                    ),
+                )
+            }
+        };
+        MassProperties {
+            volume,
+            centroid,
+            inertia,
+        }
+    }
+
+    /// For a point inside (or on) the solid: the nearest point of its surface and the outward unit
+    /// normal there.
+    pub fn nearest_surface(&self, p: DVec3) -> (DVec3, DVec3) {
+        // The nearest of candidate faces `(distance, point, normal)`.
+        let nearest = |faces: &[(f64, DVec3, DVec3)]| {
+            let f = faces
+                .iter()
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .copied()
+                .unwrap_or((0.0, p, DVec3::Z));
+            (f.1, f.2)
+        };
+        match *self {
+            Solid::Box { min, max } => {
+                let mut faces = Vec::with_capacity(6);
+                for a in 0..3 {
+                    let e = DVec3::AXES[a];
+                    let (mut lo, mut hi) = (p, p);
+                    lo[a] = min[a];
+                    hi[a] = max[a];
+                    faces.push((p[a] - min[a], lo, -e));
+                    faces.push((max[a] - p[a], hi, e));
+                }
+                nearest(&faces)
+            }
+            Solid::Sphere { center, radius } => {
+                let u = radial(p - center, DVec3::Z);
+                (center + radius * u, u)
+            }
+            Solid::Cylinder {
+                base,
+                axis,
+                length,
+                radius,
+            } => {
+                let (s, rho) = axial(p - base, axis);
+                let u = radial(p - base - s * axis, axis.any_orthonormal_vector());
+                nearest(&[
+                    (radius - rho, base + s * axis + radius * u, u),
+                    (s, p - s * axis, -axis),
+                    (length - s, p + (length - s) * axis, axis),
+                ])
+            }
+            Solid::Cone {
+                apex,
+                axis,
+                height,
+                base_radius,
+            } => {
+                let (s, rho) = axial(p - apex, axis);
+                let u = radial(p - apex - s * axis, axis.any_orthonormal_vector());
+                let alpha = (base_radius / height).atan();
+                let (sin, cos) = alpha.sin_cos();
+                // In the meridian plane the mantle runs from the apex along (cos α, sin α).
+                let t = (s * cos + rho * sin).clamp(0.0, height / cos);
+                nearest(&[
+                    (
+                        (s * alpha.tan() - rho) * cos,
+                        apex + t * cos * axis + t * sin * u,
+                        cos * u - sin * axis,
+                    ),
+                    (height - s, p + (height - s) * axis, axis),
+                ])
+            }
+        }
+    }
+
+    /// The solid moved by `d` \[m\].
+    pub fn translated(self, d: DVec3) -> Solid {
+        let mut s = self;
+        match &mut s {
+            Solid::Box { min, max } => {
+                *min += d;
+                *max += d;
+            }
+            Solid::Sphere { center, .. } => *center += d,
+            Solid::Cylinder { base, .. } => *base += d,
+            Solid::Cone { apex, .. } => *apex += d,
+        }
+        s
+    }
+
+    /// Whether `p` lies outside the solid but within `gap` of its surface.
+    pub fn near_outside(&self, p: DVec3, gap: f64) -> bool {
+        if self.depth(p).is_some() {
+            return false;
+        }
+        let d = match *self {
+            Solid::Box { min, max } => (p.clamp(min, max) - p).length(),
+            Solid::Sphere { center, radius } => (p - center).length() - radius,
+            Solid::Cylinder {
+                base,
+                axis,
+                length,
+                radius,
+            } => {
+                let (s, rho) = axial(p - base, axis);
+                DVec2::new((rho - radius).max(0.0), (-s).max(s - length).max(0.0)).length()
+            }
+            Solid::Cone {
+                apex,
+                axis,
+                height,
+                base_radius,
+            } => {
+                // The meridian section is the triangle apex–(H, R_b)–(H, 0); p is outside it.
+                let (s, rho) = axial(p - apex, axis);
+                let q = DVec2::new(s, rho);
+                let (tip, rim, centre) = (
+                    DVec2::ZERO,
+                    DVec2::new(height, base_radius),
+                    DVec2::new(height, 0.0),
+                );
+                airwater_core::math::distance_to_segment(q, tip, rim)
+                    .min(airwater_core::math::distance_to_segment(q, centre, rim))
+            }
+        };
+        d <= gap
+    }
+}
+
+/// The unit vector along `r`, or `fallback` where `r` is (nearly) zero.
+fn radial(r: DVec3, fallback: DVec3) -> DVec3 {
+    r.try_normalize().unwrap_or(fallback)
 }
 
 /// The distance along the unit `axis` and from it of the offset `r` \[m\].
@@ -232,5 +425,68 @@ mod tests {
             band.iter()
                 .all(|p| p.length() <= r && p.length() > r - depth)
         );
+    }
+
+    /// The closed-form centroid and inertia tensor of each solid match the lattice's sums at
+    /// dx = 5 mm: the centroid within 1 % of the solid's size, each tensor entry within 2 % of the
+    /// tensor's trace; and the nearest surface point of an inside point lies on the surface.
+    #[test]
+    fn mass_properties_match_the_lattice_and_the_nearest_point_is_on_the_surface() {
+        let axis = DVec3::new(2.0, -1.0, 2.0) / 3.0;
+        let solids = [
+            Solid::Box {
+                min: DVec3::ZERO,
+                max: DVec3::new(0.2, 0.1, 0.05),
+            },
+            Solid::Sphere {
+                center: DVec3::splat(0.1),
+                radius: 0.08,
+            },
+            Solid::Cylinder {
+                base: DVec3::ZERO,
+                axis,
+                length: 0.2,
+                radius: 0.05,
+            },
+            Solid::Cone {
+                apex: DVec3::new(0.1, 0.0, 0.0),
+                axis,
+                height: 0.15,
+                base_radius: 0.1,
+            },
+        ];
+        let dx = 0.005;
+        for solid in solids {
+            let points = solid.band_points(dx, f64::INFINITY, DVec3::splat(0.3 * dx));
+            let dv = dx.powi(3);
+            let volume = points.len() as f64 * dv;
+            let centroid = points.iter().sum::<DVec3>() * dv / volume;
+            let mut tensor = DMat3::ZERO;
+            for p in &points {
+                let r = *p - centroid;
+                let outer = DMat3::from_cols(r * r.x, r * r.y, r * r.z);
+                tensor += dv * (DMat3::from_diagonal(DVec3::splat(r.length_squared())) - outer);
+            }
+            let m = solid.mass_properties();
+            let (lo, hi) = solid.bounds();
+            let size = (hi - lo).length();
+            assert!(
+                (m.centroid - centroid).length() < 0.01 * size,
+                "{solid:?}: centroid {} against {centroid}",
+                m.centroid
+            );
+            let trace = m.inertia.x_axis.x + m.inertia.y_axis.y + m.inertia.z_axis.z;
+            let worst = (0..3)
+                .flat_map(|c| (0..3).map(move |r| (c, r)))
+                .map(|(c, r)| (m.inertia.col(c)[r] - tensor.col(c)[r]).abs())
+                .fold(0.0, f64::max);
+            assert!(worst < 0.02 * trace, "{solid:?}: {worst} of trace {trace}");
+            for p in points.iter().step_by(97) {
+                let (q, n) = solid.nearest_surface(*p);
+                let depth = solid.depth(*p).unwrap();
+                assert!(((q - *p).length() - depth).abs() < 1e-9, "{solid:?} at {p}");
+                assert!(solid.depth(q - 1e-6 * n).is_some() && solid.depth(q + 1e-6 * n).is_none());
+            }
+        }
     }
 }

@@ -714,3 +714,62 @@ fn a_case_in_three_dimensions_is_told_by_its_domain() {
     let e = parse(&solid, "t.toml", &[]).unwrap_err().to_string();
     assert!(e.contains("region[0].sphere") && e.contains("2D"), "{e}");
 }
+
+/// A 3D body is one of the solids, placed on the fluid's lattice with its band and mass; the keys
+/// of a 2D body, a 2D shape in 3D and a solid in 2D are refused by name, as is a body outside the
+/// domain.
+#[test]
+fn a_body_in_three_dimensions_is_a_solid_on_the_lattice() {
+    let cone = load("cone-entry", &[]).unwrap();
+    let built = cone.build_3d().unwrap();
+    let sim = &built.simulation;
+    assert_eq!(sim.bodies.len(), 1);
+    let body = &sim.bodies[0];
+    // Density 500 over the cone's volume π R² H / 3; the centroid 3H/4 above the apex.
+    let volume = std::f64::consts::PI * 0.1732_f64.powi(2) * 0.1 / 3.0;
+    assert!((body.rigid.mass / (500.0 * volume) - 1.0).abs() < 1e-12);
+    assert!((body.rigid.pos.z - (0.16 + 0.075)).abs() < 1e-12);
+    // No fluid particle inside the cone.
+    let inside = (0..sim.len()).filter(|&a| {
+        let p = sim.particles.pos[a] - airwater_core::math::Vec3::new(0.22, 0.22, 0.16);
+        let rho = (p.x * p.x + p.y * p.y).sqrt();
+        p.z > 0.0 && p.z < 0.1 && rho < p.z * 1.732
+    });
+    assert_eq!(inside.count(), 0);
+    let text = builtin("cone-entry").unwrap().toml;
+    for (from, to, key) in [
+        (
+            "density = 500.0",
+            "density = 500.0\nangle_deg = 10.0",
+            "body[0].angle_deg",
+        ),
+        (
+            "cone = { apex = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 1.0], height = 0.1, base_radius = 0.1732 }",
+            "circle = { radius = 0.1 }",
+            "body[0].circle",
+        ),
+        (
+            "position = [0.22, 0.22, 0.16]",
+            "position = [0.22, 0.22, 0.25]",
+            "body[0].position",
+        ),
+        (
+            "position = [0.22, 0.22, 0.16]",
+            "position = [0.22, 0.22]",
+            "body[0].position",
+        ),
+    ] {
+        let edited = text.replace(from, to);
+        assert_ne!(edited, text, "{from}");
+        let e = parse(&edited, "t.toml", &[]).unwrap_err().to_string();
+        assert!(e.contains(key), "{key}: {e}");
+    }
+    let two = builtin("wedge").unwrap().toml;
+    let solid = two.replace(
+        "wedge = { deadrise_deg = 30.0, breadth = 0.5, height = 0.29 }",
+        "sphere = { center = [0.0, 0.0, 0.0], radius = 0.1 }",
+    );
+    assert_ne!(solid, two);
+    let e = parse(&solid, "t.toml", &[]).unwrap_err().to_string();
+    assert!(e.contains("body[0].sphere") && e.contains("2D"), "{e}");
+}

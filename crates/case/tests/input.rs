@@ -177,7 +177,7 @@ fn a_body_across_a_wall_never_gets_to_run() {
         &[],
     )
     .unwrap();
-    case.bodies[0].position = [0.5, 0.65];
+    case.bodies[0].position = [0.5, 0.65].into();
     let e = case.build().unwrap_err().to_string();
     assert!(e.contains("lies across wall[1]"), "{e}");
     // A circle across the wall.

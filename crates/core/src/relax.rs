@@ -25,7 +25,8 @@
 //!
 //! The step `κ h²` is set by a single particle displaced in a complete lattice, whose restoring
 //! sum is `Σ_b V ∇∇W_ab δ ≈ −V ∇∇W(0) δ = 1.09 δ/h²` at h = 1.6 dx: κ = 0.3 takes a third of
-//! the displacement per iteration, safely below the limit of collective modes. The descent stalls
+//! the displacement per iteration, safely below the limit of collective modes. In 3D the sum is
+//! `0.51 δ/h²` (it scales as `V W(0)`), and the step is longer by the ratio. The descent stalls
 //! in a glass: on a 30 × 30 block in a band (the unit test) the rms of `h |Σ_b V_b ∇W_ab|` falls
 //! from 0.052 after the jitter to 3.7e-4 in 200 iterations, 8.9e-5 in 1,000, 6.7e-5 in 2,000 while
 //! the particles keep drifting (mean shift 0.23, 0.34, 0.39 dx).
@@ -38,7 +39,7 @@
 //!   lattice, whose start was sped up by air fingers); relaxing the interface too: 10.76.
 
 use crate::kernel::WendlandC2;
-use crate::math::{Real, Vec2};
+use crate::math::{Real, Vector};
 use rayon::prelude::*;
 
 /// Largest initial displacement of a moving particle \[dx\].
@@ -82,25 +83,25 @@ pub struct RelaxReport {
 /// `fixed` the boundary particles (volume `fixed_volume` each), `dx` the lattice spacing, `h` the
 /// smoothing length.
 #[allow(clippy::too_many_arguments)]
-pub fn relax(
-    pos: &mut [Vec2],
+pub fn relax<V: Vector>(
+    pos: &mut [V],
     fluid: &[u16],
     moves: &[bool],
     volume: &[Real],
-    fixed: &[Vec2],
+    fixed: &[V],
     fixed_volume: Real,
     dx: Real,
     h: Real,
     iterations: usize,
 ) -> RelaxReport {
     let n = pos.len();
-    let kernel = WendlandC2::new(h);
+    let kernel = WendlandC2::of::<V>(h);
     if n == 0 || iterations == 0 || !moves.contains(&true) {
         return RelaxReport::default();
     }
     let fixed_bins = (!fixed.is_empty()).then(|| Bins::new(fixed, kernel.support()));
     let gap2 = (WALL_GAP * dx).powi(2);
-    let near_wall = |p: Vec2| {
+    let near_wall = |p: V| {
         fixed_bins
             .as_ref()
             .is_some_and(|f| f.any_within(p, fixed, gap2, |_| true))
@@ -119,15 +120,15 @@ pub fn relax(
     if ids.is_empty() {
         return RelaxReport::default();
     }
-    let origin: Vec<Vec2> = ids.iter().map(|&a| pos[a]).collect();
+    let origin: Vec<V> = ids.iter().map(|&a| pos[a]).collect();
     for (k, &a) in ids.iter().enumerate() {
-        let p = pos[a] + jitter(k as u64) * (JITTER * dx);
+        let p = pos[a] + jitter::<V>(k as u64) * (JITTER * dx);
         if !near_wall(p) {
             pos[a] = p;
         }
     }
     // Every point: fluid particles first, then the fixed ones.
-    let mut points: Vec<Vec2> = pos.iter().chain(fixed).copied().collect();
+    let mut points: Vec<V> = pos.iter().chain(fixed).copied().collect();
     let vols: Vec<Real> = volume
         .iter()
         .copied()
@@ -161,14 +162,14 @@ pub fn relax(
 /// The particles that move: those of a moving fluid with no other fluid in their support and a
 /// full support (fluid and fixed particles together).
 #[allow(clippy::too_many_arguments)]
-fn interior(
-    pos: &[Vec2],
+fn interior<V: Vector>(
+    pos: &[V],
     fluid: &[u16],
     moves: &[bool],
     volume: &[Real],
-    fixed: &[Vec2],
+    fixed: &[V],
     fixed_volume: Real,
-    fixed_bins: Option<&Bins>,
+    fixed_bins: Option<&Bins<V>>,
     dx: Real,
     kernel: &WendlandC2,
 ) -> Vec<usize> {
@@ -178,7 +179,7 @@ fn interior(
     // alignment with it: relaxed against a uniform pressure, the air beside water is out of
     // balance with the water's hydrostatic pressure) or where its support is not full (a free
     // surface, which the descent would spread).
-    let complete = FULL_SUPPORT * lattice_sum(kernel, dx);
+    let complete = FULL_SUPPORT * lattice_sum::<V>(kernel, dx);
     let full = |a: usize| {
         let p = pos[a];
         let inside = all.kernel_sum(p, pos, |b| volume[b], kernel);
@@ -196,18 +197,18 @@ fn interior(
 
 /// The descent of the moving particles `ids` (lattice points `origin`) among all the points (of
 /// volumes `vols`).
-struct Descent<'a> {
+struct Descent<'a, V: Vector> {
     ids: &'a [usize],
-    origin: &'a [Vec2],
+    origin: &'a [V],
     vols: &'a [Real],
     kernel: &'a WendlandC2,
     dx: Real,
     h: Real,
 }
 
-impl Descent<'_> {
+impl<V: Vector> Descent<'_, V> {
     /// The gradient sum on every moving particle.
-    fn sum(&self, grid: &Bins, points: &[Vec2], force: &mut [Vec2]) {
+    fn sum(&self, grid: &Bins<V>, points: &[V], force: &mut [V]) {
         force.par_iter_mut().enumerate().for_each(|(k, f)| {
             let a = self.ids[k];
             *f = grid.gradient_sum(a, points, self.vols, self.kernel);
@@ -215,7 +216,7 @@ impl Descent<'_> {
     }
 
     /// The largest and the rms of `h |force|`.
-    fn residual(&self, force: &[Vec2]) -> (Real, Real) {
+    fn residual(&self, force: &[V]) -> (Real, Real) {
         let (mut max, mut sq) = (0.0 as Real, 0.0);
         for f in force {
             let r = f.length() * self.h;
@@ -228,17 +229,21 @@ impl Descent<'_> {
     /// Runs `iterations` iterations on `points`; the residuals before and after.
     fn run(
         &self,
-        points: &mut [Vec2],
+        points: &mut [V],
         iterations: usize,
-        near_wall: impl Fn(Vec2) -> bool,
+        near_wall: impl Fn(V) -> bool,
     ) -> ((Real, Real), (Real, Real)) {
         let (ids, origin, dx, h) = (self.ids, self.origin, self.dx, self.h);
         let mut grid = Bins::new(points, self.kernel.support());
-        let mut u = vec![Vec2::ZERO; ids.len()];
-        let mut force = vec![Vec2::ZERO; ids.len()];
+        let mut u = vec![V::ZERO; ids.len()];
+        let mut force = vec![V::ZERO; ids.len()];
         self.sum(&grid, points, &mut force);
         let residual_start = self.residual(&force);
-        let step = KAPPA * h * h;
+        // The restoring sum scales as `V W(0)`: 1.09/h² in 2D, 0.51/h² in 3D at h = 1.6 dx, so
+        // the 3D step is longer by their ratio and takes the same third per iteration.
+        let restoring = |k: &WendlandC2, d: i32| k.w(0.0) * dx.powi(d);
+        let ratio = restoring(&WendlandC2::new(h), 2) / restoring(self.kernel, V::DIM as i32);
+        let step = KAPPA * h * h * ratio;
         let cap = STEP_CAP * dx;
         for it in 0..iterations {
             if it > 0 {
@@ -246,7 +251,7 @@ impl Descent<'_> {
                 self.sum(&grid, points, &mut force);
             }
             for (k, &a) in ids.iter().enumerate() {
-                let mut du = MU * u[k] - step * force[k];
+                let mut du = u[k] * MU - force[k] * step;
                 if du.length() > cap {
                     du *= cap / du.length();
                 }
@@ -268,20 +273,26 @@ impl Descent<'_> {
     }
 }
 
-/// `Σ V W` at a point of a complete square lattice of spacing `dx` (itself included).
-fn lattice_sum(k: &WendlandC2, dx: Real) -> Real {
+/// `Σ V W` at a point of a complete square (cubic) lattice of spacing `dx` (itself included).
+fn lattice_sum<V: Vector>(k: &WendlandC2, dx: Real) -> Real {
     let n = (k.support() / dx).ceil() as i64;
+    let depth = if V::DIM == 3 { n } else { 0 };
+    let volume = dx.powi(V::DIM as i32);
     let mut sum = 0.0;
     for i in -n..=n {
         for j in -n..=n {
-            sum += dx * dx * k.w(dx * Vec2::new(i as Real, j as Real).length());
+            for l in -depth..=depth {
+                let at = [i, j, l];
+                let r = V::from_axes(|c| dx * at[c] as Real).length();
+                sum += volume * k.w(r);
+            }
         }
     }
     sum
 }
 
-/// A deterministic displacement in the unit disc for particle `k` (splitmix64).
-fn jitter(k: u64) -> Vec2 {
+/// A deterministic displacement in the unit disc (ball) for particle `k` (splitmix64).
+fn jitter<V: Vector>(k: u64) -> V {
     let mut s = k
         .wrapping_mul(0x9E37_79B9_7F4A_7C15)
         .wrapping_add(0x2545_F491_4F6C_DD1D);
@@ -292,80 +303,108 @@ fn jitter(k: u64) -> Vec2 {
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         ((z ^ (z >> 31)) >> 11) as Real / (1u64 << 53) as Real
     };
-    let (r, t) = (next().sqrt(), next() * std::f64::consts::TAU);
-    Vec2::new(r * t.cos(), r * t.sin())
+    if V::DIM == 2 {
+        let (r, t) = (next().sqrt(), next() * std::f64::consts::TAU);
+        let d = [r * t.cos(), r * t.sin()];
+        V::from_axes(|c| d[c])
+    } else {
+        let (r, cos, t) = (
+            next().cbrt(),
+            2.0 * next() - 1.0,
+            next() * std::f64::consts::TAU,
+        );
+        let sin = (1.0 - cos * cos).sqrt();
+        let d = [r * sin * t.cos(), r * sin * t.sin(), r * cos];
+        V::from_axes(|c| d[c])
+    }
 }
 
-/// Points binned by square cells of the support's size (a counting sort).
-struct Bins {
-    lo: Vec2,
+/// Points binned by square (cubic) cells of the support's size (a counting sort).
+struct Bins<V: Vector> {
+    lo: V,
     cell: Real,
-    nx: usize,
-    ny: usize,
+    /// Cells along each axis (1 along z in 2D).
+    n: [usize; 3],
     start: Vec<u32>,
     items: Vec<u32>,
 }
 
-impl Bins {
-    fn new(points: &[Vec2], cell: Real) -> Self {
-        let (lo, hi) = points.iter().fold(
-            (Vec2::splat(Real::MAX), Vec2::splat(Real::MIN)),
-            |(l, h), &p| (l.min(p), h.max(p)),
-        );
+impl<V: Vector> Bins<V> {
+    fn new(points: &[V], cell: Real) -> Self {
+        let (lo, hi) = points
+            .iter()
+            .fold((V::splat(Real::MAX), V::splat(Real::MIN)), |(l, h), &p| {
+                (l.min(p), h.max(p))
+            });
         // A cell of room below; points beyond the grid are binned into its edge cells.
-        let lo = lo - Vec2::splat(cell);
-        let nx = ((hi.x - lo.x) / cell) as usize + 2;
-        let ny = ((hi.y - lo.y) / cell) as usize + 2;
+        let lo = lo - V::splat(cell);
+        let n = [0, 1, 2].map(|c| {
+            if c < V::DIM {
+                ((hi.axis(c) - lo.axis(c)) / cell) as usize + 2
+            } else {
+                1
+            }
+        });
         let mut b = Self {
             lo,
             cell,
-            nx,
-            ny,
-            start: vec![0; nx * ny + 1],
+            n,
+            start: vec![0; n[0] * n[1] * n[2] + 1],
             items: vec![0; points.len()],
         };
         b.rebin(points);
         b
     }
 
-    fn coords(&self, p: Vec2) -> (usize, usize) {
+    fn coords(&self, p: V) -> [usize; 3] {
         let c = (p - self.lo) / self.cell;
-        (
-            (c.x.max(0.0) as usize).min(self.nx - 1),
-            (c.y.max(0.0) as usize).min(self.ny - 1),
-        )
+        [0, 1, 2].map(|a| {
+            if a < V::DIM {
+                (c.axis(a).max(0.0) as usize).min(self.n[a] - 1)
+            } else {
+                0
+            }
+        })
     }
 
-    fn rebin(&mut self, points: &[Vec2]) {
+    fn cell_of(&self, p: V) -> usize {
+        let [i, j, l] = self.coords(p);
+        (l * self.n[1] + j) * self.n[0] + i
+    }
+
+    fn rebin(&mut self, points: &[V]) {
         self.start.fill(0);
         for &p in points {
-            let (i, j) = self.coords(p);
-            self.start[j * self.nx + i + 1] += 1;
+            let c = self.cell_of(p);
+            self.start[c + 1] += 1;
         }
         for c in 1..self.start.len() {
             self.start[c] += self.start[c - 1];
         }
         let mut fill = self.start.clone();
         for (k, &p) in points.iter().enumerate() {
-            let (i, j) = self.coords(p);
-            let c = j * self.nx + i;
+            let c = self.cell_of(p);
             self.items[fill[c] as usize] = k as u32;
             fill[c] += 1;
         }
     }
 
-    /// The points in the 3 × 3 cells around `p`, as three rows of contiguous cells.
-    fn rows(&self, p: Vec2) -> impl Iterator<Item = &[u32]> + '_ {
-        let (i, j) = self.coords(p);
-        (j.saturating_sub(1)..=(j + 1).min(self.ny - 1)).map(move |jj| {
-            let row = jj * self.nx;
-            let (c0, c1) = (row + i.saturating_sub(1), row + (i + 1).min(self.nx - 1));
-            &self.items[self.start[c0] as usize..self.start[c1 + 1] as usize]
+    /// The points in the 3 × 3 (× 3) cells around `p`, as rows of contiguous cells along x.
+    fn rows(&self, p: V) -> impl Iterator<Item = &[u32]> + '_ {
+        let [i, j, l] = self.coords(p);
+        let [nx, ny, nz] = self.n;
+        let around = |c: usize, n: usize| c.saturating_sub(1)..=(c + 1).min(n - 1);
+        around(l, nz).flat_map(move |ll| {
+            around(j, ny).map(move |jj| {
+                let row = (ll * ny + jj) * nx;
+                let (c0, c1) = (row + i.saturating_sub(1), row + (i + 1).min(nx - 1));
+                &self.items[self.start[c0] as usize..self.start[c1 + 1] as usize]
+            })
         })
     }
 
     /// Whether some point `b` with `pick(b)` lies nearer than `sqrt(r2)` to `p`.
-    fn any_within(&self, p: Vec2, points: &[Vec2], r2: Real, pick: impl Fn(usize) -> bool) -> bool {
+    fn any_within(&self, p: V, points: &[V], r2: Real, pick: impl Fn(usize) -> bool) -> bool {
         self.rows(p).flatten().any(|&b| {
             let b = b as usize;
             pick(b) && (p - points[b]).length_squared() < r2
@@ -373,13 +412,7 @@ impl Bins {
     }
 
     /// `Σ_b vol(b) W(|p − x_b|)` over every point `b`.
-    fn kernel_sum(
-        &self,
-        p: Vec2,
-        points: &[Vec2],
-        vol: impl Fn(usize) -> Real,
-        k: &WendlandC2,
-    ) -> Real {
+    fn kernel_sum(&self, p: V, points: &[V], vol: impl Fn(usize) -> Real, k: &WendlandC2) -> Real {
         let mut sum = 0.0;
         for row in self.rows(p) {
             for &b in row {
@@ -391,10 +424,10 @@ impl Bins {
     }
 
     /// `Σ_b V_b ∇_a W_ab` over every point `b ≠ a`.
-    fn gradient_sum(&self, a: usize, points: &[Vec2], vols: &[Real], k: &WendlandC2) -> Vec2 {
+    fn gradient_sum(&self, a: usize, points: &[V], vols: &[Real], k: &WendlandC2) -> V {
         let p = points[a];
         let s2 = k.support() * k.support();
-        let mut f = Vec2::ZERO;
+        let mut f = V::ZERO;
         for row in self.rows(p) {
             for &b in row {
                 let b = b as usize;
@@ -412,6 +445,7 @@ impl Bins {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::Vec2;
 
     /// A block of particles inside a band of fixed ones three layers deep, all on one lattice.
     pub(super) fn boxed(n: usize, dx: Real) -> (Vec<Vec2>, Vec<Vec2>) {
@@ -489,5 +523,44 @@ mod tests {
         }
         // Fluid 1's interior (rows 14 to 27 of 30, but not beside the side walls' corners) moved.
         assert!(r.moved >= 30 * 13 && r.shift.0 > JITTER, "{r:?}");
+    }
+
+    #[test]
+    fn a_relaxed_cube_is_off_the_lattice_and_in_balance_in_3d() {
+        use crate::math::Vec3;
+        let (dx, n) = (0.01, 12_i64);
+        let (mut pos, mut band) = (Vec::new(), Vec::new());
+        for i in -3..n + 3 {
+            for j in -3..n + 3 {
+                for k in -3..n + 3 {
+                    let p = (Vec3::new(i as Real, j as Real, k as Real) + 0.5) * dx;
+                    let inside = [i, j, k].iter().all(|c| (0..n).contains(c));
+                    if inside { pos.push(p) } else { band.push(p) }
+                }
+            }
+        }
+        let fluid = vec![1; pos.len()];
+        let vol = vec![dx * dx * dx; pos.len()];
+        let r = relax(
+            &mut pos,
+            &fluid,
+            &[false, true],
+            &vol,
+            &band,
+            dx.powi(3),
+            dx,
+            1.6 * dx,
+            200,
+        );
+        // Every particle has a complete support (the band completes it), so all move.
+        assert_eq!(r.moved, (n * n * n) as usize);
+        // The jitter's imbalance is taken away, as in 2D.
+        assert!(r.residual_end.1 < 0.01 * r.residual_start.1, "{r:?}");
+        assert!(r.shift.0 > JITTER && r.shift.1 <= MAX_SHIFT, "{r:?}");
+        for (a, &p) in pos.iter().enumerate() {
+            for &q in band.iter().chain(pos[a + 1..].iter()) {
+                assert!((p - q).length() > 0.5 * dx, "{p:?} {q:?}");
+            }
+        }
     }
 }

@@ -107,7 +107,7 @@ pub(super) fn place_bodies(case: &Case, boundary: &mut BoundaryParticles) -> Vec
 }
 
 /// The core's motion of one degree of freedom.
-fn dof(m: &DofMotion) -> Motion {
+pub(super) fn dof(m: &DofMotion) -> Motion {
     match m {
         DofMotion::Mode(DofMode::Free) => Motion::Free,
         DofMotion::Mode(DofMode::Fixed) => Motion::Fixed,

@@ -18,6 +18,7 @@
 //! - **Setback**: lattice points closer than 1.0 dx to a boundary-particle line are left out.
 
 mod bodies;
+mod bodies3;
 mod lattice;
 mod three;
 mod walls;
@@ -175,10 +176,10 @@ fn build_resolved(
 }
 
 /// The relaxed start: the chosen fluids' interiors off the lattice, the boundary particles held.
-fn relax(
+fn relax<V: Vector>(
     case: &Case,
-    particles: &mut FluidParticles,
-    boundary: &BoundaryParticles,
+    particles: &mut FluidParticles<V>,
+    boundary: &BoundaryParticles<V>,
     boundary_volume: Real,
     stage: &mut dyn FnMut(Stage),
 ) -> RelaxReport {
@@ -213,9 +214,12 @@ fn relax(
     // The relaxation keeps 0.9 dx from the boundary particles, so where a wall lies on the domain's
     // edge it may take a particle up to 0.4 dx past it: such a particle goes back to its lattice
     // point, inside the domain (a random case with a body near the top of a closed tank did this).
-    let (lo, hi) = (v(case.domain.min), v(case.domain.max));
+    let (lo, hi) = (
+        V::from_axes(|c| case.domain.min[c]),
+        V::from_axes(|c| case.domain.max[c]),
+    );
     for (p, &q) in particles.pos.iter_mut().zip(&lattice) {
-        if !(p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y) {
+        if !p.within(lo, hi) {
             *p = q;
         }
     }

@@ -9,11 +9,13 @@
 //!   `BAND_DEPTH` spacings (on every axis), each with its mirror image across the nearest point of
 //!   the box and its normal towards it; crossings are watched on the first layer of a face (not
 //!   along an edge or at a corner). Fluid points in a band are left out.
-//! - The gas is not relaxed off the lattice in 3D (the relaxed start is 2D only).
+//! - **Bodies** (`bodies3.rs`): each body's band on the same lattice after the walls'.
+//! - **Relaxed start**: the gas's interior moved off the lattice as in 2D ([`airwater_core::relax`]).
 
 use super::Built;
 use crate::error::CaseError;
 use crate::schema::Case;
+use crate::solids::Solid;
 use crate::validate::region_solid;
 use airwater_core::math::Vec3;
 use airwater_core::particles::{BoundaryParticles, FluidParticles};
@@ -34,10 +36,19 @@ pub(super) fn build_3d(case: &Case, origin: &str) -> Result<Built<Vec3>, CaseErr
         .filter_map(|w| w.r#box.as_ref())
         .map(|b| (v(&b.min), v(&b.max)))
         .collect();
-    let boundary = box_bands(dx, lo, &walls);
-    let particles = lattice(case, dx, lo, hi, &walls, &fluids, origin)?;
+    let mut boundary = box_bands(dx, lo, &walls);
+    let solids = super::bodies3::solids(case, origin)?;
+    let bodies = super::bodies3::place_bodies(case, &solids, lo + 0.5 * dx, &mut boundary);
+    let mut particles = lattice(case, dx, (lo, hi), &walls, &solids, &fluids, origin)?;
     let rho_max = fluids.iter().map(|f| f.rho0).fold(0.0, Real::max);
     let boundary_volume = dx * dx * dx;
+    let relaxed = super::relax(
+        case,
+        &mut particles,
+        &boundary,
+        boundary_volume,
+        &mut |_| {},
+    );
     let body_force = BodyForce {
         gravity: v(&case.physics.gravity),
         central: None,
@@ -56,6 +67,7 @@ pub(super) fn build_3d(case: &Case, origin: &str) -> Result<Built<Vec3>, CaseErr
         dt_floor_fraction: case.run.dt_floor_fraction,
     };
     let mut simulation = Simulation::new(fluids, particles, boundary, params, settings)
+        .and_then(|s| s.with_bodies(bodies))
         .map_err(|e| CaseError::whole(origin, format!("cannot build the simulation: {e}")))?;
     simulation.stop_on_crossing = case.run.stop_on_crossing;
     let probes = case
@@ -66,7 +78,7 @@ pub(super) fn build_3d(case: &Case, origin: &str) -> Result<Built<Vec3>, CaseErr
     Ok(Built {
         simulation,
         probes,
-        relaxed: Default::default(),
+        relaxed,
     })
 }
 
@@ -88,9 +100,9 @@ fn box_bands(dx: Real, lo: Vec3, walls: &[(Vec3, Vec3)]) -> BoundaryParticles<Ve
 fn lattice(
     case: &Case,
     dx: Real,
-    lo: Vec3,
-    hi: Vec3,
+    (lo, hi): (Vec3, Vec3),
     walls: &[(Vec3, Vec3)],
+    bodies: &[Solid],
     fluids: &[airwater_core::Fluid],
     origin: &str,
 ) -> Result<FluidParticles<Vec3>, CaseError> {
@@ -110,11 +122,14 @@ fn lattice(
     let last = ((b.min(hi) - lo) / dx + 0.5).ceil().min(n);
     let (i0, j0, k0) = (first.x as usize, first.y as usize, first.z as usize);
     let (nx, ny, nz) = (last.x as usize, last.y as usize, last.z as usize);
+    let setback = super::bodies3::SETBACK * dx;
     let in_band = |p: Vec3| {
         walls.iter().any(|&w| {
             let d = to_box(p, w);
             d != Vec3::ZERO && d.abs().max_element() <= BAND_DEPTH * dx
-        })
+        }) || bodies
+            .iter()
+            .any(|s| s.depth(p).is_some() || s.near_outside(p, setback))
     };
     let g = case.physics.gravity[2].abs();
     let mut particles = FluidParticles::default();

@@ -1,7 +1,7 @@
 //! Validation of the bodies (`[[body]]`): each shape's dimensions, mass and motion, and the body
 //! at its initial pose inside the domain, across no wall line and no other body (touching allowed).
 
-use super::check::{Check, fmt_point};
+use super::check::{Check, fmt_point, inside};
 use crate::body::{BodyShape, BodySpec, DofMotion};
 use crate::contact::WorldOutline;
 use crate::error::CaseError;
@@ -25,6 +25,65 @@ impl Case {
             validate_mass(c, i, b)?;
             validate_motion(c, i, b)?;
             placed.push(self.validate_place(c, i, b, &placed)?);
+        }
+        Ok(())
+    }
+
+    /// `[[body]]` of a 3D case: a solid of positive volume, inside the domain at its start (the
+    /// clearance from walls and other bodies is the core's check at the start), its mass and
+    /// motion as in 2D; the orientation is the solid's own (no `angle_deg`), the mass uniform over
+    /// it (no `center_of_mass` or `inertia`), and it starts without spin.
+    pub(super) fn validate_bodies_3d(&self, c: &Check) -> Result<(), CaseError> {
+        let (lo, hi) = (self.domain.min, self.domain.max);
+        for (i, b) in self.bodies.iter().enumerate() {
+            let key = |k: &str| format!("body[{i}].{k}");
+            let earlier = self.bodies[..i].iter().map(|o| o.name.as_str());
+            c.unique_name("body", i, &b.name, earlier)?;
+            let shape = key(b.shape.key());
+            let solid = super::dimension::body_solid(&b.shape)
+                .unwrap_or_else(|| Err("is a 2D shape".into()))
+                .map_err(|m| c.err(shape.clone(), m))?;
+            let volume = solid.volume();
+            if !(volume > 0.0 && volume.is_finite()) {
+                return Err(c.err(shape, "must have a positive, finite volume"));
+            }
+            c.point(&key("position"), b.position)?;
+            c.point(&key("velocity"), b.velocity)?;
+            let at = glam::DVec3::from_array(b.position.xyz());
+            let (a, z) = solid.bounds();
+            if !(inside((a + at).to_array(), lo, hi) && inside((z + at).to_array(), lo, hi)) {
+                return Err(c.err(
+                    key("position"),
+                    format!(
+                        "the body reaches {}–{}, outside the domain {}–{}",
+                        fmt_point((a + at).to_array()),
+                        fmt_point((z + at).to_array()),
+                        fmt_point(lo),
+                        fmt_point(hi)
+                    ),
+                ));
+            }
+            let flat = [
+                ("angle_deg", b.angle_deg != 0.0),
+                ("angular_velocity", b.angular_velocity != 0.0),
+                ("center_of_mass", b.center_of_mass.is_some()),
+                ("inertia", b.inertia.is_some()),
+            ];
+            if let Some((k, _)) = flat.iter().find(|(_, set)| *set) {
+                return Err(c.err(
+                    key(k),
+                    "is a 2D key: a 3D body is turned as its solid is given, of uniform \
+                     density, and starts without spin",
+                ));
+            }
+            if matches!(b.motion.rotation, DofMotion::Prescribed(_)) {
+                return Err(c.err(
+                    key("motion.rotation"),
+                    "a 3D body's rotation is \"free\" or \"fixed\"",
+                ));
+            }
+            validate_mass(c, i, b)?;
+            validate_motion(c, i, b)?;
         }
         Ok(())
     }
@@ -186,6 +245,8 @@ fn validate_shape(c: &Check, i: usize, shape: &BodyShape) -> Result<(), CaseErro
                 ));
             }
         }
+        // 3D: refused in a 2D case by `dimension.rs`, checked in a 3D one by `validate_bodies_3d`.
+        BodyShape::Box(_) | BodyShape::Sphere(_) | BodyShape::Cylinder(_) | BodyShape::Cone(_) => {}
     }
     Ok(())
 }
@@ -215,11 +276,15 @@ fn validate_mass(c: &Check, i: usize, b: &BodySpec) -> Result<(), CaseError> {
 /// `motion`: each prescribed degree of freedom gives exactly one law, finite, a table's times
 /// increasing.
 fn validate_motion(c: &Check, i: usize, b: &BodySpec) -> Result<(), CaseError> {
+    let z = b.motion.z.as_ref().map(|z| ("z", z));
     for (name, m) in [
         ("x", &b.motion.x),
         ("y", &b.motion.y),
         ("rotation", &b.motion.rotation),
-    ] {
+    ]
+    .into_iter()
+    .chain(z)
+    {
         let k = format!("body[{i}].motion.{name}");
         let DofMotion::Prescribed(p) = m else {
             continue;

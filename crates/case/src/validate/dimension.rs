@@ -3,8 +3,9 @@
 //! walls and lattice of a 3D case are checked here too (a 2D case's in `geometry.rs`).
 
 use super::check::{Check, fmt_point, inside};
+use crate::body::BodyShape;
 use crate::error::CaseError;
-use crate::schema::{Case, Region};
+use crate::schema::{Case, Cone, Cylinder, Rect, Region, Sphere};
 use crate::solids::Solid;
 use airwater_core::Real;
 use glam::DVec3;
@@ -45,6 +46,14 @@ impl Case {
                 }
             }
         }
+        for (i, b) in self.bodies.iter().enumerate() {
+            length(format!("body[{i}].position"), b.position.len())?;
+            length(format!("body[{i}].velocity"), b.velocity.len())?;
+            if let BodyShape::Box(r) = &b.shape {
+                length(format!("body[{i}].box.min"), r.min.len())?;
+                length(format!("body[{i}].box.max"), r.max.len())?;
+            }
+        }
         for (i, w) in self.walls.iter().enumerate() {
             if let Some(b) = &w.r#box {
                 length(format!("wall[{i}].box.min"), b.min.len())?;
@@ -70,6 +79,18 @@ impl Case {
                         format!("region[{i}].{key}"),
                         "a solid is a 3D shape (in 2D: rectangle, circle or polygon)",
                     );
+                }
+            }
+            for (i, b) in self.bodies.iter().enumerate() {
+                if body_solid(&b.shape).is_some() {
+                    let key = b.shape.key();
+                    return refuse(
+                        format!("body[{i}].{key}"),
+                        "a solid is a 3D shape (in 2D: polygon, circle, rectangle, wedge or catamaran)",
+                    );
+                }
+                if b.motion.z.is_some() {
+                    return refuse(format!("body[{i}].motion.z"), "z is a 3D motion");
                 }
             }
             return Ok(());
@@ -117,11 +138,14 @@ impl Case {
                 "a 3D wall is the band of boundary particles only (wall_pressure = true)",
             )?;
         }
-        if !self.bodies.is_empty() {
-            refuse(
-                "body".into(),
-                "bodies are not built in 3D yet (only fluids and box walls are)",
-            )?;
+        for (i, b) in self.bodies.iter().enumerate() {
+            if body_solid(&b.shape).is_none() {
+                let key = b.shape.key();
+                refuse(
+                    format!("body[{i}].{key}"),
+                    "a 2D shape (in 3D a body is a box, sphere, cylinder or cone)",
+                )?;
+            }
         }
         Ok(())
     }
@@ -218,6 +242,32 @@ impl Case {
 
 /// The solid of a 3D region: exactly one of `box`, `sphere`, `cylinder`, `cone`.
 pub(crate) fn region_solid(r: &Region) -> Result<Solid, String> {
+    solid_of(
+        r.r#box.as_ref(),
+        r.sphere.as_ref(),
+        r.cylinder.as_ref(),
+        r.cone.as_ref(),
+    )
+}
+
+/// The solid of a 3D body's shape, in its body frame (`None` for a 2D shape).
+pub(crate) fn body_solid(shape: &BodyShape) -> Option<Result<Solid, String>> {
+    Some(match shape {
+        BodyShape::Box(b) => solid_of(Some(b), None, None, None),
+        BodyShape::Sphere(b) => solid_of(None, Some(b), None, None),
+        BodyShape::Cylinder(b) => solid_of(None, None, Some(b), None),
+        BodyShape::Cone(b) => solid_of(None, None, None, Some(b)),
+        _ => return None,
+    })
+}
+
+/// The one solid of the keys given.
+fn solid_of(
+    r#box: Option<&Rect>,
+    sphere: Option<&Sphere>,
+    cylinder: Option<&Cylinder>,
+    cone: Option<&Cone>,
+) -> Result<Solid, String> {
     let v = DVec3::from_array;
     let unit = |a: [Real; 3]| {
         let a = v(a);
@@ -226,19 +276,19 @@ pub(crate) fn region_solid(r: &Region) -> Result<Solid, String> {
             .ok_or_else(|| "its axis must be a finite, non-zero vector".to_string())
     };
     let mut solids = Vec::new();
-    if let Some(b) = &r.r#box {
+    if let Some(b) = r#box {
         solids.push(Solid::Box {
             min: v(b.min.xyz()),
             max: v(b.max.xyz()),
         });
     }
-    if let Some(s) = &r.sphere {
+    if let Some(s) = sphere {
         solids.push(Solid::Sphere {
             center: v(s.center),
             radius: s.radius,
         });
     }
-    if let Some(s) = &r.cylinder {
+    if let Some(s) = cylinder {
         solids.push(Solid::Cylinder {
             base: v(s.base),
             axis: unit(s.axis)?,
@@ -246,7 +296,7 @@ pub(crate) fn region_solid(r: &Region) -> Result<Solid, String> {
             radius: s.radius,
         });
     }
-    if let Some(s) = &r.cone {
+    if let Some(s) = cone {
         solids.push(Solid::Cone {
             apex: v(s.apex),
             axis: unit(s.axis)?,

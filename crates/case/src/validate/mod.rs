@@ -11,7 +11,7 @@ mod check;
 mod dimension;
 mod geometry;
 
-pub(crate) use dimension::region_solid;
+pub(crate) use dimension::{body_solid, region_solid};
 
 use crate::error::CaseError;
 use crate::limits::MAX_STEPS;
@@ -37,6 +37,7 @@ impl Case {
         self.validate_fluids(&c)?;
         if self.dimension() == 3 {
             self.validate_solids(&c)?;
+            self.validate_bodies_3d(&c)?;
         } else {
             self.validate_regions(&c)?;
             self.validate_walls(&c)?;

@@ -71,24 +71,24 @@ impl Case {
         if physics.is_none_or(|p| !p.contains_key("gravity")) {
             self.physics.gravity = [0.0, 0.0, -airwater_core::math::G].into();
         }
-        let regions = table.get("region").and_then(|r| r.as_array());
-        for (i, r) in self.regions.iter_mut().enumerate() {
-            let given = regions
+        // Whether the `i`-th table of the array `array` gives a velocity.
+        let given = |array: &str, i: usize| {
+            table
+                .get(array)
+                .and_then(|r| r.as_array())
                 .and_then(|a| a.get(i))
                 .and_then(|t| t.as_table())
-                .is_some_and(|t| t.contains_key("velocity"));
-            if !given {
-                r.velocity = [0.0, 0.0, 0.0].into();
+                .is_some_and(|t| t.contains_key("velocity"))
+        };
+        let zero = || [0.0, 0.0, 0.0].into();
+        for (i, r) in self.regions.iter_mut().enumerate() {
+            if !given("region", i) {
+                r.velocity = zero();
             }
         }
-        let bodies = table.get("body").and_then(|r| r.as_array());
         for (i, b) in self.bodies.iter_mut().enumerate() {
-            let given = bodies
-                .and_then(|a| a.get(i))
-                .and_then(|t| t.as_table())
-                .is_some_and(|t| t.contains_key("velocity"));
-            if !given {
-                b.velocity = [0.0, 0.0, 0.0].into();
+            if !given("body", i) {
+                b.velocity = zero();
             }
         }
     }

@@ -60,7 +60,19 @@ fn every_builtin_case_runs_a_few_steps_and_writes_the_contract() {
         let case = std::fs::read_to_string(dir.join("case.toml")).unwrap();
         if case.contains("[[body]]") {
             let bodies = std::fs::read_to_string(dir.join("bodies.csv")).unwrap();
-            assert!(bodies.starts_with("time,body,x,y,theta,vx,vy,omega,ax,ay,fx,fy,torque\n"));
+            let dim = airwater_case::load(&dir.join("case.toml").to_string_lossy(), &[])
+                .unwrap()
+                .dimension();
+            let header = if dim == 3 {
+                "time,body,x,y,z,qw,qx,qy,qz,vx,vy,vz,omega_x,omega_y,omega_z,ax,ay,az,fx,fy,fz,torque_x,torque_y,torque_z\n"
+            } else {
+                "time,body,x,y,theta,vx,vy,omega,ax,ay,fx,fy,torque\n"
+            };
+            assert!(
+                bodies.starts_with(header),
+                "{name}: {}",
+                bodies.lines().next().unwrap_or("")
+            );
             assert!(bodies.lines().count() >= 2, "{name}: no body rows");
         }
         let summary = airwater_io::read_summary(&dir).unwrap();

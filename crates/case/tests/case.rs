@@ -716,8 +716,8 @@ fn a_case_in_three_dimensions_is_told_by_its_domain() {
 }
 
 /// A 3D body is one of the solids, placed on the fluid's lattice with its band and mass; the keys
-/// of a 2D body, a 2D shape in 3D and a solid in 2D are refused by name, as is a body outside the
-/// domain.
+/// of a 2D body, a 2D shape in 3D, a solid in 2D, a negative size and a body outside the domain
+/// are refused by name.
 #[test]
 fn a_body_in_three_dimensions_is_a_solid_on_the_lattice() {
     let cone = load("cone-entry", &[]).unwrap();

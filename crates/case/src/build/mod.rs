@@ -31,6 +31,7 @@ use airwater_core::physics::PhysicsParams;
 use airwater_core::physics::body_force::BodyForce;
 use airwater_core::physics::boundary_force;
 use airwater_core::relax::RelaxReport;
+use airwater_core::simulation::Place;
 use airwater_core::{Real, Settings, Simulation, Vec2, Vector};
 
 /// Iterations of the relaxed start ([`airwater_core::relax`]).
@@ -154,24 +155,39 @@ fn build_resolved(
     let (boundary_volume, boundary_mass) = boundary_volume_and_mass(case, &fluids);
     let mut particles = lattice::particles(case, candidates, &fluids, segments, &placed);
     let relaxed = relax(case, &mut particles, &boundary, boundary_volume, stage);
-    check_finite(&particles, origin)?;
     stage(Stage::FirstForces);
     let params = physics_params(case, boundary_volume, boundary_mass);
-    let settings = settings(case);
     let bodies = placed.into_iter().map(|p| p.body).collect();
-    let mut simulation = Simulation::new(fluids, particles, boundary, params, settings)
+    let mut built = finish(case, origin, fluids, particles, boundary, params, bodies)?;
+    built.relaxed = relaxed;
+    Ok(built)
+}
+
+/// The last steps of a build in either dimension: the particles checked finite, the simulation
+/// made with its bodies (its first forces evaluated), and the probes.
+fn finish<V: Vector>(
+    case: &Case,
+    origin: &str,
+    fluids: Vec<airwater_core::Fluid>,
+    particles: FluidParticles<V>,
+    boundary: BoundaryParticles<V>,
+    params: PhysicsParams<V>,
+    bodies: Vec<V::Body>,
+) -> Result<Built<V>, CaseError> {
+    check_finite(&particles, origin)?;
+    let mut simulation = Simulation::new(fluids, particles, boundary, params, settings(case))
         .and_then(|s| s.with_bodies(bodies))
         .map_err(|e| CaseError::whole(origin, format!("cannot build the simulation: {e}")))?;
     simulation.stop_on_crossing = case.run.stop_on_crossing;
     let probes = case
         .probes
         .iter()
-        .map(|p| (p.name.clone(), v(p.position)))
+        .map(|p| (p.name.clone(), V::from_axes(|c| p.position[c])))
         .collect();
     Ok(Built {
         simulation,
         probes,
-        relaxed,
+        relaxed: RelaxReport::default(),
     })
 }
 
@@ -263,14 +279,14 @@ fn physics_params_with<V: Vector>(
     }
 }
 
-fn settings(case: &Case) -> Settings {
+fn settings<V: Vector>(case: &Case) -> Settings<V> {
     let (settle_time, settle_damping) = crate::balance::default_settling(case);
     Settings {
         dx: case.resolution.dx,
         h_over_dx: case.resolution.h_over_dx,
         cfl: case.run.cfl,
-        domain_min: v(case.domain.min),
-        domain_max: v(case.domain.max),
+        domain_min: V::from_axes(|c| case.domain.min[c]),
+        domain_max: V::from_axes(|c| case.domain.max[c]),
         settle_time: case.run.settle_time.unwrap_or(settle_time),
         settle_damping: case.run.settle_damping.unwrap_or(settle_damping),
         dt_floor_fraction: case.run.dt_floor_fraction,
@@ -279,21 +295,20 @@ fn settings(case: &Case) -> Settings {
 
 /// Finite inputs can still overflow: a hydrostatic column under a huge gravity, a paraboloid's
 /// peak beyond what the EOS inverts, a velocity gradient over a large domain.
-fn check_finite(particles: &FluidParticles, origin: &str) -> Result<(), CaseError> {
+fn check_finite<V: Vector>(particles: &FluidParticles<V>, origin: &str) -> Result<(), CaseError> {
     if let Some(i) = (0..particles.len()).find(|&i| {
         let (rho, m, vel) = (particles.rho[i], particles.mass[i], particles.vel[i]);
         !(rho.is_finite() && rho > 0.0 && m.is_finite() && m > 0.0 && vel.is_finite())
     }) {
+        let unit = if V::DIM == 3 { "kg" } else { "kg/m" };
         return Err(CaseError::whole(
             origin,
             format!(
-                "the initial state of the fluid particle at ({}, {}) m is not finite: density {} kg/m³, mass {} kg/m, velocity ({}, {}) m/s (check the gravity, the pressure paraboloids, the velocities and the EOS)",
-                particles.pos[i].x,
-                particles.pos[i].y,
+                "the initial state of the fluid particle at {} m is not finite: density {} kg/m³, mass {} {unit}, velocity {} m/s (check the gravity, the pressure paraboloids, the velocities and the EOS)",
+                Place::of(particles.pos[i]),
                 particles.rho[i],
                 particles.mass[i],
-                particles.vel[i].x,
-                particles.vel[i].y
+                Place::of(particles.vel[i]),
             ),
         ));
     }

@@ -17,11 +17,11 @@ use crate::error::CaseError;
 use crate::schema::Case;
 use crate::solids::Solid;
 use crate::validate::region_solid;
+use airwater_core::Real;
 use airwater_core::math::Vec3;
 use airwater_core::particles::{BoundaryParticles, FluidParticles};
 use airwater_core::physics::body_force::BodyForce;
 use airwater_core::physics::boundary_force::{self, BAND_DEPTH};
-use airwater_core::{Real, Settings, Simulation};
 
 /// Builds a validated 3D case.
 pub(super) fn build_3d(case: &Case, origin: &str) -> Result<Built<Vec3>, CaseError> {
@@ -55,31 +55,9 @@ pub(super) fn build_3d(case: &Case, origin: &str) -> Result<Built<Vec3>, CaseErr
     };
     let boundary_mass = boundary_force::boundary_mass(rho_max, boundary_volume);
     let params = super::physics_params_with(case, body_force, boundary_volume, boundary_mass);
-    let (settle_time, settle_damping) = crate::balance::default_settling(case);
-    let settings = Settings {
-        dx,
-        h_over_dx: case.resolution.h_over_dx,
-        cfl: case.run.cfl,
-        domain_min: lo,
-        domain_max: hi,
-        settle_time: case.run.settle_time.unwrap_or(settle_time),
-        settle_damping: case.run.settle_damping.unwrap_or(settle_damping),
-        dt_floor_fraction: case.run.dt_floor_fraction,
-    };
-    let mut simulation = Simulation::new(fluids, particles, boundary, params, settings)
-        .and_then(|s| s.with_bodies(bodies))
-        .map_err(|e| CaseError::whole(origin, format!("cannot build the simulation: {e}")))?;
-    simulation.stop_on_crossing = case.run.stop_on_crossing;
-    let probes = case
-        .probes
-        .iter()
-        .map(|p| (p.name.clone(), v(&p.position)))
-        .collect();
-    Ok(Built {
-        simulation,
-        probes,
-        relaxed,
-    })
+    let mut built = super::finish(case, origin, fluids, particles, boundary, params, bodies)?;
+    built.relaxed = relaxed;
+    Ok(built)
 }
 
 /// The distance vector from `p` to the nearest point of the box `(a, b)` (zero inside).

@@ -304,11 +304,30 @@ fn solid_of(
             base_radius: s.base_radius,
         });
     }
-    match solids.len() {
-        1 => Ok(solids.remove(0)),
-        0 => Err("needs one shape: `box`, `sphere`, `cylinder` or `cone`".into()),
-        _ => Err(
-            "has more than one shape; give one (a later region overrides an earlier one)".into(),
-        ),
+    let solid = match solids.len() {
+        1 => solids.remove(0),
+        0 => return Err("needs one shape: `box`, `sphere`, `cylinder` or `cone`".into()),
+        _ => {
+            return Err(
+                "has more than one shape; give one (a later region overrides an earlier one)"
+                    .into(),
+            );
+        }
+    };
+    // Each size positive (a product of two negative ones would pass as a positive volume).
+    let sizes: Vec<Real> = match solid {
+        Solid::Box { min, max } => (max - min).to_array().to_vec(),
+        Solid::Sphere { radius, .. } => vec![radius],
+        Solid::Cylinder { length, radius, .. } => vec![length, radius],
+        Solid::Cone {
+            height,
+            base_radius,
+            ..
+        } => vec![height, base_radius],
+    };
+    if sizes.iter().all(|&d| d > 0.0 && d.is_finite()) {
+        Ok(solid)
+    } else {
+        Err("its sizes (a box's max − min on every axis, radii, lengths, heights) must be positive and finite".into())
     }
 }

@@ -7,6 +7,7 @@ use airwater_core::Vec2 as DVec2;
 use airwater_core::{Simulation, Vector};
 use airwater_io::animation::{AnimationOptions, write_animation};
 use airwater_io::driver::{End, Ending, Output, Schedule};
+use airwater_io::projection::{Axis, Section};
 use airwater_io::render::{Field, PictureOptions, Size, select_frames, write_pictures};
 use airwater_io::run_dir::RunDir;
 use airwater_io::run_plots::write_run_plots;
@@ -45,10 +46,19 @@ pub struct RenderArgs {
     /// Fixed colour range LO,HI of the field in SI units (Pa, m/s, kg/m³).
     #[arg(long, value_name = "LO,HI", value_parser = parse_range, allow_hyphen_values = true)]
     pub range: Option<(f64, f64)>,
-    /// Draw only this part of the world, X0,Y0,X1,Y1 in metres (lower left, upper right; default:
-    /// the domain and the walls).
+    /// Draw only this part of the world, X0,Y0,X1,Y1 in metres on the picture's axes (lower left,
+    /// upper right; default: the domain and the walls).
     #[arg(long, value_name = "X0,Y0,X1,Y1", value_parser = parse_view, allow_hyphen_values = true)]
     pub view: Option<(DVec2, DVec2)>,
+    /// A 3D run: draw the particles within dx of the plane AXIS=VALUE, e.g. y=0.22 (default: the
+    /// middle of the domain normal to y). The picture's axes are the other two (x right, z up
+    /// for y).
+    #[arg(long, value_name = "AXIS=VALUE", value_parser = parse_slice, conflicts_with = "along")]
+    pub slice: Option<(Axis, f64)>,
+    /// A 3D run: draw every fluid and body particle seen along this axis (x, y or z), far to near,
+    /// the walls left out.
+    #[arg(long, value_name = "AXIS", value_parser = parse_axis)]
+    pub along: Option<Axis>,
     /// Where the pictures go (default DIR/pictures).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -59,6 +69,20 @@ pub struct RenderArgs {
 
 fn parse_field(s: &str) -> Result<Field, String> {
     s.parse()
+}
+
+fn parse_axis(s: &str) -> Result<Axis, String> {
+    s.parse()
+}
+
+fn parse_slice(s: &str) -> Result<(Axis, f64), String> {
+    let bad = || format!("bad slice {s:?} (expected AXIS=VALUE in metres, e.g. y=0.22)");
+    let (axis, at) = s.split_once('=').ok_or_else(bad)?;
+    let at: f64 = at.trim().parse().map_err(|_| bad())?;
+    if !at.is_finite() {
+        return Err(bad());
+    }
+    Ok((axis.parse()?, at))
 }
 
 fn parse_range(s: &str) -> Result<(f64, f64), String> {
@@ -144,6 +168,11 @@ fn render(args: &RenderArgs) -> Result<(), PictureError> {
         size: args.size.unwrap_or(Size::Width(width)),
         range: args.range,
         view: args.view,
+        section: match (args.slice, args.along) {
+            (Some((axis, at)), _) => Section::Slice { axis, at },
+            (None, Some(axis)) => Section::Along(axis),
+            (None, None) => Section::Default,
+        },
     };
     if args.animate {
         std::fs::create_dir_all(&out)

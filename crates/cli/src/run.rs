@@ -123,8 +123,7 @@ pub fn main(args: RunArgs) -> ExitCode {
             execute(start, args.quiet)
         }
         Ok(Started::Three(mut start)) => {
-            // The pictures and plots of `run` read 2D snapshots only.
-            start.pictures = false;
+            start.pictures = !args.no_pictures;
             execute(start, args.quiet)
         }
         Err(e) => fail(e),

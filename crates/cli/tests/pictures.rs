@@ -1,10 +1,11 @@
 //! Pictures, animations and plots of a run: `run` draws the last snapshot and the plots;
 //! `render` writes PNGs of the asked size with water where water particles are and background
 //! where there is nothing; `render --animate` writes a GIF of more than one frame; `plot` writes
-//! decodable PNGs; a missing directory exits 2. And the speed: drawing a snapshot of 100,000
+//! decodable PNGs; a 3D run is drawn as a slice or a view; a missing directory exits 2. And the speed: drawing a snapshot of 100,000
 //! particles takes well under a second.
 
 use airwater_io::colour::{BACKGROUND, Rgb, WATER};
+use airwater_io::projection::{Axis, Projection, Section};
 use airwater_io::render::{Layout, PictureOptions, Renderer, Size, write_pictures};
 use airwater_io::run_dir::RunDir;
 use airwater_io::snapshot_read::{Kind, Snapshot, SnapshotReader};
@@ -32,6 +33,18 @@ fn decode_png(path: &Path) -> (u32, u32, Vec<u8>) {
 fn pixel(rgb: &[u8], width: u32, (x, y): (f64, f64)) -> Rgb {
     let i = 3 * (y as usize * width as usize + x as usize);
     Rgb(rgb[i], rgb[i + 1], rgb[i + 2])
+}
+
+/// The fluid particle of `snap` nearest to `centre` on the picture's axes.
+fn nearest_fluid(snap: &Snapshot, centre: glam::DVec2) -> usize {
+    (0..snap.len())
+        .filter(|&i| snap.kind[i] == Kind::Fluid)
+        .min_by(|&a, &b| {
+            (snap.pos[a] - centre)
+                .length()
+                .total_cmp(&(snap.pos[b] - centre).length())
+        })
+        .expect("a fluid particle")
 }
 
 /// `render DIR` with the further arguments `args`.
@@ -118,15 +131,7 @@ fn render_writes_pictures_of_the_asked_size_with_water_where_water_is() {
     let (w, h, rgb) = decode_png(&dir.join("pictures/fluid_000004.png"));
     assert_eq!((w, h), (640, 480));
     // A water particle in the middle of the tank, whose neighbours are all water.
-    let centre = glam::DVec2::new(0.5, 0.3);
-    let i = (0..snap.len())
-        .filter(|&i| snap.kind[i] == Kind::Fluid)
-        .min_by(|&a, &b| {
-            (snap.pos[a] - centre)
-                .length()
-                .total_cmp(&(snap.pos[b] - centre).length())
-        })
-        .unwrap();
+    let i = nearest_fluid(&snap, glam::DVec2::new(0.5, 0.3));
     assert_eq!(snap.fluid_names[snap.fluid[i] as usize], "water");
     assert_eq!(pixel(&rgb, w, layout.to_pixel(snap.pos[i])), WATER);
     // Above the free surface (0.6 m) and below the lid: nothing.
@@ -222,6 +227,82 @@ fn missing_or_empty_directories_exit_2() {
     let out = render(&empty, &["--size", "big"]);
     assert_eq!(out.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&empty);
+}
+
+/// A 3D run is drawn as a slice: exactly the particles within dx of the plane, water where water
+/// is; a view along an axis and the run's own picture are written; a slice of a 2D run, or outside
+/// the domain, exits 2 naming why.
+#[test]
+fn a_3d_run_is_drawn_as_a_slice_or_a_view() {
+    let dir = scratch("render-3d");
+    let sets = set_args(&[
+        "run.settle_time=0",
+        "run.end_time=0.004",
+        "run.output_interval=0.002",
+        "resolution.dx=0.04",
+        "resolution.relax=none",
+    ]);
+    ok(&run_quiet("still-tank-3d", &dir, &sets));
+    assert!(dir.join("pictures/fluid_000002.png").is_file());
+    ok(&render(
+        &dir,
+        &["--slice", "y=0.15", "--size", "400x480", "--quiet"],
+    ));
+    let run = RunDir::open(&dir).unwrap();
+    assert_eq!(run.dimension, 3);
+    let slice = PictureOptions {
+        size: Size::Exact(400, 480),
+        section: Section::Slice {
+            axis: Axis::Y,
+            at: 0.15,
+        },
+        ..PictureOptions::default()
+    };
+    let (mut reader, mut snap) = (SnapshotReader::new(), Snapshot::default());
+    let renderer = Renderer::prepare(&run, &slice, &[2], &mut reader, &mut snap).unwrap();
+    let entry = &run.snapshots[2];
+    reader.read(&entry.path, entry.time, &mut snap).unwrap();
+    // The same snapshot seen along x: its picture's first axis is y.
+    let mut all = Snapshot::default();
+    reader.projection = Projection::Along(Axis::X);
+    reader.read(&entry.path, entry.time, &mut all).unwrap();
+    let near = |s: &Snapshot, i: usize| (s.pos[i].x - 0.15).abs() <= 0.04;
+    let fluid = |s: &Snapshot, i: usize| s.kind[i] == Kind::Fluid;
+    let in_slab = (0..all.len())
+        .filter(|&i| fluid(&all, i) && near(&all, i))
+        .count();
+    let sliced = (0..snap.len()).filter(|&i| fluid(&snap, i)).count();
+    assert!(in_slab > 0 && sliced == in_slab, "{sliced} vs {in_slab}");
+    let (w, _, rgb) = decode_png(&dir.join("pictures/fluid_000002.png"));
+    let i = nearest_fluid(&snap, glam::DVec2::new(0.15, 0.1));
+    assert_eq!(snap.fluid_names[snap.fluid[i] as usize], "water");
+    assert_eq!(
+        pixel(&rgb, w, renderer.layout().to_pixel(snap.pos[i])),
+        WATER
+    );
+    ok(&render(
+        &dir,
+        &[
+            "--along",
+            "z",
+            "--out",
+            dir.join("top").to_str().unwrap(),
+            "--quiet",
+        ],
+    ));
+    assert!(dir.join("top/fluid_000002.png").is_file());
+    let refused = |dir: &Path, args: &[&str], why: &str| {
+        let out = render(dir, args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains(why) && !err.contains("panicked"), "{err}");
+    };
+    refused(&dir, &["--slice", "z=2"], "outside the domain");
+    refused(&dir, &["--slice", "w=0.1"], "expected x, y or z");
+    let flat = small_run("render-3d-flat");
+    refused(&flat, &["--along", "y"], "2D run");
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(&flat);
 }
 
 /// One 100,000-particle snapshot (the dam break at dx = 4.5 mm: 98,568 fluid and 9,363 wall

@@ -36,6 +36,7 @@ pub mod error;
 mod fsutil;
 pub mod image;
 pub mod plot;
+pub mod projection;
 pub mod pvd;
 pub mod render;
 pub mod run_dir;

@@ -7,7 +7,7 @@
 //! version still draws; without it the picture falls back to the particles' extent and spacing.
 
 use crate::error::{IoError, PictureError};
-use glam::DVec2;
+use glam::DVec3;
 use std::path::{Path, PathBuf};
 
 /// One snapshot listed in `times.csv`.
@@ -39,8 +39,10 @@ pub struct RunDir {
     pub case_name: Option<String>,
     /// Fluid lattice spacing `resolution.dx` \[m\].
     pub dx: Option<f64>,
-    /// The case's domain (`domain.min`, `domain.max`) \[m\].
-    pub domain: Option<(DVec2, DVec2)>,
+    /// The case's domain (`domain.min`, `domain.max`) \[m\]; z is 0 in 2D.
+    pub domain: Option<(DVec3, DVec3)>,
+    /// The case's dimension: 3 when its domain has three numbers a corner, else 2.
+    pub dimension: usize,
     /// The fluids in case order (the order of the snapshots' fluid index).
     pub fluids: Vec<FluidInfo>,
     /// The bodies' names in case order (the snapshots' body index).
@@ -61,6 +63,7 @@ impl RunDir {
         }
         let mut run = RunDir {
             dir: dir.to_path_buf(),
+            dimension: 2,
             ..RunDir::default()
         };
         let case = dir.join("case.toml");
@@ -89,25 +92,29 @@ impl RunDir {
             self.dx = Some(dx);
         }
         if let Some(domain) = table.get("domain") {
-            let corner = |key: &str| -> Result<DVec2, PictureError> {
+            let corner = |key: &str| -> Result<(DVec3, usize), PictureError> {
                 let full = format!("domain.{key}");
                 let v = domain
                     .get(key)
                     .and_then(|v| v.as_array())
-                    .ok_or_else(|| bad(&full, "missing or not an array [x, y]"))?;
-                match v.as_slice() {
-                    [x, y] => match (number(x), number(y)) {
-                        (Some(x), Some(y)) => Ok(DVec2::new(x, y)),
-                        _ => Err(bad(&full, "not two numbers")),
-                    },
-                    _ => Err(bad(&full, "not an array of two numbers [x, y]")),
+                    .ok_or_else(|| bad(&full, "missing or not an array [x, y] or [x, y, z]"))?;
+                let numbers: Option<Vec<f64>> = v.iter().map(number).collect();
+                match numbers.as_deref() {
+                    Some(&[x, y]) => Ok((DVec3::new(x, y, 0.0), 2)),
+                    Some(&[x, y, z]) => Ok((DVec3::new(x, y, z), 3)),
+                    _ => Err(bad(&full, "not an array of two or three numbers")),
                 }
             };
-            let (min, max) = (corner("min")?, corner("max")?);
-            if !(max.x > min.x && max.y > min.y) {
-                return Err(bad("domain", "max must exceed min in x and y"));
+            let ((min, d_min), (max, d_max)) = (corner("min")?, corner("max")?);
+            if d_min != d_max {
+                return Err(bad("domain", "min and max have different lengths"));
+            }
+            let exceeds = (0..d_min).all(|k| max[k] > min[k]);
+            if !exceeds {
+                return Err(bad("domain", "max must exceed min on every axis"));
             }
             self.domain = Some((min, max));
+            self.dimension = d_min;
         }
         if let Some(fluids) = table.get("fluid").and_then(|v| v.as_array()) {
             for (i, f) in fluids.iter().enumerate() {
@@ -260,7 +267,8 @@ mod tests {
         let run = RunDir::open(&dir).unwrap();
         assert_eq!(run.case_name.as_deref(), Some("t"));
         assert_eq!(run.dx, Some(0.01));
-        assert_eq!(run.domain, Some((DVec2::ZERO, DVec2::new(2.0, 1.0))));
+        assert_eq!(run.domain, Some((DVec3::ZERO, DVec3::new(2.0, 1.0, 0.0))));
+        assert_eq!(run.dimension, 2);
         assert_eq!(run.fluids.len(), 2);
         assert_eq!(run.fluids[1].name, "air");
         assert_eq!(run.body_names, vec!["wedge".to_string()]);

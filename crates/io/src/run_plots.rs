@@ -3,10 +3,11 @@
 //!
 //! - from `bodies.csv`, one line per body: `bodies_position.png` (x, y \[m\], θ \[rad\]),
 //!   `bodies_velocity.png` (vx, vy [m/s], ω [rad/s]), `bodies_acceleration.png` (ax, ay [m/s²]),
-//!   `bodies_force.png` (the fluids' force fx, fy [N/m] and torque [N·m/m]);
+//!   `bodies_force.png` (the fluids' force fx, fy [N/m] and torque [N·m/m]); in 3D the x, y, z of
+//!   each, ω and the torque as vectors, forces in N and torques in N·m;
 //! - from `probes.csv`: `probes.png`, gauge pressure (Pa, or kPa beyond 10 kPa) of every probe;
 //! - from `diagnostics.csv`: `diagnostics.png`, the kinetic energy, the change since the first row
-//!   of the potential, internal and total energy [J/m], the largest speed [m/s] and the relative
+//!   of the potential, internal and total energy [J/m; J in 3D], the largest speed [m/s] and the relative
 //!   change of each fluid's mass (each panel when its columns are there).
 
 use crate::error::PictureError;
@@ -38,7 +39,10 @@ pub fn write_run_plots(dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, Pictu
         figures.extend(probe_figure(&t)?);
     }
     if let Some(t) = Table::read(&dir.join("diagnostics.csv"))? {
-        figures.extend(diagnostics_figure(&t)?);
+        // Energies per metre of depth in 2D.
+        let three = crate::run_dir::RunDir::open(dir).is_ok_and(|r| r.dimension == 3);
+        let energy = if three { "J" } else { "J/m" };
+        figures.extend(diagnostics_figure(&t, energy)?);
     }
     let mut written = Vec::new();
     if figures.is_empty() {
@@ -55,6 +59,87 @@ pub fn write_run_plots(dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, Pictu
     Ok(written)
 }
 
+/// A figure of `bodies.csv`: its file name, title and columns with their axis labels.
+type Group = (
+    &'static str,
+    &'static str,
+    &'static [(&'static str, &'static str)],
+);
+
+/// The body figures of a 2D run (per metre of depth).
+const GROUPS_2D: [Group; 4] = [
+    (
+        "bodies_position",
+        "Bodies: position of the centre of mass and angle",
+        &[("x", "x [m]"), ("y", "y [m]"), ("theta", "θ [rad]")],
+    ),
+    (
+        "bodies_velocity",
+        "Bodies: velocity",
+        &[
+            ("vx", "vx [m/s]"),
+            ("vy", "vy [m/s]"),
+            ("omega", "ω [rad/s]"),
+        ],
+    ),
+    (
+        "bodies_acceleration",
+        "Bodies: acceleration",
+        &[("ax", "ax [m/s²]"), ("ay", "ay [m/s²]")],
+    ),
+    (
+        "bodies_force",
+        "Bodies: force and torque of the fluids (without gravity)",
+        &[
+            ("fx", "fx [N/m]"),
+            ("fy", "fy [N/m]"),
+            ("torque", "torque [N·m/m]"),
+        ],
+    ),
+];
+
+/// The body figures of a 3D run.
+const GROUPS_3D: [Group; 4] = [
+    (
+        "bodies_position",
+        "Bodies: position of the centre of mass",
+        &[("x", "x [m]"), ("y", "y [m]"), ("z", "z [m]")],
+    ),
+    (
+        "bodies_velocity",
+        "Bodies: velocity and angular velocity",
+        &[
+            ("vx", "vx [m/s]"),
+            ("vy", "vy [m/s]"),
+            ("vz", "vz [m/s]"),
+            ("omega_x", "ωx [rad/s]"),
+            ("omega_y", "ωy [rad/s]"),
+            ("omega_z", "ωz [rad/s]"),
+        ],
+    ),
+    (
+        "bodies_acceleration",
+        "Bodies: acceleration",
+        &[
+            ("ax", "ax [m/s²]"),
+            ("ay", "ay [m/s²]"),
+            ("az", "az [m/s²]"),
+        ],
+    ),
+    (
+        "bodies_force",
+        "Bodies: force and torque of the fluids (without gravity)",
+        &[
+            ("fx", "fx [N]"),
+            ("fy", "fy [N]"),
+            ("fz", "fz [N]"),
+            ("torque_x", "torque x [N·m]"),
+            ("torque_y", "torque y [N·m]"),
+            ("torque_z", "torque z [N·m]"),
+        ],
+    ),
+];
+
 fn body_figures(t: &Table) -> Result<Vec<(&'static str, Vec<LinePlot>)>, PictureError> {
     if t.is_empty() {
         return Ok(Vec::new());
@@ -68,36 +153,11 @@ fn body_figures(t: &Table) -> Result<Vec<(&'static str, Vec<LinePlot>)>, Picture
             names.push(name);
         }
     }
-    let groups = [
-        (
-            "bodies_position",
-            "Bodies: position of the centre of mass and angle",
-            &[("x", "x [m]"), ("y", "y [m]"), ("theta", "θ [rad]")][..],
-        ),
-        (
-            "bodies_velocity",
-            "Bodies: velocity",
-            &[
-                ("vx", "vx [m/s]"),
-                ("vy", "vy [m/s]"),
-                ("omega", "ω [rad/s]"),
-            ][..],
-        ),
-        (
-            "bodies_acceleration",
-            "Bodies: acceleration",
-            &[("ax", "ax [m/s²]"), ("ay", "ay [m/s²]")][..],
-        ),
-        (
-            "bodies_force",
-            "Bodies: force and torque of the fluids (without gravity)",
-            &[
-                ("fx", "fx [N/m]"),
-                ("fy", "fy [N/m]"),
-                ("torque", "torque [N·m/m]"),
-            ][..],
-        ),
-    ];
+    let groups = if t.column("z").is_some() {
+        GROUPS_3D
+    } else {
+        GROUPS_2D
+    };
     let mut out = Vec::new();
     for (file, title, columns) in groups {
         let mut panels = Vec::new();
@@ -155,7 +215,10 @@ fn probe_figure(t: &Table) -> Result<Option<(&'static str, Vec<LinePlot>)>, Pict
     Ok(Some(("probes", vec![plot])))
 }
 
-fn diagnostics_figure(t: &Table) -> Result<Option<(&'static str, Vec<LinePlot>)>, PictureError> {
+fn diagnostics_figure(
+    t: &Table,
+    energy: &str,
+) -> Result<Option<(&'static str, Vec<LinePlot>)>, PictureError> {
     if t.is_empty() {
         return Ok(None);
     }
@@ -175,14 +238,22 @@ fn diagnostics_figure(t: &Table) -> Result<Option<(&'static str, Vec<LinePlot>)>
     let kinetic = col("kinetic_energy")?;
     if let Some(k) = &kinetic {
         panels.push(
-            LinePlot::new("Diagnostics", "time [s]", "kinetic energy [J/m]")
-                .with(Series::line("kinetic", k.clone())),
+            LinePlot::new(
+                "Diagnostics",
+                "time [s]",
+                format!("kinetic energy [{energy}]"),
+            )
+            .with(Series::line("kinetic", k.clone())),
         );
     }
     let potential = col("potential_energy")?;
     let internal = col("internal_energy")?;
     if potential.is_some() || internal.is_some() {
-        let mut plot = LinePlot::new("", "time [s]", "energy change since start [J/m]");
+        let mut plot = LinePlot::new(
+            "",
+            "time [s]",
+            format!("energy change since start [{energy}]"),
+        );
         if let Some(p) = &potential {
             plot.push(Series::line("potential", change(p)));
         }

@@ -14,9 +14,10 @@
 //! time: [`SnapshotReader::read`] takes the time from `times.csv`.
 
 use crate::error::{IoError, PictureError};
+use crate::projection::Projection;
 use base64::Engine as _;
 use base64::engine::general_purpose::STANDARD;
-use glam::DVec2;
+use glam::{DVec2, DVec3};
 use std::path::Path;
 
 /// What a particle is, as the VTU's `kind` field says.
@@ -38,10 +39,13 @@ pub struct Snapshot {
     /// The fluid names, by fluid index (`fluid_names` of the VTU, or in order of first appearance
     /// in a CSV snapshot).
     pub fluid_names: Vec<String>,
-    /// Position \[m\].
+    /// Position \[m\] on the picture's axes ([`Projection`]; x and y in 2D).
     pub pos: Vec<DVec2>,
-    /// Velocity [m/s].
+    /// Velocity [m/s] on the picture's axes.
     pub vel: Vec<DVec2>,
+    /// The velocity along the axis the picture drops [m/s] (z in a 2D or plane reading: 0 in 2D);
+    /// may be empty (then 0).
+    pub vel_out: Vec<f64>,
     /// Density [kg/m³].
     pub rho: Vec<f64>,
     /// Gauge pressure \[Pa\] (0 on boundary particles).
@@ -54,6 +58,9 @@ pub struct Snapshot {
     pub kind: Vec<Kind>,
     /// The owning body's index, −1 for fluid and wall particles.
     pub body: Vec<i32>,
+    /// Whether the particles are in drawing order, far to near (a view along an axis), rather
+    /// than fluids first and the boundary on top.
+    pub depth_sorted: bool,
 }
 
 impl Snapshot {
@@ -72,21 +79,35 @@ impl Snapshot {
         self.fluid_names.clear();
         self.pos.clear();
         self.vel.clear();
+        self.vel_out.clear();
         self.rho.clear();
         self.p.clear();
         self.mass.clear();
         self.fluid.clear();
         self.kind.clear();
         self.body.clear();
+        self.depth_sorted = false;
+    }
+
+    /// The speed of particle `i` [m/s], the dropped component included.
+    pub fn speed(&self, i: usize) -> f64 {
+        let w = self.vel_out.get(i).copied().unwrap_or(0.0);
+        (self.vel[i].length_squared() + w * w).sqrt()
     }
 }
 
-/// Reads snapshots one after the other into a reused [`Snapshot`].
+/// Reads snapshots one after the other into a reused [`Snapshot`], through its [`Projection`]
+/// (the plane by default).
 #[derive(Debug, Default)]
 pub struct SnapshotReader {
+    /// What part of a 3D snapshot is read, and on which axes.
+    pub projection: Projection,
     text: Vec<u8>,
     bytes: Vec<u8>,
     cleaned: Vec<u8>,
+    points: Vec<DVec3>,
+    velocities: Vec<DVec3>,
+    order: Vec<u32>,
 }
 
 impl SnapshotReader {
@@ -105,12 +126,19 @@ impl SnapshotReader {
     ) -> Result<(), PictureError> {
         snap.clear();
         self.text.clear();
+        self.points.clear();
+        self.velocities.clear();
         let mut file = std::fs::File::open(path).map_err(|e| IoError::new("open", path, e))?;
         std::io::Read::read_to_end(&mut file, &mut self.text)
             .map_err(|e| IoError::new("read", path, e))?;
         match path.extension().and_then(|e| e.to_str()) {
             Some("vtu") => self.parse_vtu(path, snap)?,
-            Some("csv") => parse_csv(&self.text, path, snap)?,
+            Some("csv") => parse_csv(
+                &self.text,
+                path,
+                snap,
+                (&mut self.points, &mut self.velocities),
+            )?,
             _ => {
                 return Err(PictureError::format(
                     path,
@@ -121,6 +149,8 @@ impl SnapshotReader {
         if !snap.time.is_finite() {
             snap.time = time;
         }
+        self.projection
+            .apply(&self.points, &self.velocities, snap, &mut self.order);
         Ok(())
     }
 
@@ -179,15 +209,14 @@ impl SnapshotReader {
                     array.len()
                 )));
             }
+            let triple =
+                |i: usize| DVec3::new(array.f64(3 * i), array.f64(3 * i + 1), array.f64(3 * i + 2));
             match wanted {
                 b"Points" => {
                     have_points = true;
-                    snap.pos
-                        .extend((0..n).map(|i| DVec2::new(array.f64(3 * i), array.f64(3 * i + 1))));
+                    self.points.extend((0..n).map(triple));
                 }
-                b"velocity" => snap
-                    .vel
-                    .extend((0..n).map(|i| DVec2::new(array.f64(3 * i), array.f64(3 * i + 1)))),
+                b"velocity" => self.velocities.extend((0..n).map(triple)),
                 b"density" => snap.rho.extend((0..n).map(|i| array.f64(i))),
                 b"pressure" => snap.p.extend((0..n).map(|i| array.f64(i))),
                 b"mass" => snap.mass.extend((0..n).map(|i| array.f64(i))),
@@ -267,12 +296,10 @@ fn read_field_data(
     Ok(())
 }
 
-/// Fills the arrays the file lacks (`n` points): zero velocity, NaN density, pressure and mass,
-/// fluid 0, a kind from the fluid index, no body; marks body particles by their body index.
+/// Fills the arrays the file lacks (`n` points): NaN density, pressure and mass, fluid 0, a kind
+/// from the fluid index, no body; marks body particles by their body index. (A missing velocity
+/// is zero: [`Projection::apply`].)
 fn fill_missing(snap: &mut Snapshot, n: usize, have_kind: bool, have_body: bool) {
-    if snap.vel.is_empty() {
-        snap.vel.resize(n, DVec2::ZERO);
-    }
     if snap.rho.is_empty() {
         snap.rho.resize(n, f64::NAN);
     }
@@ -304,8 +331,14 @@ fn fill_missing(snap: &mut Snapshot, n: usize, have_kind: bool, have_body: bool)
     }
 }
 
-/// Parses a CSV snapshot (`x,y,vx,vy,rho,p,fluid`).
-fn parse_csv(text: &[u8], path: &Path, snap: &mut Snapshot) -> Result<(), PictureError> {
+/// Parses a CSV snapshot (`x,y,vx,vy,rho,p,fluid`, or `x,y,z,vx,vy,vz,rho,p,fluid`) into `snap`
+/// and the positions and velocities `(points, velocities)`.
+fn parse_csv(
+    text: &[u8],
+    path: &Path,
+    snap: &mut Snapshot,
+    (points, velocities): (&mut Vec<DVec3>, &mut Vec<DVec3>),
+) -> Result<(), PictureError> {
     let bad = |what: String| PictureError::format(path, what);
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
@@ -314,24 +347,23 @@ fn parse_csv(text: &[u8], path: &Path, snap: &mut Snapshot) -> Result<(), Pictur
         .byte_headers()
         .map_err(|e| bad(format!("header: {e}")))?
         .clone();
+    let find = |name: &str| headers.iter().position(|h| h == name.as_bytes());
+    let three = find("z").is_some();
     let column = |name: &str| {
-        headers
-            .iter()
-            .position(|h| h == name.as_bytes())
-            .ok_or_else(|| {
-                bad(format!(
-                    "no column {name:?} (expected x,y,vx,vy,rho,p,fluid)"
-                ))
-            })
+        find(name).ok_or_else(|| {
+            bad(format!(
+                "no column {name:?} (expected x,y,vx,vy,rho,p,fluid or x,y,z,vx,vy,vz,rho,p,fluid)"
+            ))
+        })
     };
-    let cols = [
-        column("x")?,
-        column("y")?,
-        column("vx")?,
-        column("vy")?,
-        column("rho")?,
-        column("p")?,
-    ];
+    let mut names = vec!["x", "y", "z", "vx", "vy", "vz", "rho", "p"];
+    if !three {
+        names.retain(|n| !n.contains('z'));
+    }
+    let cols = names
+        .iter()
+        .map(|n| column(n))
+        .collect::<Result<Vec<_>, _>>()?;
     let fluid_col = column("fluid")?;
     let mut record = csv::ByteRecord::new();
     let mut line = 1;
@@ -342,9 +374,15 @@ fn parse_csv(text: &[u8], path: &Path, snap: &mut Snapshot) -> Result<(), Pictur
             Err(e) => return Err(bad(format!("line {}: {e}", line + 1))),
         }
         line += 1;
-        let mut v = [0.0; 6];
+        // x, y, z, vx, vy, vz, rho, p; z and vz 0 in 2D.
+        let mut v = [0.0; 8];
+        let slots: &[usize] = if three {
+            &[0, 1, 2, 3, 4, 5, 6, 7]
+        } else {
+            &[0, 1, 3, 4, 6, 7]
+        };
         for (k, &c) in cols.iter().enumerate() {
-            v[k] = record
+            v[slots[k]] = record
                 .get(c)
                 .and_then(|s| std::str::from_utf8(s).ok()?.trim().parse().ok())
                 .ok_or_else(|| bad(format!("line {line}: column {} is not a number", k + 1)))?;
@@ -358,10 +396,10 @@ fn parse_csv(text: &[u8], path: &Path, snap: &mut Snapshot) -> Result<(), Pictur
                 snap.fluid_names.len() - 1
             }
         };
-        snap.pos.push(DVec2::new(v[0], v[1]));
-        snap.vel.push(DVec2::new(v[2], v[3]));
-        snap.rho.push(v[4]);
-        snap.p.push(v[5]);
+        points.push(DVec3::new(v[0], v[1], v[2]));
+        velocities.push(DVec3::new(v[3], v[4], v[5]));
+        snap.rho.push(v[6]);
+        snap.p.push(v[7]);
         snap.mass.push(f64::NAN);
         snap.fluid.push(fluid as i32);
         snap.kind.push(Kind::Fluid);
@@ -570,26 +608,46 @@ mod tests {
         assert_eq!(element_content(text, start, tag), Some(&b"12 3"[..]));
     }
 
+    /// Parses a CSV snapshot and reads it on the plane, as the reader does.
+    fn csv(text: &[u8], snap: &mut Snapshot) -> Result<(), PictureError> {
+        let (mut points, mut vels) = (Vec::new(), Vec::new());
+        parse_csv(text, Path::new("s.csv"), snap, (&mut points, &mut vels))?;
+        Projection::Plane.apply(&points, &vels, snap, &mut Vec::new());
+        Ok(())
+    }
+
     #[test]
     fn csv_snapshot_names_fluids_in_order() {
         let text = b"x,y,vx,vy,rho,p,fluid\n0,0,1,0,1000,5,water\n1,0,0,2,1.2,0,air\n2,0,0,0,1000,1,water\n";
         let mut snap = Snapshot::default();
-        parse_csv(text, Path::new("s.csv"), &mut snap).unwrap();
+        csv(text, &mut snap).unwrap();
         assert_eq!(snap.len(), 3);
         assert_eq!(snap.fluid_names, vec!["water", "air"]);
         assert_eq!(snap.fluid, vec![0, 1, 0]);
         assert_eq!(snap.vel[1], DVec2::new(0.0, 2.0));
-        let e = parse_csv(b"x,y\n0,0\n", Path::new("s.csv"), &mut Snapshot::default()).unwrap_err();
+        let e = csv(b"x,y\n0,0\n", &mut Snapshot::default()).unwrap_err();
         assert!(
             e.to_string().contains("s.csv") && e.to_string().contains("vx"),
             "{e}"
         );
-        let e = parse_csv(
+        let e = csv(
             b"x,y,vx,vy,rho,p,fluid\n0,zero,1,0,1000,5,water\n",
-            Path::new("s.csv"),
             &mut Snapshot::default(),
         )
         .unwrap_err();
         assert!(e.to_string().contains("line 2"), "{e}");
+    }
+
+    /// A 3D CSV snapshot reads its z and vz: on the plane vz is the dropped component.
+    #[test]
+    fn csv_snapshot_in_3d_keeps_z() {
+        let text = b"x,y,z,vx,vy,vz,rho,p,fluid\n0,1,2,3,4,5,1000,5,water\n";
+        let mut snap = Snapshot::default();
+        csv(text, &mut snap).unwrap();
+        assert_eq!(snap.pos[0], DVec2::new(0.0, 1.0));
+        assert_eq!((snap.vel[0], snap.vel_out[0]), (DVec2::new(3.0, 4.0), 5.0));
+        assert_eq!(snap.speed(0), 50f64.sqrt());
+        let e = csv(b"x,y,z,vx,vy,rho,p,fluid\n", &mut Snapshot::default()).unwrap_err();
+        assert!(e.to_string().contains("vz"), "{e}");
     }
 }

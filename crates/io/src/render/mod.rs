@@ -11,6 +11,10 @@
 //! first, then walls and bodies on top; a disc smaller than a pixel still sets the pixel its
 //! centre lies in.
 //!
+//! A 3D run is drawn as a slice (by default the particles within `dx` of the domain's middle
+//! plane normal to y, x to the right and z up) or as a view along an axis, far to near, walls left
+//! out ([`crate::projection`]).
+//!
 //! The picture frames a fixed view of the whole run — the case's domain and every boundary
 //! particle, with a margin of `dx` — and a field's colour range is fixed over the pictures made
 //! together (from the 0.5 % and 99.5 % quantiles of up to eight of them, so that single fast air
@@ -36,6 +40,7 @@ pub use scale::FieldScale;
 use crate::colour::{self, AIR, BACKGROUND, INK, Rgb, WALL};
 use crate::error::PictureError;
 use crate::image::Image;
+use crate::projection::Section;
 use crate::run_dir::{RunDir, SnapshotEntry};
 use crate::snapshot_read::{Snapshot, SnapshotReader};
 use glam::DVec2;
@@ -132,9 +137,11 @@ pub struct PictureOptions {
     pub size: Size,
     /// The colour range of the field in SI units (Pa, m/s, kg/m³); `None`: from the snapshots.
     pub range: Option<(f64, f64)>,
-    /// The part of the world drawn, lower left and upper right corners \[m\]; `None`: the domain
-    /// and every boundary particle.
+    /// The part of the world drawn, lower left and upper right corners \[m\] on the picture's
+    /// axes; `None`: the domain and every boundary particle.
     pub view: Option<(DVec2, DVec2)>,
+    /// What part of a 3D run is drawn ([`crate::projection`]).
+    pub section: Section,
 }
 
 impl Default for PictureOptions {
@@ -144,6 +151,7 @@ impl Default for PictureOptions {
             size: Size::Width(1200),
             range: None,
             view: None,
+            section: Section::Default,
         }
     }
 }

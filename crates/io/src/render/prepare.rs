@@ -9,6 +9,7 @@ use super::{
 };
 use crate::colour::{Rgb, WALL, body_colour, fluid_colour};
 use crate::error::PictureError;
+use crate::projection::{Axis, Projection, Section};
 use crate::run_dir::RunDir;
 use crate::snapshot_read::{Kind, Snapshot, SnapshotReader};
 use glam::DVec2;
@@ -37,7 +38,8 @@ impl Renderer {
     /// Prepares pictures of the snapshots `frames` (indices into `run.snapshots`): reads up to
     /// eight of them (one at a time, into `snap`) for the view (when `case.toml` gives no domain),
     /// the spacing (when it gives no `dx`), the fluids, walls and bodies present, and the colour
-    /// range of a field.
+    /// range of a field. Sets `reader`'s projection to the section asked for (the pictures are
+    /// then read through the same reader).
     pub fn prepare(
         run: &RunDir,
         options: &PictureOptions,
@@ -48,6 +50,8 @@ impl Renderer {
         if frames.is_empty() {
             return Err(no_snapshots(run));
         }
+        let projection = projection(run, options.section)?;
+        reader.projection = projection;
         let (mut survey, density_fluid) = Survey::sample(run, options, frames, reader, snap)?;
         if survey.all_min.x > survey.all_max.x {
             return Err(PictureError::missing(
@@ -59,7 +63,7 @@ impl Renderer {
             let e = (survey.all_max - survey.all_min).max(DVec2::splat(1e-9));
             (e.x * e.y / survey.fluid_count.max(1) as f64).sqrt()
         });
-        let (view_min, view_max) = survey.view(run, options, dx)?;
+        let (view_min, view_max) = survey.view(run, options, projection, dx)?;
 
         let names: Vec<String> = if survey.fluid_names.is_empty() {
             run.fluids.iter().map(|f| f.name.clone()).collect()
@@ -101,7 +105,7 @@ impl Renderer {
             body_names: run.body_names.clone(),
             legend,
             time_decimals,
-            title: title(run, options.field),
+            title: title(run, options.field, projection),
         })
     }
 }
@@ -122,14 +126,61 @@ fn fluid_colours(run: &RunDir, names: &[String], present: usize) -> Vec<Rgb> {
         .collect()
 }
 
-/// The title at the top right: the case and the field (no field for fluid pictures).
-fn title(run: &RunDir, field: Field) -> String {
-    match (&run.case_name, field) {
-        (Some(case), Field::Fluid) => case.clone(),
-        (Some(case), f) => format!("{case} · {f}"),
-        (None, Field::Fluid) => String::new(),
-        (None, f) => f.to_string(),
+/// The title at the top right: the case, the field (none for fluid pictures) and the slice or
+/// view of a 3D run.
+fn title(run: &RunDir, field: Field, projection: Projection) -> String {
+    let field = (field != Field::Fluid).then(|| field.to_string());
+    [run.case_name.clone(), field, projection.describe()]
+        .into_iter()
+        .flatten()
+        .collect::<Vec<_>>()
+        .join(" · ")
+}
+
+/// The projection of `section` for this run: the plane in 2D; in 3D a slice of half width `dx`
+/// (the domain's middle normal to y by default) or a view. Refuses a section of a 2D run and a
+/// slice outside the domain.
+pub(super) fn projection(run: &RunDir, section: Section) -> Result<Projection, PictureError> {
+    if run.dimension != 3 {
+        return match section {
+            Section::Default => Ok(Projection::Plane),
+            _ => Err(PictureError::missing(
+                &run.dir,
+                "a 2D run has no third axis to slice or look along (--slice and --along are for \
+                 3D runs)",
+            )),
+        };
     }
+    let (Some(dx), Some((min, max))) = (run.dx, run.domain) else {
+        return Err(PictureError::missing(
+            &run.dir,
+            "a 3D picture needs the case's resolution.dx and domain (case.toml)",
+        ));
+    };
+    Ok(match section {
+        Section::Default => Projection::Slice {
+            axis: Axis::Y,
+            at: 0.5 * (min.y + max.y),
+            half_width: dx,
+        },
+        Section::Slice { axis, at } => {
+            let (lo, hi) = (min[axis.index()], max[axis.index()]);
+            if !(lo..=hi).contains(&at) {
+                return Err(PictureError::missing(
+                    &run.dir,
+                    format!(
+                        "the slice {axis} = {at} lies outside the domain ({axis} from {lo} to {hi} m)"
+                    ),
+                ));
+            }
+            Projection::Slice {
+                axis,
+                at,
+                half_width: dx,
+            }
+        }
+        Section::Along(axis) => Projection::Along(axis),
+    })
 }
 
 impl Survey {
@@ -189,10 +240,11 @@ impl Survey {
         &self,
         run: &RunDir,
         options: &PictureOptions,
+        projection: Projection,
         dx: f64,
     ) -> Result<(DVec2, DVec2), PictureError> {
         let (mut view_min, mut view_max) = match run.domain {
-            Some((min, max)) => (min, max),
+            Some((min, max)) => (projection.flat(min), projection.flat(max)),
             None => (self.all_min, self.all_max),
         };
         if self.boundary_min.x <= self.boundary_max.x {

@@ -1,4 +1,5 @@
-//! The raster drawing: each particle a disc of pixels, fluids first, then walls and bodies.
+//! The raster drawing: each particle a disc of pixels, fluids first, then walls and bodies (a
+//! view along an axis: far to near).
 
 use super::Renderer;
 use super::scale::field_value;
@@ -18,34 +19,36 @@ impl Renderer {
             l.plot[2].ceil() as i64,
             l.plot[3].ceil() as i64,
         ];
-        let fallback = colour::OTHER_FLUIDS[0];
-        for i in 0..snap.len() {
-            if snap.kind[i] != Kind::Fluid {
-                continue;
+        let colour_of = |i: usize| match snap.kind[i] {
+            Kind::Fluid => {
+                let f = snap.fluid[i];
+                match (
+                    &self.scale,
+                    field_value(self.field, self.density_fluid, snap, i),
+                ) {
+                    (Some(s), Some(v)) => s.colour(v),
+                    _ => self
+                        .fluid_colours
+                        .get(f.max(0) as usize)
+                        .copied()
+                        .unwrap_or(colour::OTHER_FLUIDS[0]),
+                }
             }
-            let f = snap.fluid[i];
-            let c = match (
-                &self.scale,
-                field_value(self.field, self.density_fluid, snap, i),
-            ) {
-                (Some(s), Some(v)) => s.colour(v),
-                _ => self
-                    .fluid_colours
-                    .get(f.max(0) as usize)
-                    .copied()
-                    .unwrap_or(fallback),
-            };
+            Kind::Wall => WALL,
+            Kind::Body => body_colour(snap.body[i]),
+        };
+        let mut draw = |i: usize| {
             let (x, y) = l.to_pixel(snap.pos[i]);
-            disc(img, x, y, r, c, clip);
-        }
-        for i in 0..snap.len() {
-            let c = match snap.kind[i] {
-                Kind::Fluid => continue,
-                Kind::Wall => WALL,
-                Kind::Body => body_colour(snap.body[i]),
-            };
-            let (x, y) = l.to_pixel(snap.pos[i]);
-            disc(img, x, y, r, c, clip);
+            disc(img, x, y, r, colour_of(i), clip);
+        };
+        if snap.depth_sorted {
+            // A view along an axis: far to near, as the snapshot is ordered.
+            (0..snap.len()).for_each(&mut draw);
+        } else {
+            // Fluids first, then walls and bodies on top.
+            let fluid = |i: &usize| snap.kind[*i] == Kind::Fluid;
+            (0..snap.len()).filter(fluid).for_each(&mut draw);
+            (0..snap.len()).filter(|i| !fluid(i)).for_each(&mut draw);
         }
         self.overlay(snap.time, img);
     }

@@ -93,7 +93,7 @@ pub(super) fn field_value(
     let v = match field {
         Field::Fluid => return None,
         Field::Pressure => snap.p[i],
-        Field::Speed => snap.vel[i].length(),
+        Field::Speed => snap.speed(i),
         Field::Density => {
             if density_fluid != Some(snap.fluid[i].max(0) as usize) {
                 return None;

@@ -78,7 +78,7 @@ fn block() -> (RunDir, Snapshot) {
     push(0.5, 0.8, -1, Kind::Body, 0, 0.0);
     let run = RunDir {
         dx: Some(0.05),
-        domain: Some((DVec2::ZERO, DVec2::ONE)),
+        domain: Some((glam::DVec3::ZERO, glam::DVec3::new(1.0, 1.0, 0.0))),
         case_name: Some("block".into()),
         body_names: vec!["box".into()],
         snapshots: vec![SnapshotEntry {
@@ -204,6 +204,7 @@ fn field_pictures_use_the_colour_map() {
             size: Size::Width(300),
             range: None,
             view: None,
+            ..PictureOptions::default()
         };
         let r = renderer_for(&run, &snap, &options);
         let s = r.scale().unwrap();

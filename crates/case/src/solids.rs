@@ -15,6 +15,7 @@
 //! `V (3R_b²/20 + 3H²/80)` across it.
 
 use crate::mesh::MassProperties;
+use airwater_core::math::closest_on_segment;
 use glam::{DMat3, DVec2, DVec3, IVec3};
 use std::f64::consts::PI;
 
@@ -291,14 +292,14 @@ impl Solid {
         s
     }
 
-    /// Whether `p` lies outside the solid but within `gap` of its surface.
-    pub fn near_outside(&self, p: DVec3, gap: f64) -> bool {
+    /// For a point outside the solid: the nearest point of its surface (`None` inside or on it).
+    pub fn nearest_from_outside(&self, p: DVec3) -> Option<DVec3> {
         if self.depth(p).is_some() {
-            return false;
+            return None;
         }
-        let d = match *self {
-            Solid::Box { min, max } => (p.clamp(min, max) - p).length(),
-            Solid::Sphere { center, radius } => (p - center).length() - radius,
+        Some(match *self {
+            Solid::Box { min, max } => p.clamp(min, max),
+            Solid::Sphere { center, radius } => center + radius * radial(p - center, DVec3::Z),
             Solid::Cylinder {
                 base,
                 axis,
@@ -306,7 +307,8 @@ impl Solid {
                 radius,
             } => {
                 let (s, rho) = axial(p - base, axis);
-                DVec2::new((rho - radius).max(0.0), (-s).max(s - length).max(0.0)).length()
+                let u = radial(p - base - s * axis, axis.any_orthonormal_vector());
+                base + s.clamp(0.0, length) * axis + rho.min(radius) * u
             }
             Solid::Cone {
                 apex,
@@ -316,17 +318,19 @@ impl Solid {
             } => {
                 // The meridian section is the triangle apex–(H, R_b)–(H, 0); p is outside it.
                 let (s, rho) = axial(p - apex, axis);
+                let u = radial(p - apex - s * axis, axis.any_orthonormal_vector());
                 let q = DVec2::new(s, rho);
-                let (tip, rim, centre) = (
-                    DVec2::ZERO,
-                    DVec2::new(height, base_radius),
-                    DVec2::new(height, 0.0),
-                );
-                airwater_core::math::distance_to_segment(q, tip, rim)
-                    .min(airwater_core::math::distance_to_segment(q, centre, rim))
+                let rim = DVec2::new(height, base_radius);
+                let mantle = closest_on_segment(q, DVec2::ZERO, rim);
+                let top = closest_on_segment(q, DVec2::new(height, 0.0), rim);
+                let c = if (q - mantle).length() <= (q - top).length() {
+                    mantle
+                } else {
+                    top
+                };
+                apex + c.x * axis + c.y * u
             }
-        };
-        d <= gap
+        })
     }
 }
 

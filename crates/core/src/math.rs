@@ -30,6 +30,11 @@ pub fn perp(a: Vec2) -> Vec2 {
 
 /// Distance from point `p` to the segment `[a, b]` \[m\].
 pub fn distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> Real {
+    (p - closest_on_segment(p, a, b)).length()
+}
+
+/// The point of the segment `a`–`b` nearest to `p`.
+pub fn closest_on_segment(p: Vec2, a: Vec2, b: Vec2) -> Vec2 {
     let ab = b - a;
     let len2 = ab.length_squared();
     let t = if len2 > 0.0 {
@@ -37,7 +42,7 @@ pub fn distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> Real {
     } else {
         0.0
     };
-    (p - (a + t * ab)).length()
+    a + t * ab
 }
 
 /// A position or velocity in the solver's space: [`Vec2`] or [`Vec3`]. Everything the solver does

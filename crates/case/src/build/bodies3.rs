@@ -4,7 +4,8 @@
 //! surface and the outward normal there; the first layer (within 1 dx of the surface) counts
 //! crossings. Mass properties are the solid's closed forms at uniform density; the body frame is
 //! the principal frame ([`airwater_core::rigid3::principal_axes`]). Fluid lattice points inside a
-//! body or within [`SETBACK`] of its surface are left out (not moved out to it, as in 2D).
+//! body are left out; those outside within [`SETBACK`] of its surface are moved out to it (as in
+//! 2D: the fluid fills the geometry up to the surface, so the body displaces its own volume).
 
 use super::bodies::dof;
 use crate::body::{DofMode, DofMotion};
@@ -18,7 +19,8 @@ use airwater_core::particles::BoundaryParticles;
 use airwater_core::physics::boundary_force::BAND_DEPTH;
 use airwater_core::rigid3::{Body3, RigidBody3, Rotation, principal_axes};
 
-/// Fluid lattice points outside a body nearer than this to its surface are left out [dx].
+/// Fluid lattice points outside a body nearer than this to its surface are moved out to it [dx]:
+/// the mirror distance of the band's first layer, as in 2D.
 pub(super) const SETBACK: Real = 0.5;
 
 /// Each body's solid in the world at the start, in the order of `[[body]]`.

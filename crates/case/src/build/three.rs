@@ -9,7 +9,9 @@
 //!   `BAND_DEPTH` spacings (on every axis), each with its mirror image across the nearest point of
 //!   the box and its normal towards it; crossings are watched on the first layer of a face (not
 //!   along an edge or at a corner). Fluid points in a band are left out.
-//! - **Bodies** (`bodies3.rs`): each body's band on the same lattice after the walls'.
+//! - **Bodies** (`bodies3.rs`): each body's band on the same lattice after the walls'; a fluid
+//!   point inside a body is left out, one outside nearer than `SETBACK` to it is moved out to
+//!   that distance from the surface, keeping its mass.
 //! - **Relaxed start**: the gas's interior moved off the lattice as in 2D ([`airwater_core::relax`]).
 
 use super::Built;
@@ -105,9 +107,16 @@ fn lattice(
         walls.iter().any(|&w| {
             let d = to_box(p, w);
             d != Vec3::ZERO && d.abs().max_element() <= BAND_DEPTH * dx
-        }) || bodies
+        }) || bodies.iter().any(|s| s.depth(p).is_some())
+    };
+    // A point outside a body but nearer than the setback to it is moved out to the setback.
+    let set_back = |p: Vec3| {
+        bodies
             .iter()
-            .any(|s| s.depth(p).is_some() || s.near_outside(p, setback))
+            .fold(p, |p, s| match s.nearest_from_outside(p) {
+                Some(q) if (p - q).length() < setback => q + (p - q) * (setback / (p - q).length()),
+                _ => p,
+            })
     };
     let g = case.physics.gravity[2].abs();
     let mut particles = FluidParticles::default();
@@ -139,7 +148,7 @@ fn lattice(
                 let reg = &case.regions[r];
                 let rho = fluids[f].density_at_gauge(hydro + reg.pressure);
                 let vel = Vec3::from_array(reg.velocity.xyz());
-                particles.push(p, vel, rho, rho * dx * dx * dx, f as u16);
+                particles.push(set_back(p), vel, rho, rho * dx * dx * dx, f as u16);
             }
         }
     }

@@ -33,6 +33,11 @@ const BUILTINS: &[Builtin] = &[
         toml: include_str!("../../../cases/cone-entry.toml"),
     },
     Builtin {
+        name: "sphere-entry",
+        description: "3D: a sphere (R = 0.2 m) driven into water at 1 m/s, without air: force against von Kármán and Wagner",
+        toml: include_str!("../../../cases/sphere-entry.toml"),
+    },
+    Builtin {
         name: "elliptical-drop",
         description: "Monaghan & Rafiee (2013) elliptical drop: a stretching drop under a central force, a ≈ 1.93 m at t ≈ 1.21 s",
         toml: include_str!("../../../cases/elliptical-drop.toml"),

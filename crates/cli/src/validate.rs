@@ -14,7 +14,7 @@ use airwater_validate::{CASES, Check, Plot, Run, quick_widening};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -62,6 +62,38 @@ struct CaseRun {
     seconds: f64,
 }
 
+/// A case built in its dimension.
+enum Built {
+    Two(airwater_case::Built),
+    Three(airwater_case::Built<airwater_core::math::Vec3>),
+}
+
+impl Built {
+    fn of(case: &airwater_case::Case) -> Result<Self> {
+        Ok(if case.dimension() == 3 {
+            Built::Three(case.build_3d()?)
+        } else {
+            Built::Two(case.build()?)
+        })
+    }
+
+    /// Fluid particles.
+    fn particles(&self) -> usize {
+        match self {
+            Built::Two(b) => b.simulation.len(),
+            Built::Three(b) => b.simulation.len(),
+        }
+    }
+
+    /// Runs it into `dir` (its outcome is read back from `dir`).
+    fn execute(self, case: &airwater_case::Case, dir: &Path) {
+        let _ = match self {
+            Built::Two(b) => execute(Start::fresh(case.clone(), b, dir.to_path_buf()), true),
+            Built::Three(b) => execute(Start::fresh(case.clone(), b, dir.to_path_buf()), true),
+        };
+    }
+}
+
 fn validate(args: &ValidateArgs) -> Result<bool> {
     let names: Vec<String> = if args.cases.is_empty() {
         CASES.iter().map(|c| c.name().to_string()).collect()
@@ -94,8 +126,8 @@ fn validate(args: &ValidateArgs) -> Result<bool> {
         overrides.extend(args.set.iter().cloned());
         overrides.push("output.snapshots=vtu".to_string());
         let case = airwater_case::load(name, &overrides)?;
-        let built = case.build()?;
-        let particles = built.simulation.len();
+        let built = Built::of(&case)?;
+        let particles = built.particles();
         let widen = if args.quick {
             // The dx the run has (a `--set resolution.dx` after `--quick` wins) over the case's own.
             quick_widening(
@@ -116,7 +148,7 @@ fn validate(args: &ValidateArgs) -> Result<bool> {
         if args.reuse {
             crate::run::reusable(&dir).map_err(anyhow::Error::msg)?;
         } else {
-            let _ = execute(Start::fresh(case.clone(), built, dir.clone()), true);
+            built.execute(&case, &dir);
         }
         let run = Run::new(name, dir, case, widen);
         let seconds = match run.summary.as_ref().map(|s| s.wall_seconds) {

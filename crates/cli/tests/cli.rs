@@ -242,6 +242,58 @@ fn validate_writes_its_report_and_exits_1_on_a_failed_comparison() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// `validate CASE` at the case's own resolution into a scratch directory: exit code, the table
+/// printed, the directory.
+fn validate_one(case: &str) -> (Option<i32>, String, std::path::PathBuf) {
+    let dir = scratch(&format!("validate-{case}"));
+    let out = airwater()
+        .args(["validate", case, "--quiet", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    eprintln!("{stdout}");
+    (out.status.code(), stdout, dir)
+}
+
+/// Whether the table row starting with `row` passes.
+fn passes(table: &str, row: &str) -> bool {
+    let line = table.lines().find(|l| l.starts_with(row));
+    line.is_some_and(|l| l.ends_with("| pass |"))
+}
+
+/// `validate cone-entry` at the case's own dx (7.5 mm): the 3D cone's force coefficient and
+/// impulse from 20 to 45 ms lie between the von Kármán and the Wagner models (exit 0), and the
+/// force plot is written. Measured: impulse 0.758 of Wagner's, the force 0.631 … 0.884 of
+/// Wagner's (von Kármán's is 0.484 of it).
+#[test]
+fn validate_compares_the_3d_cone_with_von_karman_and_wagner() {
+    let (code, stdout, dir) = validate_one("cone-entry");
+    assert_eq!(code, Some(0), "{stdout}");
+    for row in ["| cone-entry | F / Wagner", "| cone-entry | impulse"] {
+        assert!(passes(&stdout, row), "{row}: {stdout}");
+    }
+    assert!(dir.join("cone-entry/force.png").is_file());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `validate sphere-entry` at the case's own dx (7.5 mm, R/27): the impulse of the water's force
+/// on the sphere from 3.4 to 16.5 ms (Wagner's wetted radius from 6 dx to R/2) lies between the
+/// von Kármán and the Wagner models. Measured: 0.717 of Wagner's. The force itself, 1 ms mean,
+/// leaves the band at both ends of the window (1.23–2.06 × Wagner's at its start, the ringing of
+/// the first contact; below von Kármán's near its end), so that row fails and the command exits 1.
+#[test]
+fn validate_compares_the_3d_sphere_impulse_with_von_karman_and_wagner() {
+    let (code, stdout, dir) = validate_one("sphere-entry");
+    assert!(matches!(code, Some(0 | 1)), "{stdout}");
+    assert!(passes(&stdout, "| sphere-entry | impulse"), "{stdout}");
+    assert!(
+        stdout.contains("| sphere-entry | F / Wagner's F(t)"),
+        "{stdout}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// A resolution too coarse for a feature is named before the run: the still tank at dx = 0.05 m
 /// has 8 particles across its air layer.
 #[test]

@@ -109,18 +109,25 @@ impl Run {
         })
     }
 
-    /// The water's still surface: the top of the first region \[m\].
+    /// The index of the vertical axis: y in 2D, z in 3D.
+    pub(crate) fn up(&self) -> usize {
+        self.case.dimension() - 1
+    }
+
+    /// The water's still surface: the top of the first region (a rectangle or a box) \[m\].
     pub(crate) fn still_water_level(&self) -> f64 {
-        self.case.regions[0]
+        let region = &self.case.regions[0];
+        region
             .rectangle
             .as_ref()
-            .map_or(1.0, |r| r.max[1])
+            .or(region.r#box.as_ref())
+            .map_or(1.0, |r| r.max[self.up()])
     }
 
     /// When the keel, starting at the body's reference point and falling at `speed` [m/s], reaches
     /// the still surface \[s\].
     pub(crate) fn contact_time(&self, speed: f64) -> f64 {
-        (self.case.bodies[0].position[1] - self.still_water_level()) / speed
+        (self.case.bodies[0].position[self.up()] - self.still_water_level()) / speed
     }
 }
 
@@ -151,7 +158,8 @@ impl Run {
     }
 }
 
-/// `bodies.csv` of a run as columns of its first body.
+/// `bodies.csv` of a run as columns of its first body; `y`, `vy` and `fy` are the vertical ones
+/// (z, vz and fz in 3D, where `theta` is 0).
 pub(crate) struct BodySeries {
     pub t: Vec<f64>,
     pub x: Vec<f64>,
@@ -164,23 +172,34 @@ pub(crate) struct BodySeries {
 impl BodySeries {
     /// The rows of the first body in `bodies.csv` of `run` (at least 3).
     pub fn of(run: &Run) -> Result<BodySeries> {
-        let rows = airwater_io::read_bodies(&run.dir).map_err(|e| anyhow::anyhow!("{e}"))?;
-        let first = rows.first().map(|r| r.body.clone());
-        let rows: Vec<_> = rows
-            .into_iter()
-            .filter(|r| Some(&r.body) == first.as_ref())
+        let path = run.dir.join("bodies.csv");
+        let e = |e: airwater_io::PictureError| anyhow::anyhow!("{e}");
+        let t = airwater_io::series_read::SeriesTable::require_file(&path).map_err(e)?;
+        let body = t.require("body").map_err(e)?;
+        let first = (!t.is_empty()).then(|| t.text(0, body).to_string());
+        let rows: Vec<usize> = (0..t.len())
+            .filter(|&r| Some(t.text(r, body)) == first.as_deref())
             .collect();
         if rows.len() < 3 {
             bail!("bodies.csv of {} has {} rows", run.name, rows.len());
         }
-        let col = |f: fn(&airwater_io::BodyRow) -> f64| rows.iter().map(f).collect();
+        let three = t.column("z").is_some();
+        let col = |name: &str| -> Result<Vec<f64>> {
+            let c = t.require(name).map_err(e)?;
+            rows.iter().map(|&r| t.number(r, c).map_err(e)).collect()
+        };
+        let up = |two: &str, three_d: &str| col(if three { three_d } else { two });
         Ok(BodySeries {
-            t: col(|r| r.time),
-            x: col(|r| r.x),
-            y: col(|r| r.y),
-            theta: col(|r| r.theta),
-            vy: col(|r| r.vy),
-            fy: col(|r| r.fy),
+            t: col("time")?,
+            x: col("x")?,
+            y: up("y", "z")?,
+            theta: if three {
+                vec![0.0; rows.len()]
+            } else {
+                col("theta")?
+            },
+            vy: up("vy", "vz")?,
+            fy: up("fy", "fz")?,
         })
     }
 }

@@ -5,6 +5,7 @@
 mod bubble;
 mod catamaran;
 mod constant_speed;
+mod entry3d;
 mod free_fall;
 mod piston;
 
@@ -48,7 +49,7 @@ impl PaperCase for Case {
 
 /// Every case, in the order `airwater validate` runs them: the wedge at constant speed and in free
 /// fall, the piston, the rising bubble and the catamaran, each with air and without where it has
-/// both. A static, so that each case has one address: [`find`] returns the very entry.
+/// both; then the 3D cone and sphere at constant speed. A static, so that each case has one address: [`find`] returns the very entry.
 pub static CASES: &[&dyn PaperCase] = &[
     &case(
         "wedge-constant-speed-no-air",
@@ -62,6 +63,8 @@ pub static CASES: &[&dyn PaperCase] = &[
     &case("bubble", 0.01, bubble::bubble_rise),
     &case("catamaran-no-air", 0.02, catamaran::catamaran),
     &case("catamaran", 0.02, catamaran::catamaran),
+    &case("cone-entry", 0.0075, entry3d::constant_speed),
+    &case("sphere-entry", 0.0075, entry3d::constant_speed),
 ];
 
 const fn case(name: &'static str, quick_dx: f64, analyse: fn(&Run) -> Analysis) -> Case {
@@ -110,7 +113,7 @@ mod tests {
     #[test]
     fn every_case_is_a_built_in_case_with_its_quick_dx() {
         let names: Vec<&str> = CASES.iter().map(|c| c.name()).collect();
-        assert_eq!(names.len(), 8);
+        assert_eq!(names.len(), 10);
         for c in CASES {
             let case = airwater_case::load(c.name(), &[]).unwrap();
             assert!(c.quick_dx() >= case.resolution.dx, "{}", c.name());

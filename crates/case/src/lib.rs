@@ -187,12 +187,18 @@ fn clear_fluid(case: &mut Case, i: usize, field: impl FnOnce(&mut FluidSpec) -> 
 
 fn de_error(
     origin: &str,
-    text: Option<&str>,
+    (text, table): (Option<&str>, &toml::Table),
     e: serde_path_to_error::Error<toml::de::Error>,
 ) -> CaseError {
     let path = e.path().to_string();
     let inner = e.inner();
     let mut message = error::plain_words(inner.message());
+    // A word key given another kind of value: serde's message does not list the words.
+    if message.contains("wanted string or table") || message.contains("unit variant") {
+        if let Some(words) = allowed_words(table, &path) {
+            message = format!("expected a string, one of {words}");
+        }
+    }
     let mut key = if path == "." { None } else { Some(path) };
     // Name the missing key itself: `resolution.dx`, not `resolution`.
     if let Some(field) = message
@@ -213,6 +219,35 @@ fn de_error(
         Some(k) => CaseError::at(origin, k, message),
         None => CaseError::whole(origin, message),
     }
+}
+
+/// The words a key of an enum type allows, as serde lists them (`` `none` or `gas` ``): the case
+/// `table` deserialized again with the value at the serde `path` (`fluid[0].eos`) replaced by a
+/// word no key allows.
+fn allowed_words(table: &toml::Table, path: &str) -> Option<String> {
+    let mut probe = table.clone();
+    let mut value: Option<&mut toml::Value> = None;
+    for seg in path.split('.') {
+        let (name, indices) = match seg.find('[') {
+            Some(i) => (&seg[..i], &seg[i..]),
+            None => (seg, ""),
+        };
+        let mut v = match value {
+            None => probe.get_mut(name)?,
+            Some(toml::Value::Table(t)) => t.get_mut(name)?,
+            Some(_) => return None,
+        };
+        for index in indices.split(['[', ']']).filter(|s| !s.is_empty()) {
+            v = v.as_array_mut()?.get_mut(index.parse::<usize>().ok()?)?;
+        }
+        value = Some(v);
+    }
+    *value? = toml::Value::String("\u{1}".into());
+    let e = overrides::from_table(probe).err()?;
+    let message = e.inner().message();
+    message
+        .strip_prefix("unknown variant `\u{1}`, expected ")
+        .map(|m| m.replace("one of ", ""))
 }
 
 /// The table at `path` (array elements by index).
@@ -266,8 +301,8 @@ pub fn parse(text: &str, origin: &str, overrides: &[String]) -> Result<Case, Cas
     }
     let de = toml::Deserializer::parse(text)
         .map_err(|e| CaseError::whole(origin, e.message().to_owned()))?;
-    let mut written: Case =
-        serde_path_to_error::deserialize(de).map_err(|e| de_error(origin, Some(text), e))?;
+    let mut written: Case = serde_path_to_error::deserialize(de)
+        .map_err(|e| de_error(origin, (Some(text), &table), e))?;
     written.dimension_defaults(&table);
     let case = written.resolved();
     if overrides.is_empty() {
@@ -316,7 +351,8 @@ pub fn parse(text: &str, origin: &str, overrides: &[String]) -> Result<Case, Cas
         }
         applied.push(a.path);
     }
-    let mut case = overrides::from_table(table).map_err(|e| de_error(&origin, None, e))?;
+    let mut case =
+        overrides::from_table(table.clone()).map_err(|e| de_error(&origin, (None, &table), e))?;
     // Defaults that depend on other keys follow the overrides, unless an override set them.
     for d in Derived::of(&written) {
         let path = d.path();

@@ -1,7 +1,7 @@
 //! Input that must be refused, each with a message naming the key (or the file) and what is
 //! allowed: case files that are streams or too large, overlong texts and `--set` values,
 //! self-crossing shapes, bodies across walls or each other, a body with no shape or two, and
-//! serde's messages in the case's words.
+//! serde's messages in the case's words, with the words a word key allows.
 
 use airwater_case::{BodyShape, MAX_CASE_BYTES, MAX_NAME_CHARS, load, parse};
 
@@ -276,4 +276,26 @@ fn type_errors_name_the_kind_of_value_in_plain_words() {
         e.contains("expected a table") && !e.contains("struct"),
         "{e}"
     );
+}
+
+/// A key that takes one of a few words, given a number or a boolean (in the file or by `--set`),
+/// is refused with the words it allows.
+#[test]
+fn a_word_key_given_another_value_names_its_words() {
+    let text = base().replace("[resolution]\n", "[resolution]\nrelax = false\n");
+    assert_ne!(text, base());
+    let e = parse(&text, ORIGIN, &[]).unwrap_err().to_string();
+    assert!(
+        e.contains("resolution.relax") && e.contains("`none` or `gas`"),
+        "{e}"
+    );
+    for (set, key, word) in [
+        ("output.snapshots=3", "output.snapshots", "`vtu`"),
+        ("fluid.0.eos=true", "fluid[0].eos", "`tait`"),
+    ] {
+        let e = load("still-tank", &[set.to_string()])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(key) && e.contains(word), "{set}: {e}");
+    }
 }

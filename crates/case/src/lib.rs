@@ -194,10 +194,10 @@ fn de_error(
     let inner = e.inner();
     let mut message = error::plain_words(inner.message());
     // A word key given another kind of value: serde's message does not list the words.
-    if message.contains("wanted string or table") || message.contains("unit variant") {
-        if let Some(words) = allowed_words(table, &path) {
-            message = format!("expected a string, one of {words}");
-        }
+    if (message.contains("wanted string or table") || message.contains("unit variant"))
+        && let Some(words) = allowed_words(table, &path)
+    {
+        message = format!("expected a string, one of {words}");
     }
     let mut key = if path == "." { None } else { Some(path) };
     // Name the missing key itself: `resolution.dx`, not `resolution`.

@@ -33,9 +33,19 @@ const BUILTINS: &[Builtin] = &[
         toml: include_str!("../../../cases/cone-entry.toml"),
     },
     Builtin {
+        name: "cone-drop",
+        description: "3D: a 30° cone of 1.57 kg dropped into water at 2 m/s, without air: speed against von Kármán and Wagner",
+        toml: include_str!("../../../cases/cone-drop.toml"),
+    },
+    Builtin {
         name: "sphere-entry",
         description: "3D: a sphere (R = 0.2 m) driven into water at 1 m/s, without air: force against von Kármán and Wagner",
         toml: include_str!("../../../cases/sphere-entry.toml"),
+    },
+    Builtin {
+        name: "dam-break-3d",
+        description: "3D: collapse of a 1 m × 1 m × 0.5 m water column in a 3 m × 1 m × 1 m tank, no air",
+        toml: include_str!("../../../cases/dam-break-3d.toml"),
     },
     Builtin {
         name: "elliptical-drop",

@@ -9,11 +9,13 @@
 //! momentum evaluation at the end of a settling phase counts as a particle-step too.
 //!
 //! Without a CASE the bench runs `dam-break-air` scaled to about 100,000 fluid particles; `--particles`
-//! scales any case by setting `resolution.dx` to `dx √(N_now/N)` (once more if the first guess misses
-//! by more than 2 %).
+//! scales any case by setting `resolution.dx` to `dx (N_now/N)^(1/d)` in d dimensions (once more if
+//! the first guess misses by more than 2 %). A 3D case runs in 3D.
 
 use crate::{EXIT_BAD_INPUT, EXIT_FAILED};
-use airwater_core::{Diagnostics, PhaseTimes, Simulation, StepError};
+use airwater_case::{Case, CaseError};
+use airwater_core::math::{Vec2, Vec3};
+use airwater_core::{Diagnostics, PhaseTimes, Simulation, StepError, Vector};
 use airwater_io::driver::{Driver, End, Output, Plan, Schedule, Unmonitored};
 use airwater_io::{IoError, RunState};
 use std::cell::Cell;
@@ -133,11 +135,30 @@ struct Report {
     neighbour_builds: u64,
 }
 
-fn build(source: &str, sets: &[String]) -> Result<Simulation, Failure> {
-    let bad = |e: &dyn std::fmt::Display| Failure::BadInput(anyhow::anyhow!("{e}"));
-    let case = airwater_case::load(source, sets).map_err(|e| bad(&e))?;
-    let built = case.build().map_err(|e| bad(&e))?;
-    Ok(built.simulation)
+fn bad_input(e: &dyn std::fmt::Display) -> Failure {
+    Failure::BadInput(anyhow::anyhow!("{e}"))
+}
+
+/// A space a case is built in: the plane or space of its dimension.
+trait Space: Vector {
+    fn build(case: &Case) -> Result<Simulation<Self>, CaseError>;
+}
+
+impl Space for Vec2 {
+    fn build(case: &Case) -> Result<Simulation<Self>, CaseError> {
+        Ok(case.build()?.simulation)
+    }
+}
+
+impl Space for Vec3 {
+    fn build(case: &Case) -> Result<Simulation<Self>, CaseError> {
+        Ok(case.build_3d()?.simulation)
+    }
+}
+
+fn build<V: Space>(source: &str, sets: &[String]) -> Result<Simulation<V>, Failure> {
+    let case = airwater_case::load(source, sets).map_err(|e| bad_input(&e))?;
+    V::build(&case).map_err(|e| bad_input(&e))
 }
 
 /// Diagnostics every K steps, timed as the output phase (into `seconds`).
@@ -146,7 +167,7 @@ struct DiagnosticsEvery {
     seconds: Rc<Cell<f64>>,
 }
 
-impl Output for DiagnosticsEvery {
+impl<V: Vector> Output<V> for DiagnosticsEvery {
     fn name(&self) -> &'static str {
         "diagnostics"
     }
@@ -155,7 +176,7 @@ impl Output for DiagnosticsEvery {
         Schedule::Steps(self.k)
     }
 
-    fn write(&mut self, sim: &Simulation, _: &RunState) -> Result<(), IoError> {
+    fn write(&mut self, sim: &Simulation<V>, _: &RunState) -> Result<(), IoError> {
         let t = Instant::now();
         std::hint::black_box(Diagnostics::of(sim));
         self.seconds
@@ -165,7 +186,11 @@ impl Output for DiagnosticsEvery {
 }
 
 /// Steps `sim` `steps` times through the run driver with `outputs`.
-fn steps(sim: &mut Simulation, steps: u64, outputs: Vec<Box<dyn Output>>) -> Result<(), StepError> {
+fn steps<V: Vector>(
+    sim: &mut Simulation<V>,
+    steps: u64,
+    outputs: Vec<Box<dyn Output<V>>>,
+) -> Result<(), StepError> {
     let plan = Plan {
         end_time: f64::INFINITY,
         output_interval: f64::INFINITY,
@@ -184,20 +209,29 @@ fn steps(sim: &mut Simulation, steps: u64, outputs: Vec<Box<dyn Output>>) -> Res
 
 fn bench(args: &BenchArgs, threads: usize) -> Result<Report, Failure> {
     let source = args.case.as_deref().unwrap_or(DEFAULT_CASE);
+    let case = airwater_case::load(source, &args.set).map_err(|e| bad_input(&e))?;
+    if case.dimension() == 3 {
+        bench_in::<Vec3>(args, threads, source)
+    } else {
+        bench_in::<Vec2>(args, threads, source)
+    }
+}
+
+fn bench_in<V: Space>(args: &BenchArgs, threads: usize, source: &str) -> Result<Report, Failure> {
     let target = args
         .particles
         .or(args.case.is_none().then_some(DEFAULT_PARTICLES));
     let setup = Instant::now();
     let mut sets = args.set.clone();
-    let mut sim = build(source, &sets)?;
+    let mut sim = build::<V>(source, &sets)?;
     if let Some(target) = target {
-        // Particle count ~ 1/dx²: two guesses at most (edges and setbacks make it not quite exact).
+        // Particle count ~ 1/dx^d: two guesses at most (edges and setbacks make it not quite exact).
         for _ in 0..2 {
             let n = sim.len() as f64;
             if (n / target as f64 - 1.0).abs() <= 0.02 {
                 break;
             }
-            let dx = sim.settings.dx * (n / target as f64).sqrt();
+            let dx = sim.settings.dx * (n / target as f64).powf(1.0 / V::DIM as f64);
             sets.retain(|s| !s.starts_with("resolution.dx="));
             sets.push(format!("resolution.dx={dx}"));
             drop(sim);
@@ -223,7 +257,7 @@ fn bench(args: &BenchArgs, threads: usize) -> Result<Report, Failure> {
     let builds = sim.neighbour_builds;
     let (t0, step0) = (sim.time, sim.step_count);
     let output_seconds = Rc::new(Cell::new(0.0));
-    let outputs: Vec<Box<dyn Output>> = match args.output_every {
+    let outputs: Vec<Box<dyn Output<V>>> = match args.output_every {
         Some(k) if k > 0 => vec![Box::new(DiagnosticsEvery {
             k,
             seconds: output_seconds.clone(),

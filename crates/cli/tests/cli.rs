@@ -242,13 +242,14 @@ fn validate_writes_its_report_and_exits_1_on_a_failed_comparison() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// `validate CASE` at the case's own resolution into a scratch directory: exit code, the table
-/// printed, the directory.
-fn validate_one(case: &str) -> (Option<i32>, String, std::path::PathBuf) {
+/// `validate CASE ARGS...` (at the case's own resolution unless `--quick`) into a scratch
+/// directory: exit code, the table printed, the directory.
+fn validate_one(case: &str, args: &[&str]) -> (Option<i32>, String, std::path::PathBuf) {
     let dir = scratch(&format!("validate-{case}"));
     let out = airwater()
         .args(["validate", case, "--quiet", "--out"])
         .arg(&dir)
+        .args(args)
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
@@ -268,7 +269,7 @@ fn passes(table: &str, row: &str) -> bool {
 /// Wagner's (von Kármán's is 0.484 of it).
 #[test]
 fn validate_compares_the_3d_cone_with_von_karman_and_wagner() {
-    let (code, stdout, dir) = validate_one("cone-entry");
+    let (code, stdout, dir) = validate_one("cone-entry", &[]);
     assert_eq!(code, Some(0), "{stdout}");
     for row in ["| cone-entry | F / Wagner", "| cone-entry | impulse"] {
         assert!(passes(&stdout, row), "{row}: {stdout}");
@@ -284,13 +285,26 @@ fn validate_compares_the_3d_cone_with_von_karman_and_wagner() {
 /// the first contact; below von Kármán's near its end), so that row fails and the command exits 1.
 #[test]
 fn validate_compares_the_3d_sphere_impulse_with_von_karman_and_wagner() {
-    let (code, stdout, dir) = validate_one("sphere-entry");
+    let (code, stdout, dir) = validate_one("sphere-entry", &[]);
     assert!(matches!(code, Some(0 | 1)), "{stdout}");
     assert!(passes(&stdout, "| sphere-entry | impulse"), "{stdout}");
     assert!(
         stdout.contains("| sphere-entry | F / Wagner's F(t)"),
         "{stdout}"
     );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `validate cone-drop` at the case's own dx (7.5 mm): the 3D cone falling freely from 2 m/s keeps
+/// its downward speed between the momentum model's Wagner and von Kármán curves (±2 %) from when
+/// Wagner's wetted radius spans 6 dx to the end. Measured: 80 of 80 samples inside, 0.73 m/s at
+/// 50 ms against 0.67 (Wagner) and 0.85 (von Kármán).
+#[test]
+fn validate_drops_the_3d_cone_between_von_karman_and_wagner() {
+    let (code, stdout, dir) = validate_one("cone-drop", &[]);
+    assert_eq!(code, Some(0), "{stdout}");
+    assert!(passes(&stdout, "| cone-drop | downward speed"), "{stdout}");
+    assert!(dir.join("cone-drop/velocity.png").is_file());
     std::fs::remove_dir_all(&dir).ok();
 }
 

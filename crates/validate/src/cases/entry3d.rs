@@ -4,16 +4,35 @@
 //! and so does the impulse over the window. The window opens when Wagner's wetted radius spans
 //! [`WETTED_SPACINGS`] spacings (a disc fewer particles across is no disc for either model) and
 //! closes at the run's end; for the sphere at the latest when Wagner's wetted radius reaches R/2,
-//! beyond which the flat-disc models no longer hold.
+//! beyond which the flat-disc models no longer hold. A body falling freely: its speed against the
+//! momentum model of either ([`free_fall`]).
 
 use crate::run::{Analysis, BodySeries, Run, smooth};
-use crate::theory::entry3d::{AddedMass, Body, Model};
+use crate::theory::entry3d::{AddedMass, Body, FreeFall, Model};
 use airwater_case::{BodyShape, DofMotion};
 use airwater_io::plot::{LinePlot, Series};
 use anyhow::bail;
 
 /// Wagner's wetted radius at the window's start, in spacings.
 pub(super) const WETTED_SPACINGS: f64 = 6.0;
+
+/// The entering body of `run`'s first body and its volume \[m³\].
+fn shape_of(run: &Run) -> anyhow::Result<(Body, f64)> {
+    use std::f64::consts::PI;
+    Ok(match &run.case.bodies[0].shape {
+        BodyShape::Cone(c) => (
+            Body::Cone {
+                deadrise: (c.height / c.base_radius).atan(),
+            },
+            PI * c.base_radius * c.base_radius * c.height / 3.0,
+        ),
+        BodyShape::Sphere(s) => (
+            Body::Sphere { radius: s.radius },
+            4.0 / 3.0 * PI * s.radius.powi(3),
+        ),
+        _ => bail!("{}: not a cone or a sphere", run.name),
+    })
+}
 
 /// The entering body of `run`'s first body and its constant downward speed.
 fn body_of(run: &Run) -> anyhow::Result<(Body, f64)> {
@@ -29,14 +48,22 @@ fn body_of(run: &Run) -> anyhow::Result<(Body, f64)> {
             run.name
         ),
     };
-    let body = match &spec.shape {
-        BodyShape::Cone(c) => Body::Cone {
-            deadrise: (c.height / c.base_radius).atan(),
-        },
-        BodyShape::Sphere(s) => Body::Sphere { radius: s.radius },
-        _ => bail!("{}: not a cone or a sphere", run.name),
-    };
-    Ok((body, speed))
+    Ok((shape_of(run)?.0, speed))
+}
+
+/// The penetration at which Wagner's wetted radius of `body` is `c`, by bisection (it grows with
+/// the penetration).
+fn wagner_penetration(body: Body, c: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if wagner_radius(body, mid) < c {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    lo
 }
 
 /// Wagner's wetted radius `c` at penetration `zeta` of `body`.
@@ -57,19 +84,7 @@ pub(super) fn constant_speed(run: &Run) -> Analysis {
         AddedMass::of(body, Model::VonKarman, rho),
         AddedMass::of(body, Model::Wagner, rho),
     );
-    // The penetration at which Wagner's radius is `c`, by bisection (it grows with ζ).
-    let zeta_at = |c: f64| {
-        let (mut lo, mut hi) = (0.0, 1.0);
-        for _ in 0..100 {
-            let mid = 0.5 * (lo + hi);
-            if wagner_radius(body, mid) < c {
-                lo = mid
-            } else {
-                hi = mid
-            }
-        }
-        lo
-    };
+    let zeta_at = |c: f64| wagner_penetration(body, c);
     let from = zeta_at(WETTED_SPACINGS * run.dx) / v;
     let last = s.t.last().copied().unwrap_or(0.0) - t0;
     let to = match body {
@@ -165,4 +180,88 @@ fn force_plot(
         ],
     ));
     run.plot("force.png", p)
+}
+
+/// The checks of a cone or sphere falling freely into water (`cone-drop`): from when Wagner's
+/// wetted radius spans [`WETTED_SPACINGS`] spacings to the run's end (for a cone at most until it
+/// reaches 0.9 of the base radius), its downward speed within the momentum model's band, Wagner's
+/// (slower) … von Kármán's ([`crate::theory::entry3d::FreeFall`], gravity on the body), ±2 %.
+pub(super) fn free_fall(run: &Run) -> Analysis {
+    let (body, volume) = shape_of(run)?;
+    let spec = &run.case.bodies[0];
+    let mass = spec
+        .mass
+        .unwrap_or_else(|| spec.density.unwrap_or(0.0) * volume);
+    let s = BodySeries::of(run)?;
+    let v_start = -spec.velocity[run.up()];
+    let t0 = run.contact_time(v_start);
+    let v0 = -crate::analysis::interpolate(&s.t, &s.vy, t0).unwrap_or(-v_start);
+    let fall = |m| FreeFall {
+        added: AddedMass::of(body, m, 1000.0),
+        mass,
+        v0,
+        g: -run.case.physics.gravity[run.up()],
+    };
+    let (vk, wg) = (fall(Model::VonKarman), fall(Model::Wagner));
+    let from = wg_time(&wg, WETTED_SPACINGS * run.dx, body);
+    let to = match &spec.shape {
+        BodyShape::Cone(c) => wg_time(&wg, 0.9 * c.base_radius, body),
+        _ => f64::INFINITY,
+    };
+    let (tv, tol_v) = run.tol(0.02);
+    let (mut inside, mut n, mut worst) = (0, 0, 0.0f64);
+    let (mut measured, mut th_vk, mut th_wg) = (vec![], vec![], vec![]);
+    for i in 0..s.t.len() {
+        let t = s.t[i] - t0;
+        if t < 0.0 || t > to {
+            continue;
+        }
+        let (a, b, v) = (vk.state(t).v, wg.state(t).v, -s.vy[i]);
+        if t >= from {
+            n += 1;
+            let (lo, hi) = (b * (1.0 - tv), a * (1.0 + tv));
+            if (lo..=hi).contains(&v) {
+                inside += 1;
+            } else {
+                worst = worst.max((v - lo).min(0.0).abs().max((v - hi).max(0.0)));
+            }
+        }
+        measured.push((t * 1e3, v));
+        th_vk.push((t * 1e3, a));
+        th_wg.push((t * 1e3, b));
+    }
+    let checks = vec![run.check(
+        &format!(
+            "downward speed, {:.1} ms after contact to the end",
+            from * 1e3
+        ),
+        format!("{inside} of {n} samples inside (worst {worst:.3} m/s out)"),
+        "Wagner … von Kármán (momentum model)".into(),
+        &tol_v,
+        n > 0 && inside == n,
+    )];
+    let p = LinePlot::new(
+        format!("{}: downward speed", run.name),
+        "time since contact [ms]",
+        "speed [m/s]",
+    )
+    .with(Series::line("airwater", measured))
+    .with(Series::dashed("von Kármán", th_vk))
+    .with(Series::dashed("Wagner", th_wg));
+    Ok((checks, vec![run.plot("velocity.png", p)?]))
+}
+
+/// When the free fall `wg` (Wagner's) has wetted `body` to the radius `c` \[s\], by bisection.
+fn wg_time(wg: &FreeFall, c: f64, body: Body) -> f64 {
+    let zeta = wagner_penetration(body, c);
+    let (mut lo, mut hi) = (0.0, 10.0);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if wg.penetration(mid) < zeta {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    lo
 }

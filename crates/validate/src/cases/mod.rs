@@ -49,7 +49,7 @@ impl PaperCase for Case {
 
 /// Every case, in the order `airwater validate` runs them: the wedge at constant speed and in free
 /// fall, the piston, the rising bubble and the catamaran, each with air and without where it has
-/// both; then the 3D cone and sphere at constant speed. A static, so that each case has one address: [`find`] returns the very entry.
+/// both; then the 3D cone and sphere at constant speed and the cone in free fall. A static, so that each case has one address: [`find`] returns the very entry.
 pub static CASES: &[&dyn PaperCase] = &[
     &case(
         "wedge-constant-speed-no-air",
@@ -65,6 +65,7 @@ pub static CASES: &[&dyn PaperCase] = &[
     &case("catamaran", 0.02, catamaran::catamaran),
     &case("cone-entry", 0.0075, entry3d::constant_speed),
     &case("sphere-entry", 0.0075, entry3d::constant_speed),
+    &case("cone-drop", 0.0075, entry3d::free_fall),
 ];
 
 const fn case(name: &'static str, quick_dx: f64, analyse: fn(&Run) -> Analysis) -> Case {
@@ -113,7 +114,7 @@ mod tests {
     #[test]
     fn every_case_is_a_built_in_case_with_its_quick_dx() {
         let names: Vec<&str> = CASES.iter().map(|c| c.name()).collect();
-        assert_eq!(names.len(), 10);
+        assert_eq!(names.len(), 11);
         for c in CASES {
             let case = airwater_case::load(c.name(), &[]).unwrap();
             assert!(c.quick_dx() >= case.resolution.dx, "{}", c.name());

@@ -74,6 +74,19 @@ pub enum BodyShape {
     Cone(Cone),
 }
 
+impl BodySpec {
+    /// A 3D body's solid in its body frame (`None` for a 2D shape, or sizes validation refuses).
+    pub fn solid(&self) -> Option<crate::solids::Solid> {
+        crate::validate::body_solid(&self.shape)?.ok()
+    }
+
+    /// A 3D body's mass \[kg\]: `mass`, else `density` × its solid's volume (`None` for a 2D shape).
+    pub fn mass_3d(&self) -> Option<Real> {
+        let volume = self.solid()?.mass_properties().volume;
+        Some(self.mass.unwrap_or(self.density.unwrap_or(0.0) * volume))
+    }
+}
+
 impl BodyShape {
     /// The key that gives the shape (`"wedge"`).
     pub fn key(&self) -> &'static str {
@@ -138,34 +151,20 @@ impl TryFrom<BodyTable> for BodySpec {
     type Error = String;
 
     fn try_from(t: BodyTable) -> Result<Self, String> {
-        let mut shapes = Vec::new();
-        if let Some(p) = t.polygon {
-            shapes.push(BodyShape::Polygon(p));
-        }
-        if let Some(c) = t.circle {
-            shapes.push(BodyShape::Circle(c));
-        }
-        if let Some(r) = t.rectangle {
-            shapes.push(BodyShape::Rectangle(r));
-        }
-        if let Some(w) = t.wedge {
-            shapes.push(BodyShape::Wedge(w));
-        }
-        if let Some(c) = t.catamaran {
-            shapes.push(BodyShape::Catamaran(c));
-        }
-        if let Some(b) = t.r#box {
-            shapes.push(BodyShape::Box(b));
-        }
-        if let Some(b) = t.sphere {
-            shapes.push(BodyShape::Sphere(b));
-        }
-        if let Some(b) = t.cylinder {
-            shapes.push(BodyShape::Cylinder(b));
-        }
-        if let Some(b) = t.cone {
-            shapes.push(BodyShape::Cone(b));
-        }
+        let mut shapes: Vec<BodyShape> = [
+            t.polygon.map(BodyShape::Polygon),
+            t.circle.map(BodyShape::Circle),
+            t.rectangle.map(BodyShape::Rectangle),
+            t.wedge.map(BodyShape::Wedge),
+            t.catamaran.map(BodyShape::Catamaran),
+            t.r#box.map(BodyShape::Box),
+            t.sphere.map(BodyShape::Sphere),
+            t.cylinder.map(BodyShape::Cylinder),
+            t.cone.map(BodyShape::Cone),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
         let keys: Vec<String> = shapes.iter().map(|s| format!("`{}`", s.key())).collect();
         let one_of = "give exactly one shape: `polygon`, `circle`, `rectangle`, `wedge` or \
                       `catamaran` (2D); `box`, `sphere`, `cylinder` or `cone` (3D)";

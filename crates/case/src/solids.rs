@@ -245,8 +245,7 @@ impl Solid {
                 length,
                 radius,
             } => {
-                let (s, rho) = axial(p - base, axis);
-                let u = radial(p - base - s * axis, axis.any_orthonormal_vector());
+                let (s, rho, u) = meridian(p - base, axis);
                 nearest(&[
                     (radius - rho, base + s * axis + radius * u, u),
                     (s, p - s * axis, -axis),
@@ -259,8 +258,7 @@ impl Solid {
                 height,
                 base_radius,
             } => {
-                let (s, rho) = axial(p - apex, axis);
-                let u = radial(p - apex - s * axis, axis.any_orthonormal_vector());
+                let (s, rho, u) = meridian(p - apex, axis);
                 let alpha = (base_radius / height).atan();
                 let (sin, cos) = alpha.sin_cos();
                 // In the meridian plane the mantle runs from the apex along (cos α, sin α).
@@ -306,8 +304,7 @@ impl Solid {
                 length,
                 radius,
             } => {
-                let (s, rho) = axial(p - base, axis);
-                let u = radial(p - base - s * axis, axis.any_orthonormal_vector());
+                let (s, rho, u) = meridian(p - base, axis);
                 base + s.clamp(0.0, length) * axis + rho.min(radius) * u
             }
             Solid::Cone {
@@ -317,8 +314,7 @@ impl Solid {
                 base_radius,
             } => {
                 // The meridian section is the triangle apex–(H, R_b)–(H, 0); p is outside it.
-                let (s, rho) = axial(p - apex, axis);
-                let u = radial(p - apex - s * axis, axis.any_orthonormal_vector());
+                let (s, rho, u) = meridian(p - apex, axis);
                 let q = DVec2::new(s, rho);
                 let rim = DVec2::new(height, base_radius);
                 let mantle = closest_on_segment(q, DVec2::ZERO, rim);
@@ -332,6 +328,13 @@ impl Solid {
             }
         })
     }
+}
+
+/// `r` in the meridian plane of `axis`: its distance along the axis, from it, and the unit vector
+/// from the axis towards it (any normal to the axis on the axis itself).
+fn meridian(r: DVec3, axis: DVec3) -> (f64, f64, DVec3) {
+    let (s, rho) = axial(r, axis);
+    (s, rho, radial(r - s * axis, axis.any_orthonormal_vector()))
 }
 
 /// The unit vector along `r`, or `fallback` where `r` is (nearly) zero.

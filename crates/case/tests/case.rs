@@ -682,37 +682,41 @@ fn a_case_in_three_dimensions_is_told_by_its_domain() {
     assert_eq!(built.simulation.len(), 15 * 15 * 20);
     assert_eq!(built.simulation.boundary.len(), 21 * 21 * 26 - 15 * 15 * 20);
     assert_eq!(built.probes.len(), 3);
-    let text = |name: &str| {
-        builtins()
-            .iter()
-            .find(|b| b.name == name)
-            .unwrap()
-            .toml
-            .to_string()
-    };
-    let three = text("still-tank-3d");
-    let flat = three.replace(
-        "box = { min = [0.0, 0.0, 0.0], max = [0.3, 0.3, 0.24] }",
-        "rectangle = { min = [0.0, 0.0], max = [0.3, 0.24] }",
-    );
-    assert_ne!(flat, three);
-    let e = parse(&flat, "t.toml", &[]).unwrap_err().to_string();
-    assert!(e.contains("region[1].rectangle") && e.contains("3D"), "{e}");
-    let short = three.replace(
-        "[[fluid]]\nname = \"water\"",
-        "[physics]\ngravity = [0.0, -9.81]\n\n[[fluid]]\nname = \"water\"",
-    );
-    assert_ne!(short, three);
-    let e = parse(&short, "t.toml", &[]).unwrap_err().to_string();
-    assert!(e.contains("physics.gravity") && e.contains("give 3"), "{e}");
-    let two = text("still-tank-water");
-    let solid = two.replace(
-        "rectangle = { min = [0.0, 0.0], max = [1.0, 0.6] }",
-        "sphere = { center = [0.5, 0.3, 0.0], radius = 0.2 }",
-    );
-    assert_ne!(solid, two);
-    let e = parse(&solid, "t.toml", &[]).unwrap_err().to_string();
-    assert!(e.contains("region[0].sphere") && e.contains("2D"), "{e}");
+    for (name, from, to, key, word) in [
+        (
+            "still-tank-3d",
+            "box = { min = [0.0, 0.0, 0.0], max = [0.3, 0.3, 0.24] }",
+            "rectangle = { min = [0.0, 0.0], max = [0.3, 0.24] }",
+            "region[1].rectangle",
+            "3D",
+        ),
+        (
+            "still-tank-3d",
+            "[[fluid]]\nname = \"water\"",
+            "[physics]\ngravity = [0.0, -9.81]\n\n[[fluid]]\nname = \"water\"",
+            "physics.gravity",
+            "give 3",
+        ),
+        (
+            "still-tank-water",
+            "rectangle = { min = [0.0, 0.0], max = [1.0, 0.6] }",
+            "sphere = { center = [0.5, 0.3, 0.0], radius = 0.2 }",
+            "region[0].sphere",
+            "2D",
+        ),
+    ] {
+        refused_when_edited(name, from, to, key, word);
+    }
+}
+
+/// The built-in case `name` with `from` replaced by `to` is refused naming `key`, with `word` in
+/// the message.
+fn refused_when_edited(name: &str, from: &str, to: &str, key: &str, word: &str) {
+    let text = builtin(name).unwrap().toml;
+    let edited = text.replace(from, to);
+    assert_ne!(edited, text, "{name}: no `{from}`");
+    let e = parse(&edited, "t.toml", &[]).unwrap_err().to_string();
+    assert!(e.contains(key) && e.contains(word), "{key}: {e}");
 }
 
 /// A 3D body is one of the solids, placed on the fluid's lattice with its band and mass; the keys
@@ -736,40 +740,45 @@ fn a_body_in_three_dimensions_is_a_solid_on_the_lattice() {
         p.z > 0.0 && p.z < 0.1 && rho < p.z * 1.732
     });
     assert_eq!(inside.count(), 0);
-    let text = builtin("cone-entry").unwrap().toml;
-    for (from, to, key) in [
+    let cone = "cone = { apex = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 1.0], height = 0.1, base_radius = 0.1732 }";
+    let at = "position = [0.22, 0.22, 0.16]";
+    for (name, from, to, key, word) in [
         (
+            "cone-entry",
             "density = 500.0",
             "density = 500.0\nangle_deg = 10.0",
             "body[0].angle_deg",
+            "",
         ),
         (
-            "cone = { apex = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 1.0], height = 0.1, base_radius = 0.1732 }",
+            "cone-entry",
+            cone,
             "circle = { radius = 0.1 }",
             "body[0].circle",
+            "",
         ),
         (
-            "position = [0.22, 0.22, 0.16]",
+            "cone-entry",
+            at,
             "position = [0.22, 0.22, 0.25]",
             "body[0].position",
+            "",
         ),
         (
-            "position = [0.22, 0.22, 0.16]",
+            "cone-entry",
+            at,
             "position = [0.22, 0.22]",
             "body[0].position",
+            "",
+        ),
+        (
+            "wedge",
+            "wedge = { deadrise_deg = 30.0, breadth = 0.5, height = 0.29 }",
+            "sphere = { center = [0.0, 0.0, 0.0], radius = 0.1 }",
+            "body[0].sphere",
+            "2D",
         ),
     ] {
-        let edited = text.replace(from, to);
-        assert_ne!(edited, text, "{from}");
-        let e = parse(&edited, "t.toml", &[]).unwrap_err().to_string();
-        assert!(e.contains(key), "{key}: {e}");
+        refused_when_edited(name, from, to, key, word);
     }
-    let two = builtin("wedge").unwrap().toml;
-    let solid = two.replace(
-        "wedge = { deadrise_deg = 30.0, breadth = 0.5, height = 0.29 }",
-        "sphere = { center = [0.0, 0.0, 0.0], radius = 0.1 }",
-    );
-    assert_ne!(solid, two);
-    let e = parse(&solid, "t.toml", &[]).unwrap_err().to_string();
-    assert!(e.contains("body[0].sphere") && e.contains("2D"), "{e}");
 }

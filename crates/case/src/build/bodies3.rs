@@ -49,9 +49,7 @@ pub(super) fn place_bodies(
     let mut bodies = Vec::with_capacity(solids.len());
     for (i, (spec, solid)) in case.bodies.iter().zip(solids).enumerate() {
         let props = solid.mass_properties();
-        let mass = spec
-            .mass
-            .unwrap_or_else(|| spec.density.unwrap_or(0.0) * props.volume);
+        let mass = spec.mass_3d().unwrap_or(0.0);
         let (moments, q) = principal_axes(props.inertia * (mass / props.volume));
         let com = props.centroid;
         let to_body = q.inverse();

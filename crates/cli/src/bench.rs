@@ -12,8 +12,8 @@
 //! scales any case by setting `resolution.dx` to `dx (N_now/N)^(1/d)` in d dimensions (once more if
 //! the first guess misses by more than 2 %). A 3D case runs in 3D.
 
+use crate::space::Space;
 use crate::{EXIT_BAD_INPUT, EXIT_FAILED};
-use airwater_case::{Case, CaseError};
 use airwater_core::math::{Vec2, Vec3};
 use airwater_core::{Diagnostics, PhaseTimes, Simulation, StepError, Vector};
 use airwater_io::driver::{Driver, End, Output, Plan, Schedule, Unmonitored};
@@ -139,26 +139,9 @@ fn bad_input(e: &dyn std::fmt::Display) -> Failure {
     Failure::BadInput(anyhow::anyhow!("{e}"))
 }
 
-/// A space a case is built in: the plane or space of its dimension.
-trait Space: Vector {
-    fn build(case: &Case) -> Result<Simulation<Self>, CaseError>;
-}
-
-impl Space for Vec2 {
-    fn build(case: &Case) -> Result<Simulation<Self>, CaseError> {
-        Ok(case.build()?.simulation)
-    }
-}
-
-impl Space for Vec3 {
-    fn build(case: &Case) -> Result<Simulation<Self>, CaseError> {
-        Ok(case.build_3d()?.simulation)
-    }
-}
-
 fn build<V: Space>(source: &str, sets: &[String]) -> Result<Simulation<V>, Failure> {
     let case = airwater_case::load(source, sets).map_err(|e| bad_input(&e))?;
-    V::build(&case).map_err(|e| bad_input(&e))
+    Ok(V::build(&case).map_err(|e| bad_input(&e))?.simulation)
 }
 
 /// Diagnostics every K steps, timed as the output phase (into `seconds`).

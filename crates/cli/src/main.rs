@@ -14,6 +14,7 @@ mod progress;
 mod render;
 mod run;
 mod signals;
+mod space;
 mod validate;
 
 use clap::{Parser, Subcommand};

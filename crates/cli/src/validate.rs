@@ -10,6 +10,8 @@
 
 use crate::EXIT_FAILED;
 use crate::run::{Start, execute};
+use crate::space::Space;
+use airwater_core::math::{Vec2, Vec3};
 use airwater_validate::{CASES, Check, Plot, Run, quick_widening};
 use anyhow::{Context, Result, bail};
 use clap::Args;
@@ -62,35 +64,34 @@ struct CaseRun {
     seconds: f64,
 }
 
-/// A case built in its dimension.
-enum Built {
-    Two(airwater_case::Built),
-    Three(airwater_case::Built<airwater_core::math::Vec3>),
-}
-
-impl Built {
-    fn of(case: &airwater_case::Case) -> Result<Self> {
-        Ok(if case.dimension() == 3 {
-            Built::Three(case.build_3d()?)
-        } else {
-            Built::Two(case.build()?)
-        })
-    }
-
-    /// Fluid particles.
-    fn particles(&self) -> usize {
-        match self {
-            Built::Two(b) => b.simulation.len(),
-            Built::Three(b) => b.simulation.len(),
+/// Builds `case` in its dimension, gives its fluid particles to `announce`, and runs it into `dir`
+/// unless `reuse` (the outcome is read back from `dir`). Returns the particles and the run's wall
+/// time \[s\] (0 when reused).
+fn build_and_run(
+    case: &airwater_case::Case,
+    dir: &Path,
+    reuse: bool,
+    announce: impl FnOnce(usize),
+) -> Result<(usize, f64)> {
+    fn run_in<V: Space>(
+        case: &airwater_case::Case,
+        dir: &Path,
+        reuse: bool,
+        announce: impl FnOnce(usize),
+    ) -> Result<(usize, f64)> {
+        let built = V::build(case)?;
+        let particles = built.simulation.len();
+        announce(particles);
+        let started = Instant::now();
+        if !reuse {
+            let _ = execute(Start::fresh(case.clone(), built, dir.to_path_buf()), true);
         }
+        Ok((particles, started.elapsed().as_secs_f64()))
     }
-
-    /// Runs it into `dir` (its outcome is read back from `dir`).
-    fn execute(self, case: &airwater_case::Case, dir: &Path) {
-        let _ = match self {
-            Built::Two(b) => execute(Start::fresh(case.clone(), b, dir.to_path_buf()), true),
-            Built::Three(b) => execute(Start::fresh(case.clone(), b, dir.to_path_buf()), true),
-        };
+    if case.dimension() == 3 {
+        run_in::<Vec3>(case, dir, reuse, announce)
+    } else {
+        run_in::<Vec2>(case, dir, reuse, announce)
     }
 }
 
@@ -126,8 +127,6 @@ fn validate(args: &ValidateArgs) -> Result<bool> {
         overrides.extend(args.set.iter().cloned());
         overrides.push("output.snapshots=vtu".to_string());
         let case = airwater_case::load(name, &overrides)?;
-        let built = Built::of(&case)?;
-        let particles = built.particles();
         let widen = if args.quick {
             // The dx the run has (a `--set resolution.dx` after `--quick` wins) over the case's own.
             quick_widening(
@@ -138,22 +137,21 @@ fn validate(args: &ValidateArgs) -> Result<bool> {
             1.0
         };
         let dir = out.join(name);
-        if !args.quiet {
-            eprintln!(
-                "validate: {name} at dx = {} m ({particles} fluid particles)",
-                case.resolution.dx
-            );
-        }
-        let started = Instant::now();
         if args.reuse {
             crate::run::reusable(&dir).map_err(anyhow::Error::msg)?;
-        } else {
-            built.execute(&case, &dir);
         }
+        let (particles, ran) = build_and_run(&case, &dir, args.reuse, |particles| {
+            if !args.quiet {
+                eprintln!(
+                    "validate: {name} at dx = {} m ({particles} fluid particles)",
+                    case.resolution.dx
+                );
+            }
+        })?;
         let run = Run::new(name, dir, case, widen);
         let seconds = match run.summary.as_ref().map(|s| s.wall_seconds) {
             Some(s) if args.reuse => s,
-            _ => started.elapsed().as_secs_f64(),
+            _ => ran,
         };
         runs.push(CaseRun {
             run,

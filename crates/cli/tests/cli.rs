@@ -265,7 +265,7 @@ fn passes(table: &str, row: &str) -> bool {
 
 /// `validate cone-entry` at the case's own dx (7.5 mm): the 3D cone's force coefficient and
 /// impulse from 20 to 45 ms lie between the von Kármán and the Wagner models (exit 0), and the
-/// force plot is written. Measured: impulse 0.758 of Wagner's, the force 0.631 … 0.884 of
+/// force plot is written. Measured: impulse 0.759 of Wagner's, the force 0.631 … 0.884 of
 /// Wagner's (von Kármán's is 0.484 of it).
 #[test]
 fn validate_compares_the_3d_cone_with_von_karman_and_wagner() {
@@ -279,8 +279,8 @@ fn validate_compares_the_3d_cone_with_von_karman_and_wagner() {
 }
 
 /// `validate sphere-entry` at the case's own dx (7.5 mm, R/27): the impulse of the water's force
-/// on the sphere from 3.4 to 16.5 ms (Wagner's wetted radius from 6 dx to R/2) lies between the
-/// von Kármán and the Wagner models. Measured: 0.717 of Wagner's. The force itself, 1 ms mean,
+/// on the sphere from 3.5 to 16.5 ms (Wagner's wetted radius from 6 dx to R/2) lies between the
+/// von Kármán and the Wagner models. Measured: 0.722 of Wagner's. The force itself, 1 ms mean,
 /// leaves the band at both ends of the window (1.23–2.06 × Wagner's at its start, the ringing of
 /// the first contact; below von Kármán's near its end), so that row fails and the command exits 1.
 #[test]

@@ -16,20 +16,13 @@ use anyhow::bail;
 /// Wagner's wetted radius at the window's start, in spacings.
 pub(super) const WETTED_SPACINGS: f64 = 6.0;
 
-/// The entering body of `run`'s first body and its volume \[m³\].
-fn shape_of(run: &Run) -> anyhow::Result<(Body, f64)> {
-    use std::f64::consts::PI;
+/// The entering body of `run`'s first body.
+fn shape_of(run: &Run) -> anyhow::Result<Body> {
     Ok(match &run.case.bodies[0].shape {
-        BodyShape::Cone(c) => (
-            Body::Cone {
-                deadrise: (c.height / c.base_radius).atan(),
-            },
-            PI * c.base_radius * c.base_radius * c.height / 3.0,
-        ),
-        BodyShape::Sphere(s) => (
-            Body::Sphere { radius: s.radius },
-            4.0 / 3.0 * PI * s.radius.powi(3),
-        ),
+        BodyShape::Cone(c) => Body::Cone {
+            deadrise: (c.height / c.base_radius).atan(),
+        },
+        BodyShape::Sphere(s) => Body::Sphere { radius: s.radius },
         _ => bail!("{}: not a cone or a sphere", run.name),
     })
 }
@@ -48,30 +41,7 @@ fn body_of(run: &Run) -> anyhow::Result<(Body, f64)> {
             run.name
         ),
     };
-    Ok((shape_of(run)?.0, speed))
-}
-
-/// The penetration at which Wagner's wetted radius of `body` is `c`, by bisection (it grows with
-/// the penetration).
-fn wagner_penetration(body: Body, c: f64) -> f64 {
-    let (mut lo, mut hi) = (0.0, 1.0);
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if wagner_radius(body, mid) < c {
-            lo = mid
-        } else {
-            hi = mid
-        }
-    }
-    lo
-}
-
-/// Wagner's wetted radius `c` at penetration `zeta` of `body`.
-fn wagner_radius(body: Body, zeta: f64) -> f64 {
-    match body {
-        Body::Cone { deadrise } => 4.0 / std::f64::consts::PI * zeta / deadrise.tan(),
-        Body::Sphere { radius } => (3.0 * radius * zeta).sqrt(),
-    }
+    Ok((shape_of(run)?, speed))
 }
 
 /// The checks of a cone or sphere driven into water (`cone-entry`, `sphere-entry`).
@@ -84,7 +54,7 @@ pub(super) fn constant_speed(run: &Run) -> Analysis {
         AddedMass::of(body, Model::VonKarman, rho),
         AddedMass::of(body, Model::Wagner, rho),
     );
-    let zeta_at = |c: f64| wagner_penetration(body, c);
+    let zeta_at = |c: f64| body.penetration_at(Model::Wagner, c);
     let from = zeta_at(WETTED_SPACINGS * run.dx) / v;
     let last = s.t.last().copied().unwrap_or(0.0) - t0;
     let to = match body {
@@ -100,6 +70,7 @@ pub(super) fn constant_speed(run: &Run) -> Analysis {
     }
     let f = smooth(&s.t, &s.fy, 1e-3);
     let (mut ratios, mut impulse, mut prev) = (Vec::new(), 0.0, None::<(f64, f64)>);
+    let mut start = None;
     for i in 0..s.t.len() {
         let t = s.t[i] - t0;
         if t < from || t > to {
@@ -110,17 +81,18 @@ pub(super) fn constant_speed(run: &Run) -> Analysis {
             impulse += 0.5 * (f1 + s.fy[i]) * (t - t1);
         }
         prev = Some((t, s.fy[i]));
+        start.get_or_insert(t);
     }
-    let Some((end, _)) = prev else {
+    let (Some(start), Some((end, _))) = (start, prev) else {
         bail!("no force samples in the window");
     };
-    // `∫ a p (V t)^{p−1} V² dt = a V^{p+1} t^p` over the window.
-    let impulse_of = |m: AddedMass| m.a * v.powf(m.p + 1.0) * (end.powf(m.p) - from.powf(m.p));
+    // `∫ a p (V t)^{p−1} V² dt = a V^{p+1} t^p` over the samples' span.
+    let impulse_of = |m: AddedMass| m.a * v.powf(m.p + 1.0) * (end.powf(m.p) - start.powf(m.p));
     let (i_vk, i_wg) = (impulse_of(vk), impulse_of(wg));
     let floor = vk.a / wg.a;
     let lo = ratios.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = ratios.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let span = format!("{:.1}–{:.1} ms after contact", from * 1e3, end * 1e3);
+    let span = format!("{:.1}–{:.1} ms after contact", start * 1e3, end * 1e3);
     let checks = vec![
         run.check(
             &format!("F / Wagner's F(t), {span} (1 ms mean)"),
@@ -187,11 +159,11 @@ fn force_plot(
 /// reaches 0.9 of the base radius), its downward speed within the momentum model's band, Wagner's
 /// (slower) … von Kármán's ([`crate::theory::entry3d::FreeFall`], gravity on the body), ±2 %.
 pub(super) fn free_fall(run: &Run) -> Analysis {
-    let (body, volume) = shape_of(run)?;
+    let body = shape_of(run)?;
     let spec = &run.case.bodies[0];
-    let mass = spec
-        .mass
-        .unwrap_or_else(|| spec.density.unwrap_or(0.0) * volume);
+    let Some(mass) = spec.mass_3d() else {
+        bail!("{}: not a 3D body", run.name);
+    };
     let s = BodySeries::of(run)?;
     let v_start = -spec.velocity[run.up()];
     let t0 = run.contact_time(v_start);
@@ -251,17 +223,8 @@ pub(super) fn free_fall(run: &Run) -> Analysis {
     Ok((checks, vec![run.plot("velocity.png", p)?]))
 }
 
-/// When the free fall `wg` (Wagner's) has wetted `body` to the radius `c` \[s\], by bisection.
+/// When the free fall `wg` (Wagner's) has wetted `body` to the radius `c` \[s\] (within 10 s).
 fn wg_time(wg: &FreeFall, c: f64, body: Body) -> f64 {
-    let zeta = wagner_penetration(body, c);
-    let (mut lo, mut hi) = (0.0, 10.0);
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if wg.penetration(mid) < zeta {
-            lo = mid
-        } else {
-            hi = mid
-        }
-    }
-    lo
+    let zeta = body.penetration_at(Model::Wagner, c);
+    crate::theory::bisect(|t| wg.penetration(t) - zeta, 0.0, 10.0)
 }

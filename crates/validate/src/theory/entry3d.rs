@@ -48,6 +48,19 @@ pub enum Body {
     },
 }
 
+impl Body {
+    /// The penetration ζ at which `model`'s wetted radius is `c` \[m\]: the inverse of
+    /// `c = k ζ` (cone) and `c² = n R ζ` (sphere).
+    pub fn penetration_at(self, model: Model, c: Real) -> Real {
+        match (self, model) {
+            (Body::Cone { deadrise }, Model::VonKarman) => c * deadrise.tan(),
+            (Body::Cone { deadrise }, Model::Wagner) => c * deadrise.tan() * PI / 4.0,
+            (Body::Sphere { radius }, Model::VonKarman) => c * c / (2.0 * radius),
+            (Body::Sphere { radius }, Model::Wagner) => c * c / (3.0 * radius),
+        }
+    }
+}
+
 /// The added mass `m_a = a ζ^p` of a body under a model in water of density ρ.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AddedMass {
@@ -190,6 +203,29 @@ mod tests {
         let s = AddedMass::of(Body::Sphere { radius: 0.5 }, Model::VonKarman, RHO);
         let c = (2.0f64 * 0.5 * 0.01).sqrt();
         assert!((s.at(0.01) / (4.0 / 3.0 * RHO * c.powi(3)) - 1.0).abs() < 1e-12);
+    }
+
+    /// The penetration at which a model's wetted radius is c gives the added mass of the wetted
+    /// disc, `(4/3) ρ c³`, for both bodies and both models.
+    #[test]
+    fn the_penetration_of_a_wetted_radius_gives_the_disc_added_mass() {
+        let c = 0.07;
+        for body in [
+            Body::Cone {
+                deadrise: 30f64.to_radians(),
+            },
+            Body::Sphere { radius: 0.2 },
+        ] {
+            for model in [Model::VonKarman, Model::Wagner] {
+                let zeta = body.penetration_at(model, c);
+                let m = AddedMass::of(body, model, RHO).at(zeta);
+                let disc = 4.0 / 3.0 * RHO * c * c * c;
+                assert!(
+                    (m / disc - 1.0).abs() < 1e-12,
+                    "{body:?} {model:?}: {m} vs {disc}"
+                );
+            }
+        }
     }
 
     /// The free fall's penetration (the root of the integrated momentum balance) changes at its

@@ -153,6 +153,7 @@ impl Case {
     /// A 3D case's regions (one solid each, inside the domain) and walls (boxes).
     pub(super) fn validate_solids(&self, c: &Check) -> Result<(), CaseError> {
         let (lo, hi) = (self.domain.min, self.domain.max);
+        self.validate_grid(c)?;
         for (i, r) in self.regions.iter().enumerate() {
             let key = format!("region[{i}]");
             if !self.fluids.iter().any(|f| f.name == r.fluid) {

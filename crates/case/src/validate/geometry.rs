@@ -128,7 +128,15 @@ impl Case {
                 format!("the regions would hold about {estimate:.3e} particles at dx = {}; at most {MAX_PARTICLES}", num(r.dx)),
             ));
         }
-        let span = (lx / r.dx).max(ly / r.dx);
+        self.validate_grid(c)
+    }
+
+    /// The lattice's span along each axis of the domain and the neighbour grid's cells (2D or 3D).
+    pub(super) fn validate_grid(&self, c: &Check) -> Result<(), CaseError> {
+        let (lo, hi) = (self.domain.min, self.domain.max);
+        let r = &self.resolution;
+        let lengths: Vec<Real> = (0..lo.len()).map(|k| hi[k] - lo[k]).collect();
+        let span = lengths.iter().map(|l| l / r.dx).fold(0.0, Real::max);
         if span.is_nan() || span > MAX_SPAN {
             return Err(c.err(
                 "domain",
@@ -145,7 +153,7 @@ impl Case {
                 Real::INFINITY
             }
         };
-        let cells = along(lx) * along(ly);
+        let cells: Real = lengths.iter().map(|&l| along(l)).product();
         if cells.is_nan() || cells > MAX_CELLS as Real {
             return Err(c.err(
                 "domain",

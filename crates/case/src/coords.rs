@@ -26,6 +26,12 @@ impl Coords {
     pub fn xyz(&self) -> [Real; 3] {
         self.v
     }
+
+    /// The same point with coordinate `i` set to `x`.
+    pub fn with(mut self, i: usize, x: Real) -> Self {
+        self.v[i] = x;
+        self
+    }
 }
 
 impl Deref for Coords {

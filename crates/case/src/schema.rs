@@ -60,8 +60,73 @@ pub struct Case {
     pub probes: Vec<Probe>,
 }
 
-/// `[domain]`: the axis-aligned box everything must stay in \[m\].
-pub type Domain = Rect;
+/// `[domain]`: the axis-aligned box everything must stay in \[m\], and the axes along which it
+/// repeats.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Domain {
+    /// Lower corner \[m\].
+    pub min: Coords,
+    /// Upper corner \[m\].
+    pub max: Coords,
+    /// The axes along which the domain is periodic: what leaves through one face comes in
+    /// through the other, and particles near a face see those near the other
+    /// (`airwater_core::simulation`'s halos). Walls, regions and bodies may span the seam.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub periodic: Vec<Axis>,
+}
+
+/// An axis of the domain.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Axis {
+    /// x.
+    X,
+    /// y.
+    Y,
+    /// z (3D only).
+    Z,
+}
+
+impl Axis {
+    /// The axis's index (x 0, y 1, z 2).
+    pub fn index(self) -> usize {
+        self as usize
+    }
+}
+
+impl Domain {
+    /// The domain's box.
+    pub fn rect(&self) -> Rect {
+        Rect {
+            min: self.min,
+            max: self.max,
+        }
+    }
+
+    /// The box walls and bodies must lie in: the domain, one period wider on each side of every
+    /// periodic axis (a wall or a body may be drawn across the seam; what lies beyond a periodic
+    /// face is left out of the build).
+    pub fn outer(&self) -> (Coords, Coords) {
+        let (mut lo, mut hi) = (self.min, self.max);
+        for a in &self.periodic {
+            let i = a.index();
+            let span = self.max[i] - self.min[i];
+            lo = lo.with(i, self.min[i] - span);
+            hi = hi.with(i, self.max[i] + span);
+        }
+        (lo, hi)
+    }
+
+    /// Whether each axis (x, y, z) is periodic.
+    pub fn periodic_axes(&self) -> [bool; 3] {
+        let mut axes = [false; 3];
+        for a in &self.periodic {
+            axes[a.index()] = true;
+        }
+        axes
+    }
+}
 
 /// `[resolution]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

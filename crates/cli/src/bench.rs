@@ -264,7 +264,7 @@ fn bench_in<V: Space>(args: &BenchArgs, threads: usize, source: &str) -> Result<
         case: source.to_owned(),
         dx: sim.settings.dx,
         particles: n,
-        boundary_particles: sim.boundary.len(),
+        boundary_particles: sim.boundary_len(),
         steps: count,
         threads,
         seconds,

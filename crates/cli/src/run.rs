@@ -379,7 +379,7 @@ fn announce<V: Vector>(start: &Start<V>) {
         "airwater: case `{}`: {} fluid and {} boundary particles, dx = {} m, settling {} s, to t = {} s -> {}{}",
         case.name,
         sim.len(),
-        sim.boundary.len(),
+        sim.boundary_len(),
         sim.settings.dx,
         sim.settings.settle_time,
         case.run.end_time,

@@ -115,6 +115,8 @@ impl<V: Vector> Simulation<V> {
     /// The dynamic state, to continue from with [`Simulation::restore`].
     pub fn state(&self) -> SimState<V> {
         let fp = &self.particles;
+        // The owned particles: halos are made again from them.
+        let (n, nb) = (self.len(), self.boundary_len());
         SimState {
             time: self.time,
             step_count: self.step_count,
@@ -124,21 +126,21 @@ impl<V: Vector> Simulation<V> {
             dt_floor: self.dt_floor,
             fluids: self.fluids.len() as u32,
             particles: ParticleState {
-                pos: fp.pos.clone(),
-                vel: fp.vel.clone(),
-                rho: fp.rho.clone(),
-                mass: fp.mass.clone(),
-                fluid: fp.fluid.clone(),
-                id: fp.id.clone(),
-                acc: fp.acc.clone(),
-                p: fp.p.clone(),
-                drho: fp.drho.clone(),
-                c: self.c.clone(),
-                build_pos: self.build_pos.clone(),
+                pos: fp.pos[..n].to_vec(),
+                vel: fp.vel[..n].to_vec(),
+                rho: fp.rho[..n].to_vec(),
+                mass: fp.mass[..n].to_vec(),
+                fluid: fp.fluid[..n].to_vec(),
+                id: fp.id[..n].to_vec(),
+                acc: fp.acc[..n].to_vec(),
+                p: fp.p[..n].to_vec(),
+                drho: fp.drho[..n].to_vec(),
+                c: self.c[..n].to_vec(),
+                build_pos: self.build_pos[..n.min(self.build_pos.len())].to_vec(),
             },
-            boundary_pos: self.boundary.pos.clone(),
-            boundary_vel: self.boundary.vel.clone(),
-            boundary_normal: self.boundary.normal.clone(),
+            boundary_pos: self.boundary.pos[..nb].to_vec(),
+            boundary_vel: self.boundary.vel[..nb].to_vec(),
+            boundary_normal: self.boundary.normal[..nb].to_vec(),
             bodies: self.bodies.clone(),
         }
     }
@@ -169,9 +171,11 @@ impl<V: Vector> Simulation<V> {
             ps.build_pos,
         );
         self.swap_sorted_fields(&mut other);
+        self.remake_boundary_halos();
         if let Err(e) = self.sort_at_build() {
             // Back to the state before, binned again so that the simulation stays usable.
             self.swap_sorted_fields(&mut other);
+            self.remake_boundary_halos();
             let _ = self.sort_at_build();
             return err(format!("{e}"));
         }
@@ -184,6 +188,11 @@ impl<V: Vector> Simulation<V> {
             for k in body.particles() {
                 bp.mirror[k] = body.turn(bp.local_mirror[k]);
             }
+        }
+        if self.halos.any() {
+            self.remake_boundary_halos();
+            self.sync_fluid_halos();
+            // The halos are where they were: the binning of the sort stands.
         }
         self.time = state.time;
         self.step_count = state.step_count;
@@ -247,7 +256,7 @@ impl<V: Vector> Simulation<V> {
                 _ => return err(format!("particle id {id} repeated or out of range")),
             }
         }
-        let nb = self.boundary.len();
+        let nb = self.boundary_len();
         if state.bodies.len() != self.bodies.len()
             || state
                 .bodies
@@ -277,15 +286,18 @@ impl<V: Vector> Simulation<V> {
     fn follow_sort_permutation(&mut self) {
         // The stored order was sorted, so the sort is the identity and moved nothing. Were it not,
         // the fields the sort does not move follow the same permutation.
-        let perm = &self.grid.perm;
+        // The owned particles; their halos follow them.
+        let perm = &self.grid.perm[..self.len()];
         if perm.iter().enumerate().any(|(i, &j)| i != j as usize) {
-            let perm = perm.clone();
-            let reorder = |v: &mut Vec<Real>| *v = perm.iter().map(|&j| v[j as usize]).collect();
-            reorder(&mut self.particles.p);
-            reorder(&mut self.particles.drho);
-            reorder(&mut self.c);
-            let acc = &self.particles.acc;
-            self.particles.acc = perm.iter().map(|&j| acc[j as usize]).collect();
+            let perm = perm.to_vec();
+            fn reorder<T: Copy>(v: &mut [T], perm: &[u32]) {
+                let moved: Vec<T> = perm.iter().map(|&j| v[j as usize]).collect();
+                v[..perm.len()].copy_from_slice(&moved);
+            }
+            reorder(&mut self.particles.p, &perm);
+            reorder(&mut self.particles.drho, &perm);
+            reorder(&mut self.c, &perm);
+            reorder(&mut self.particles.acc, &perm);
         }
     }
 }

@@ -100,8 +100,12 @@ pub struct CellGrid<V: Vector = Vec2> {
     pub nz: usize,
     /// Cells per layer of constant z: `nx·ny` in 3D, 0 in 2D (the stride of z in a cell's index).
     layer: usize,
-    /// For each cell, the start of its range of sorted fluid particles; `nx·ny·nz + 1` entries.
+    /// For each cell, the start of its range of sorted fluid particles, then for each cell the
+    /// start of its range of halo copies (periodic boundaries: [`CellGrid::halo_rows`]); `2 nx·ny·nz
+    /// + 1` entries.
     pub fluid_start: Vec<u32>,
+    /// Whether the last fluid sort had halo copies.
+    halos: bool,
     /// The cell of each sorted fluid particle.
     pub fluid_cell: Vec<u32>,
     /// For each cell, the start of its range in `boundary_order`.
@@ -173,7 +177,8 @@ impl<V: Vector> CellGrid<V> {
             ny,
             nz,
             layer,
-            fluid_start: vec![0; nx * ny * nz + 1],
+            fluid_start: vec![0; 2 * nx * ny * nz + 1],
+            halos: false,
             fluid_cell: Vec::new(),
             boundary_start: vec![0; nx * ny * nz + 1],
             boundary_order: Vec::new(),
@@ -208,17 +213,20 @@ impl<V: Vector> CellGrid<V> {
         Some(plane)
     }
 
-    /// Cells of `pos` into `cell_of`; fluid must also stay in the domain proper.
-    fn bin(&mut self, pos: &[V], fluid: bool) -> Result<(), OutOfGrid<V>> {
+    /// Cells of `pos` into `cell_of`; the first `owned` (fluid) must also stay in the domain
+    /// proper, and the rest (the fluid's halo copies) are keyed after every cell.
+    fn bin(&mut self, pos: &[V], owned: usize) -> Result<(), OutOfGrid<V>> {
         self.cell_of.resize(pos.len(), 0);
         let (lo, hi) = self.domain;
+        let ncell = (self.nx * self.ny * self.nz) as u32;
         for (i, &p) in pos.iter().enumerate() {
             // NaN fails the comparisons.
-            if fluid && !p.within(lo, hi) {
+            if i < owned && !p.within(lo, hi) {
                 return Err(OutOfGrid { index: i, pos: p });
             }
             let c = self.coords(p).ok_or(OutOfGrid { index: i, pos: p })?;
-            self.cell_of[i] = c as u32;
+            self.cell_of[i] = c as u32 + if i < owned || owned == 0 { 0 } else { ncell };
+            // (The boundary is binned with `owned` = 0: nothing is checked, nothing is a halo.)
         }
         Ok(())
     }
@@ -227,15 +235,15 @@ impl<V: Vector> CellGrid<V> {
     /// stable, so equal cells keep their previous order) and, for the fluid, the sorted cells.
     fn counting_sort(&mut self, which: Which) {
         let ncell = self.nx * self.ny * self.nz;
-        let (starts, order) = match which {
-            Which::Fluid => (&mut self.fluid_start, &mut self.perm),
-            Which::Boundary => (&mut self.boundary_start, &mut self.boundary_order),
+        let (starts, order, keys) = match which {
+            Which::Fluid => (&mut self.fluid_start, &mut self.perm, 2 * ncell),
+            Which::Boundary => (&mut self.boundary_start, &mut self.boundary_order, ncell),
         };
         starts.iter_mut().for_each(|s| *s = 0);
         for &c in &self.cell_of {
             starts[c as usize + 1] += 1;
         }
-        for c in 0..ncell {
+        for c in 0..keys {
             starts[c + 1] += starts[c];
         }
         order.resize(self.cell_of.len(), 0);
@@ -245,21 +253,29 @@ impl<V: Vector> CellGrid<V> {
             order[*slot as usize] = i as u32;
             *slot += 1;
         }
-        for c in (1..=ncell).rev() {
+        for c in (1..=keys).rev() {
             starts[c] = starts[c - 1];
         }
         starts[0] = 0;
         if let Which::Fluid = which {
             let cell_of = &self.cell_of;
+            let ncell = ncell as u32;
             self.fluid_cell.clear();
             self.fluid_cell
-                .extend(self.perm.iter().map(|&i| cell_of[i as usize]));
+                .extend(self.perm.iter().map(|&i| cell_of[i as usize] % ncell));
         }
     }
 
     /// Sorts fluid positions by cell; afterwards `perm` holds the permutation to apply to every field.
     pub fn sort_fluid(&mut self, pos: &[V]) -> Result<(), OutOfGrid<V>> {
-        self.bin(pos, true)?;
+        self.sort_fluid_with_halos(pos, pos.len())
+    }
+
+    /// As [`CellGrid::sort_fluid`], the first `owned` particles sorted before the rest (their halo
+    /// copies across periodic boundaries), each group in cell order: the owned stay `0..owned`.
+    pub fn sort_fluid_with_halos(&mut self, pos: &[V], owned: usize) -> Result<(), OutOfGrid<V>> {
+        self.halos = owned < pos.len();
+        self.bin(pos, owned)?;
         self.counting_sort(Which::Fluid);
         Ok(())
     }
@@ -302,7 +318,7 @@ impl<V: Vector> CellGrid<V> {
     /// Bins boundary particles by cell (their storage order is kept). Cheap when no boundary particle
     /// changed cell since the last call: the sort is redone only then.
     pub fn bin_boundary(&mut self, pos: &[V]) -> Result<(), OutOfGrid<V>> {
-        self.bin(pos, false)?;
+        self.bin(pos, 0)?;
         if self.cell_of == self.boundary_cell {
             return Ok(());
         }
@@ -317,6 +333,23 @@ impl<V: Vector> CellGrid<V> {
         self.rows(self.cell_at(p), &self.fluid_start)
     }
 
+    /// The contiguous ranges of halo copies in the rows of cells around `p` (empty without halos).
+    #[inline]
+    pub fn halo_ranges(&self, p: V) -> V::Rows {
+        self.halo_rows(self.cell_at(p) as u32)
+    }
+
+    /// The fluid ranges around `p`, then its halo ranges when there are halos: every fluid
+    /// particle that may lie within the support of `p`.
+    #[inline]
+    pub fn all_fluid_ranges(&self, p: V) -> impl Iterator<Item = Range<usize>> + use<V> {
+        let c = self.cell_at(p) as u32;
+        let halos = self.halos.then(|| self.halo_rows(c));
+        self.fluid_rows(c)
+            .into_iter()
+            .chain(halos.into_iter().flatten())
+    }
+
     /// The ranges into `boundary_order` of the rows of cells around `p`.
     #[inline]
     pub fn boundary_ranges(&self, p: V) -> V::Rows {
@@ -327,6 +360,17 @@ impl<V: Vector> CellGrid<V> {
     #[inline]
     pub fn fluid_rows(&self, c: u32) -> V::Rows {
         self.rows(c as usize, &self.fluid_start)
+    }
+
+    /// The contiguous ranges of halo copies in the rows of cells around cell `c`.
+    #[inline]
+    pub fn halo_rows(&self, c: u32) -> V::Rows {
+        self.rows(c as usize + self.nx * self.ny * self.nz, &self.fluid_start)
+    }
+
+    /// Whether the last fluid sort had halo copies.
+    pub fn has_halos(&self) -> bool {
+        self.halos
     }
 
     /// The ranges into `boundary_order` of the rows of cells around cell `c`.
@@ -407,10 +451,13 @@ impl ChunkNeighbours {
         self.start.clear();
         self.start.push(0);
         let mut len = 0;
+        let halos = grid.has_halos();
         for a in range {
             let x_a = pos[a];
             let rows = grid.fluid_rows(cells[a]);
-            let need = len + rows.as_ref().iter().map(Range::len).sum::<usize>();
+            let halo_rows = halos.then(|| grid.halo_rows(cells[a]));
+            let count = |rows: &V::Rows| rows.as_ref().iter().map(Range::len).sum::<usize>();
+            let need = len + count(&rows) + halo_rows.as_ref().map_or(0, count);
             if self.index.len() < need {
                 // Rare after the first steps: a little room to grow (the lists take most of the memory
                 // a particle needs, so no doubling).
@@ -418,7 +465,7 @@ impl ChunkNeighbours {
             }
             let out = &mut self.index[len..need];
             let mut w = 0;
-            for row in rows {
+            for row in rows.into_iter().chain(halo_rows.into_iter().flatten()) {
                 let offset = row.start as u32;
                 for (k, &x_b) in pos[row].iter().enumerate() {
                     out[w] = offset + k as u32;
@@ -439,7 +486,12 @@ impl ChunkNeighbours {
 impl NeighbourLists {
     /// Lists the neighbours closer than `support` \[m\] of every particle of `pos`, sorted by `grid`.
     pub fn build<V: Vector>(&mut self, grid: &CellGrid<V>, pos: &[V], support: Real) {
-        let n = pos.len();
+        self.build_for(grid, pos, pos.len(), support);
+    }
+
+    /// As [`NeighbourLists::build`], for the first `n` particles of `pos` (the owned; the rest are
+    /// halo copies, listed as neighbours but not listed for).
+    pub fn build_for<V: Vector>(&mut self, grid: &CellGrid<V>, pos: &[V], n: usize, support: Real) {
         self.len = n;
         self.chunks.resize_with(n.div_ceil(CHUNK), Default::default);
         let support2 = support * support;

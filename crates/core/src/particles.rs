@@ -42,6 +42,32 @@ impl<V: Vector> FluidParticles<V> {
         self.pos.is_empty()
     }
 
+    /// Keeps the first `n` particles.
+    pub fn truncate(&mut self, n: usize) {
+        self.pos.truncate(n);
+        self.vel.truncate(n);
+        self.rho.truncate(n);
+        self.mass.truncate(n);
+        self.fluid.truncate(n);
+        self.id.truncate(n);
+        self.acc.truncate(n);
+        self.p.truncate(n);
+        self.drho.truncate(n);
+    }
+
+    /// Appends a copy of particle `a` shifted by `shift` (a halo across a periodic boundary).
+    pub fn push_copy(&mut self, a: usize, shift: V) {
+        self.pos.push(self.pos[a] + shift);
+        self.vel.push(self.vel[a]);
+        self.rho.push(self.rho[a]);
+        self.mass.push(self.mass[a]);
+        self.fluid.push(self.fluid[a]);
+        self.id.push(self.id[a]);
+        self.acc.push(self.acc[a]);
+        self.p.push(self.p[a]);
+        self.drho.push(self.drho[a]);
+    }
+
     /// Adds a particle at rest-state values; rates start at zero.
     pub fn push(&mut self, pos: V, vel: V, rho: Real, mass: Real, fluid: u16) {
         self.id.push(self.pos.len() as u32);
@@ -120,6 +146,33 @@ impl<V: Vector> BoundaryParticles<V> {
         self.local_normal.push(normal);
         self.local_mirror.push(V::ZERO);
         self.mirror.push(V::ZERO);
+    }
+
+    /// Appends a copy of particle `k` shifted by `shift` (a halo across a periodic boundary); its
+    /// body-frame offset is the source's, so it is not placed by its body (its halo is refreshed).
+    pub fn push_copy(&mut self, k: usize, shift: V) {
+        self.pos.push(self.pos[k] + shift);
+        self.vel.push(self.vel[k]);
+        self.normal.push(self.normal[k]);
+        self.watch.push(self.watch[k]);
+        self.owner.push(self.owner[k]);
+        self.offset.push(self.offset[k]);
+        self.local_normal.push(self.local_normal[k]);
+        self.local_mirror.push(self.local_mirror[k]);
+        self.mirror.push(self.mirror[k]);
+    }
+
+    /// Keeps the first `n` particles.
+    pub fn truncate(&mut self, n: usize) {
+        self.pos.truncate(n);
+        self.vel.truncate(n);
+        self.normal.truncate(n);
+        self.watch.truncate(n);
+        self.owner.truncate(n);
+        self.offset.truncate(n);
+        self.local_normal.truncate(n);
+        self.local_mirror.truncate(n);
+        self.mirror.truncate(n);
     }
 
     /// Sets the vector from particle `k` to its mirror image, in the owner's body frame \[m\] (and

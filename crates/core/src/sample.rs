@@ -86,6 +86,7 @@ pub fn settings<V: Vector>(dx: Real, min: V, max: V) -> Settings<V> {
         settle_time: 0.0,
         settle_damping: 0.0,
         dt_floor_fraction: 1e-6,
+        periodic: [false; 3],
     }
 }
 

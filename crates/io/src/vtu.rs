@@ -44,12 +44,20 @@ pub fn write_vtu<V: Vector>(path: &Path, sim: &Simulation<V>) -> Result<(), IoEr
 /// Writes the `.vtu` document of `sim` to `w`.
 pub fn write_vtu_to<W: Write, V: Vector>(w: &mut W, sim: &Simulation<V>) -> io::Result<()> {
     let order = sim.id_order();
-    let n = order.len() + sim.boundary.len();
+    // The case's boundary particles (their halo copies across periodic boundaries left out).
+    let nb = sim.boundary_len();
+    let n = order.len() + nb;
     write_header(w, sim, n)?;
     // One buffer, sized for the largest array (three f64 per point), reused for every array.
     let mut buf = Vec::with_capacity(8 + 24 * n);
     write_point_data(w, &mut buf, sim, &order)?;
-    write_points_and_cells(w, &mut buf, &order, &sim.particles.pos, &sim.boundary.pos)?;
+    write_points_and_cells(
+        w,
+        &mut buf,
+        &order,
+        &sim.particles.pos,
+        &sim.boundary.pos[..nb],
+    )?;
     writeln!(w, "    </Piece>")?;
     writeln!(w, "  </UnstructuredGrid>")?;
     writeln!(w, "</VTKFile>")?;
@@ -59,8 +67,8 @@ pub fn write_vtu_to<W: Write, V: Vector>(w: &mut W, sim: &Simulation<V>) -> io::
 /// The XML declaration, the comment, the field data (time and fluid names) and the opening
 /// `<Piece>` of `n` points.
 fn write_header<W: Write, V: Vector>(w: &mut W, sim: &Simulation<V>, n: usize) -> io::Result<()> {
-    let bp = &sim.boundary;
-    let nf = n - bp.len();
+    let nb = sim.boundary_len();
+    let nf = n - nb;
     writeln!(w, "<?xml version=\"1.0\"?>")?;
     let names: Vec<&str> = sim.fluids.iter().map(|f| f.name.as_str()).collect();
     // "--" may not appear inside an XML comment.
@@ -68,9 +76,7 @@ fn write_header<W: Write, V: Vector>(w: &mut W, sim: &Simulation<V>, n: usize) -
     writeln!(
         w,
         "<!-- airwater snapshot: time = {} s, step {}, {nf} fluid particles ({listed}), {} boundary particles -->",
-        sim.time,
-        sim.step_count,
-        bp.len()
+        sim.time, sim.step_count, nb
     )?;
     writeln!(
         w,
@@ -123,8 +129,8 @@ fn write_point_data<W: Write, V: Vector>(
         w,
         "      <PointData Scalars=\"density\" Vectors=\"velocity\">"
     )?;
-    vector_array(w, buf, "velocity", order, &fp.vel, &bp.vel)?;
-    let nb = bp.len();
+    let nb = sim.boundary_len();
+    vector_array(w, buf, "velocity", order, &fp.vel, &bp.vel[..nb])?;
     let fluid = order.iter().map(|&i| i as usize);
     let density = fluid.clone().map(|i| fp.rho[i]);
     scalar_array(
@@ -146,10 +152,11 @@ fn write_point_data<W: Write, V: Vector>(
     )?;
     let fluid_index = fluid.clone().map(|i| i32::from(fp.fluid[i]));
     scalar_array(w, buf, I32, "fluid", fluid_index.chain(repeat_n(-1, nb)))?;
-    let kind = bp.owner.iter().map(|&o| if o == WALL { 1 } else { 2 });
+    let kind = bp.owner[..nb]
+        .iter()
+        .map(|&o| if o == WALL { 1 } else { 2 });
     scalar_array(w, buf, I32, "kind", repeat_n(0, nf).chain(kind))?;
-    let body = bp
-        .owner
+    let body = bp.owner[..nb]
         .iter()
         .map(|&o| if o == WALL { -1 } else { o as i32 });
     scalar_array(w, buf, I32, "body", repeat_n(-1, nf).chain(body))?;

@@ -76,7 +76,11 @@ pub(super) fn place_bodies(case: &Case, boundary: &mut BoundaryParticles) -> Vec
         let first = boundary.len();
         let rot = Vec2::from_angle(angle);
         for (p, n, watch) in outline.band(dx) {
-            boundary.push_body(i as u32, origin + rot.rotate(p), p - com, n, watch);
+            let at = origin + rot.rotate(p);
+            if !super::in_period(case, at) {
+                continue;
+            }
+            boundary.push_body(i as u32, at, p - com, n, watch);
             // Its mirror image across the nearest point of the outline, in the body frame.
             boundary.set_mirror(boundary.len() - 1, 2.0 * (outline.closest_point(p) - p));
         }

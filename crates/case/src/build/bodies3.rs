@@ -55,6 +55,9 @@ pub(super) fn place_bodies(
         let to_body = q.inverse();
         let first = boundary.len();
         for p in solid.band_points(dx, BAND_DEPTH * dx, lattice) {
+            if !super::in_period(case, p) {
+                continue;
+            }
             let (surface, normal) = solid.nearest_surface(p);
             let watch = (surface - p).length() < dx;
             boundary.push_body(i as u32, p, to_body * (p - com), to_body * normal, watch);

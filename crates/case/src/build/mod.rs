@@ -139,6 +139,34 @@ fn boundary_volume_and_mass(case: &Case, fluids: &[airwater_core::Fluid]) -> (Re
     (boundary_volume, boundary_mass)
 }
 
+/// Whether `p` lies within the domain's period along each periodic axis, `[min, max)`: boundary
+/// particles beyond a periodic face are left out, and the simulation's copies of those inside
+/// the other face stand in for them (so a wall or a body may be drawn across the seam).
+pub(super) fn in_period<V: Vector>(case: &Case, p: V) -> bool {
+    let (lo, hi) = (&case.domain.min, &case.domain.max);
+    case.domain
+        .periodic
+        .iter()
+        .map(|a| a.index())
+        .all(|i| p.axis(i) >= lo[i] && p.axis(i) < hi[i])
+}
+
+/// The walls' particles within the domain's period ([`in_period`]).
+pub(super) fn walls_in_period<V: Vector>(
+    case: &Case,
+    walls: BoundaryParticles<V>,
+) -> BoundaryParticles<V> {
+    if case.domain.periodic.is_empty() {
+        return walls;
+    }
+    let mut kept = BoundaryParticles::default();
+    for k in (0..walls.len()).filter(|&k| in_period(case, walls.pos[k])) {
+        kept.push_wall(walls.pos[k], walls.normal[k], walls.watch[k]);
+        kept.set_mirror(kept.len() - 1, walls.local_mirror[k]);
+    }
+    kept
+}
+
 fn build_resolved(
     case: &Case,
     origin: &str,
@@ -148,7 +176,8 @@ fn build_resolved(
     let p_bg = case.background_pressure();
     let fluids: Vec<_> = case.fluids.iter().map(|f| f.to_fluid(p_bg)).collect();
     let regions = lattice::Regions::of(case);
-    let (mut boundary, segments) = walls::wall_boundary(case, &regions.shapes);
+    let (walls, segments) = walls::wall_boundary(case, &regions.shapes);
+    let mut boundary = walls_in_period(case, walls);
     let placed = bodies::place_bodies(case, &mut boundary);
     bodies::check_clearance(case, &boundary, origin)?;
     let candidates = lattice::candidates(case, &regions, &fluids, origin)?;
@@ -290,6 +319,7 @@ fn settings<V: Vector>(case: &Case) -> Settings<V> {
         settle_time: case.run.settle_time.unwrap_or(settle_time),
         settle_damping: case.run.settle_damping.unwrap_or(settle_damping),
         dt_floor_fraction: case.run.dt_floor_fraction,
+        periodic: case.domain.periodic_axes(),
     }
 }
 

@@ -38,7 +38,7 @@ pub(super) fn build_3d(case: &Case, origin: &str) -> Result<Built<Vec3>, CaseErr
         .filter_map(|w| w.r#box.as_ref())
         .map(|b| (v(&b.min), v(&b.max)))
         .collect();
-    let mut boundary = box_bands(dx, lo, &walls);
+    let mut boundary = super::walls_in_period(case, box_bands(dx, lo, &walls));
     let solids = super::bodies3::solids(case, origin)?;
     let bodies = super::bodies3::place_bodies(case, &solids, lo + 0.5 * dx, &mut boundary);
     let mut particles = lattice(case, dx, (lo, hi), &walls, &solids, &fluids, origin)?;

@@ -34,7 +34,7 @@ impl Case {
     /// motion as in 2D; the orientation is the solid's own (no `angle_deg`), the mass uniform over
     /// it (no `center_of_mass` or `inertia`), and it starts without spin.
     pub(super) fn validate_bodies_3d(&self, c: &Check) -> Result<(), CaseError> {
-        let (lo, hi) = (self.domain.min, self.domain.max);
+        let (lo, hi) = self.domain.outer();
         for (i, b) in self.bodies.iter().enumerate() {
             let key = |k: &str| format!("body[{i}].{k}");
             let earlier = self.bodies[..i].iter().map(|o| o.name.as_str());
@@ -96,7 +96,7 @@ impl Case {
         b: &BodySpec,
         others: &[WorldOutline],
     ) -> Result<WorldOutline, CaseError> {
-        let (lo, hi) = (self.domain.min, self.domain.max);
+        let (lo, hi) = self.domain.outer();
         let dx = self.resolution.dx;
         let outline = Outline::of(b);
         let (area, _, _) = outline.mass_properties();

@@ -183,6 +183,7 @@ impl Case {
         }
         for (i, w) in self.walls.iter().enumerate() {
             let key = format!("wall[{i}].box");
+            let (lo, hi) = self.domain.outer();
             let Some(b) = &w.r#box else {
                 return Err(c.err(format!("wall[{i}]"), "needs a `box`"));
             };

@@ -168,7 +168,7 @@ impl Case {
     /// `[[wall]]`: one polyline or box each, inside the domain, not crossing itself, and the
     /// boundary particles they would hold.
     pub(super) fn validate_walls(&self, c: &Check) -> Result<(), CaseError> {
-        let (lo, hi) = (self.domain.min, self.domain.max);
+        let (lo, hi) = self.domain.outer();
         let r = &self.resolution;
         let outside = |key: String, p: [Real; 2]| {
             c.err(

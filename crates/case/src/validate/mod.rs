@@ -91,7 +91,61 @@ impl Case {
             1.0,
             10.0,
             "between 1 and 10 (β ≥ 1)",
-        )
+        )?;
+        self.validate_periodic(c)
+    }
+
+    /// `domain.periodic`: axes of the case's dimension, each once, along which the domain spans
+    /// a whole number of spacings (so the lattice closes across the seam) and at least the
+    /// kernel's support with the neighbour lists' skin (a particle's images lie outside its
+    /// support).
+    fn validate_periodic(&self, c: &Check) -> Result<(), CaseError> {
+        const NAMES: [&str; 3] = ["x", "y", "z"];
+        let (lo, hi) = (self.domain.min, self.domain.max);
+        let dims = self.dimension();
+        let dx = self.resolution.dx;
+        let reach = (2.0 + airwater_core::neighbours::SKIN_OVER_H) * self.resolution.h_over_dx * dx;
+        for (k, a) in self.domain.periodic.iter().enumerate() {
+            let (i, name) = (a.index(), NAMES[a.index()]);
+            if i >= dims {
+                return Err(c.err(
+                    "domain.periodic",
+                    format!(
+                        "`{name}` is not an axis of a {dims}D case (its axes are {})",
+                        NAMES[..dims].join(", ")
+                    ),
+                ));
+            }
+            if self.domain.periodic[..k].contains(a) {
+                return Err(c.err("domain.periodic", format!("`{name}` is listed twice")));
+            }
+            let span = hi[i] - lo[i];
+            let spacings = span / dx;
+            if (spacings - spacings.round()).abs() > 1e-6 * spacings.max(1.0) {
+                return Err(c.err(
+                    "domain.periodic",
+                    format!(
+                        "the domain spans {} m along {name}, {} spacings of dx = {} m: a periodic axis needs a whole number, so that the lattice closes across the seam (say {} m)",
+                        num(span),
+                        num(spacings),
+                        num(dx),
+                        num(spacings.round().max(1.0) * dx)
+                    ),
+                ));
+            }
+            if span < reach {
+                return Err(c.err(
+                    "domain.periodic",
+                    format!(
+                        "the domain spans {} m along {name}, less than the kernel's support and the neighbour skin ({} m at h/dx = {}): a particle would meet its own copy",
+                        num(span),
+                        num(reach),
+                        num(self.resolution.h_over_dx)
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// `[run]` and `[output]`.

@@ -139,7 +139,7 @@ impl<V: Vector> Simulation<V> {
     }
     pub(super) fn non_finite(&self, what: &str) -> StepError {
         let fp = &self.particles;
-        let bad = (0..fp.len())
+        let bad = (0..self.len())
             .find(|&i| !(fp.vel[i].is_finite() && fp.rho[i].is_finite() && fp.rho[i] > 0.0));
         let whereabouts = match bad {
             Some(i) => format!(
@@ -166,7 +166,7 @@ impl<V: Vector> Simulation<V> {
         if fp.is_empty() {
             return "no fluid particles".into();
         }
-        let i = (0..fp.len())
+        let i = (0..self.len())
             .max_by(|&a, &b| {
                 fp.acc[a]
                     .length_squared()

@@ -7,6 +7,7 @@
 //! `t = 0`.
 
 mod errors;
+pub mod periodic;
 mod placement;
 mod probes;
 mod sort;
@@ -45,6 +46,9 @@ pub struct Settings<V: Vector = Vec2> {
     pub settle_damping: Real,
     /// A time step below this fraction of the first one stops the run.
     pub dt_floor_fraction: Real,
+    /// The axes (x, y, z) along which the domain is periodic ([`periodic`]; z unused in 2D).
+    #[serde(default)]
+    pub periodic: [bool; 3],
 }
 
 /// Why a simulation could not be built.
@@ -124,6 +128,8 @@ pub struct Simulation<V: Vector = Vec2> {
     pub(crate) build_pos: Vec<V>,
     /// The skin of the neighbour lists \[m\] ([`crate::neighbours::SKIN_OVER_H`] times h).
     skin: Real,
+    /// The halo copies across periodic boundaries ([`periodic`]).
+    pub(crate) halos: periodic::Halos<V>,
     scratch_real: Vec<Real>,
     scratch_u16: Vec<u16>,
     scratch_u32: Vec<u32>,
@@ -148,7 +154,18 @@ impl<V: Vector> Simulation<V> {
         }
         let kernel = WendlandC2::of::<V>(settings.h_over_dx * settings.dx);
         let list_skin = neighbours::SKIN_OVER_H * kernel.h;
-        let grid = Self::grid(&settings, &boundary, kernel.support() + list_skin);
+        let reach = kernel.support() + list_skin;
+        let (lo, hi) = (settings.domain_min, settings.domain_max);
+        let mut halos = periodic::Halos::new(settings.periodic, lo, hi, reach);
+        if let Some(i) =
+            (0..V::DIM).find(|&i| settings.periodic[i] && hi.axis(i) - lo.axis(i) < reach)
+        {
+            return Err(SetupError::Invalid(format!(
+                "the period along axis {i} is shorter than the kernel's support and the lists' skin, {reach} m"
+            )));
+        }
+        halos.owned = particles.len();
+        halos.boundary_owned = boundary.len();
         let consts = fluids
             .iter()
             .map(|f| FluidConstants {
@@ -185,7 +202,7 @@ impl<V: Vector> Simulation<V> {
             adopted_loads: Vec::new(),
             stop_on_crossing: false,
             phase_times: None,
-            grid,
+            grid: CellGrid::new(lo, hi, reach),
             neighbours: NeighbourLists::default(),
             consts,
             rho_floor,
@@ -193,6 +210,7 @@ impl<V: Vector> Simulation<V> {
             volume: vec![0.0; n],
             build_pos: Vec::with_capacity(n),
             skin: list_skin,
+            halos,
             scratch_real: Vec::with_capacity(n),
             scratch_u16: Vec::with_capacity(n),
             scratch_u32: Vec::with_capacity(n),
@@ -215,6 +233,10 @@ impl<V: Vector> Simulation<V> {
                 sim.boundary.pos[k]
             )));
         }
+        if sim.halos.any() {
+            sim.make_boundary_halos();
+        }
+        sim.grid = Self::grid(&sim.settings, &sim.boundary, reach);
         sim.start_from_positions()?;
         Ok(sim)
     }
@@ -236,7 +258,15 @@ impl<V: Vector> Simulation<V> {
         // particles that far behind the line, and a fast jet reaches the line itself.
         // The grid also covers every boundary particle: a wall's band lies up to 2.5 dx behind the
         // line, beyond that margin (a small h/dx made the wall of `dam-break` fall outside the grid).
-        let margin = V::splat(0.5 * settings.dx);
+        // Along a periodic axis the fluid's halos lie up to `radius` beyond the faces, and an owned
+        // particle may run past a face until the next sort wraps it.
+        let margin = V::from_axes(|i| {
+            if settings.periodic[i] && i < V::DIM {
+                2.0 * radius
+            } else {
+                0.5 * settings.dx
+            }
+        });
         let (domain_min, domain_max) = (settings.domain_min - margin, settings.domain_max + margin);
         let (cover_min, cover_max) = boundary
             .pos
@@ -258,6 +288,10 @@ impl<V: Vector> Simulation<V> {
             )));
         }
         self.skin = skin_over_h * self.kernel.h;
+        if self.halos.any() {
+            self.halos.seams.reach = self.kernel.support() + self.skin;
+            self.make_boundary_halos();
+        }
         self.grid = Self::grid(
             &self.settings,
             &self.boundary,
@@ -270,7 +304,17 @@ impl<V: Vector> Simulation<V> {
 
     /// Number of fluid particles.
     pub fn len(&self) -> usize {
-        self.particles.len()
+        self.halos.owned
+    }
+
+    /// Number of fluid halo copies across periodic boundaries, stored after the owned particles.
+    pub fn halo_len(&self) -> usize {
+        self.particles.len() - self.halos.owned
+    }
+
+    /// Number of boundary particles of the case (their halo copies, stored after them, left out).
+    pub fn boundary_len(&self) -> usize {
+        self.halos.boundary_owned
     }
 
     /// True without fluid particles (never, for a built simulation).
@@ -280,13 +324,13 @@ impl<V: Vector> Simulation<V> {
 
     /// Sound speed of each particle at the last force evaluation [m/s].
     pub fn sound_speeds(&self) -> &[Real] {
-        &self.c
+        &self.c[..self.len()]
     }
 
     /// The particle indices in the order of their ids.
     pub fn id_order(&self) -> Vec<u32> {
         let mut order = vec![0u32; self.len()];
-        for (i, &id) in self.particles.id.iter().enumerate() {
+        for (i, &id) in self.particles.id[..self.len()].iter().enumerate() {
             order[id as usize] = i as u32;
         }
         order
@@ -300,13 +344,13 @@ impl<V: Vector> Simulation<V> {
     /// The fluid's stable step, also limited by the bodies' speeds and accelerations; with nothing
     /// moving and no force, `cfl · h / (1 m/s)`.
     fn stable_dt(&self) -> Real {
-        let h = self.kernel.h;
+        let (h, n) = (self.kernel.h, self.len());
         let mut dt = integrator::stable_dt(
             h,
             self.settings.cfl,
-            &self.c,
-            &self.particles.vel,
-            &self.particles.acc,
+            &self.c[..n],
+            &self.particles.vel[..n],
+            &self.particles.acc[..n],
         );
         for b in &self.bodies {
             let speed = b.velocity().length();
@@ -345,6 +389,9 @@ impl<V: Vector> Simulation<V> {
         let mut mirror = std::mem::take(&mut self.mirror);
         physics::mirror_pass(&self.input(), &mut mirror);
         self.mirror = mirror;
+        if self.halos.any() {
+            self.sync_mirror_halos();
+        }
     }
 
     /// Pressure, sound speed, volume and acceleration at the current state; the loads on the bodies
@@ -356,6 +403,9 @@ impl<V: Vector> Simulation<V> {
             &mut self.c,
             &mut self.volume,
         );
+        if self.halos.any() {
+            self.sync_fluid_halos();
+        }
         self.forces(t);
     }
 
@@ -364,7 +414,7 @@ impl<V: Vector> Simulation<V> {
     fn forces(&mut self, t: Real) {
         self.update_mirror();
         let mut acc = std::mem::take(&mut self.particles.acc);
-        physics::momentum_pass(&self.input(), &self.c, &mut acc);
+        physics::momentum_pass(&self.input(), &self.c, &mut acc[..self.halos.owned]);
         self.particles.acc = acc;
         self.force_evaluations += self.len() as u64;
         if let (Some(first), Some(last)) = (self.bodies.first(), self.bodies.last()) {
@@ -425,6 +475,7 @@ impl<V: Vector> Simulation<V> {
                 let (v, w) = body.drift(self.time, dt);
                 self.place_body(i, v, w);
             }
+            self.place_body_halos();
         }
         let t_integration = lap.lap();
         // Bins the boundary again when any boundary particle (a body's, just placed) changed cell.
@@ -435,8 +486,12 @@ impl<V: Vector> Simulation<V> {
         let t_neighbours = lap.lap();
         self.update_mirror();
         let mut drho = std::mem::take(&mut self.particles.drho);
-        let crossed =
-            physics::continuity_pass(&self.input(), &mut drho, dt, self.boundary_spacing());
+        let crossed = physics::continuity_pass(
+            &self.input(),
+            &mut drho[..self.halos.owned],
+            dt,
+            self.boundary_spacing(),
+        );
         self.crossings += crossed;
         self.particles.drho = drho;
         // Found now, at the positions of the drift; reported once the step is complete.
@@ -452,6 +507,9 @@ impl<V: Vector> Simulation<V> {
             dt,
         ) {
             return Err(self.non_finite("a density became non-finite or non-positive"));
+        }
+        if self.halos.any() {
+            self.sync_fluid_halos();
         }
         let t_new = self.time + dt;
         let mut t_integration = t_integration + lap.lap();
@@ -484,6 +542,7 @@ impl<V: Vector> Simulation<V> {
                     // The same pose, so the same cells: the boundary binning stays valid.
                     self.place_body(i, v, w);
                 }
+                self.place_body_halos();
                 t_integration += lap.lap();
                 self.evaluate_forces(0.0);
                 t_momentum += lap.lap();

@@ -27,7 +27,8 @@ impl<V: Vector> Simulation<V> {
                 |(lo, hi), k| (lo.min(bp.pos[k]), hi.max(bp.pos[k])),
             );
             let (lo, hi) = (lo - V::splat(dx), hi + V::splat(dx));
-            for k in 0..bp.len() {
+            // Owned particles only: a halo's reaction is its source's.
+            for k in 0..self.halos.boundary_owned {
                 if bp.owner[k] != crate::particles::WALL {
                     continue;
                 }
@@ -50,7 +51,7 @@ impl<V: Vector> Simulation<V> {
         for (i, b) in bodies.iter().enumerate() {
             let range = b.particles();
             let owned = range.clone().all(|k| self.boundary.owner[k] == i as u32);
-            if range.start != next || range.end > self.boundary.len() || !owned {
+            if range.start != next || range.end > self.halos.boundary_owned || !owned {
                 return Err(SetupError::Invalid(format!(
                     "body {} ({}): its boundary particles must follow the previous body's",
                     i,
@@ -66,7 +67,7 @@ impl<V: Vector> Simulation<V> {
             }
             next = range.end;
         }
-        if !bodies.is_empty() && next != self.boundary.len() {
+        if !bodies.is_empty() && next != self.halos.boundary_owned {
             return Err(SetupError::Invalid(
                 "the bodies' boundary particles must come last".into(),
             ));
@@ -80,6 +81,7 @@ impl<V: Vector> Simulation<V> {
             let (v, w) = (b.velocity(), b.angular_velocity());
             self.place_body(i, v, w);
         }
+        self.place_body_halos();
         self.sort()
             .map_err(|e| SetupError::Outside(format!("{e}")))?;
         self.check_bodies()

@@ -11,7 +11,7 @@ impl<V: Vector> Simulation<V> {
         self.grid.coords(x)?;
         let fp = &self.particles;
         let (mut num, mut den) = (0.0, 0.0);
-        for range in self.grid.fluid_ranges(x) {
+        for range in self.grid.all_fluid_ranges(x) {
             for b in range {
                 let w = self.kernel.w((x - fp.pos[b]).length());
                 if w > 0.0 {
@@ -31,8 +31,8 @@ impl<V: Vector> Simulation<V> {
         let bp = &self.boundary;
         let support2 = self.kernel.support() * self.kernel.support();
         let (mut fluid, mut boundary) = (0usize, 0usize);
-        for (a, &x_a) in fp.pos.iter().enumerate() {
-            for range in self.grid.fluid_ranges(x_a) {
+        for (a, &x_a) in fp.pos[..self.len()].iter().enumerate() {
+            for range in self.grid.all_fluid_ranges(x_a) {
                 fluid += range
                     .filter(|&b| b != a && (x_a - fp.pos[b]).length_squared() < support2)
                     .count();
@@ -44,7 +44,7 @@ impl<V: Vector> Simulation<V> {
                     .count();
             }
         }
-        let n = fp.len().max(1) as Real;
+        let n = self.len().max(1) as Real;
         (fluid as Real / n, boundary as Real / n)
     }
 

@@ -24,7 +24,10 @@ impl<V: Vector> Simulation<V> {
     }
 
     fn update_neighbours(&mut self, at_build: bool) -> Result<(), StepError> {
-        let moved2 = match self.grid.check_fluid(&self.particles.pos, &self.build_pos) {
+        // The owned particles (the halos move with them).
+        let n = self.halos.owned;
+        let build = &self.build_pos[..n.min(self.build_pos.len())];
+        let moved2 = match self.grid.check_fluid(&self.particles.pos[..n], build) {
             Ok(d2) => d2,
             Err(e) => {
                 let fp = &self.particles;
@@ -43,36 +46,22 @@ impl<V: Vector> Simulation<V> {
         // are not sorted by: the sort starts afresh.
         let at_build = at_build && moved2 <= half_skin * half_skin;
         if at_build || moved2 > half_skin * half_skin {
-            let key = if at_build {
-                &self.build_pos
+            if self.halos.any() {
+                // The owned sorted first, then their halos made in that order and sorted among
+                // themselves: the halos' order depends on the owned particles' order alone, so a
+                // restored run lists them as the saved run did.
+                self.drop_fluid_halos(at_build);
+                self.sort_by_cell(at_build);
+                self.add_fluid_halos(at_build);
+                self.sort_by_cell(at_build);
+                self.remap_fluid_halos();
             } else {
-                &self.particles.pos
-            };
-            // Inside the domain, checked above: the sort cannot fail.
-            let sorted = self.grid.sort_fluid(key);
-            debug_assert!(sorted.is_ok());
-            let perm = &self.grid.perm;
-            let fp = &mut self.particles;
-            if at_build {
-                // The only sort outside a step (a restore): it may allocate.
-                let mut scratch = Vec::new();
-                permute(&mut self.build_pos, perm, &mut scratch);
-                permute(&mut fp.pos, perm, &mut scratch);
-                permute(&mut fp.vel, perm, &mut scratch);
-            } else {
-                // The last build's positions are spent: their buffer is the scratch.
-                permute(&mut fp.pos, perm, &mut self.build_pos);
-                permute(&mut fp.vel, perm, &mut self.build_pos);
-                self.build_pos.clear();
-                self.build_pos.extend_from_slice(&fp.pos);
+                self.sort_by_cell(at_build);
             }
-            permute(&mut fp.rho, perm, &mut self.scratch_real);
-            permute(&mut fp.mass, perm, &mut self.scratch_real);
-            permute(&mut fp.fluid, perm, &mut self.scratch_u16);
-            permute(&mut fp.id, perm, &mut self.scratch_u32);
-            self.neighbours.build(
+            self.neighbours.build_for(
                 &self.grid,
                 &self.build_pos,
+                n,
                 self.kernel.support() + self.skin,
             );
             self.neighbour_builds += 1;
@@ -84,6 +73,9 @@ impl<V: Vector> Simulation<V> {
             .par_iter_mut()
             .enumerate()
             .for_each(|(i, v)| *v = mass[i] / rho[i]);
+        if self.halos.any() {
+            self.sync_fluid_halos();
+        }
         if let Err(e) = self.grid.bin_boundary(&self.boundary.pos) {
             return Err(StepError::LeftDomain {
                 time: self.time,
@@ -96,5 +88,38 @@ impl<V: Vector> Simulation<V> {
             });
         }
         Ok(())
+    }
+
+    /// Sorts the fluid by cell at the current positions, or at those of the last sort
+    /// (`at_build`), every field that the sort moves reordered; the positions of the sort kept.
+    fn sort_by_cell(&mut self, at_build: bool) {
+        let n = self.halos.owned;
+        let key = if at_build {
+            &self.build_pos
+        } else {
+            &self.particles.pos
+        };
+        // Inside the domain, checked before: the sort cannot fail.
+        let sorted = self.grid.sort_fluid_with_halos(key, n);
+        debug_assert!(sorted.is_ok());
+        let perm = &self.grid.perm;
+        let fp = &mut self.particles;
+        if at_build {
+            // The only sort outside a step (a restore): it may allocate.
+            let mut scratch = Vec::new();
+            permute(&mut self.build_pos, perm, &mut scratch);
+            permute(&mut fp.pos, perm, &mut scratch);
+            permute(&mut fp.vel, perm, &mut scratch);
+        } else {
+            // The last build's positions are spent: their buffer is the scratch.
+            permute(&mut fp.pos, perm, &mut self.build_pos);
+            permute(&mut fp.vel, perm, &mut self.build_pos);
+            self.build_pos.clear();
+            self.build_pos.extend_from_slice(&fp.pos);
+        }
+        permute(&mut fp.rho, perm, &mut self.scratch_real);
+        permute(&mut fp.mass, perm, &mut self.scratch_real);
+        permute(&mut fp.fluid, perm, &mut self.scratch_u16);
+        permute(&mut fp.id, perm, &mut self.scratch_u32);
     }
 }

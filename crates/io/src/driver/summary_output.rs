@@ -170,7 +170,7 @@ impl<V: Vector> Output<V> for SummaryFile<V> {
             reason: end.reason(sim, &self.dir),
             failure: end.failure(sim),
             particles: sim.len(),
-            boundary_particles: sim.boundary.len(),
+            boundary_particles: sim.boundary_len(),
             steps: sim.step_count,
             simulated_time: sim.time.max(0.0),
             wall_seconds: ending.wall_seconds,

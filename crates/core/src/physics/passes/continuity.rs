@@ -127,7 +127,7 @@ pub fn first_crossing<V: Vector>(
     } = *input;
     let support2 = kernel.support() * kernel.support();
     let half = 0.5 * spacing;
-    (0..fp.len()).find_map(|a| {
+    (0..input.neighbours.len()).find_map(|a| {
         let x_a = fp.pos[a];
         let x_old = x_a - fp.vel[a] * dt;
         // The rows of the particle's cell, as the pass takes them.

@@ -58,7 +58,7 @@ pub fn mirror_pass<V: Vector>(input: &PassInput<V>, out: &mut MirrorFields<V>) {
             // `f[c][i] = Σ w ξ_i f_c` of the pressure (c = 0) and the velocity's components.
             let mut a = [[0.0; 4]; 4];
             let mut f = [[0.0; 4]; 4];
-            for range in grid.fluid_ranges(m) {
+            for range in grid.all_fluid_ranges(m) {
                 for b in range {
                     let r = fp.pos[b] - m;
                     let r2 = r.length_squared();

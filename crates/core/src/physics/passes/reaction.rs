@@ -32,7 +32,7 @@ pub fn body_reaction_pass<V: Vector>(input: &PassInput<V>, which: Reacting, out:
     let reaction = |k: usize| {
         let x_k = bp.pos[k];
         let mut sum = V::ZERO;
-        for range in grid.fluid_ranges(x_k) {
+        for range in grid.all_fluid_ranges(x_k) {
             for a in range {
                 // r_ak is x_a − x_k, as in the momentum pass.
                 let r_ak = fp.pos[a] - x_k;

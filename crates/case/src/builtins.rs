@@ -48,6 +48,11 @@ const BUILTINS: &[Builtin] = &[
         toml: include_str!("../../../cases/dam-break-3d.toml"),
     },
     Builtin {
+        name: "dam-break-extruded",
+        description: "3D: the 2D dam break as a slab periodic along y; reproduces the 2D surge",
+        toml: include_str!("../../../cases/dam-break-extruded.toml"),
+    },
+    Builtin {
         name: "elliptical-drop",
         description: "Monaghan & Rafiee (2013) elliptical drop: a stretching drop under a central force, a ≈ 1.93 m at t ≈ 1.21 s",
         toml: include_str!("../../../cases/elliptical-drop.toml"),

@@ -97,7 +97,8 @@ fn lattice(
         (Vec3::splat(Real::INFINITY), Vec3::splat(Real::NEG_INFINITY)),
         |(a, b), s| (a.min(s.bounds().0), b.max(s.bounds().1)),
     );
-    let n = ((hi - lo) / dx).floor();
+    // Whole cells of the lattice in the domain (a span of 7 dx may divide to 6.999…).
+    let n = ((hi - lo) / dx + 1e-9).floor();
     let first = ((a.max(lo) - lo) / dx - 0.5).floor().max(Vec3::ZERO);
     let last = ((b.min(hi) - lo) / dx + 0.5).ceil().min(n);
     let (i0, j0, k0) = (first.x as usize, first.y as usize, first.z as usize);

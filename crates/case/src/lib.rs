@@ -18,6 +18,7 @@ mod contact;
 mod coords;
 mod defaults;
 mod error;
+pub mod extrude;
 pub mod hulls;
 mod limits;
 pub mod memory;

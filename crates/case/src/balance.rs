@@ -92,7 +92,7 @@ fn has_open_face_3d(case: &Case) -> bool {
     let content = |p: DVec3| -> Option<&str> {
         let r = solids
             .iter()
-            .rposition(|s| s.is_some_and(|s| s.depth(p).is_some()))?;
+            .rposition(|s| s.as_ref().is_some_and(|s| s.depth(p).is_some()))?;
         Some(case.regions[r].fluid.as_str())
     };
     let inside = |p: DVec3, (a, b): (DVec3, DVec3)| p.cmpge(a).all() && p.cmple(b).all();

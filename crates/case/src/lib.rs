@@ -22,6 +22,7 @@ pub mod hulls;
 mod limits;
 pub mod memory;
 pub mod mesh;
+pub mod mesh_solid;
 mod overrides;
 #[doc(hidden)]
 pub mod sample;

@@ -62,6 +62,23 @@ impl Mesh {
         Mesh::new(vertices, triangles).map_err(|e| format!("mesh {shown}: {e}"))
     }
 
+    /// Writes the mesh as a binary STL file (single precision, as STL stores it).
+    pub fn write_stl(&self, path: &Path) -> std::io::Result<()> {
+        let triangles: Vec<stl_io::Triangle> = (0..self.triangles.len())
+            .map(|t| {
+                let p = self.corners(t).map(|v| v.as_vec3());
+                let n = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+                stl_io::Triangle {
+                    normal: stl_io::Normal::new(n.to_array()),
+                    vertices: p.map(|q| stl_io::Vertex::new(q.to_array())),
+                }
+            })
+            .collect();
+        let mut file = std::io::BufWriter::new(std::fs::File::create(path)?);
+        stl_io::write_stl(&mut file, triangles.iter())?;
+        std::io::Write::flush(&mut file)
+    }
+
     /// A mesh from vertices and triangles, checked to be a solid (see the module doc).
     pub fn new(vertices: Vec<DVec3>, triangles: Vec<[u32; 3]>) -> Result<Mesh, String> {
         let mesh = Mesh {
@@ -330,7 +347,7 @@ impl Mesh {
 }
 
 /// The x at which the line `(·, y, z)` along x crosses triangle `t`, if it does.
-fn row_crossing(t: [DVec3; 3], y: f64, z: f64) -> Option<f64> {
+pub(crate) fn row_crossing(t: [DVec3; 3], y: f64, z: f64) -> Option<f64> {
     // Barycentric coordinates of (y, z) in the triangle's projection on the yz plane.
     let (a, b, c) = (t[0], t[1], t[2]);
     let det = (b.y - a.y) * (c.z - a.z) - (c.y - a.y) * (b.z - a.z);
@@ -342,40 +359,46 @@ fn row_crossing(t: [DVec3; 3], y: f64, z: f64) -> Option<f64> {
     (u >= 0.0 && v >= 0.0 && u + v <= 1.0).then_some(a.x + u * (b.x - a.x) + v * (c.x - a.x))
 }
 
-/// The distance from `p` to triangle `t` (the closest point by its Voronoi regions, Ericson 2005).
+/// The distance from `p` to triangle `t`.
 fn distance_to_triangle(p: DVec3, t: [DVec3; 3]) -> f64 {
+    (p - closest_on_triangle(p, t)).length()
+}
+
+/// The point of triangle `t` nearest to `p` (by the Voronoi regions of its corners, edges and face,
+/// Ericson 2005).
+pub(crate) fn closest_on_triangle(p: DVec3, t: [DVec3; 3]) -> DVec3 {
     let (a, b, c) = (t[0], t[1], t[2]);
     let (ab, ac, ap) = (b - a, c - a, p - a);
     let (d1, d2) = (ab.dot(ap), ac.dot(ap));
     if d1 <= 0.0 && d2 <= 0.0 {
-        return ap.length();
+        return a;
     }
     let bp = p - b;
     let (d3, d4) = (ab.dot(bp), ac.dot(bp));
     if d3 >= 0.0 && d4 <= d3 {
-        return bp.length();
+        return b;
     }
     let vc = d1 * d4 - d3 * d2;
     if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        return (p - (a + ab * (d1 / (d1 - d3)))).length();
+        return a + ab * (d1 / (d1 - d3));
     }
     let cp = p - c;
     let (d5, d6) = (ab.dot(cp), ac.dot(cp));
     if d6 >= 0.0 && d5 <= d6 {
-        return cp.length();
+        return c;
     }
     let vb = d5 * d2 - d1 * d6;
     if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        return (p - (a + ac * (d2 / (d2 - d6)))).length();
+        return a + ac * (d2 / (d2 - d6));
     }
     let va = d3 * d6 - d5 * d4;
     if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
         let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return (p - (b + (c - b) * w)).length();
+        return b + (c - b) * w;
     }
     let denom = 1.0 / (va + vb + vc);
     let (v, w) = (vb * denom, vc * denom);
-    (p - (a + ab * v + ac * w)).length()
+    a + ab * v + ac * w
 }
 
 /// Whether an edge of triangle `e` passes through the interior of triangle `t` (Möller–Trumbore on
@@ -403,92 +426,7 @@ fn pierces(e: [DVec3; 3], t: [DVec3; 3]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// An axis-aligned box from `lo` to `hi`, outward.
-    fn cuboid(lo: DVec3, hi: DVec3) -> (Vec<DVec3>, Vec<[u32; 3]>) {
-        let v: Vec<DVec3> = (0..8)
-            .map(|i| {
-                DVec3::new(
-                    if i & 1 == 0 { lo.x } else { hi.x },
-                    if i & 2 == 0 { lo.y } else { hi.y },
-                    if i & 4 == 0 { lo.z } else { hi.z },
-                )
-            })
-            .collect();
-        let quads = [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ];
-        let t = quads
-            .iter()
-            .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
-            .collect();
-        (v, t)
-    }
-
-    /// A sphere of radius `r` at `centre`: an icosahedron subdivided `levels` times, projected.
-    fn icosphere(centre: DVec3, r: f64, levels: usize) -> (Vec<DVec3>, Vec<[u32; 3]>) {
-        let g = (1.0 + 5f64.sqrt()) / 2.0;
-        let mut v: Vec<DVec3> = [
-            (-1.0, g, 0.0),
-            (1.0, g, 0.0),
-            (-1.0, -g, 0.0),
-            (1.0, -g, 0.0),
-            (0.0, -1.0, g),
-            (0.0, 1.0, g),
-            (0.0, -1.0, -g),
-            (0.0, 1.0, -g),
-            (g, 0.0, -1.0),
-            (g, 0.0, 1.0),
-            (-g, 0.0, -1.0),
-            (-g, 0.0, 1.0),
-        ]
-        .iter()
-        .map(|&(x, y, z)| DVec3::new(x, y, z).normalize())
-        .collect();
-        let mut t: Vec<[u32; 3]> = vec![
-            [0, 11, 5],
-            [0, 5, 1],
-            [0, 1, 7],
-            [0, 7, 10],
-            [0, 10, 11],
-            [1, 5, 9],
-            [5, 11, 4],
-            [11, 10, 2],
-            [10, 7, 6],
-            [7, 1, 8],
-            [3, 9, 4],
-            [3, 4, 2],
-            [3, 2, 6],
-            [3, 6, 8],
-            [3, 8, 9],
-            [4, 9, 5],
-            [2, 4, 11],
-            [6, 2, 10],
-            [8, 6, 7],
-            [9, 8, 1],
-        ];
-        for _ in 0..levels {
-            let mut mid: HashMap<(u32, u32), u32> = HashMap::new();
-            let mut half = |a: u32, b: u32, v: &mut Vec<DVec3>| {
-                *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
-                    v.push(((v[a as usize] + v[b as usize]) / 2.0).normalize());
-                    (v.len() - 1) as u32
-                })
-            };
-            let mut next = Vec::new();
-            for [a, b, c] in t {
-                let (ab, bc, ca) = (half(a, b, &mut v), half(b, c, &mut v), half(c, a, &mut v));
-                next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-            }
-            t = next;
-        }
-        (v.into_iter().map(|p| centre + r * p).collect(), t)
-    }
+    use crate::sample::{cuboid, icosphere};
 
     /// A box's volume, centroid and inertia tensor are the closed forms `abc`, the centre and
     /// `m (b² + c²)/12, …` to round-off, and its inside is inside.
@@ -609,29 +547,16 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("airwater-mesh-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let (v, t) = cuboid(DVec3::ZERO, DVec3::new(2.0, 1.0, 0.5));
-        let triangles: Vec<stl_io::Triangle> = t
-            .iter()
-            .map(|tri| {
-                let p = tri.map(|i| v[i as usize].as_vec3());
-                let n = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
-                stl_io::Triangle {
-                    normal: stl_io::Normal::new(n.to_array()),
-                    vertices: p.map(|q| stl_io::Vertex::new(q.to_array())),
-                }
-            })
-            .collect();
+        let mesh = Mesh::new(v, t).unwrap();
         let binary = dir.join("box.stl");
-        let mut f = std::fs::File::create(&binary).unwrap();
-        stl_io::write_stl(&mut f, triangles.iter()).unwrap();
-        drop(f);
+        mesh.write_stl(&binary).unwrap();
         let mut ascii = String::from("solid box\n");
-        for tri in &triangles {
-            ascii += &format!(
-                "facet normal {} {} {}\nouter loop\n",
-                tri.normal[0], tri.normal[1], tri.normal[2]
-            );
-            for p in &tri.vertices {
-                ascii += &format!("vertex {} {} {}\n", p[0], p[1], p[2]);
+        for t in 0..mesh.triangles.len() {
+            let [a, b, c] = mesh.corners(t);
+            let n = (b - a).cross(c - a).normalize();
+            ascii += &format!("facet normal {} {} {}\nouter loop\n", n.x, n.y, n.z);
+            for p in [a, b, c] {
+                ascii += &format!("vertex {} {} {}\n", p.x, p.y, p.z);
             }
             ascii += "endloop\nendfacet\n";
         }

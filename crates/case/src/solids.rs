@@ -1,7 +1,8 @@
-//! Solid primitives in three dimensions — box, sphere, cylinder, cone — for 3D regions, walls and
-//! bodies: whether a point is inside, how deep, their closed-form volumes, and the lattice points of
-//! a band of boundary particles inside the surface (as [`crate::mesh::Mesh::band_points`] for a
-//! mesh).
+//! Solids in three dimensions — box, sphere, cylinder, cone, and a closed triangle mesh — for 3D
+//! regions, walls and bodies: whether a point is inside, how deep, their volumes and mass
+//! properties, and the lattice points of a band of boundary particles inside the surface. The
+//! primitives' answers are closed forms (here); a mesh's are searched over its triangles
+//! ([`crate::mesh_solid`]).
 //!
 //! The depth of an inside point is its distance to the surface: for a box the nearest face; a
 //! sphere `R − |p − c|`; a cylinder the nearer of the mantle (`R − ρ`, ρ the distance from the axis)
@@ -15,12 +16,14 @@
 //! `V (3R_b²/20 + 3H²/80)` across it.
 
 use crate::mesh::MassProperties;
+use crate::mesh_solid::MeshSolid;
 use airwater_core::math::closest_on_segment;
 use glam::{DMat3, DVec2, DVec3, IVec3};
 use std::f64::consts::PI;
+use std::sync::Arc;
 
-/// A solid primitive.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A solid: a primitive or a closed mesh.
+#[derive(Clone, Debug, PartialEq)]
 pub enum Solid {
     /// An axis-aligned box from `min` to `max` \[m\].
     Box {
@@ -58,6 +61,8 @@ pub enum Solid {
         /// Radius of the base \[m\].
         base_radius: f64,
     },
+    /// A closed triangle mesh, outward.
+    Mesh(Arc<MeshSolid>),
 }
 
 impl Solid {
@@ -85,8 +90,17 @@ impl Solid {
                 let alpha = (base_radius / height).atan();
                 ((s * alpha.tan() - rho) * alpha.cos()).min(height - s)
             }
+            Solid::Mesh(ref m) => return m.depth_within(p, f64::INFINITY),
         };
         (d >= 0.0).then_some(d)
+    }
+
+    /// Whether `p` lies inside the solid or on its surface.
+    pub fn contains(&self, p: DVec3) -> bool {
+        match self {
+            Solid::Mesh(m) => m.contains(p),
+            _ => self.depth(p).is_some(),
+        }
     }
 
     /// The volume \[m³\].
@@ -100,6 +114,7 @@ impl Solid {
                 base_radius,
                 ..
             } => PI * base_radius * base_radius * height / 3.0,
+            Solid::Mesh(ref m) => m.mass_properties().volume,
         }
     }
 
@@ -128,6 +143,7 @@ impl Solid {
                 let (base, d) = (apex + height * axis, disc(axis, base_radius));
                 (apex.min(base - d), apex.max(base + d))
             }
+            Solid::Mesh(ref m) => m.bounds(),
         }
     }
 
@@ -141,7 +157,11 @@ impl Solid {
             for j in first.y..=last.y {
                 for i in first.x..=last.x {
                     let p = origin + dx * IVec3::new(i, j, k).as_dvec3();
-                    if self.depth(p).is_some_and(|d| d < depth) {
+                    let within = match self {
+                        Solid::Mesh(m) => m.depth_within(p, depth).is_some(),
+                        _ => self.depth(p).is_some_and(|d| d < depth),
+                    };
+                    if within {
                         points.push(p);
                     }
                 }
@@ -202,6 +222,7 @@ impl Solid {
                     ),
                 )
             }
+            Solid::Mesh(ref m) => return m.mass_properties(),
         };
         MassProperties {
             volume,
@@ -272,6 +293,7 @@ impl Solid {
                     (height - s, p + (height - s) * axis, axis),
                 ])
             }
+            Solid::Mesh(ref m) => m.nearest_surface(p),
         }
     }
 
@@ -279,6 +301,7 @@ impl Solid {
     pub fn translated(self, d: DVec3) -> Solid {
         let mut s = self;
         match &mut s {
+            Solid::Mesh(m) => *m = Arc::new(m.translated(d)),
             Solid::Box { min, max } => {
                 *min += d;
                 *max += d;
@@ -290,12 +313,13 @@ impl Solid {
         s
     }
 
-    /// For a point outside the solid: the nearest point of its surface (`None` inside or on it).
-    pub fn nearest_from_outside(&self, p: DVec3) -> Option<DVec3> {
-        if self.depth(p).is_some() {
+    /// For a point outside the solid: the nearest point of its surface when it is nearer than
+    /// `reach` \[m\] (`None` inside, on the surface, or farther).
+    pub fn nearest_from_outside(&self, p: DVec3, reach: f64) -> Option<DVec3> {
+        if self.contains(p) {
             return None;
         }
-        Some(match *self {
+        let q = match *self {
             Solid::Box { min, max } => p.clamp(min, max),
             Solid::Sphere { center, radius } => center + radius * radial(p - center, DVec3::Z),
             Solid::Cylinder {
@@ -326,7 +350,9 @@ impl Solid {
                 };
                 apex + c.x * axis + c.y * u
             }
-        })
+            Solid::Mesh(ref m) => return m.nearest_point(p, reach),
+        };
+        ((p - q).length() < reach).then_some(q)
     }
 }
 
@@ -388,7 +414,7 @@ mod tests {
             },
         ];
         let dx = 0.01;
-        for solid in solids {
+        for solid in &solids {
             let n = solid
                 .band_points(dx, f64::INFINITY, DVec3::splat(0.5 * dx))
                 .len();
@@ -405,7 +431,7 @@ mod tests {
             6000
         );
         // On the axis, 5 cm above a cone's apex: 5 sin α from the mantle.
-        let cone = solids[3];
+        let cone = &solids[3];
         let alpha = (0.15f64 / 0.3).atan();
         let d = cone.depth(DVec3::new(0.2, 0.1, 0.0) + 0.05 * axis).unwrap();
         assert!((d - 0.05 * alpha.sin()).abs() < 1e-12, "{d}");

@@ -107,15 +107,15 @@ fn lattice(
         walls.iter().any(|&w| {
             let d = to_box(p, w);
             d != Vec3::ZERO && d.abs().max_element() <= BAND_DEPTH * dx
-        }) || bodies.iter().any(|s| s.depth(p).is_some())
+        }) || bodies.iter().any(|s| s.contains(p))
     };
     // A point outside a body but nearer than the setback to it is moved out to the setback.
     let set_back = |p: Vec3| {
         bodies
             .iter()
-            .fold(p, |p, s| match s.nearest_from_outside(p) {
-                Some(q) if (p - q).length() < setback => q + (p - q) * (setback / (p - q).length()),
-                _ => p,
+            .fold(p, |p, s| match s.nearest_from_outside(p, setback) {
+                Some(q) => q + (p - q) * (setback / (p - q).length()),
+                None => p,
             })
     };
     let g = case.physics.gravity[2].abs();

@@ -325,6 +325,8 @@ fn solid_of(
             base_radius,
             ..
         } => vec![height, base_radius],
+        // Not made here: a mesh is read with its case (`MeshSpec`), its volume positive.
+        Solid::Mesh(_) => Vec::new(),
     };
     if sizes.iter().all(|&d| d > 0.0 && d.is_finite()) {
         Ok(solid)

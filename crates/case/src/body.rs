@@ -1,15 +1,25 @@
 //! `[[body]]`: a rigid body's shape in its body frame ([`BodyShape`]), its pose, mass properties
 //! and a motion per degree of freedom. In the file the shape is one key of the body's table
 //! (`wedge = { ... }`); exactly one must be given. A 3D body is a `box`, `sphere`, `cylinder` or
-//! `cone`, given in the body frame as a 3D region is in the world.
+//! `cone`, given in the body frame as a 3D region is in the world, or a `mesh`: a closed triangle
+//! mesh from an STL file, whose coordinates (times `scale`) are the body frame, so that the file's
+//! origin is the reference point placed at `position` (as a solid's body-frame origin is; not the
+//! mesh's centroid). A relative `mesh.file` is resolved against the case file's directory when the
+//! case is read, and the resolved case holds the absolute path; a case not read from a file (a
+//! built-in case, or text parsed directly) needs an absolute path.
 
 use crate::coords::Coords;
-use crate::schema::{Cone, Cylinder, Rect, Sphere};
+use crate::error::CaseError;
+use crate::mesh::Mesh;
+use crate::mesh_solid::MeshSolid;
+use crate::schema::{Case, Cone, Cylinder, Rect, Sphere};
 use airwater_core::Real;
 use serde::{Deserialize, Serialize};
+use std::path::Path;
+use std::sync::Arc;
 
 /// The shape keys of a `[[body]]` table, in the order they are written.
-const SHAPE_KEYS: [&str; 9] = [
+const SHAPE_KEYS: [&str; 10] = [
     "polygon",
     "circle",
     "rectangle",
@@ -19,6 +29,7 @@ const SHAPE_KEYS: [&str; 9] = [
     "sphere",
     "cylinder",
     "cone",
+    "mesh",
 ];
 
 /// `[[body]]`: a rigid body of boundary particles moved by the fluids. Exactly one shape key; the
@@ -72,6 +83,8 @@ pub enum BodyShape {
     Cylinder(Cylinder),
     /// `cone` (3D): apex and axis in the body frame.
     Cone(Cone),
+    /// `mesh` (3D): a closed triangle mesh from an STL file, its coordinates the body frame.
+    Mesh(MeshSpec),
 }
 
 impl BodySpec {
@@ -100,6 +113,7 @@ impl BodyShape {
             BodyShape::Sphere(_) => 6,
             BodyShape::Cylinder(_) => 7,
             BodyShape::Cone(_) => 8,
+            BodyShape::Mesh(_) => 9,
         };
         SHAPE_KEYS[i]
     }
@@ -128,6 +142,8 @@ struct BodyTable {
     cylinder: Option<Cylinder>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     cone: Option<Cone>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    mesh: Option<MeshSpec>,
     position: Coords,
     #[serde(default)]
     angle_deg: Real,
@@ -161,13 +177,14 @@ impl TryFrom<BodyTable> for BodySpec {
             t.sphere.map(BodyShape::Sphere),
             t.cylinder.map(BodyShape::Cylinder),
             t.cone.map(BodyShape::Cone),
+            t.mesh.map(BodyShape::Mesh),
         ]
         .into_iter()
         .flatten()
         .collect();
         let keys: Vec<String> = shapes.iter().map(|s| format!("`{}`", s.key())).collect();
         let one_of = "give exactly one shape: `polygon`, `circle`, `rectangle`, `wedge` or \
-                      `catamaran` (2D); `box`, `sphere`, `cylinder` or `cone` (3D)";
+                      `catamaran` (2D); `box`, `sphere`, `cylinder`, `cone` or `mesh` (3D)";
         let shape = match shapes.len() {
             0 => return Err(format!("{one_of}; the body has none")),
             1 => shapes.remove(0),
@@ -202,6 +219,7 @@ impl From<BodySpec> for BodyTable {
             sphere: None,
             cylinder: None,
             cone: None,
+            mesh: None,
             position: b.position,
             angle_deg: b.angle_deg,
             mass: b.mass,
@@ -222,9 +240,106 @@ impl From<BodySpec> for BodyTable {
             BodyShape::Sphere(b) => t.sphere = Some(b),
             BodyShape::Cylinder(b) => t.cylinder = Some(b),
             BodyShape::Cone(b) => t.cone = Some(b),
+            BodyShape::Mesh(m) => t.mesh = Some(m),
         }
         t
     }
+}
+
+/// `body.mesh` (3D): `{ file = "hull.stl", scale = 1.0 }`, a closed, outward triangle mesh (ASCII or
+/// binary STL) whose coordinates times `scale` are the body frame \[m\] (see the module doc).
+#[derive(Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeshSpec {
+    /// The STL file; a relative path is resolved against the case file's directory.
+    pub file: String,
+    /// Metres per unit of the file's coordinates (0.001 for a file in millimetres).
+    #[serde(default = "unit_scale")]
+    pub scale: Real,
+    /// The mesh read from `file` and scaled, once the case is read.
+    #[serde(skip)]
+    solid: Option<Arc<MeshSolid>>,
+}
+
+fn unit_scale() -> Real {
+    1.0
+}
+
+impl MeshSpec {
+    /// The solid read from the file, in the body frame (an error before the case is read).
+    pub fn solid(&self) -> Result<Arc<MeshSolid>, String> {
+        self.solid
+            .clone()
+            .ok_or_else(|| format!("the mesh {} has not been read", self.file))
+    }
+
+    /// Resolves `file` against `dir` (the case file's directory), reads, checks and scales the
+    /// mesh; an error names the key under `mesh` it is at.
+    fn read(&mut self, dir: Option<&Path>) -> Result<(), (&'static str, String)> {
+        if !(self.scale > 0.0 && self.scale.is_finite()) {
+            return Err((
+                "scale",
+                format!("must be a positive, finite number, got {}", self.scale),
+            ));
+        }
+        let path = Path::new(&self.file);
+        let path = match dir {
+            _ if path.is_absolute() => path.to_path_buf(),
+            Some(dir) => std::path::absolute(dir.join(path))
+                .map_err(|e| ("file", format!("cannot resolve {}: {e}", self.file)))?,
+            None => {
+                return Err((
+                    "file",
+                    format!(
+                        "`{}` is a relative path, resolved against the case file's directory,                          but this case was not read from a file: give an absolute path",
+                        self.file
+                    ),
+                ));
+            }
+        };
+        self.file = path.to_string_lossy().into_owned();
+        let mut mesh = Mesh::read(&path).map_err(|e| ("file", e))?;
+        for v in &mut mesh.vertices {
+            *v *= self.scale;
+        }
+        self.solid = Some(Arc::new(MeshSolid::new(mesh)));
+        Ok(())
+    }
+}
+
+impl PartialEq for MeshSpec {
+    fn eq(&self, other: &Self) -> bool {
+        (&self.file, self.scale) == (&other.file, other.scale)
+    }
+}
+
+impl std::fmt::Debug for MeshSpec {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MeshSpec")
+            .field("file", &self.file)
+            .field("scale", &self.scale)
+            .finish()
+    }
+}
+
+/// Reads the STL file of each `mesh` body of a 3D case, a relative path against `dir` (the case
+/// file's directory, `None` for a case not read from a file); an error names `origin` and the key.
+pub(crate) fn read_meshes(
+    case: &mut Case,
+    origin: &str,
+    dir: Option<&Path>,
+) -> Result<(), CaseError> {
+    if case.dimension() != 3 {
+        // A 2D case's `mesh` is refused as a 3D shape by validation.
+        return Ok(());
+    }
+    for (i, b) in case.bodies.iter_mut().enumerate() {
+        if let BodyShape::Mesh(m) = &mut b.shape {
+            m.read(dir)
+                .map_err(|(key, e)| CaseError::at(origin, format!("body[{i}].mesh.{key}"), e))?;
+        }
+    }
+    Ok(())
 }
 
 /// `body.circle`.

@@ -227,7 +227,8 @@ impl Outline {
             BodyShape::Box(_)
             | BodyShape::Sphere(_)
             | BodyShape::Cylinder(_)
-            | BodyShape::Cone(_) => Outline::Circle(0.0),
+            | BodyShape::Cone(_)
+            | BodyShape::Mesh(_) => Outline::Circle(0.0),
         }
     }
 

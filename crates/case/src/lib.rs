@@ -33,8 +33,8 @@ mod validate;
 
 pub use balance::default_settling;
 pub use body::{
-    BodyCircle, BodyRectangle, BodyShape, BodySpec, CatamaranSpec, DofMode, DofMotion, MotionSpec,
-    Prescribed, Sine, WedgeSpec,
+    BodyCircle, BodyRectangle, BodyShape, BodySpec, CatamaranSpec, DofMode, DofMotion, MeshSpec,
+    MotionSpec, Prescribed, Sine, WedgeSpec,
 };
 pub use build::{Built, Stage};
 pub use builtins::{Builtin, builtin, builtins};
@@ -58,8 +58,9 @@ pub fn load(source: &str, overrides: &[String]) -> Result<Case, CaseError> {
     if let Some(b) = builtin(source) {
         return parse(b.toml, &format!("built-in case \"{}\"", b.name), overrides);
     }
-    let text = read_case_file(Path::new(source)).map_err(|m| CaseError::whole(source, m))?;
-    parse(&text, source, overrides)
+    let path = Path::new(source);
+    let text = read_case_file(path).map_err(|m| CaseError::whole(source, m))?;
+    parse_in(&text, source, path.parent(), overrides)
 }
 
 /// The text of a case file: a regular file (not a stream such as a FIFO or `/dev/zero`), read up to
@@ -270,8 +271,19 @@ fn table_at<'a>(root: &'a toml::Table, path: &[String]) -> Option<&'a toml::Tabl
 }
 
 /// Parses a case from `text`; `origin` names it in errors (a file path or `built-in case "NAME"`);
-/// `overrides` are `dotted.path=value` strings applied after the defaults are filled in.
+/// `overrides` are `dotted.path=value` strings applied after the defaults are filled in. A relative
+/// `body.mesh.file` is refused: [`load`] a case file to resolve one against its directory.
 pub fn parse(text: &str, origin: &str, overrides: &[String]) -> Result<Case, CaseError> {
+    parse_in(text, origin, None, overrides)
+}
+
+/// [`parse`], the mesh files read with relative paths resolved against `dir`.
+fn parse_in(
+    text: &str,
+    origin: &str,
+    dir: Option<&Path>,
+    overrides: &[String],
+) -> Result<Case, CaseError> {
     let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
         let at = e.span().map(|s| line_column(text, s.start));
         let message = match at {
@@ -305,8 +317,9 @@ pub fn parse(text: &str, origin: &str, overrides: &[String]) -> Result<Case, Cas
     let mut written: Case = serde_path_to_error::deserialize(de)
         .map_err(|e| de_error(origin, (Some(text), &table), e))?;
     written.dimension_defaults(&table);
-    let case = written.resolved();
+    let mut case = written.resolved();
     if overrides.is_empty() {
+        body::read_meshes(&mut case, origin, dir)?;
         case.validate(origin)?;
         return Ok(case);
     }
@@ -361,7 +374,8 @@ pub fn parse(text: &str, origin: &str, overrides: &[String]) -> Result<Case, Cas
             d.clear(&mut case);
         }
     }
-    let case = case.resolved();
+    let mut case = case.resolved();
+    body::read_meshes(&mut case, &origin, dir)?;
     case.validate(&origin)?;
     Ok(case)
 }

@@ -62,6 +62,42 @@ pub fn held_block(position: [f64; 2]) -> String {
         + HELD
 }
 
+/// A 3D case: a body `ball` of `shape` (a shape key of `[[body]]` and its table), density 1000
+/// kg/m³, held with its reference point at mid-depth of 0.2 m of still water in a closed
+/// 0.24 × 0.24 × 0.26 m tank at dx = 1 cm; 0.1 s of settling, then 0.1 s.
+pub fn held_3d(shape: &str) -> String {
+    format!(
+        r#"version = 1
+name = "held-sphere"
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [0.24, 0.24, 0.26]
+[resolution]
+dx = 0.01
+[run]
+end_time = 0.1
+output_interval = 0.1
+settle_time = 0.1
+[[fluid]]
+name = "water"
+eos = "tait"
+rho0 = 1000.0
+sound_speed = 20.0
+[[region]]
+fluid = "water"
+box = {{ min = [0.0, 0.0, 0.0], max = [0.24, 0.24, 0.2] }}
+[[wall]]
+box = {{ min = [0.0, 0.0, 0.0], max = [0.24, 0.24, 0.26] }}
+[[body]]
+name = "ball"
+{shape}
+position = [0.12, 0.12, 0.1]
+density = 1000.0
+motion = {{ x = "fixed", y = "fixed", z = "fixed", rotation = "fixed" }}
+"#
+    )
+}
+
 /// An axis-aligned box from `lo` to `hi`, outward.
 pub fn cuboid(lo: DVec3, hi: DVec3) -> (Vec<DVec3>, Vec<[u32; 3]>) {
     let v: Vec<DVec3> = (0..8)

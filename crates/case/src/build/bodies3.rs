@@ -2,7 +2,8 @@
 //! of the fluid's lattice inside the surface within `BAND_DEPTH` spacings (so band and fluid share
 //! one lattice, as a box wall's does), each with its mirror image across the nearest point of the
 //! surface and the outward normal there; the first layer (within 1 dx of the surface) counts
-//! crossings. Mass properties are the solid's closed forms at uniform density; the body frame is
+//! crossings. Mass properties are the solid's at uniform density (closed forms for a primitive, a
+//! mesh's exact polyhedral ones); the body frame is
 //! the principal frame ([`airwater_core::rigid3::principal_axes`]). Fluid lattice points inside a
 //! body are left out; those outside within [`SETBACK`] of its surface are moved out to it (as in
 //! 2D: the fluid fills the geometry up to the surface, so the body displaces its own volume).

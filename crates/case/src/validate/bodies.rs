@@ -52,16 +52,24 @@ impl Case {
             let at = glam::DVec3::from_array(b.position.xyz());
             let (a, z) = solid.bounds();
             if !(inside((a + at).to_array(), lo, hi) && inside((z + at).to_array(), lo, hi)) {
-                return Err(c.err(
-                    key("position"),
-                    format!(
-                        "the body reaches {}–{}, outside the domain {}–{}",
-                        fmt_point((a + at).to_array()),
-                        fmt_point((z + at).to_array()),
-                        fmt_point(lo),
-                        fmt_point(hi)
+                let reach = format!(
+                    "reaches {}–{}, outside the domain {}–{}",
+                    fmt_point((a + at).to_array()),
+                    fmt_point((z + at).to_array()),
+                    fmt_point(lo),
+                    fmt_point(hi)
+                );
+                return Err(match &b.shape {
+                    BodyShape::Mesh(m) => c.err(
+                        key("mesh.file"),
+                        format!(
+                            "the mesh {} (scale {}) at `position` {reach}: its coordinates times \
+                             `scale` are the body frame, the file's origin placed at `position`",
+                            m.file, m.scale
+                        ),
                     ),
-                ));
+                    _ => c.err(key("position"), format!("the body {reach}")),
+                });
             }
             let flat = [
                 ("angle_deg", b.angle_deg != 0.0),
@@ -246,7 +254,11 @@ fn validate_shape(c: &Check, i: usize, shape: &BodyShape) -> Result<(), CaseErro
             }
         }
         // 3D: refused in a 2D case by `dimension.rs`, checked in a 3D one by `validate_bodies_3d`.
-        BodyShape::Box(_) | BodyShape::Sphere(_) | BodyShape::Cylinder(_) | BodyShape::Cone(_) => {}
+        BodyShape::Box(_)
+        | BodyShape::Sphere(_)
+        | BodyShape::Cylinder(_)
+        | BodyShape::Cone(_)
+        | BodyShape::Mesh(_) => {}
     }
     Ok(())
 }

@@ -143,7 +143,7 @@ impl Case {
                 let key = b.shape.key();
                 refuse(
                     format!("body[{i}].{key}"),
-                    "a 2D shape (in 3D a body is a box, sphere, cylinder or cone)",
+                    "a 2D shape (in 3D a body is a box, sphere, cylinder, cone or mesh)",
                 )?;
             }
         }
@@ -258,6 +258,7 @@ pub(crate) fn body_solid(shape: &BodyShape) -> Option<Result<Solid, String>> {
         BodyShape::Sphere(b) => solid_of(None, Some(b), None, None),
         BodyShape::Cylinder(b) => solid_of(None, None, Some(b), None),
         BodyShape::Cone(b) => solid_of(None, None, None, Some(b)),
+        BodyShape::Mesh(m) => m.solid().map(Solid::Mesh),
         _ => return None,
     })
 }

@@ -19,7 +19,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 /// The shape keys of a `[[body]]` table, in the order they are written.
-const SHAPE_KEYS: [&str; 10] = [
+const SHAPE_KEYS: [&str; 11] = [
     "polygon",
     "circle",
     "rectangle",
@@ -30,6 +30,7 @@ const SHAPE_KEYS: [&str; 10] = [
     "cylinder",
     "cone",
     "mesh",
+    "extrude",
 ];
 
 /// `[[body]]`: a rigid body of boundary particles moved by the fluids. Exactly one shape key; the
@@ -85,6 +86,8 @@ pub enum BodyShape {
     Cone(Cone),
     /// `mesh` (3D): a closed triangle mesh from an STL file, its coordinates the body frame.
     Mesh(MeshSpec),
+    /// `extrude` (3D): a 2D shape swept along y ([`ExtrudeSpec`]).
+    Extrude(ExtrudeSpec),
 }
 
 impl BodySpec {
@@ -114,6 +117,7 @@ impl BodyShape {
             BodyShape::Cylinder(_) => 7,
             BodyShape::Cone(_) => 8,
             BodyShape::Mesh(_) => 9,
+            BodyShape::Extrude(_) => 10,
         };
         SHAPE_KEYS[i]
     }
@@ -144,6 +148,8 @@ struct BodyTable {
     cone: Option<Cone>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     mesh: Option<MeshSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    extrude: Option<ExtrudeSpec>,
     position: Coords,
     #[serde(default)]
     angle_deg: Real,
@@ -178,13 +184,14 @@ impl TryFrom<BodyTable> for BodySpec {
             t.cylinder.map(BodyShape::Cylinder),
             t.cone.map(BodyShape::Cone),
             t.mesh.map(BodyShape::Mesh),
+            t.extrude.map(BodyShape::Extrude),
         ]
         .into_iter()
         .flatten()
         .collect();
         let keys: Vec<String> = shapes.iter().map(|s| format!("`{}`", s.key())).collect();
         let one_of = "give exactly one shape: `polygon`, `circle`, `rectangle`, `wedge` or \
-                      `catamaran` (2D); `box`, `sphere`, `cylinder`, `cone` or `mesh` (3D)";
+                      `catamaran` (2D); `box`, `sphere`, `cylinder`, `cone`, `mesh` or `extrude` (3D)";
         let shape = match shapes.len() {
             0 => return Err(format!("{one_of}; the body has none")),
             1 => shapes.remove(0),
@@ -220,6 +227,7 @@ impl From<BodySpec> for BodyTable {
             cylinder: None,
             cone: None,
             mesh: None,
+            extrude: None,
             position: b.position,
             angle_deg: b.angle_deg,
             mass: b.mass,
@@ -241,6 +249,7 @@ impl From<BodySpec> for BodyTable {
             BodyShape::Cylinder(b) => t.cylinder = Some(b),
             BodyShape::Cone(b) => t.cone = Some(b),
             BodyShape::Mesh(m) => t.mesh = Some(m),
+            BodyShape::Extrude(e) => t.extrude = Some(e),
         }
         t
     }
@@ -510,5 +519,82 @@ impl<'de> Deserialize<'de> for DofMotion {
             }
         }
         d.deserialize_any(V)
+    }
+}
+
+/// `body.extrude` (3D): `{ wedge = { ... }, length = 0.4 }`, one 2D body shape (`polygon`,
+/// `circle`, `rectangle`, `wedge` or `catamaran`, as in 2D) whose plane is the x–z plane of the
+/// body frame (its up, y in 2D, is z), swept along y over `length` \[m\] centred on the reference
+/// point: a hull section as a 3D body ([`crate::extrude::prism`]). In a domain periodic along y a
+/// body longer than the span crosses the seam, and what lies beyond the faces is left out.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExtrudeSpec {
+    /// A polygon section.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polygon: Option<Vec<[Real; 2]>>,
+    /// A circle section.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub circle: Option<BodyCircle>,
+    /// A rectangle section.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rectangle: Option<BodyRectangle>,
+    /// A wedge section.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wedge: Option<WedgeSpec>,
+    /// A catamaran section.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub catamaran: Option<CatamaranSpec>,
+    /// The length along y \[m\].
+    pub length: Real,
+}
+
+/// Sides of the polygon a circular section is extruded as.
+const CIRCLE_SIDES: usize = 128;
+
+impl ExtrudeSpec {
+    /// The section as a 2D body shape (exactly one must be given).
+    pub fn section(&self) -> Result<BodyShape, String> {
+        let mut given: Vec<BodyShape> = [
+            self.polygon.clone().map(BodyShape::Polygon),
+            self.circle.clone().map(BodyShape::Circle),
+            self.rectangle.clone().map(BodyShape::Rectangle),
+            self.wedge.clone().map(BodyShape::Wedge),
+            self.catamaran.clone().map(BodyShape::Catamaran),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        if given.len() != 1 {
+            return Err(format!(
+                "give exactly one section: `polygon`, `circle`, `rectangle`, `wedge` or `catamaran` (and `length`); got {}",
+                given.len()
+            ));
+        }
+        Ok(given.remove(0))
+    }
+
+    /// The extruded solid in the body frame: the prism of the section's outline (a circle as a
+    /// polygon of [`CIRCLE_SIDES`] sides).
+    pub fn solid(&self) -> Result<crate::solids::Solid, String> {
+        if !(self.length > 0.0 && self.length.is_finite()) {
+            return Err(format!(
+                "`length` must be a positive, finite number, got {}",
+                self.length
+            ));
+        }
+        let outline = crate::hulls::Outline::of_shape(&self.section()?);
+        let points: Vec<glam::DVec2> = match &outline {
+            crate::hulls::Outline::Polygon(p) => p.clone(),
+            crate::hulls::Outline::Circle(r) => (0..CIRCLE_SIDES)
+                .map(|i| {
+                    glam::DVec2::from_angle(
+                        std::f64::consts::TAU * i as Real / CIRCLE_SIDES as Real,
+                    ) * *r
+                })
+                .collect(),
+        };
+        let mesh = crate::extrude::prism(&points, self.length)?;
+        Ok(crate::solids::Solid::Mesh(Arc::new(MeshSolid::new(mesh))))
     }
 }

@@ -188,6 +188,11 @@ impl BodyFrame {
 impl Outline {
     /// The outline of a body (counter-clockwise). Assumes a validated spec.
     pub fn of(spec: &BodySpec) -> Self {
+        Self::of_shape(&spec.shape)
+    }
+
+    /// The outline of a 2D body shape (counter-clockwise). Assumes a validated shape.
+    pub fn of_shape(shape: &BodyShape) -> Self {
         let poly = |pts: Vec<Vec2>| {
             let mut pts = pts;
             if pts.len() > 1 && pts.first() == pts.last() {
@@ -198,7 +203,7 @@ impl Outline {
             }
             Outline::Polygon(pts)
         };
-        match &spec.shape {
+        match shape {
             BodyShape::Circle(c) => Outline::Circle(c.radius),
             BodyShape::Rectangle(r) => {
                 let (w, h) = (0.5 * r.width, 0.5 * r.height);
@@ -228,7 +233,8 @@ impl Outline {
             | BodyShape::Sphere(_)
             | BodyShape::Cylinder(_)
             | BodyShape::Cone(_)
-            | BodyShape::Mesh(_) => Outline::Circle(0.0),
+            | BodyShape::Mesh(_)
+            | BodyShape::Extrude(_) => Outline::Circle(0.0),
         }
     }
 

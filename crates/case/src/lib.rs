@@ -34,8 +34,8 @@ mod validate;
 
 pub use balance::default_settling;
 pub use body::{
-    BodyCircle, BodyRectangle, BodyShape, BodySpec, CatamaranSpec, DofMode, DofMotion, MeshSpec,
-    MotionSpec, Prescribed, Sine, WedgeSpec,
+    BodyCircle, BodyRectangle, BodyShape, BodySpec, CatamaranSpec, DofMode, DofMotion, ExtrudeSpec,
+    MeshSpec, MotionSpec, Prescribed, Sine, WedgeSpec,
 };
 pub use build::{Built, Stage};
 pub use builtins::{Builtin, builtin, builtins};

@@ -114,6 +114,19 @@ impl Run {
         self.case.dimension() - 1
     }
 
+    /// The span of a 3D run extruded along its one periodic horizontal axis (x or y): the
+    /// domain's length along it \[m\]; 1 otherwise. A 2D case's loads are per metre; an extruded
+    /// case's over its span are too.
+    pub(crate) fn span(&self) -> f64 {
+        let d = &self.case.domain;
+        match d.periodic.as_slice() {
+            [a] if self.case.dimension() == 3 && a.index() < 2 => {
+                d.max[a.index()] - d.min[a.index()]
+            }
+            _ => 1.0,
+        }
+    }
+
     /// The water's still surface: the top of the first region (a rectangle or a box) \[m\].
     pub(crate) fn still_water_level(&self) -> f64 {
         let region = &self.case.regions[0];
@@ -159,7 +172,8 @@ impl Run {
 }
 
 /// `bodies.csv` of a run as columns of its first body; `y`, `vy` and `fy` are the vertical ones
-/// (z, vz and fz in 3D, where `theta` is 0).
+/// (z, vz and fz in 3D, where `theta` is 0); `fy` is per metre of span in a 2D run and in an
+/// extruded 3D one ([`Run::span`]).
 pub(crate) struct BodySeries {
     pub t: Vec<f64>,
     pub x: Vec<f64>,
@@ -199,7 +213,7 @@ impl BodySeries {
                 col("theta")?
             },
             vy: up("vy", "vz")?,
-            fy: up("fy", "fz")?,
+            fy: up("fy", "fz")?.iter().map(|f| f / run.span()).collect(),
         })
     }
 }

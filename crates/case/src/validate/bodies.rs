@@ -40,6 +40,10 @@ impl Case {
             let earlier = self.bodies[..i].iter().map(|o| o.name.as_str());
             c.unique_name("body", i, &b.name, earlier)?;
             let shape = key(b.shape.key());
+            if let BodyShape::Extrude(e) = &b.shape {
+                let section = e.section().map_err(|m| c.err(shape.clone(), m))?;
+                validate_section(c, &shape, &section)?;
+            }
             let solid = super::dimension::body_solid(&b.shape)
                 .unwrap_or_else(|| Err("is a 2D shape".into()))
                 .map_err(|m| c.err(shape.clone(), m))?;
@@ -168,7 +172,12 @@ impl Case {
 
 /// The shape's dimensions.
 fn validate_shape(c: &Check, i: usize, shape: &BodyShape) -> Result<(), CaseError> {
-    let key = |k: &str| format!("body[{i}].{k}");
+    validate_section(c, &format!("body[{i}]"), shape)
+}
+
+/// A 2D body shape, its keys under `at` (`body[i]`, or `body[i].extrude` for a section).
+fn validate_section(c: &Check, at: &str, shape: &BodyShape) -> Result<(), CaseError> {
+    let key = |k: &str| format!("{at}.{k}");
     match shape {
         BodyShape::Polygon(p) => {
             let mut n = p.len();
@@ -258,7 +267,8 @@ fn validate_shape(c: &Check, i: usize, shape: &BodyShape) -> Result<(), CaseErro
         | BodyShape::Sphere(_)
         | BodyShape::Cylinder(_)
         | BodyShape::Cone(_)
-        | BodyShape::Mesh(_) => {}
+        | BodyShape::Mesh(_)
+        | BodyShape::Extrude(_) => {}
     }
     Ok(())
 }

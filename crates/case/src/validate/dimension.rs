@@ -143,7 +143,7 @@ impl Case {
                 let key = b.shape.key();
                 refuse(
                     format!("body[{i}].{key}"),
-                    "a 2D shape (in 3D a body is a box, sphere, cylinder, cone or mesh)",
+                    "a 2D shape (in 3D a body is a box, sphere, cylinder, cone, mesh, or a 2D shape in `extrude`)",
                 )?;
             }
         }
@@ -260,6 +260,7 @@ pub(crate) fn body_solid(shape: &BodyShape) -> Option<Result<Solid, String>> {
         BodyShape::Cylinder(b) => solid_of(None, None, Some(b), None),
         BodyShape::Cone(b) => solid_of(None, None, None, Some(b)),
         BodyShape::Mesh(m) => m.solid().map(Solid::Mesh),
+        BodyShape::Extrude(e) => e.solid(),
         _ => return None,
     })
 }

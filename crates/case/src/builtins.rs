@@ -53,6 +53,11 @@ const BUILTINS: &[Builtin] = &[
         toml: include_str!("../../../cases/dam-break-extruded.toml"),
     },
     Builtin {
+        name: "wedge-extruded",
+        description: "3D: the wedge at a prescribed 6.15 m/s, without air, extruded along a periodic y: force per metre against the 2D",
+        toml: include_str!("../../../cases/wedge-extruded.toml"),
+    },
+    Builtin {
         name: "elliptical-drop",
         description: "Monaghan & Rafiee (2013) elliptical drop: a stretching drop under a central force, a ≈ 1.93 m at t ≈ 1.21 s",
         toml: include_str!("../../../cases/elliptical-drop.toml"),

@@ -1,6 +1,7 @@
 //! Comparisons between a case with air and its twin without: the free-falling wedge's peak force
 //! and its velocity 25 ms after contact (the air changes little), and the catamaran's peak
-//! deceleration (lower with air, which cushions) and force onset (earlier with air).
+//! deceleration (lower with air, which cushions) and force onset (earlier with air); and the wedge
+//! extruded along a periodic axis against its 2D twin at the same dx.
 
 use crate::check::Check;
 use crate::run::{BodySeries, Run, smooth};
@@ -14,6 +15,12 @@ pub fn pairs(runs: &[Run]) -> Vec<Check> {
         && let (Ok(sa), Ok(sw)) = (BodySeries::of(a), BodySeries::of(w))
     {
         out.extend(wedge(a, &sa, &sw));
+    }
+    if let (Some(x), Some(w)) = (find("wedge-extruded"), find("wedge-constant-speed-no-air"))
+        && x.dx == w.dx
+        && let (Ok(sx), Ok(sw)) = (BodySeries::of(x), BodySeries::of(w))
+    {
+        out.push(extruded(x, &sx, &sw));
     }
     if let (Some(a), Some(w)) = (find("catamaran"), find("catamaran-no-air"))
         && let (Ok(sa), Ok(sw)) = (BodySeries::of(a), BodySeries::of(w))
@@ -51,6 +58,30 @@ fn wedge(a: &Run, sa: &BodySeries, sw: &BodySeries) -> Vec<Check> {
         ));
     }
     out
+}
+
+/// The wedge at constant speed extruded along a periodic axis (`x`, its series `sx`, force per
+/// metre of span) against the 2D wedge at the same dx (`sw`): the mean force over 20–90 % of
+/// Wagner's chine wetting (the window of the force coefficient's check) within 3 %, not widened.
+fn extruded(x: &Run, sx: &BodySeries, sw: &BodySeries) -> Check {
+    let (v, beta) = (6.15, 30f64.to_radians());
+    let t_chine = crate::theory::wedge::EntryModel::Wagner.chine_wetting_time(v, 0.5, beta);
+    let t0 = x.contact_time(v);
+    let mean = |s: &BodySeries| {
+        let w: Vec<f64> = (0..s.t.len())
+            .filter(|&i| s.t[i] - t0 >= 0.2 * t_chine && s.t[i] - t0 <= 0.9 * t_chine)
+            .map(|i| s.fy[i])
+            .collect();
+        w.iter().sum::<f64>() / w.len().max(1) as f64
+    };
+    let ratio = mean(sx) / mean(sw);
+    x.check(
+        "mean force per metre, 20–90 % of chine wetting, 3D / 2D",
+        format!("{ratio:.4}"),
+        "1 ± 0.03".into(),
+        "within",
+        (ratio - 1.0).abs() <= 0.03,
+    )
 }
 
 /// The check of `a` that the ratio `ratio` (with air / without) is 1 within the relative

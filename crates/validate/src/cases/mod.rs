@@ -49,7 +49,8 @@ impl PaperCase for Case {
 
 /// Every case, in the order `airwater validate` runs them: the wedge at constant speed and in free
 /// fall, the piston, the rising bubble and the catamaran, each with air and without where it has
-/// both; then the 3D cone and sphere at constant speed and the cone in free fall. A static, so that each case has one address: [`find`] returns the very entry.
+/// both; then the 3D cone and sphere at constant speed, the cone in free fall, and the wedge at
+/// constant speed extruded along a periodic axis. A static, so that each case has one address: [`find`] returns the very entry.
 pub static CASES: &[&dyn PaperCase] = &[
     &case(
         "wedge-constant-speed-no-air",
@@ -66,6 +67,7 @@ pub static CASES: &[&dyn PaperCase] = &[
     &case("cone-entry", 0.0075, entry3d::constant_speed),
     &case("sphere-entry", 0.0075, entry3d::constant_speed),
     &case("cone-drop", 0.0075, entry3d::free_fall),
+    &case("wedge-extruded", 0.01, constant_speed::constant_speed),
 ];
 
 const fn case(name: &'static str, quick_dx: f64, analyse: fn(&Run) -> Analysis) -> Case {

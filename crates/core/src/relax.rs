@@ -31,6 +31,11 @@
 //! from 0.052 after the jitter to 3.7e-4 in 200 iterations, 8.9e-5 in 1,000, 6.7e-5 in 2,000 while
 //! the particles keep drifting (mean shift 0.23, 0.34, 0.39 dx).
 //!
+//! The sums run over neighbour lists kept in the order of a scan of the support's bins, so they
+//! are that scan's bit for bit over a fifth of its candidates in 3D. Setting up
+//! `docs/cone-entry-air.toml` at dx = 10 mm (17,408 air particles relaxed) took 35 s of CPU on one
+//! thread of a loaded 2-core AMD EPYC VM against 79 s with the scan (medians of 3).
+//!
 //! Measured (1,000 iterations; the frozen interface is a choice by measurement):
 //! - still tank with air, largest speed over 1 s (limit 0.049 m/s): 0.044 at dx = 0.02 (0.042 on
 //!   the lattice), 0.052 at dx = 0.025 (0.056). Relaxing the interface too: 0.063 and 0.055; with
@@ -52,6 +57,10 @@ pub const MU: Real = 0.8;
 pub const STEP_CAP: Real = 0.1;
 /// Largest distance from the lattice point \[dx\].
 pub const MAX_SHIFT: Real = 3.0;
+/// The neighbour lists' reach beyond the support \[dx\]: they are built again once a particle
+/// has moved 0.45 of it (69 times in 1,000 iterations of the cone case's air at dx = 15 mm; 0.1
+/// and 0.3 dx took as long within the noise, 0.5 dx a third longer).
+const SKIN: Real = 0.2;
 /// A particle whose Shepard sum `Σ_b V_b W_ab` (itself and the boundary particles included) is
 /// below this fraction of a complete lattice's has an incomplete support and stays: below a flat
 /// free surface the fraction is 0.732, 0.971, 1.000 in the first three layers at h = 1.6 dx,
@@ -139,6 +148,7 @@ pub fn relax<V: Vector>(
         origin: &origin,
         vols: &vols,
         kernel: &kernel,
+        fixed: pos.len(),
         dx,
         h,
     };
@@ -202,17 +212,24 @@ struct Descent<'a, V: Vector> {
     origin: &'a [V],
     vols: &'a [Real],
     kernel: &'a WendlandC2,
+    /// The first boundary point of the points.
+    fixed: usize,
     dx: Real,
     h: Real,
 }
 
 impl<V: Vector> Descent<'_, V> {
-    /// The gradient sum on every moving particle.
-    fn sum(&self, grid: &Bins<V>, points: &[V], force: &mut [V]) {
-        force.par_iter_mut().enumerate().for_each(|(k, f)| {
-            let a = self.ids[k];
-            *f = grid.gradient_sum(a, points, self.vols, self.kernel);
-        });
+    /// The gradient sum on every moving particle, over its list.
+    fn sum(&self, lists: &mut Lists<V>, points: &[V], force: &mut [V]) {
+        let (cell, coords) = (&lists.cell, &lists.coords);
+        (force, &mut lists.lists, &mut lists.dirty)
+            .into_par_iter()
+            .enumerate()
+            .for_each(|(k, (f, list, dirty))| {
+                let (a, k) = (self.ids[k], self.kernel);
+                *f = gradient_sum(a, list, *dirty, points, self.vols, k, cell, coords);
+                *dirty = false;
+            });
     }
 
     /// The largest and the rms of `h |force|`.
@@ -235,9 +252,11 @@ impl<V: Vector> Descent<'_, V> {
     ) -> ((Real, Real), (Real, Real)) {
         let (ids, origin, dx, h) = (self.ids, self.origin, self.dx, self.h);
         let mut grid = Bins::new(points, self.kernel.support());
+        let gap = WALL_GAP * dx;
+        let mut lists = Lists::new(&mut grid, ids, points, self.fixed, SKIN * dx, gap);
         let mut u = vec![V::ZERO; ids.len()];
         let mut force = vec![V::ZERO; ids.len()];
-        self.sum(&grid, points, &mut force);
+        self.sum(&mut lists, points, &mut force);
         let residual_start = self.residual(&force);
         // The restoring sum scales as `V W(0)`: 1.09/h² in 2D, 0.51/h² in 3D at h = 1.6 dx, so
         // the 3D step is longer by their ratio and takes the same third per iteration.
@@ -247,8 +266,8 @@ impl<V: Vector> Descent<'_, V> {
         let cap = STEP_CAP * dx;
         for it in 0..iterations {
             if it > 0 {
-                grid.rebin(points);
-                self.sum(&grid, points, &mut force);
+                lists.update(&mut grid, ids, points);
+                self.sum(&mut lists, points, &mut force);
             }
             for (k, &a) in ids.iter().enumerate() {
                 let mut du = u[k] * MU - force[k] * step;
@@ -260,15 +279,15 @@ impl<V: Vector> Descent<'_, V> {
                 if off.length() > MAX_SHIFT * dx {
                     p = origin[k] + off * (MAX_SHIFT * dx / off.length());
                 }
-                if near_wall(p) {
+                if lists.near_wall(k, p, points, &near_wall) {
                     p = points[a];
                 }
                 u[k] = p - points[a];
                 points[a] = p;
             }
         }
-        grid.rebin(points);
-        self.sum(&grid, points, &mut force);
+        lists.update(&mut grid, ids, points);
+        self.sum(&mut lists, points, &mut force);
         (residual_start, self.residual(&force))
     }
 }
@@ -367,9 +386,12 @@ impl<V: Vector> Bins<V> {
         })
     }
 
-    fn cell_of(&self, p: V) -> usize {
-        let [i, j, l] = self.coords(p);
+    fn index(&self, [i, j, l]: [usize; 3]) -> usize {
         (l * self.n[1] + j) * self.n[0] + i
+    }
+
+    fn cell_of(&self, p: V) -> usize {
+        self.index(self.coords(p))
     }
 
     fn rebin(&mut self, points: &[V]) {
@@ -403,6 +425,43 @@ impl<V: Vector> Bins<V> {
         })
     }
 
+    /// The points in the cells within `radius` (under two cells) of `p`, as rows of contiguous
+    /// cells along x, in the order of the cells (an edge cell reaches to infinity beyond the grid,
+    /// as the points binned into it may).
+    fn rows_within(&self, p: V, radius: Real) -> impl Iterator<Item = &[u32]> + '_ {
+        let [_, j, l] = self.coords(p);
+        let [nx, ny, nz] = self.n;
+        let at = p - self.lo;
+        // The distance from `p` to the slab of cells `c` along the axis `a`.
+        let gap = move |a: usize, c: usize| {
+            if a >= V::DIM {
+                return 0.0;
+            }
+            let (x, lo) = (at.axis(a), c as Real * self.cell);
+            if c > 0 && x < lo {
+                lo - x
+            } else if c + 1 < self.n[a] && x > lo + self.cell {
+                x - lo - self.cell
+            } else {
+                0.0
+            }
+        };
+        let cell_x = move |x: Real| ((x / self.cell).max(0.0) as usize).min(nx - 1);
+        let around = |c: usize, n: usize| c.saturating_sub(2)..=(c + 2).min(n - 1);
+        around(l, nz).flat_map(move |ll| {
+            let left = radius * radius - gap(2, ll).powi(2);
+            around(j, ny).filter_map(move |jj| {
+                let left = left - gap(1, jj).powi(2);
+                (left >= 0.0).then(|| {
+                    let (x, rx) = (at.axis(0), left.sqrt());
+                    let row = (ll * ny + jj) * nx;
+                    let (c0, c1) = (row + cell_x(x - rx), row + cell_x(x + rx));
+                    &self.items[self.start[c0] as usize..self.start[c1 + 1] as usize]
+                })
+            })
+        })
+    }
+
     /// Whether some point `b` with `pick(b)` lies nearer than `sqrt(r2)` to `p`.
     fn any_within(&self, p: V, points: &[V], r2: Real, pick: impl Fn(usize) -> bool) -> bool {
         self.rows(p).flatten().any(|&b| {
@@ -422,30 +481,264 @@ impl<V: Vector> Bins<V> {
         }
         sum
     }
+}
 
-    /// `Σ_b V_b ∇_a W_ab` over every point `b ≠ a`.
-    fn gradient_sum(&self, a: usize, points: &[V], vols: &[Real], k: &WendlandC2) -> V {
-        let p = points[a];
-        let s2 = k.support() * k.support();
-        let mut f = V::ZERO;
-        for row in self.rows(p) {
-            for &b in row {
-                let b = b as usize;
-                let r = p - points[b];
-                let r2 = r.length_squared();
-                if b != a && r2 < s2 {
-                    f += r * (vols[b] * k.dw_dr_over_r(r2.sqrt()));
+/// The neighbour lists of the moving particles `ids`, which stand for a scan of the support's
+/// bins. A list holds every point within the support and `skin` of its particle when built, and
+/// so every point within the support until a moving particle has gone half the skin (the lists
+/// are then built again). Each list is kept in the order in which the scan meets the points (by
+/// cell, then by index; sorted again where a point has changed cell), and a term is taken where
+/// the scan takes it (within the support, in the 3 × 3 (× 3) cells around): the sums are those
+/// of the scan, bit for bit, over a fifth of its candidates in 3D (165 of 885 at h = 1.6 dx) and
+/// two fifths in 2D.
+struct Lists<V: Vector> {
+    lists: Vec<Vec<u32>>,
+    /// The boundary points (those from `fixed`) within `WALL_GAP dx` and the skin of each moving
+    /// particle when built.
+    walls: Vec<Vec<u32>>,
+    /// The moving particles' positions when the lists were built.
+    built: Vec<V>,
+    /// Every point's cell of the support's bins: its index and its coordinates.
+    cell: Vec<usize>,
+    coords: Vec<[u32; 3]>,
+    /// Each point's place in `ids` (`u32::MAX` where it does not move).
+    slot: Vec<u32>,
+    /// The lists to sort again: a point in them has changed cell.
+    dirty: Vec<bool>,
+    /// The first boundary point.
+    fixed: usize,
+    support: Real,
+    skin: Real,
+    gap: Real,
+}
+
+impl<V: Vector> Lists<V> {
+    fn new(
+        grid: &mut Bins<V>,
+        ids: &[usize],
+        points: &[V],
+        fixed: usize,
+        skin: Real,
+        gap: Real,
+    ) -> Self {
+        let coords: Vec<[u32; 3]> = points
+            .iter()
+            .map(|&p| grid.coords(p).map(|c| c as u32))
+            .collect();
+        let cell = coords
+            .iter()
+            .map(|c| grid.index(c.map(|c| c as usize)))
+            .collect();
+        let mut slot = vec![u32::MAX; points.len()];
+        for (k, &a) in ids.iter().enumerate() {
+            slot[a] = k as u32;
+        }
+        let mut lists = Self {
+            lists: vec![Vec::new(); ids.len()],
+            walls: vec![Vec::new(); ids.len()],
+            built: Vec::new(),
+            cell,
+            coords,
+            slot,
+            dirty: vec![false; ids.len()],
+            fixed,
+            support: grid.cell,
+            skin,
+            gap,
+        };
+        lists.build(grid, ids, points);
+        lists
+    }
+
+    /// The lists at `points`, from their cells in the support's bins, which scanned in order give
+    /// each list in its order.
+    fn build(&mut self, grid: &mut Bins<V>, ids: &[usize], points: &[V]) {
+        grid.rebin(points);
+        let grid = &*grid;
+        let reach = self.support + self.skin;
+        let (r2, w2) = (reach * reach, (self.gap + self.skin).powi(2));
+        let fixed = self.fixed;
+        (&mut self.lists, &mut self.walls)
+            .into_par_iter()
+            .zip(ids.par_iter())
+            .for_each(|((list, walls), &a)| {
+                let p = points[a];
+                let near = |b: u32| (p - points[b as usize]).length_squared();
+                list.clear();
+                // The cells are chosen a little wider than the reach, so that rounding leaves out
+                // none within it: the lists are symmetric (see `update`).
+                list.extend(
+                    grid.rows_within(p, 1.001 * reach)
+                        .flatten()
+                        .copied()
+                        .filter(|&b| b as usize != a && near(b) < r2),
+                );
+                walls.clear();
+                walls.extend(
+                    list.iter()
+                        .copied()
+                        .filter(|&b| b as usize >= fixed && near(b) < w2),
+                );
+            });
+        self.built = ids.iter().map(|&a| points[a]).collect();
+        self.dirty.fill(false);
+    }
+
+    /// After a move: the moving particles' cells, the lists with a point that changed cell, and
+    /// the lists built again once a particle has gone `0.45 skin` (two particles then come nearer
+    /// by less than the skin).
+    fn update(&mut self, grid: &mut Bins<V>, ids: &[usize], points: &[V]) {
+        let gone = ids
+            .iter()
+            .zip(&self.built)
+            .map(|(&a, &q)| (points[a] - q).length_squared())
+            .fold(0.0, Real::max);
+        let rebuild = gone >= (0.45 * self.skin).powi(2);
+        for (k, &a) in ids.iter().enumerate() {
+            let c = grid.coords(points[a]);
+            let cell = grid.index(c);
+            if cell != self.cell[a] && !rebuild {
+                // The moving particles whose lists hold `a` are those in its list.
+                for &b in &self.lists[k] {
+                    if let Some(d) = self.dirty.get_mut(self.slot[b as usize] as usize) {
+                        *d = true;
+                    }
                 }
             }
+            self.coords[a] = c.map(|c| c as u32);
+            self.cell[a] = cell;
         }
-        f
+        if rebuild {
+            self.build(grid, ids, points);
+        }
     }
+
+    /// Whether `p`, a move of the moving particle `k`, lies within `WALL_GAP dx` of a boundary
+    /// point (`far` answers beyond the skin).
+    fn near_wall(&self, k: usize, p: V, points: &[V], far: impl Fn(V) -> bool) -> bool {
+        if (p - self.built[k]).length_squared() >= (0.9 * self.skin).powi(2) {
+            return far(p);
+        }
+        let g2 = self.gap * self.gap;
+        self.walls[k]
+            .iter()
+            .any(|&b| (p - points[b as usize]).length_squared() < g2)
+    }
+}
+
+/// `Σ_b V_b ∇_a W_ab` over the points `b` of `a`'s list (see [`Lists`]), sorted first if `dirty`.
+#[allow(clippy::too_many_arguments)]
+fn gradient_sum<V: Vector>(
+    a: usize,
+    list: &mut [u32],
+    dirty: bool,
+    points: &[V],
+    vols: &[Real],
+    k: &WendlandC2,
+    cell: &[usize],
+    coords: &[[u32; 3]],
+) -> V {
+    if dirty {
+        // Insertion: a point that changed cell moves a cell's worth of places at most.
+        for i in 1..list.len() {
+            let b = list[i];
+            let key = (cell[b as usize], b);
+            let mut j = i;
+            while j > 0 && (cell[list[j - 1] as usize], list[j - 1]) > key {
+                list[j] = list[j - 1];
+                j -= 1;
+            }
+            list[j] = b;
+        }
+    }
+    let p = points[a];
+    let s2 = k.support() * k.support();
+    let inner2 = 0.99 * 0.99 * s2;
+    let ca = coords[a];
+    let mut f = V::ZERO;
+    for &b in list.iter() {
+        let b = b as usize;
+        let r = p - points[b];
+        let r2 = r.length_squared();
+        let taken = r2 < s2
+            && (r2 < inner2 || {
+                let cb = coords[b];
+                (0..3).all(|c| ca[c].abs_diff(cb[c]) <= 1)
+            });
+        if taken {
+            f += r * (vols[b] * k.dw_dr_over_r(r2.sqrt()));
+        }
+    }
+    f
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::math::Vec2;
+
+    /// The scan of the bins that the lists stand for: `Σ_b V_b ∇_a W_ab` over the 3 × 3 (× 3)
+    /// cells around `a`, `b ≠ a` within the support.
+    fn scan<V: Vector>(grid: &Bins<V>, a: usize, points: &[V], vols: &[Real], k: &WendlandC2) -> V {
+        let (p, s2) = (points[a], k.support() * k.support());
+        let mut f = V::ZERO;
+        for &b in grid.rows(p).flatten() {
+            let r = p - points[b as usize];
+            let r2 = r.length_squared();
+            if b as usize != a && r2 < s2 {
+                f += r * (vols[b as usize] * k.dw_dr_over_r(r2.sqrt()));
+            }
+        }
+        f
+    }
+
+    /// The lists' sums are the scan's bit for bit, while the particles move (cells change, lists
+    /// are sorted again and built again).
+    fn lists_match_the_scan<V: Vector>(lattice: Vec<V>, moving: impl Fn(V) -> bool, dx: Real) {
+        let k = WendlandC2::of::<V>(1.6 * dx);
+        let ids: Vec<usize> = (0..lattice.len()).filter(|&a| moving(lattice[a])).collect();
+        let mut points = lattice.clone();
+        for (k, &a) in ids.iter().enumerate() {
+            points[a] += jitter::<V>(k as u64) * (JITTER * dx);
+        }
+        let vols = vec![dx.powi(V::DIM as i32); points.len()];
+        let mut grid = Bins::new(&points, k.support());
+        let mut lists = Lists::new(&mut grid, &ids, &points, points.len(), SKIN * dx, dx);
+        for it in 0..40 {
+            if it > 0 {
+                for (j, &a) in ids.iter().enumerate() {
+                    points[a] += jitter::<V>((it * ids.len() + j) as u64) * (0.05 * dx);
+                }
+                lists.update(&mut grid, &ids, &points);
+            }
+            grid.rebin(&points);
+            for (j, &a) in ids.iter().enumerate() {
+                let (list, dirty) = (&mut lists.lists[j], lists.dirty[j]);
+                let (cell, coords) = (&lists.cell, &lists.coords);
+                let f = gradient_sum(a, list, dirty, &points, &vols, &k, cell, coords);
+                let want = scan(&grid, a, &points, &vols, &k);
+                assert!(
+                    f == want,
+                    "iteration {it}, particle {a}: {f:?} against {want:?}"
+                );
+            }
+            lists.dirty.fill(false);
+        }
+    }
+
+    #[test]
+    fn the_lists_sum_as_the_bins_scan() {
+        let dx = 0.01;
+        let (inner, band) = boxed(16, dx);
+        let all: Vec<Vec2> = inner.into_iter().chain(band).collect();
+        lists_match_the_scan(all, |p| p.x > 2.0 * dx && p.y > 2.0 * dx, dx);
+        let cube: Vec<crate::math::Vec3> = (0..9 * 9 * 9)
+            .map(|i| {
+                crate::math::Vec3::new((i % 9) as Real, (i / 9 % 9) as Real, (i / 81) as Real) * dx
+            })
+            .collect();
+        lists_match_the_scan(cube, |p| p.x > 1.5 * dx && p.z < 7.5 * dx, dx);
+    }
 
     /// A block of particles inside a band of fixed ones three layers deep, all on one lattice.
     pub(super) fn boxed(n: usize, dx: Real) -> (Vec<Vec2>, Vec<Vec2>) {

@@ -55,64 +55,40 @@ fn no_gravity<V: Vector>(params: PhysicsParams<V>) -> PhysicsParams<V> {
     }
 }
 
-#[test]
-fn a_periodic_block_in_uniform_motion_stays_uniform_in_2d_and_3d() {
+/// A block of `n` points along each axis at dx = 0.01 m moving at `u` in a domain periodic along
+/// every axis, run to `end` \[s\]: whether it stayed uniform ([`uniformity`]).
+fn uniform_block<V: Vector>(n: usize, u: V, params: PhysicsParams<V>, end: Real) {
     let dx = 0.01;
-    // 2D: 20 × 20, every particle crosses the x seam twice and the y seam once.
-    let (n, u) = (20, Vec2::new(4.0, 2.0));
     let l = n as Real * dx;
-    let mut settings = sample::settings(dx, Vec2::ZERO, Vec2::splat(l));
-    settings.periodic = [true, true, false];
+    let mut settings = sample::settings(dx, V::ZERO, V::splat(l));
+    settings.periodic = [true; 3];
     let fluids = vec![sample::water(20.0, 0.0, 0.0, 0.0)];
-    let params = no_gravity(sample::params(dx));
-    let mut sim = Simulation::new(
-        fluids.clone(),
-        block(n, dx, u),
-        BoundaryParticles::default(),
-        params,
-        settings,
-    )
-    .unwrap();
+    let empty = BoundaryParticles::default();
+    let mut sim =
+        Simulation::new(fluids, block(n, dx, u), empty, no_gravity(params), settings).unwrap();
     assert!(sim.halo_len() > 0);
-    while sim.time < 0.1 {
+    while sim.time < end {
         sim.step().unwrap();
     }
     let (dv, drho, on_lattice) = uniformity(&sim, u, dx, l, 1e-9);
+    let d = V::DIM;
     eprintln!(
-        "2D: |dv| {dv:e}, |dρ/ρ0| {drho:e}, builds {}",
+        "{d}D: |dv| {dv:e}, |dρ/ρ0| {drho:e}, builds {}",
         sim.neighbour_builds
     );
     assert!(
         dv < 1e-9 && drho < 1e-12 && on_lattice,
-        "2D: |dv| {dv:e}, |dρ/ρ0| {drho:e}, on the lattice {on_lattice}"
+        "{d}D: |dv| {dv:e}, |dρ/ρ0| {drho:e}, on the lattice {on_lattice}"
     );
     assert!(sim.neighbour_builds > 1, "never sorted again");
+}
+
+#[test]
+fn a_periodic_block_in_uniform_motion_stays_uniform_in_2d_and_3d() {
+    // 2D: 20 × 20, every particle crosses the x seam twice and the y seam once in 0.1 s.
+    uniform_block(20, Vec2::new(4.0, 2.0), sample::params(0.01), 0.1);
     // 3D: 8³ along a diagonal.
-    let (n, u) = (8, Vec3::new(2.0, -1.0, 1.5));
-    let l = n as Real * dx;
-    let mut settings = sample::settings(dx, Vec3::ZERO, Vec3::splat(l));
-    settings.periodic = [true; 3];
-    let params = no_gravity(sample::params_3d(dx));
-    let mut sim = Simulation::new(
-        fluids,
-        block(n, dx, u),
-        BoundaryParticles::default(),
-        params,
-        settings,
-    )
-    .unwrap();
-    while sim.time < 0.05 {
-        sim.step().unwrap();
-    }
-    let (dv, drho, on_lattice) = uniformity(&sim, u, dx, l, 1e-9);
-    eprintln!(
-        "3D: |dv| {dv:e}, |dρ/ρ0| {drho:e}, builds {}",
-        sim.neighbour_builds
-    );
-    assert!(
-        dv < 1e-9 && drho < 1e-12 && on_lattice,
-        "3D: |dv| {dv:e}, |dρ/ρ0| {drho:e}, on the lattice {on_lattice}"
-    );
+    uniform_block(8, Vec3::new(2.0, -1.0, 1.5), sample::params_3d(0.01), 0.05);
 }
 
 /// A layer of `rows` × `columns` water particles at the hydrostatic density on a floor, all moving

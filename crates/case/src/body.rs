@@ -575,7 +575,7 @@ impl ExtrudeSpec {
     }
 
     /// The extruded solid in the body frame: the prism of the section's outline (a circle as a
-    /// polygon of [`CIRCLE_SIDES`] sides).
+    /// polygon of 128 sides, `CIRCLE_SIDES`).
     pub fn solid(&self) -> Result<crate::solids::Solid, String> {
         if !(self.length > 0.0 && self.length.is_finite()) {
             return Err(format!(

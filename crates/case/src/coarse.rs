@@ -28,6 +28,16 @@ pub fn coarse_features(case: &Case) -> Vec<String> {
             ));
         }
     };
+    // A region that fills a periodic axis repeats along it without end: that axis is no extent.
+    let periodic = case.domain.periodic_axes();
+    let (dmin, dmax) = (case.domain.min.xyz(), case.domain.max.xyz());
+    let extent = |i: usize, lo: Real, hi: Real| {
+        if periodic[i] && lo <= dmin[i] && hi >= dmax[i] {
+            Real::INFINITY
+        } else {
+            hi.min(dmax[i]) - lo.max(dmin[i])
+        }
+    };
     for (i, r) in case.regions.iter().enumerate() {
         let what = format!("region[{i}] ({})", r.fluid);
         if case.dimension() == 3 {
@@ -35,9 +45,10 @@ pub fn coarse_features(case: &Case) -> Vec<String> {
                 Ok(Solid::Sphere { radius, .. }) => check(what, radius, "radius"),
                 Ok(solid) => {
                     let (lo, hi) = solid.bounds();
-                    let (dlo, dhi) = (case.domain.min.xyz(), case.domain.max.xyz());
-                    let e = hi.min(dhi.into()) - lo.max(dlo.into());
-                    check(what, e.min_element(), "smallest extent");
+                    let e = (0..3)
+                        .map(|k| extent(k, lo[k], hi[k]))
+                        .fold(Real::INFINITY, Real::min);
+                    check(what, e, "smallest extent");
                 }
                 Err(_) => {}
             }
@@ -47,12 +58,8 @@ pub fn coarse_features(case: &Case) -> Vec<String> {
             Shape::Circle { radius, .. } => check(what, radius, "radius"),
             shape => {
                 let (lo, hi) = shape.bbox();
-                let (lo, hi) = (
-                    lo.max(case.domain.min.xy().into()),
-                    hi.min(case.domain.max.xy().into()),
-                );
-                let e = hi - lo;
-                check(what, e.x.min(e.y), "smallest extent");
+                let e = extent(0, lo.x, hi.x).min(extent(1, lo.y, hi.y));
+                check(what, e, "smallest extent");
             }
         }
     }

@@ -116,7 +116,7 @@ mod tests {
     #[test]
     fn every_case_is_a_built_in_case_with_its_quick_dx() {
         let names: Vec<&str> = CASES.iter().map(|c| c.name()).collect();
-        assert_eq!(names.len(), 11);
+        assert_eq!(names.len(), 12);
         for c in CASES {
             let case = airwater_case::load(c.name(), &[]).unwrap();
             assert!(c.quick_dx() >= case.resolution.dx, "{}", c.name());

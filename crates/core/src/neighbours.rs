@@ -333,12 +333,6 @@ impl<V: Vector> CellGrid<V> {
         self.rows(self.cell_at(p), &self.fluid_start)
     }
 
-    /// The contiguous ranges of halo copies in the rows of cells around `p` (empty without halos).
-    #[inline]
-    pub fn halo_ranges(&self, p: V) -> V::Rows {
-        self.halo_rows(self.cell_at(p) as u32)
-    }
-
     /// The fluid ranges around `p`, then its halo ranges when there are halos: every fluid
     /// particle that may lie within the support of `p`.
     #[inline]

@@ -166,6 +166,12 @@ impl<V: Vector> Simulation<V> {
         }
         halos.owned = particles.len();
         halos.boundary_owned = boundary.len();
+        let mut boundary = boundary;
+        if halos.any() {
+            // No body yet: the walls' halos (the bodies' are made when they are placed).
+            halos.copy_walls(&mut boundary);
+        }
+        let grid = Self::grid(&settings, &boundary, reach);
         let consts = fluids
             .iter()
             .map(|f| FluidConstants {
@@ -202,7 +208,7 @@ impl<V: Vector> Simulation<V> {
             adopted_loads: Vec::new(),
             stop_on_crossing: false,
             phase_times: None,
-            grid: CellGrid::new(lo, hi, reach),
+            grid,
             neighbours: NeighbourLists::default(),
             consts,
             rho_floor,
@@ -227,16 +233,14 @@ impl<V: Vector> Simulation<V> {
         // Boundary particles may sit up to a kernel support (at least the 3 dx of a wall's band)
         // outside the domain: a wall on the domain's edge has its band of particles behind it.
         let margin = sim.kernel.support().max(3.0 * sim.settings.dx);
-        if let Some(k) = sim.boundary.pos.iter().position(|&p| !inside(p, margin)) {
+        // The case's own (their halos lie beyond the periodic faces on purpose).
+        let owned = &sim.boundary.pos[..sim.halos.boundary_owned];
+        if let Some(k) = owned.iter().position(|&p| !inside(p, margin)) {
             return Err(SetupError::Outside(format!(
                 "boundary particle {k} at {:?}",
                 sim.boundary.pos[k]
             )));
         }
-        if sim.halos.any() {
-            sim.make_boundary_halos();
-        }
-        sim.grid = Self::grid(&sim.settings, &sim.boundary, reach);
         sim.start_from_positions()?;
         Ok(sim)
     }

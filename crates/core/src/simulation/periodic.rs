@@ -18,6 +18,7 @@
 use super::Simulation;
 use crate::bodies::RigidBody;
 use crate::math::{Real, Vector};
+use crate::particles::BoundaryParticles;
 
 /// The periodic faces of a domain.
 #[derive(Clone, Copy, Debug, Default)]
@@ -75,6 +76,24 @@ impl<V: Vector> Halos<V> {
     /// Whether any axis is periodic.
     pub(crate) fn any(&self) -> bool {
         self.seams.period != V::ZERO
+    }
+}
+
+impl<V: Vector> Halos<V> {
+    /// Drops `bp`'s halos and appends those of its walls' particles (the bodies' follow, from
+    /// [`Simulation::place_body_halos`]).
+    pub(crate) fn copy_walls(&mut self, bp: &mut BoundaryParticles<V>) {
+        bp.truncate(self.boundary_owned);
+        self.boundary_src.clear();
+        self.boundary_shift.clear();
+        for k in (0..self.boundary_owned).filter(|&k| bp.owner[k] == crate::particles::WALL) {
+            let (src, shift) = (&mut self.boundary_src, &mut self.boundary_shift);
+            self.seams.push_shifts(k, bp.pos[k], src, shift);
+        }
+        self.wall_end = self.boundary_src.len();
+        for (&k, &s) in self.boundary_src.iter().zip(&self.boundary_shift) {
+            bp.push_copy(k as usize, s);
+        }
     }
 }
 
@@ -221,19 +240,7 @@ impl<V: Vector> Simulation<V> {
 
     /// Makes the walls' halos (once, at the start; walls do not move) and the bodies'.
     pub(super) fn make_boundary_halos(&mut self) {
-        let h = &mut self.halos;
-        self.boundary.truncate(h.boundary_owned);
-        h.boundary_src.clear();
-        h.boundary_shift.clear();
-        let bp = &self.boundary;
-        for k in (0..h.boundary_owned).filter(|&k| bp.owner[k] == crate::particles::WALL) {
-            h.seams
-                .push_shifts(k, bp.pos[k], &mut h.boundary_src, &mut h.boundary_shift);
-        }
-        h.wall_end = h.boundary_src.len();
-        for (&k, &s) in h.boundary_src.iter().zip(&h.boundary_shift) {
-            self.boundary.push_copy(k as usize, s);
-        }
+        self.halos.copy_walls(&mut self.boundary);
         self.place_body_halos();
     }
 

@@ -43,6 +43,11 @@ const BUILTINS: &[Builtin] = &[
         toml: include_str!("../../../cases/sphere-entry.toml"),
     },
     Builtin {
+        name: "sphere-drop",
+        description: "3D: a sphere (R = 0.2 m) of 2.68 kg dropped from 2 cm above the water at 1 m/s, without air: speed against von Kármán and Wagner",
+        toml: include_str!("../../../cases/sphere-drop.toml"),
+    },
+    Builtin {
         name: "piston-3d",
         description: "3D: a 1 kg piston thrown down at 2 m/s onto 0.5 m of air in a 0.1 m square duct: period 117 ms",
         toml: include_str!("../../../cases/piston-3d.toml"),

@@ -308,6 +308,22 @@ fn validate_drops_the_3d_cone_between_von_karman_and_wagner() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// `validate sphere-drop` at dx = 10 mm (R/20, a step coarser than the case's): the light sphere's
+/// speed when Wagner's wetted radius reaches R/2, the momentum the water has taken by then, lies
+/// between the momentum model's Wagner and von Kármán values (±2.4 %). The speed over the window
+/// is reported: the water, which feels the body from a kernel's reach, slows it early (measured
+/// at 10 mm: 32 of 49 samples inside, worst 0.031 m/s below; at the case's 7.5 mm 0.017 m/s).
+#[test]
+fn validate_drops_the_3d_sphere_to_the_momentum_models_end_speed() {
+    let args = ["--quick", "--set", "resolution.dx=0.01"];
+    let (code, stdout, dir) = validate_one("sphere-drop", &args);
+    assert!(matches!(code, Some(0 | 1)), "{stdout}");
+    let end = "| sphere-drop | downward speed at the window's end";
+    assert!(passes(&stdout, end), "{stdout}");
+    assert!(dir.join("sphere-drop/velocity.png").is_file());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// A resolution too coarse for a feature is named before the run: the still tank at dx = 0.05 m
 /// has 8 particles across its air layer.
 #[test]

@@ -154,10 +154,12 @@ fn force_plot(
     run.plot("force.png", p)
 }
 
-/// The checks of a cone or sphere falling freely into water (`cone-drop`): from when Wagner's
-/// wetted radius spans [`WETTED_SPACINGS`] spacings to the run's end (for a cone at most until it
-/// reaches 0.9 of the base radius), its downward speed within the momentum model's band, Wagner's
-/// (slower) … von Kármán's ([`crate::theory::entry3d::FreeFall`], gravity on the body), ±2 %.
+/// The checks of a cone or sphere falling freely into water (`cone-drop`, `sphere-drop`), from its
+/// contact with the still surface ([`Run::fall_contact_time`]): from when Wagner's wetted radius
+/// spans [`WETTED_SPACINGS`] spacings to the run's end (for a cone at most until it reaches 0.9 of
+/// the base radius, for a sphere R/2, as at constant speed), its downward speed within the momentum
+/// model's band, Wagner's (slower) … von Kármán's ([`crate::theory::entry3d::FreeFall`], gravity
+/// on the body), ±2 %; and at the window's last sample alone: the momentum the water has taken.
 pub(super) fn free_fall(run: &Run) -> Analysis {
     let body = shape_of(run)?;
     let spec = &run.case.bodies[0];
@@ -166,7 +168,7 @@ pub(super) fn free_fall(run: &Run) -> Analysis {
     };
     let s = BodySeries::of(run)?;
     let v_start = -spec.velocity[run.up()];
-    let t0 = run.contact_time(v_start);
+    let t0 = run.fall_contact_time(&s);
     let v0 = -crate::analysis::interpolate(&s.t, &s.vy, t0).unwrap_or(-v_start);
     let fall = |m| FreeFall {
         added: AddedMass::of(body, m, 1000.0),
@@ -178,11 +180,14 @@ pub(super) fn free_fall(run: &Run) -> Analysis {
     let from = wg_time(&wg, WETTED_SPACINGS * run.dx, body);
     let to = match &spec.shape {
         BodyShape::Cone(c) => wg_time(&wg, 0.9 * c.base_radius, body),
+        BodyShape::Sphere(s) => wg_time(&wg, 0.5 * s.radius, body),
         _ => f64::INFINITY,
     };
     let (tv, tol_v) = run.tol(0.02);
     let (mut inside, mut n, mut worst) = (0, 0, 0.0f64);
     let (mut measured, mut th_vk, mut th_wg) = (vec![], vec![], vec![]);
+    // The last sample of the window: (t, speed, Wagner's, von Kármán's).
+    let mut last = None;
     for i in 0..s.t.len() {
         let t = s.t[i] - t0;
         if t < 0.0 || t > to {
@@ -197,12 +202,13 @@ pub(super) fn free_fall(run: &Run) -> Analysis {
             } else {
                 worst = worst.max((v - lo).min(0.0).abs().max((v - hi).max(0.0)));
             }
+            last = Some((t, v, b, a));
         }
         measured.push((t * 1e3, v));
         th_vk.push((t * 1e3, a));
         th_wg.push((t * 1e3, b));
     }
-    let checks = vec![run.check(
+    let mut checks = vec![run.check(
         &format!(
             "downward speed, {:.1} ms after contact to the end",
             from * 1e3
@@ -212,6 +218,16 @@ pub(super) fn free_fall(run: &Run) -> Analysis {
         &tol_v,
         n > 0 && inside == n,
     )];
+    // The momentum the water has taken by the window's end, as the speed left.
+    if let Some((t, v, b, a)) = last {
+        checks.push(run.check(
+            &format!("downward speed at the window's end, {:.1} ms", t * 1e3),
+            format!("{v:.3} m/s"),
+            format!("{b:.3} (Wagner) … {a:.3} m/s (von Kármán)"),
+            &tol_v,
+            b * (1.0 - tv) <= v && v <= a * (1.0 + tv),
+        ));
+    }
     let p = LinePlot::new(
         format!("{}: downward speed", run.name),
         "time since contact [ms]",

@@ -49,7 +49,7 @@ impl PaperCase for Case {
 
 /// Every case, in the order `airwater validate` runs them: the wedge at constant speed and in free
 /// fall, the piston, the rising bubble and the catamaran, each with air and without where it has
-/// both; then the 3D cone and sphere at constant speed, the cone in free fall, and the wedge at
+/// both; then the 3D cone and sphere at constant speed, the cone and the sphere in free fall, and the wedge at
 /// constant speed extruded along a periodic axis, and the piston in a square duct. A static, so that each case has one address: [`find`] returns the very entry.
 pub static CASES: &[&dyn PaperCase] = &[
     &case(
@@ -67,6 +67,7 @@ pub static CASES: &[&dyn PaperCase] = &[
     &case("cone-entry", 0.0075, entry3d::constant_speed),
     &case("sphere-entry", 0.0075, entry3d::constant_speed),
     &case("cone-drop", 0.0075, entry3d::free_fall),
+    &case("sphere-drop", 0.0075, entry3d::free_fall),
     &case("wedge-extruded", 0.01, constant_speed::constant_speed),
     &case("piston-3d", 0.01, piston::piston),
 ];

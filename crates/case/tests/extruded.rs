@@ -4,8 +4,8 @@
 //! up to t = 0.4 s (measured: 0.14 dx at most, up to t = 0.6 s), and its flow stays the same in
 //! every y-slice (no velocity along y beyond round-off); and the 30° wedge at a constant 6.15 m/s,
 //! extruded along a periodic y as a prism longer than the span, feels the 2D run's mean force
-//! per metre from 20 to 90 % of the chine wetting within 3 % at dx = 0.02 m (measured: +2.2 %;
-//! the 3D body's band is the lattice's staircase under the sloped bottom, the 2D band follows it).
+//! per metre from 20 to 90 % of the chine wetting within 3 % at dx = 0.02 m (measured: −1.3 %,
+//! +0.5 % at 0.01; the prism's band is the 2D section's band extruded).
 
 use airwater_case::load;
 use airwater_core::Real;

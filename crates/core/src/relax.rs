@@ -19,8 +19,9 @@
 //! support beside a wall, so a particle there is held off it as inside the fluid). Only the
 //! interior moves: a particle with another fluid in its support stays on the lattice, and so does
 //! one with an incomplete support (a free surface, which the descent would spread: at h = 1.3 dx a
-//! wedge tank's open top let the air out of the domain). Other fluids and boundary particles do not
-//! move; no move brings a particle within `WALL_GAP dx` of a boundary particle, nor farther than
+//! wedge tank's open top let the air out of the domain), and so does one the caller holds (the
+//! build holds those whose support reaches a periodic face, which the descent does not see
+//! across). Other fluids and boundary particles do not move; no move brings a particle within `WALL_GAP dx` of a boundary particle, nor farther than
 //! `MAX_SHIFT dx` from its lattice point (guards).
 //!
 //! The step `κ h²` is set by a single particle displaced in a complete lattice, whose restoring
@@ -87,7 +88,8 @@ pub struct RelaxReport {
     pub shift: (Real, Real),
 }
 
-/// Relaxes the particles of the fluids with `moves[f]` (see the module doc) over `iterations`
+/// Relaxes the particles of the fluids with `moves[f]` (see the module doc), but none with
+/// `held[a]` (a shorter `held` holds none), over `iterations`
 /// iterations: `pos`, `fluid` and `volume` are the fluid particles' positions, fluids and volumes,
 /// `fixed` the boundary particles (volume `fixed_volume` each), `dx` the lattice spacing, `h` the
 /// smoothing length.
@@ -96,6 +98,7 @@ pub fn relax<V: Vector>(
     pos: &mut [V],
     fluid: &[u16],
     moves: &[bool],
+    held: &[bool],
     volume: &[Real],
     fixed: &[V],
     fixed_volume: Real,
@@ -119,6 +122,7 @@ pub fn relax<V: Vector>(
         pos,
         fluid,
         moves,
+        held,
         volume,
         fixed,
         fixed_volume,
@@ -169,13 +173,14 @@ pub fn relax<V: Vector>(
     }
 }
 
-/// The particles that move: those of a moving fluid with no other fluid in their support and a
-/// full support (fluid and fixed particles together).
+/// The particles that move: those of a moving fluid, not held, with no other fluid in their
+/// support and a full support (fluid and fixed particles together).
 #[allow(clippy::too_many_arguments)]
 fn interior<V: Vector>(
     pos: &[V],
     fluid: &[u16],
     moves: &[bool],
+    held: &[bool],
     volume: &[Real],
     fixed: &[V],
     fixed_volume: Real,
@@ -199,6 +204,7 @@ fn interior<V: Vector>(
     (0..pos.len())
         .filter(|&a| {
             moves[fluid[a] as usize]
+                && !held.get(a).copied().unwrap_or(false)
                 && !all.any_within(pos[a], pos, s2, |b| fluid[b] != fluid[a])
                 && full(a)
         })
@@ -768,6 +774,7 @@ mod tests {
             pos,
             fluid,
             &[false, true],
+            &[],
             &vol,
             band,
             dx * dx,
@@ -838,6 +845,7 @@ mod tests {
             &mut pos,
             &fluid,
             &[false, true],
+            &[],
             &vol,
             &band,
             dx.powi(3),

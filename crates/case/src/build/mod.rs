@@ -245,10 +245,25 @@ fn relax<V: Vector>(
         .map(|a| particles.mass[a] / particles.rho[a])
         .collect();
     let lattice = particles.pos.clone();
+    // The relaxation does not see across a periodic face: a particle whose support reaches one
+    // stays on its lattice point (relaxed against a support cut short, one drifted 3 dx).
+    let reach = 2.0 * case.resolution.h_over_dx * dx;
+    let held: Vec<bool> = particles
+        .pos
+        .iter()
+        .map(|p| {
+            case.domain.periodic.iter().any(|a| {
+                let i = a.index();
+                let x = p.axis(i);
+                x - case.domain.min[i] < reach || case.domain.max[i] - x < reach
+            })
+        })
+        .collect();
     let report = airwater_core::relax::relax(
         &mut particles.pos,
         &particles.fluid,
         &moves,
+        &held,
         &volume,
         &boundary.pos,
         boundary_volume,

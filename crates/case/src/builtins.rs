@@ -63,6 +63,11 @@ const BUILTINS: &[Builtin] = &[
         toml: include_str!("../../../cases/dam-break-extruded.toml"),
     },
     Builtin {
+        name: "catamaran-extruded",
+        description: "3D: the catamaran section dropped at 4 m/s, trapping air, extruded along a periodic y: force per metre against the 2D",
+        toml: include_str!("../../../cases/catamaran-extruded.toml"),
+    },
+    Builtin {
         name: "wedge-extruded",
         description: "3D: the wedge at a prescribed 6.15 m/s, without air, extruded along a periodic y: force per metre against the 2D",
         toml: include_str!("../../../cases/wedge-extruded.toml"),

@@ -1,7 +1,7 @@
 //! Comparisons between a case with air and its twin without: the free-falling wedge's peak force
 //! and its velocity 25 ms after contact (the air changes little), and the catamaran's peak
 //! deceleration (lower with air, which cushions) and force onset (earlier with air); and the wedge
-//! extruded along a periodic axis against its 2D twin at the same dx.
+//! and the catamaran extruded along a periodic axis against their 2D twins at the same dx.
 
 use crate::check::Check;
 use crate::run::{BodySeries, Run, smooth};
@@ -21,6 +21,12 @@ pub fn pairs(runs: &[Run]) -> Vec<Check> {
         && let (Ok(sx), Ok(sw)) = (BodySeries::of(x), BodySeries::of(w))
     {
         out.push(extruded(x, &sx, &sw));
+    }
+    if let (Some(x), Some(c)) = (find("catamaran-extruded"), find("catamaran"))
+        && x.dx == c.dx
+        && let (Ok(sx), Ok(sc)) = (BodySeries::of(x), BodySeries::of(c))
+    {
+        out.extend(extruded_catamaran(x, &sx, &sc));
     }
     if let (Some(a), Some(w)) = (find("catamaran"), find("catamaran-no-air"))
         && let (Ok(sa), Ok(sw)) = (BodySeries::of(a), BodySeries::of(w))
@@ -82,6 +88,44 @@ fn extruded(x: &Run, sx: &BodySeries, sw: &BodySeries) -> Check {
         "within",
         (ratio - 1.0).abs() <= 0.03,
     )
+}
+
+/// The catamaran extruded along a periodic axis (`x`, its series `sx`, per metre of span) against
+/// the 2D catamaran at the same dx (`sc`): the peak vertical force (0.5 ms mean) and the speed lost
+/// from the release to the end of the shorter run, each within 3 %, not widened.
+fn extruded_catamaran(x: &Run, sx: &BodySeries, sc: &BodySeries) -> Vec<Check> {
+    let peak = |s: &BodySeries| smooth(&s.t, &s.fy, 0.5e-3).into_iter().fold(0.0, f64::max);
+    let end =
+        sx.t.last()
+            .copied()
+            .unwrap_or(0.0)
+            .min(sc.t.last().copied().unwrap_or(0.0));
+    let lost = |s: &BodySeries| {
+        let at = |t: f64| crate::analysis::interpolate(&s.t, &s.vy, t).unwrap_or(f64::NAN);
+        at(end) - at(0.0)
+    };
+    let within = |quantity: &str, ratio: f64| {
+        x.check(
+            quantity,
+            format!("{ratio:.4}"),
+            "1 ± 0.03".into(),
+            "within",
+            (ratio - 1.0).abs() <= 0.03,
+        )
+    };
+    vec![
+        within(
+            "peak vertical force per metre (0.5 ms mean), 3D / 2D",
+            peak(sx) / peak(sc),
+        ),
+        within(
+            &format!(
+                "speed lost from the release to {:.0} ms, 3D / 2D",
+                end * 1e3
+            ),
+            lost(sx) / lost(sc),
+        ),
+    ]
 }
 
 /// The check of `a` that the ratio `ratio` (with air / without) is 1 within the relative

@@ -28,7 +28,9 @@ pub(super) fn catamaran(run: &Run) -> Analysis {
         "0",
         crossings == Some(0),
     )];
-    if run.case.fluids.iter().any(|f| f.name == "air") {
+    // The pocket's analysis reads 2D snapshots; an extruded catamaran is compared with the 2D
+    // one instead ([`crate::pairs`]).
+    if run.case.dimension() == 2 && run.case.fluids.iter().any(|f| f.name == "air") {
         let (c, p) = pocket::air_pocket(run, &s)?;
         checks.extend(c);
         plots.extend(p);

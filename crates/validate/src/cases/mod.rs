@@ -50,7 +50,7 @@ impl PaperCase for Case {
 /// Every case, in the order `airwater validate` runs them: the wedge at constant speed and in free
 /// fall, the piston, the rising bubble and the catamaran, each with air and without where it has
 /// both; then the 3D cone and sphere at constant speed, the cone and the sphere in free fall, and the wedge at
-/// constant speed extruded along a periodic axis, and the piston in a square duct. A static, so that each case has one address: [`find`] returns the very entry.
+/// constant speed extruded along a periodic axis, the piston in a square duct, and the catamaran extruded along a periodic axis. A static, so that each case has one address: [`find`] returns the very entry.
 pub static CASES: &[&dyn PaperCase] = &[
     &case(
         "wedge-constant-speed-no-air",
@@ -70,6 +70,7 @@ pub static CASES: &[&dyn PaperCase] = &[
     &case("sphere-drop", 0.0075, entry3d::free_fall),
     &case("wedge-extruded", 0.01, constant_speed::constant_speed),
     &case("piston-3d", 0.01, piston::piston),
+    &case("catamaran-extruded", 0.02, catamaran::catamaran),
 ];
 
 const fn case(name: &'static str, quick_dx: f64, analyse: fn(&Run) -> Analysis) -> Case {
@@ -118,7 +119,7 @@ mod tests {
     #[test]
     fn every_case_is_a_built_in_case_with_its_quick_dx() {
         let names: Vec<&str> = CASES.iter().map(|c| c.name()).collect();
-        assert_eq!(names.len(), 13);
+        assert_eq!(names.len(), 15);
         for c in CASES {
             let case = airwater_case::load(c.name(), &[]).unwrap();
             assert!(c.quick_dx() >= case.resolution.dx, "{}", c.name());

@@ -21,8 +21,9 @@
 //! one with an incomplete support (a free surface, which the descent would spread: at h = 1.3 dx a
 //! wedge tank's open top let the air out of the domain), and so does one the caller holds (the
 //! build holds those whose support reaches a periodic face, which the descent does not see
-//! across). Other fluids and boundary particles do not move; no move brings a particle within `WALL_GAP dx` of a boundary particle, nor farther than
-//! `MAX_SHIFT dx` from its lattice point (guards).
+//! across). Other fluids and boundary particles do not move; no move brings a particle within
+//! `WALL_GAP dx` of a boundary particle, nor farther than `MAX_SHIFT dx` from its lattice point
+//! (guards).
 //!
 //! The step `κ h²` is set by a single particle displaced in a complete lattice, whose restoring
 //! sum is `Σ_b V ∇∇W_ab δ ≈ −V ∇∇W(0) δ = 1.09 δ/h²` at h = 1.6 dx: κ = 0.3 takes a third of

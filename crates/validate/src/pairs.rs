@@ -80,9 +80,18 @@ fn extruded(x: &Run, sx: &BodySeries, sw: &BodySeries) -> Check {
             .collect();
         w.iter().sum::<f64>() / w.len().max(1) as f64
     };
-    let ratio = mean(sx) / mean(sw);
-    x.check(
+    within_3_percent(
+        x,
         "mean force per metre, 20–90 % of chine wetting, 3D / 2D",
+        mean(sx) / mean(sw),
+    )
+}
+
+/// The check of the extruded run `x` that the 3D / 2D `ratio` is 1 within 3 %, not widened by
+/// `--quick` (both runs are at the same dx).
+fn within_3_percent(x: &Run, quantity: &str, ratio: f64) -> Check {
+    x.check(
+        quantity,
         format!("{ratio:.4}"),
         "1 ± 0.03".into(),
         "within",
@@ -104,21 +113,14 @@ fn extruded_catamaran(x: &Run, sx: &BodySeries, sc: &BodySeries) -> Vec<Check> {
         let at = |t: f64| crate::analysis::interpolate(&s.t, &s.vy, t).unwrap_or(f64::NAN);
         at(end) - at(0.0)
     };
-    let within = |quantity: &str, ratio: f64| {
-        x.check(
-            quantity,
-            format!("{ratio:.4}"),
-            "1 ± 0.03".into(),
-            "within",
-            (ratio - 1.0).abs() <= 0.03,
-        )
-    };
     vec![
-        within(
+        within_3_percent(
+            x,
             "peak vertical force per metre (0.5 ms mean), 3D / 2D",
             peak(sx) / peak(sc),
         ),
-        within(
+        within_3_percent(
+            x,
             &format!(
                 "speed lost from the release to {:.0} ms, 3D / 2D",
                 end * 1e3

@@ -144,17 +144,17 @@ impl Run {
     }
 
     /// When the keel of a body falling freely from the body's reference point, as `s` (its series)
-    /// records it, has come down to the still surface \[s\]: the first sample at which it has moved
-    /// down by the start's height over the surface, interpolated linearly; 0 for a body that starts
-    /// on it. Exact under gravity, where [`Run::contact_time`] takes the speed as constant.
+    /// records it, has come down to the still surface \[s\]: when it has first moved down by the
+    /// start's height over the surface, interpolated linearly between samples; 0 for a body that
+    /// starts on it. Exact under gravity, where [`Run::contact_time`] takes the speed as constant.
     pub(crate) fn fall_contact_time(&self, s: &BodySeries) -> f64 {
         let gap = self.case.bodies[0].position[self.up()] - self.still_water_level();
-        let down = |i: usize| s.y[0] - s.y[i];
-        (1..s.t.len()).find(|&i| down(i) >= gap).map_or(0.0, |i| {
-            let (d0, d1) = (down(i - 1), down(i));
-            let f = if d1 > d0 { (gap - d0) / (d1 - d0) } else { 1.0 };
-            s.t[i - 1] + f.clamp(0.0, 1.0) * (s.t[i] - s.t[i - 1])
-        })
+        if gap <= 0.0 {
+            return 0.0;
+        }
+        let down: Vec<f64> = s.y.iter().map(|y| s.y[0] - y).collect();
+        let crossings = crate::analysis::upward_crossings(&s.t, &down, gap, 0.0);
+        crossings.first().copied().unwrap_or(0.0)
     }
 }
 

@@ -4,9 +4,9 @@
 //! surface and the outward normal there; the first layer (within 1 dx of the surface) counts
 //! crossings. An extruded section that spans a domain periodic along y takes its 2D band instead,
 //! on every lattice row along y: under a sloped face the lattice's staircase made the extruded
-//! wedge's force per metre +8.2 % of the 2D run's at dx = 0.01 m, the 2D band +0.5 %. Mass properties are the solid's at uniform density (closed forms for a primitive, a
-//! mesh's exact polyhedral ones); the body frame is
-//! the principal frame ([`airwater_core::rigid3::principal_axes`]). Fluid lattice points inside a
+//! wedge's force per metre +8.2 % of the 2D run's at dx = 0.01 m, the 2D band +0.5 %. Mass
+//! properties are the solid's at uniform density (closed forms for a primitive, a mesh's exact
+//! polyhedral ones); the body frame is the principal frame ([`airwater_core::rigid3::principal_axes`]). Fluid lattice points inside a
 //! body are left out; those outside within [`SETBACK`] of its surface are moved out to it (as in
 //! 2D: the fluid fills the geometry up to the surface, so the body displaces its own volume).
 

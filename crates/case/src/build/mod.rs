@@ -248,17 +248,17 @@ fn relax<V: Vector>(
     // The relaxation does not see across a periodic face: a particle whose support reaches one
     // stays on its lattice point (relaxed against a support cut short, one drifted 3 dx).
     let reach = 2.0 * case.resolution.h_over_dx * dx;
-    let held: Vec<bool> = particles
-        .pos
-        .iter()
-        .map(|p| {
-            case.domain.periodic.iter().any(|a| {
-                let i = a.index();
-                let x = p.axis(i);
-                x - case.domain.min[i] < reach || case.domain.max[i] - x < reach
-            })
+    let near_a_seam = |p: &V| {
+        case.domain.periodic.iter().any(|a| {
+            let (i, d) = (a.index(), &case.domain);
+            p.axis(i) - d.min[i] < reach || d.max[i] - p.axis(i) < reach
         })
-        .collect();
+    };
+    let held: Vec<bool> = if case.domain.periodic.is_empty() {
+        Vec::new()
+    } else {
+        particles.pos.iter().map(near_a_seam).collect()
+    };
     let report = airwater_core::relax::relax(
         &mut particles.pos,
         &particles.fluid,

@@ -49,8 +49,10 @@ impl PaperCase for Case {
 
 /// Every case, in the order `airwater validate` runs them: the wedge at constant speed and in free
 /// fall, the piston, the rising bubble and the catamaran, each with air and without where it has
-/// both; then the 3D cone and sphere at constant speed, the cone and the sphere in free fall, and the wedge at
-/// constant speed extruded along a periodic axis, the piston in a square duct, and the catamaran extruded along a periodic axis. A static, so that each case has one address: [`find`] returns the very entry.
+/// both; then the 3D cone and sphere at constant speed, the cone and the sphere in free fall, the
+/// wedge at constant speed extruded along a periodic axis, the piston in a square duct, and the
+/// catamaran extruded along a periodic axis. A static, so that each case has one address: [`find`]
+/// returns the very entry.
 pub static CASES: &[&dyn PaperCase] = &[
     &case(
         "wedge-constant-speed-no-air",

@@ -48,6 +48,11 @@ const BUILTINS: &[Builtin] = &[
         toml: include_str!("../../../cases/sphere-drop.toml"),
     },
     Builtin {
+        name: "bubble-3d",
+        description: "3D: a spherical air bubble (R = 0.1 m) rising from rest in a closed 0.5 m water tank",
+        toml: include_str!("../../../cases/bubble-3d.toml"),
+    },
+    Builtin {
         name: "piston-3d",
         description: "3D: a 1 kg piston thrown down at 2 m/s onto 0.5 m of air in a 0.1 m square duct: period 117 ms",
         toml: include_str!("../../../cases/piston-3d.toml"),

@@ -324,6 +324,30 @@ fn validate_drops_the_3d_sphere_to_the_momentum_models_end_speed() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// `validate bubble-3d` at dx = 25 mm (R/4) over the start alone (36 ms, the open-water rise to
+/// R/8): the air's centroid starts rising at the added-mass acceleration of a sphere in this tank,
+/// 17.49 m/s² (coefficient 0.559 against ½ in open water), within the quick tolerance (±19 % at
+/// R/4). Measured: 14.86 m/s² (−15 %; at R/5 14.70).
+#[test]
+fn validate_starts_the_3d_bubble_at_a_spheres_added_mass_acceleration() {
+    let args = [
+        "--quick",
+        "--set",
+        "resolution.dx=0.025",
+        "--set",
+        "run.end_time=0.036",
+    ];
+    let (code, stdout, dir) = validate_one("bubble-3d", &args);
+    assert_eq!(code, Some(0), "{stdout}");
+    assert!(
+        passes(&stdout, "| bubble-3d | initial centroid acceleration"),
+        "{stdout}"
+    );
+    assert!(!stdout.contains("late rise speed"), "{stdout}");
+    assert!(dir.join("bubble-3d/centroid.png").is_file());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// A resolution too coarse for a feature is named before the run: the still tank at dx = 0.05 m
 /// has 8 particles across its air layer.
 #[test]

@@ -116,6 +116,12 @@ impl SnapshotReader {
         Self::default()
     }
 
+    /// The positions \[m\] of the last snapshot read, in 3D (z = 0 in 2D) and in file order: the
+    /// order of the [`Snapshot`]'s own arrays under [`Projection::Plane`].
+    pub fn points(&self) -> &[DVec3] {
+        &self.points
+    }
+
     /// Reads `path` (`.vtu` or `.csv`, by extension) into `snap`. `time` \[s\] (from `times.csv`)
     /// is used when the file carries none (CSV).
     pub fn read(

@@ -477,10 +477,10 @@ pub fn force_noise(t: &[Real], f: &[Real], t0: Real) -> Option<Noise> {
     })
 }
 
-/// The connected groups of `points`: two points belong together when closer than `link` \[m\]
+/// The connected groups of `points` (2D or 3D): two points belong together when closer than `link` \[m\]
 /// (directly or through others). Returns a group label per point, labels numbered from 0 in order
 /// of decreasing group size (ties by first point), so label 0 is the largest group.
-pub fn clusters(points: &[Vec2], link: Real) -> Vec<usize> {
+pub fn clusters<V: airwater_core::Vector>(points: &[V], link: Real) -> Vec<usize> {
     let n = points.len();
     let mut parent: Vec<usize> = (0..n).collect();
     fn root(parent: &mut [usize], mut i: usize) -> usize {
@@ -490,20 +490,33 @@ pub fn clusters(points: &[Vec2], link: Real) -> Vec<usize> {
         }
         i
     }
-    let cell = |p: Vec2| ((p.x / link).floor() as i64, (p.y / link).floor() as i64);
-    let mut cells: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+    // Cells one link wide; the unused axes of a 2D point stay 0.
+    let cell = |p: V| -> [i64; 3] {
+        std::array::from_fn(|k| {
+            if k < V::DIM {
+                (p.axis(k) / link).floor() as i64
+            } else {
+                0
+            }
+        })
+    };
+    let mut cells: std::collections::HashMap<[i64; 3], Vec<usize>> = Default::default();
     for (i, &p) in points.iter().enumerate() {
         cells.entry(cell(p)).or_default().push(i);
     }
     let link2 = link * link;
+    let reach = |k: usize| if k < V::DIM { -1..=1 } else { 0..=0 };
     for (i, &p) in points.iter().enumerate() {
-        let (cx, cy) = cell(p);
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                for &j in cells.get(&(cx + dx, cy + dy)).map_or(&[][..], |v| v) {
-                    if j < i && (points[j] - p).length_squared() < link2 {
-                        let (a, b) = (root(&mut parent, i), root(&mut parent, j));
-                        parent[a.max(b)] = a.min(b);
+        let c = cell(p);
+        for dx in reach(0) {
+            for dy in reach(1) {
+                for dz in reach(2) {
+                    let key = [c[0] + dx, c[1] + dy, c[2] + dz];
+                    for &j in cells.get(&key).map_or(&[][..], |v| v) {
+                        if j < i && (points[j] - p).length_squared() < link2 {
+                            let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+                            parent[a.max(b)] = a.min(b);
+                        }
                     }
                 }
             }
@@ -735,6 +748,14 @@ mod tests {
         let l = clusters(&pts, 0.045);
         assert!(l[..14].iter().all(|&k| k == 0));
         assert_eq!(l[14], 1);
-        assert!(clusters(&[], 1.0).is_empty());
+        assert!(clusters::<Vec2>(&[], 1.0).is_empty());
+        // In 3D the same patches, a layer apart along z only, join through z; two apart they
+        // do not (the cells reach one link along every axis).
+        let lift = |p: &Vec2, z: Real| airwater_core::Vec3::new(p.x, p.y, z);
+        let mut pts3: Vec<_> = pts[..12].iter().map(|p| lift(p, 0.0)).collect();
+        pts3.extend(pts[..12].iter().map(|p| lift(p, 0.01)));
+        pts3.extend(pts[..12].iter().map(|p| lift(p, 0.03)));
+        let l = clusters(&pts3, 0.015);
+        assert!(l[..24].iter().all(|&k| k == 0) && l[24..].iter().all(|&k| k == 1));
     }
 }

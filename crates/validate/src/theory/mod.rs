@@ -3,6 +3,7 @@
 //!
 //! - [`elliptical_drop`](mod@elliptical_drop): the elliptical drop of Monaghan & Rafiee (2013);
 //! - [`bubble`]: the rising bubble's added-mass acceleration and Davies–Taylor cap speed;
+//! - [`bubble3d`]: the same in 3D (a sphere's added mass in a box tank, the spherical cap's speed);
 //! - [`piston`]: the piston on an adiabatic air column, its equilibrium, period and trajectory;
 //! - [`wedge`]: von Kármán and Wagner at constant speed, and the momentum model of a free fall;
 //! - [`pocket`]: the catamaran's trapped air against the adiabat `p V^γ = const`;
@@ -12,6 +13,7 @@
 //! periods, derivatives) live in [`crate::analysis`].
 
 pub mod bubble;
+pub mod bubble3d;
 pub mod elliptical_drop;
 pub mod entry3d;
 pub mod piston;

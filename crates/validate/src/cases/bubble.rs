@@ -34,9 +34,10 @@ struct BubbleSample {
     main: f64,
     /// Air particles farther than 2 R from the centroid of all air.
     left_behind: usize,
-    /// Whether the main body still holds air within 1.5 dx of its own vertical axis (false once a
-    /// jet of water from below has pierced it: a toroid).
-    on_axis: bool,
+    /// The depth of the main body's air along its own vertical axis \[m\]: the volume of its
+    /// particles within 1.5 dx of the axis over that cylinder's cross-section (near 0 once a jet
+    /// of water from below has pierced it: a toroid).
+    axis_depth: f64,
 }
 
 /// What the bubble's analysis needs of a point in 2D or 3D: height, the lattice column it
@@ -141,9 +142,19 @@ fn sample<V: Space>(t: f64, pts: &[V], dx: f64, radius: f64) -> BubbleSample {
             .iter()
             .filter(|p| (**p - c).length() > 2.0 * radius)
             .count(),
-        on_axis: main
-            .iter()
-            .any(|p| (p.horizontal() - axis).length() < 1.5 * dx),
+        axis_depth: {
+            let near = main
+                .iter()
+                .filter(|p| (p.horizontal() - axis).length() < 1.5 * dx)
+                .count() as f64;
+            // The cylinder's cross-section: π (1.5 dx)² in 3D, 2 · 1.5 dx in 2D.
+            let section = if V::DIM == 3 {
+                std::f64::consts::PI * (1.5 * dx).powi(2)
+            } else {
+                3.0 * dx
+            };
+            near * dx.powi(V::DIM as i32) / section
+        },
     }
 }
 
@@ -176,7 +187,7 @@ fn bubble_samples(run: &Run, radius: f64) -> Result<Vec<BubbleSample>> {
         (b.centroid_vy, b.nose_vy) = (vc, vn);
     }
     let mut csv = String::from(
-        "time,centroid_y,nose_y,centroid_vy,nose_vy,nose_radius,main_fraction,left_behind,on_axis\n",
+        "time,centroid_y,nose_y,centroid_vy,nose_vy,nose_radius,main_fraction,left_behind,axis_depth\n",
     );
     for b in &out {
         let _ = writeln!(
@@ -190,7 +201,7 @@ fn bubble_samples(run: &Run, radius: f64) -> Result<Vec<BubbleSample>> {
             b.nose_radius,
             b.main,
             b.left_behind,
-            u8::from(b.on_axis)
+            b.axis_depth
         );
     }
     let path = run.dir.join("bubble.csv");
@@ -261,10 +272,10 @@ fn theory(run: &Run, r: Real, centre: Vec3, g: Real) -> Result<Theory> {
 }
 
 /// The rising bubble: the centroid's initial acceleration against the added-mass theory, and the
-/// nose's rise speed over the last quarter of the run against the cap speed of the nose's mean
-/// radius of curvature there (a cap bubble rises at its nose's speed; the centroid also follows
-/// the skirts), where the run lasts four fit windows or more. Writes `bubble.csv`, and in 2D
-/// pictures of the shape at four times.
+/// nose's rise speed over the last quarter of the run (of its part before a jet pierces the
+/// bubble) against the cap speed of the nose's mean radius of curvature there (a cap bubble rises
+/// at its nose's speed; the centroid also follows the skirts), where the run lasts four fit
+/// windows or more. Writes `bubble.csv`, and in 2D pictures of the shape at four times.
 pub(super) fn bubble_rise(run: &Run) -> Analysis {
     let g = 9.81;
     let (radius, centre) = bubble_region(run)?;
@@ -290,12 +301,14 @@ pub(super) fn bubble_rise(run: &Run) -> Analysis {
     ];
     let mut cap = None;
     // A 3D bubble released from rest is pierced from below by a jet of water and becomes a toroid
-    // (Walters & Davidson 1963): the cap is compared before that. It takes a few fit windows to
-    // form: a shorter run checks the start only.
-    let pierced = b.iter().position(|b| !b.on_axis);
+    // (Walters & Davidson 1963), once the air left on its axis is thinner than a kernel's support
+    // 2h: the cap is compared before that. A run shorter than four fit windows checks the start
+    // only.
+    let support = 2.0 * run.case.resolution.h_over_dx * run.dx;
+    let pierced = b.iter().position(|b| b.axis_depth < support);
     let whole = &b[..pierced.unwrap_or(b.len())];
     let n = whole.len();
-    let long = whole.last().is_some_and(|b| b.t >= 4.0 * th.window);
+    let long = t.last().is_some_and(|&t| t >= 4.0 * th.window);
     if n >= 8 && long {
         let late = &whole[3 * n / 4..];
         let (tl, yl): (Vec<f64>, Vec<f64>) = late.iter().map(|b| (b.t, b.nose)).unzip();
@@ -460,7 +473,10 @@ mod tests {
             }
         }
         let b = sample(0.0, &ball, dx, 0.1);
-        assert_eq!((b.main, b.left_behind, b.on_axis), (1.0, 0, true));
+        assert_eq!((b.main, b.left_behind), (1.0, 0));
+        // 10 dx deep along the axis: the 4 lattice columns within 1.5 dx of it.
+        let depth = 4.0 * 10.0 * dx.powi(3) / (std::f64::consts::PI * (1.5 * dx).powi(2));
+        assert!((b.axis_depth - depth).abs() < 1e-12, "{}", b.axis_depth);
         assert!((b.centre - c).length() < 1e-12 && (b.centroid - c.z).abs() < 1e-12);
         assert!((b.nose - (c.z + 0.09)).abs() < 1e-12, "{}", b.nose);
         assert!((b.nose_radius - 0.1).abs() < 0.02, "{}", b.nose_radius);

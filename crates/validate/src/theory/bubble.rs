@@ -86,33 +86,23 @@ pub fn added_mass_coefficient_in_tank(lo: Vec2, hi: Vec2, centre: Vec2, radius: 
             .collect()
     };
     sources.extend(ring(n_side, margin).into_iter().map(|(p, _, _)| p));
-    let cols = sources.len() + 1;
     // Collocation: the bubble (ψ = −(y − y_c), in units of g) and the walls (∂ψ/∂n = 0), each row
     // weighted by the square root of its share of the boundary.
     let n_c = 3 * n_in;
-    let walls = ring(3 * n_side, 0.0);
-    let rows = n_c + walls.len();
-    let (mut a, mut b) = (vec![0.0; rows * cols], vec![0.0; rows]);
     let w = (TAU * radius / n_c as Real).sqrt();
-    for i in 0..n_c {
-        let t = TAU * (i as Real + 0.5) / n_c as Real;
-        let x = centre + radius * Vec2::new(t.cos(), t.sin());
-        let row = &mut a[i * cols..(i + 1) * cols];
-        for (r, s) in row.iter_mut().zip(&sources) {
-            *r = w * (x - *s).length().ln();
-        }
-        row[cols - 1] = w;
-        b[i] = -w * (x.y - centre.y);
-    }
-    for (k, (x, normal, len)) in walls.iter().enumerate() {
-        let w = len.sqrt();
-        let row = &mut a[(n_c + k) * cols..(n_c + k + 1) * cols];
-        for (r, s) in row.iter_mut().zip(&sources) {
-            let d = *x - *s;
-            *r = w * d.dot(*normal) / d.length_squared();
-        }
-    }
-    let q = super::least_squares(&mut a, &mut b, rows, cols);
+    let bubble: Vec<(Vec2, Real, Real)> = (0..n_c)
+        .map(|i| {
+            let t = TAU * (i as Real + 0.5) / n_c as Real;
+            let x = centre + radius * Vec2::new(t.cos(), t.sin());
+            (x, w, -(x.y - centre.y))
+        })
+        .collect();
+    let walls: Vec<(Vec2, Vec2, Real)> = ring(3 * n_side, 0.0)
+        .into_iter()
+        .map(|(x, normal, len)| (x, normal, len.sqrt()))
+        .collect();
+    let flux = |d: Vec2, n: Vec2| d.dot(n) / d.length_squared();
+    let q = super::fundamental_solutions(&sources, &bubble, &walls, |d| d.length().ln(), flux);
     // The centroid's acceleration (per unit g), by the trapezoidal rule (spectral on a circle).
     let m = 512;
     let mut acc = 0.0;
@@ -123,7 +113,7 @@ pub fn added_mass_coefficient_in_tank(lo: Vec2, hi: Vec2, centre: Vec2, radius: 
         let dpsi_dr: Real = sources
             .iter()
             .zip(&q)
-            .map(|(s, q)| q * (x - *s).dot(e) / (x - *s).length_squared())
+            .map(|(s, q)| q * flux(x - *s, e))
             .sum();
         acc += radius * e.y * dpsi_dr * radius * TAU / m as Real;
     }

@@ -94,31 +94,19 @@ pub fn added_mass_coefficient_in_box(lo: Vec3, hi: Vec3, centre: Vec3, radius: R
         .map(|e| centre + 0.5 * radius * e)
         .collect();
     sources.extend(box_points(lo, hi, margin, n_face).into_iter().map(|p| p.0));
-    let cols = sources.len() + 1;
+    // Collocation: the bubble (ψ = −(z − z_c), in units of g) and the walls (∂ψ/∂n = 0).
     let n_c = 3 * n_in;
-    let walls = box_points(lo, hi, 0.0, 2 * n_face);
-    let rows = n_c + walls.len();
-    // Row-major; each row weighted by the square root of the area it stands for.
-    let (mut a, mut b) = (vec![0.0; rows * cols], vec![0.0; rows]);
     let w = (4.0 * std::f64::consts::PI * radius * radius / n_c as Real).sqrt();
-    for (i, e) in sphere_points(n_c).enumerate() {
-        let x = centre + radius * e;
-        let row = &mut a[i * cols..(i + 1) * cols];
-        for (r, s) in row.iter_mut().zip(&sources) {
-            *r = w / (x - *s).length();
-        }
-        row[cols - 1] = w;
-        b[i] = -w * (x.z - centre.z);
-    }
-    for (k, (x, normal, area)) in walls.iter().enumerate() {
-        let w = area.sqrt();
-        let row = &mut a[(n_c + k) * cols..(n_c + k + 1) * cols];
-        for (r, s) in row.iter_mut().zip(&sources) {
-            let d = *x - *s;
-            *r = -w * d.dot(*normal) / d.length_squared().powf(1.5);
-        }
-    }
-    let q = super::least_squares(&mut a, &mut b, rows, cols);
+    let bubble: Vec<(Vec3, Real, Real)> = sphere_points(n_c)
+        .map(|e| centre + radius * e)
+        .map(|x| (x, w, -(x.z - centre.z)))
+        .collect();
+    let walls: Vec<(Vec3, Vec3, Real)> = box_points(lo, hi, 0.0, 2 * n_face)
+        .into_iter()
+        .map(|(x, normal, area)| (x, normal, area.sqrt()))
+        .collect();
+    let flux = |d: Vec3, n: Vec3| -d.dot(n) / d.length_squared().powf(1.5);
+    let q = super::fundamental_solutions(&sources, &bubble, &walls, |d| 1.0 / d.length(), flux);
     // The centroid's acceleration (per unit g), by equal weights on a Fibonacci lattice.
     let m = 4000;
     let mut acc = 0.0;
@@ -127,7 +115,7 @@ pub fn added_mass_coefficient_in_box(lo: Vec3, hi: Vec3, centre: Vec3, radius: R
         let dpsi_dr: Real = sources
             .iter()
             .zip(&q)
-            .map(|(s, q)| -q * (x - *s).dot(e) / (x - *s).length_squared().powf(1.5))
+            .map(|(s, q)| q * flux(x - *s, e))
             .sum();
         acc += radius * e.z * dpsi_dr;
     }

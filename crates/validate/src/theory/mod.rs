@@ -85,9 +85,40 @@ pub(crate) fn bisect(f: impl Fn(Real) -> Real, mut lo: Real, mut hi: Real) -> Re
     0.5 * (lo + hi)
 }
 
+/// The method of fundamental solutions for a bubble's start, in 2D or 3D: the strengths of
+/// `ψ = c₀ + Σ q_j G(x − s_j)` (sources `s_j`, `c₀` last) that meet `ψ = value` at each `bubble`
+/// point `(x, weight, value)` and `∂ψ/∂n = 0` at each `walls` point `(x, normal, weight)` in least
+/// squares, each row multiplied by its weight (the square root of the length or area it stands
+/// for). `green` is G, `flux(d, n)` its derivative along `n` at `d`.
+pub(crate) fn fundamental_solutions<V: airwater_core::Vector>(
+    sources: &[V],
+    bubble: &[(V, Real, Real)],
+    walls: &[(V, V, Real)],
+    green: impl Fn(V) -> Real,
+    flux: impl Fn(V, V) -> Real,
+) -> Vec<Real> {
+    let (cols, rows) = (sources.len() + 1, bubble.len() + walls.len());
+    let (mut a, mut b) = (vec![0.0; rows * cols], vec![0.0; rows]);
+    for (i, &(x, w, value)) in bubble.iter().enumerate() {
+        let row = &mut a[i * cols..(i + 1) * cols];
+        for (r, s) in row.iter_mut().zip(sources) {
+            *r = w * green(x - *s);
+        }
+        row[cols - 1] = w;
+        b[i] = w * value;
+    }
+    for (k, &(x, normal, w)) in walls.iter().enumerate() {
+        let i = bubble.len() + k;
+        for (r, s) in a[i * cols..(i + 1) * cols].iter_mut().zip(sources) {
+            *r = w * flux(x - *s, normal);
+        }
+    }
+    least_squares(&mut a, &mut b, rows, cols)
+}
+
 /// The least-squares solution `x` of the overdetermined system `A x ≈ b` (`A` with `rows ≥ cols`,
 /// stored row by row in `a`), by Householder QR: numerically sound where the normal equations are
-/// not (the method of fundamental solutions of [`bubble`] is ill-conditioned). Both
+/// not (the method of fundamental solutions, [`fundamental_solutions`], is ill-conditioned). Both
 /// `a` and `b` are overwritten. A column that is (numerically) zero gives a zero component.
 pub(crate) fn least_squares(a: &mut [Real], b: &mut [Real], rows: usize, cols: usize) -> Vec<Real> {
     assert!(rows >= cols && a.len() == rows * cols && b.len() == rows);

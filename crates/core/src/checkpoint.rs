@@ -68,6 +68,8 @@ pub struct SimState<V: Vector = Vec2> {
     pub dt: Real,
     /// Boundary-line crossings since the start.
     pub crossings: u64,
+    /// The largest fluid speed since t = 0 (see `Simulation::peak_speed`) [m/s].
+    pub peak_speed: Real,
     /// Time-step floor \[s\] (from the first step of the original start).
     pub dt_floor: Real,
     /// Number of fluids (a check against the rebuilt simulation).
@@ -92,6 +94,7 @@ impl<V: Vector> Default for SimState<V> {
             force_evaluations: 0,
             dt: 0.0,
             crossings: 0,
+            peak_speed: 0.0,
             dt_floor: 0.0,
             fluids: 0,
             particles: ParticleState::default(),
@@ -123,6 +126,7 @@ impl<V: Vector> Simulation<V> {
             force_evaluations: self.force_evaluations,
             dt: self.dt,
             crossings: self.crossings,
+            peak_speed: self.peak_speed,
             dt_floor: self.dt_floor,
             fluids: self.fluids.len() as u32,
             particles: ParticleState {
@@ -199,6 +203,7 @@ impl<V: Vector> Simulation<V> {
         self.force_evaluations = state.force_evaluations;
         self.dt = state.dt;
         self.crossings = state.crossings;
+        self.peak_speed = state.peak_speed;
         self.dt_floor = state.dt_floor;
         Ok(())
     }

@@ -39,6 +39,9 @@ pub struct Diagnostics<V: Vector = Vec2> {
     pub angular_momentum: V::Spin,
     /// Largest fluid speed [m/s].
     pub max_speed: Real,
+    /// Largest fluid speed at any step since t = 0, this one included (while settling: since the
+    /// settling began) [m/s].
+    pub peak_speed: Real,
     /// Boundary-line crossings since the start.
     pub crossings: u64,
     /// One entry per fluid, in the order of `Simulation::fluids`.
@@ -94,6 +97,7 @@ impl<V: Vector> Diagnostics<V> {
             momentum: mom,
             angular_momentum: ang,
             max_speed: vmax,
+            peak_speed: sim.peak_speed.max(vmax),
             crossings: sim.crossings,
             fluids,
         }

@@ -19,12 +19,29 @@ use rayon::prelude::*;
 
 /// The largest stable time step for the current sound speeds, velocities and accelerations \[s\].
 pub fn stable_dt<V: Vector>(h: Real, cfl: Real, c: &[Real], vel: &[V], acc: &[V]) -> Real {
-    let (wave, force) = c
+    stable_dt_and_speed(h, cfl, c, vel, acc).0
+}
+
+/// [`stable_dt`] and the largest speed `max_a |v_a|` [m/s], from the same pass over the particles.
+pub fn stable_dt_and_speed<V: Vector>(
+    h: Real,
+    cfl: Real,
+    c: &[Real],
+    vel: &[V],
+    acc: &[V],
+) -> (Real, Real) {
+    let (wave, force, speed) = c
         .par_iter()
         .zip(vel.par_iter())
         .zip(acc.par_iter())
-        .map(|((&c, v), a)| (c + v.length(), a.length_squared()))
-        .reduce(|| (0.0, 0.0), |x, y| (x.0.max(y.0), x.1.max(y.1)));
+        .map(|((&c, v), a)| {
+            let s = v.length();
+            (c + s, a.length_squared(), s)
+        })
+        .reduce(
+            || (0.0, 0.0, 0.0),
+            |x, y| (x.0.max(y.0), x.1.max(y.1), x.2.max(y.2)),
+        );
     let mut dt = Real::INFINITY;
     if wave > 0.0 {
         dt = cfl * h / wave;
@@ -32,7 +49,7 @@ pub fn stable_dt<V: Vector>(h: Real, cfl: Real, c: &[Real], vel: &[V], acc: &[V]
     if force > 0.0 {
         dt = dt.min(0.25 * (h / force.sqrt()).sqrt());
     }
-    dt
+    (dt, speed)
 }
 
 /// `v += dt_half · a`, and reports whether every velocity stays finite.
@@ -98,6 +115,14 @@ mod tests {
         assert!((dt - 0.25 * 0.01 / 25.0).abs() < 1e-15);
         let dt = stable_dt(0.01, 0.25, &[10.0], &[Vec2::ZERO], &[Vec2::new(1e6, 0.0)]);
         assert!((dt - 0.25 * (0.01f64 / 1e6).sqrt()).abs() < 1e-15);
+        let (_, speed) = stable_dt_and_speed(
+            0.01,
+            0.25,
+            &[10.0, 20.0, 5.0],
+            &[Vec2::new(3.0, 4.0), Vec2::new(0.0, -2.0), Vec2::ZERO],
+            &[Vec2::ZERO; 3],
+        );
+        assert_eq!(speed, 5.0);
     }
 
     #[test]

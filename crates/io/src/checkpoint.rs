@@ -23,8 +23,8 @@
 //! damaged or foreign file is an error that says so, never a panic or a huge allocation.
 //!
 //! Bump [`FORMAT_VERSION`] whenever [`Checkpoint`], [`RunState`] or `SimState` change shape:
-//! postcard is not self-describing, an old file would not decode (version 4: [`RunState`] records
-//! the time of the last output).
+//! postcard is not self-describing, an old file would not decode (version 5: `SimState` records
+//! the peak speed since t = 0).
 
 use crate::error::IoError;
 use crate::fsutil::write_atomically;
@@ -36,7 +36,7 @@ use std::path::Path;
 /// First bytes of a checkpoint file.
 pub const MAGIC: [u8; 8] = *b"AIRWCKPT";
 /// The checkpoint format this build writes and reads.
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
 /// The file name inside the output directory.
 pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
 

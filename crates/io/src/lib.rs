@@ -57,7 +57,8 @@ pub use error::{IoError, PictureError};
 pub use fsutil::{remove_stale_temporaries, write_file_atomically};
 pub use pvd::{write_pvd, write_pvd_to};
 pub use series::{
-    BODIES_HEADER, BodiesWriter, DIAGNOSTICS_COLUMNS, DiagnosticsWriter, ProbesWriter,
+    BODIES_HEADER, BodiesWriter, DIAGNOSTICS_COLUMNS, DiagnosticsWriter, PEAK_SPEED_COLUMN,
+    ProbesWriter,
 };
 pub use series_read::{
     BodyRow, DiagnosticsRow, DiagnosticsSeries, FluidColumns, ProbesSeries, SeriesTable,

@@ -264,7 +264,8 @@ series_writer!(
     /// Writes `DIR/diagnostics.csv`: `time` \[s\], `step`, `dt` \[s\], `kinetic_energy`,
     /// `potential_energy`, `internal_energy` [J/m], `max_speed` [m/s], `momentum_x`, `momentum_y`
     /// [kg/s], `angular_momentum` [kg m/s], `crossings`, then per fluid `mass_NAME` [kg/m],
-    /// `rho_min_NAME`, `rho_max_NAME` [kg/m³], `count_NAME`.
+    /// `rho_min_NAME`, `rho_max_NAME` [kg/m³], `count_NAME`, then in 3D
+    /// [`DIAGNOSTICS_COLUMNS_3D`], and last [`PEAK_SPEED_COLUMN`].
     DiagnosticsWriter,
     "diagnostics.csv",
     fluids
@@ -273,6 +274,11 @@ series_writer!(
 /// The columns a 3D run's `diagnostics.csv` adds after every 2D one: the z component of the momentum
 /// and the x and y components of the angular momentum (whose z component is `angular_momentum`).
 pub const DIAGNOSTICS_COLUMNS_3D: &str = "momentum_z,angular_momentum_x,angular_momentum_y";
+
+/// The last column of `diagnostics.csv`: the largest fluid speed at any step since t = 0, up to
+/// this row [m/s] (during the settling, since it began). `max_speed` is the speed at the row's
+/// time; a check of rest reads this one, which sees a peak between two output times.
+pub const PEAK_SPEED_COLUMN: &str = "peak_speed";
 
 impl DiagnosticsWriter {
     /// Creates (truncates) `dir/diagnostics.csv` of a run in `dim` dimensions (2 or 3, which adds
@@ -285,11 +291,7 @@ impl DiagnosticsWriter {
         len: Option<u64>,
     ) -> Result<Self, IoError> {
         let names: Vec<String> = names.iter().map(|s| s.to_string()).collect();
-        let mut header = Self::header(&names);
-        if dim == 3 {
-            header.push(',');
-            header.push_str(DIAGNOSTICS_COLUMNS_3D);
-        }
+        let header = Self::header_in(dim, &names);
         let how = len.map_or(Open::Create, Open::Reopen);
         Ok(Self {
             series: Series::open(dir.join(Self::FILE), &header, how)?,
@@ -298,6 +300,11 @@ impl DiagnosticsWriter {
     }
 
     fn header(fluid_names: &[String]) -> String {
+        Self::header_in(2, fluid_names)
+    }
+
+    /// The columns in `dim` dimensions: the fixed ones, each fluid's, the 3D ones, the peak speed.
+    fn header_in(dim: usize, fluid_names: &[String]) -> String {
         let mut header = String::from(DIAGNOSTICS_COLUMNS);
         for name in fluid_names {
             for column in ["mass", "rho_min", "rho_max", "count"] {
@@ -305,6 +312,12 @@ impl DiagnosticsWriter {
                 header.push_str(&csv_field(&format!("{column}_{name}")));
             }
         }
+        if dim == 3 {
+            header.push(',');
+            header.push_str(DIAGNOSTICS_COLUMNS_3D);
+        }
+        header.push(',');
+        header.push_str(PEAK_SPEED_COLUMN);
         header
     }
 
@@ -343,6 +356,7 @@ impl DiagnosticsWriter {
             let (lx, ly) = (V::spin_axis(l, 0), V::spin_axis(l, 1));
             let _ = write!(line, ",{},{lx},{ly}", d.momentum.axis(2));
         }
+        let _ = write!(line, ",{}", d.peak_speed);
         self.series.emit()
     }
 }

@@ -244,6 +244,9 @@ pub struct DiagnosticsRow {
     pub angular_momentum: f64,
     /// `crossings`.
     pub crossings: u64,
+    /// `peak_speed` [m/s], the largest speed at any step since t = 0; `None` in a file written
+    /// before the column was.
+    pub peak_speed: Option<f64>,
     /// The per-fluid columns, in the order of [`DiagnosticsSeries::fluids`].
     pub fluids: Vec<FluidColumns>,
 }
@@ -277,6 +280,7 @@ pub fn read_diagnostics(dir: &Path) -> Result<DiagnosticsSeries, PictureError> {
             Ok([c("mass")?, c("rho_min")?, c("rho_max")?, c("count")?])
         })
         .collect::<Result<Vec<_>, PictureError>>()?;
+    let peak = t.column(crate::series::PEAK_SPEED_COLUMN);
     let mut rows = Vec::with_capacity(t.len());
     for r in 0..t.len() {
         let v = fixed
@@ -306,6 +310,7 @@ pub fn read_diagnostics(dir: &Path) -> Result<DiagnosticsSeries, PictureError> {
             momentum_y: v[8],
             angular_momentum: v[9],
             crossings: t.integer(r, fixed[10])?,
+            peak_speed: peak.map(|c| t.number(r, c)).transpose()?,
             fluids,
         });
     }

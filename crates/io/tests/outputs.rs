@@ -328,7 +328,7 @@ fn diagnostics_round_trip() {
         lines.next().unwrap(),
         "time,step,dt,kinetic_energy,potential_energy,internal_energy,max_speed,momentum_x,momentum_y,\
          angular_momentum,crossings,mass_water,rho_min_water,rho_max_water,count_water,\
-         mass_air,rho_min_air,rho_max_air,count_air"
+         mass_air,rho_min_air,rho_max_air,count_air,peak_speed"
     );
     assert!(lines.next().is_some() && lines.next().is_none());
     let back = read_diagnostics(&dir).unwrap();
@@ -352,6 +352,7 @@ fn diagnostics_round_trip() {
         momentum_y: d.momentum.y,
         angular_momentum: d.angular_momentum,
         crossings: d.crossings,
+        peak_speed: Some(d.peak_speed),
         fluids: vec![fluid(0), fluid(1)],
     };
     assert_eq!(back.rows, [expected]);

@@ -93,6 +93,10 @@ pub struct Simulation<V: Vector = Vec2> {
     pub dt: Real,
     /// Boundary-line crossings since the start.
     pub crossings: u64,
+    /// The largest fluid speed at the start of any step since t = 0 (while settling: since the
+    /// settling began; set back to 0 at the release) [m/s]: what a check of rest reads, where the
+    /// speed at the output times can miss a peak between them.
+    pub peak_speed: Real,
     /// Time-step floor \[s\].
     pub dt_floor: Real,
     /// Rigid bodies; their boundary particles are `boundary[first..last]`, after the walls'.
@@ -202,6 +206,7 @@ impl<V: Vector> Simulation<V> {
             neighbour_builds: 0,
             dt: 0.0,
             crossings: 0,
+            peak_speed: 0.0,
             dt_floor: 0.0,
             bodies: Vec::new(),
             body_loads: Vec::new(),
@@ -351,8 +356,13 @@ impl<V: Vector> Simulation<V> {
     /// The fluid's stable step, also limited by the bodies' speeds and accelerations; with nothing
     /// moving and no force, `cfl · h / (1 m/s)`.
     fn stable_dt(&self) -> Real {
+        self.stable_dt_and_speed().0
+    }
+
+    /// [`Self::stable_dt`] and the largest fluid speed [m/s], from one pass over the particles.
+    fn stable_dt_and_speed(&self) -> (Real, Real) {
         let (h, n) = (self.kernel.h, self.len());
-        let mut dt = integrator::stable_dt(
+        let (mut dt, speed) = integrator::stable_dt_and_speed(
             h,
             self.settings.cfl,
             &self.c[..n],
@@ -370,9 +380,9 @@ impl<V: Vector> Simulation<V> {
             }
         }
         if dt.is_finite() {
-            dt
+            (dt, speed)
         } else {
-            self.settings.cfl * h
+            (self.settings.cfl * h, speed)
         }
     }
 
@@ -455,7 +465,8 @@ impl<V: Vector> Simulation<V> {
     /// Advances by one time step.
     pub fn step(&mut self) -> Result<(), StepError> {
         let mut lap = Lap::new(self.phase_times.is_some());
-        let mut dt = self.stable_dt();
+        let (mut dt, speed) = self.stable_dt_and_speed();
+        self.peak_speed = self.peak_speed.max(speed);
         if self.time < 0.0 {
             dt = dt.min(-self.time);
         }
@@ -555,6 +566,7 @@ impl<V: Vector> Simulation<V> {
             if self.time >= -1e-6 * dt {
                 self.time = 0.0;
                 self.particles.vel.iter_mut().for_each(|v| *v = V::ZERO);
+                self.peak_speed = 0.0;
                 for i in 0..self.bodies.len() {
                     self.bodies[i].start();
                     let b = &self.bodies[i];

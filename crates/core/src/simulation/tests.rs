@@ -27,3 +27,29 @@ fn kept_neighbour_lists_agree_with_lists_built_every_step() {
         assert!((pk.acc[i] - pe.acc[j]).length() < 1e-9 * (1.0 + pe.acc[j].length()));
     }
 }
+
+/// The peak speed is the largest fluid speed of every state the run passed through, the ones
+/// between the output times included: after each step, the running maximum taken by hand.
+#[test]
+fn the_peak_speed_is_the_largest_speed_of_every_step() {
+    let mut s = sim();
+    let fastest = |s: &crate::Simulation| {
+        s.particles.vel[..s.len()]
+            .iter()
+            .map(|v| v.length())
+            .fold(0.0, crate::Real::max)
+    };
+    let mut by_hand = fastest(&s);
+    let mut dipped = false;
+    for _ in 0..60 {
+        s.step().unwrap();
+        let now = fastest(&s);
+        dipped |= now < by_hand;
+        by_hand = by_hand.max(now);
+        let d = crate::diagnostics::Diagnostics::of(&s);
+        assert_eq!(d.peak_speed, by_hand);
+        assert_eq!(d.max_speed, now);
+    }
+    // The swirl slows where it meets the wall: the speed now is below the peak.
+    assert!(dipped);
+}

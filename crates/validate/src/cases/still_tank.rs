@@ -1,7 +1,7 @@
 //! Water under air at rest in a closed tank (`still-tank`, `still-tank-3d`): each water probe's gauge pressure
 //! below the air probe's against the hydrostatic difference `ρ_w g (H − z) + ρ_a g (z_air − H)`
 //! (H the still surface), within 3 %, each averaged over the second half of the run; and the
-//! largest speed of any particle after the settling below 2 % of `√(g D)` (D the water's depth).
+//! largest speed of any particle at any step after the settling (`diagnostics.csv`'s `peak_speed`) below 2 % of `√(g D)` (D the water's depth).
 //! The air's own pressure is not an input in a closed box (it settles a little above `P_atm` as
 //! the particles stand off the walls), so the air probe is the reference.
 
@@ -43,8 +43,8 @@ pub(super) fn still_tank(run: &Run) -> Analysis {
         .chain(std::iter::once(air.name.as_str()))
         .chain(probes.iter().map(|p| p.name.as_str()))
         .collect();
-    let columns = read_columns(run, "probes.csv", &names)?;
-    let mean = |i: usize| late_mean(&columns[0], &columns[i]);
+    let probed = columns(&read_table(run, "probes.csv")?, &names)?;
+    let mean = |i: usize| late_mean(&probed[0], &probed[i]);
     let p_air = mean(1)?;
     let mut checks = Vec::new();
     let (tol, tol_text) = run.tol(HYDROSTATIC);
@@ -67,7 +67,14 @@ pub(super) fn still_tank(run: &Run) -> Analysis {
             (measured / theory - 1.0).abs() < tol,
         ));
     }
-    let [time, speed] = read_columns(run, "diagnostics.csv", &["time", "max_speed"])?
+    // The largest speed at any step (`peak_speed`, from the release on), where the run wrote it;
+    // else the speed at the output times, which can miss a peak between them.
+    let diagnostics = read_table(run, "diagnostics.csv")?;
+    let (column, at) = match diagnostics.column(airwater_io::PEAK_SPEED_COLUMN) {
+        Some(_) => (airwater_io::PEAK_SPEED_COLUMN, "reached by"),
+        None => ("max_speed", "at the output times; at"),
+    };
+    let [time, speed] = columns(&diagnostics, &["time", column])?
         .try_into()
         .expect("two columns");
     let (largest, when) = time.iter().zip(&speed).filter(|(t, _)| **t >= 0.0).fold(
@@ -79,7 +86,7 @@ pub(super) fn still_tank(run: &Run) -> Analysis {
     let limit = AT_REST * (g * (surface - bottom)).sqrt();
     checks.push(run.check(
         "largest speed after the settling",
-        format!("{largest:.4} m/s (at {:.3} s)", when),
+        format!("{largest:.4} m/s ({at} {when:.3} s)"),
         "0 (at rest)".into(),
         &format!("< {limit:.4} m/s (2 % of √(g D))"),
         largest < limit,
@@ -87,10 +94,14 @@ pub(super) fn still_tank(run: &Run) -> Analysis {
     Ok((checks, Vec::new()))
 }
 
-/// The columns `names` of the run's `file`.
-fn read_columns(run: &Run, file: &str, names: &[&str]) -> Result<Vec<Vec<f64>>> {
+/// The run's `file`.
+fn read_table(run: &Run, file: &str) -> Result<SeriesTable> {
+    SeriesTable::require_file(&run.dir.join(file)).map_err(|e| anyhow::anyhow!("{e}"))
+}
+
+/// The columns `names` of `table`.
+fn columns(table: &SeriesTable, names: &[&str]) -> Result<Vec<Vec<f64>>> {
     let e = |e: airwater_io::PictureError| anyhow::anyhow!("{e}");
-    let table = SeriesTable::require_file(&run.dir.join(file)).map_err(e)?;
     names
         .iter()
         .map(|name| table.numbers(table.require(name).map_err(e)?).map_err(e))
@@ -110,7 +121,8 @@ mod tests {
 
     /// A tank whose probes read the hydrostatic differences over an air pressure of 269 Pa passes;
     /// one whose lower probe reads 5 % high fails on that probe alone; a speed of 0.05 m/s after
-    /// the settling fails the rest check (its limit 0.02 √(9.81 × 0.24) = 0.0307 m/s).
+    /// the settling, at an output time or only in `peak_speed` between them, fails the rest check
+    /// (its limit 0.02 √(9.81 × 0.24) = 0.0307 m/s).
     #[test]
     fn hydrostatic_probes_pass_and_a_high_probe_or_a_fast_particle_fails() {
         let case = airwater_case::load("still-tank-3d", &[]).unwrap();
@@ -118,14 +130,23 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let (g, air) = (9.81, 269.0);
         let hydro = |z: f64| 1000.0 * g * (0.24 - z) + 1.2 * g * (0.3 - 0.24);
-        let write = |lower_factor: f64, speed: f64| {
+        // `peak`: the run's `peak_speed` column, the largest speed at any step since t = 0.
+        let write = |lower_factor: f64, speed: f64, peak: Option<f64>| {
             let mut probes = "time,upper,lower,air\n".to_string();
-            let mut diag = "time,step,max_speed\n".to_string();
+            let mut diag = "time,step,max_speed".to_string();
+            diag += if peak.is_some() {
+                ",peak_speed\n"
+            } else {
+                "\n"
+            };
             for i in 0..=10 {
                 let t = 0.05 * i as f64;
                 let (up, low) = (hydro(0.12), lower_factor * hydro(0.06));
                 probes += &format!("{t},{},{},{air}\n", air + up, air + low);
-                diag += &format!("{t},{i},{}\n", if i == 3 { speed } else { 0.001 });
+                diag += &format!("{t},{i},{}", if i == 3 { speed } else { 0.001 });
+                diag += &peak.map_or("\n".into(), |p| {
+                    format!(",{}\n", if i >= 3 { p } else { 0.001 })
+                });
             }
             std::fs::write(dir.join("probes.csv"), probes).unwrap();
             std::fs::write(dir.join("diagnostics.csv"), diag).unwrap();
@@ -133,9 +154,12 @@ mod tests {
             let (checks, _) = still_tank(&run).unwrap();
             checks.iter().map(|c| c.pass).collect::<Vec<_>>()
         };
-        assert_eq!(write(1.0, 0.02), [true, true, true]);
-        assert_eq!(write(1.05, 0.02), [true, false, true]);
-        assert_eq!(write(1.0, 0.05), [true, true, false]);
+        assert_eq!(write(1.0, 0.02, None), [true, true, true]);
+        assert_eq!(write(1.05, 0.02, None), [true, false, true]);
+        assert_eq!(write(1.0, 0.05, None), [true, true, false]);
+        // A peak between the output times that the rows' speeds miss fails; one within the limit passes.
+        assert_eq!(write(1.0, 0.02, Some(0.05)), [true, true, false]);
+        assert_eq!(write(1.0, 0.02, Some(0.025)), [true, true, true]);
         std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -108,6 +108,8 @@ pub struct Simulation<V: Vector = Vec2> {
     /// ([`Simulation::adopt_wall_particles`]), and the fluid's reaction on them [N/m].
     adopted: Vec<u32>,
     adopted_body: Vec<u32>,
+    /// The body particle whose velocity each adopted wall particle takes.
+    adopted_source: Vec<u32>,
     adopted_loads: Vec<V>,
     /// A step in which a fluid particle crosses a boundary line ends with [`StepError::Crossed`]
     /// (default false; the case's `run.stop_on_crossing` sets it).
@@ -212,6 +214,7 @@ impl<V: Vector> Simulation<V> {
             body_loads: Vec::new(),
             adopted: Vec::new(),
             adopted_body: Vec::new(),
+            adopted_source: Vec::new(),
             adopted_loads: Vec::new(),
             stop_on_crossing: false,
             phase_times: None,

@@ -269,6 +269,18 @@ impl<V: Vector> Simulation<V> {
         }
     }
 
+    /// The walls' halos' velocities: their source's (a wall particle adopted by a body moves with it).
+    pub(super) fn sync_wall_halo_velocities(&mut self) {
+        if !self.halos.any() {
+            return;
+        }
+        let h = &self.halos;
+        let bp = &mut self.boundary;
+        for (i, &k) in h.boundary_src[..h.wall_end].iter().enumerate() {
+            bp.vel[h.boundary_owned + i] = bp.vel[k as usize];
+        }
+    }
+
     /// The boundary halos' interpolated fluid at their mirror images: their source's.
     pub(super) fn sync_mirror_halos(&mut self) {
         let n = self.halos.boundary_owned;

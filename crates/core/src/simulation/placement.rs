@@ -14,9 +14,19 @@ impl<V: Vector> Simulation<V> {
     /// the corner is pushed by the wall's particles there across the body's face, not the wall's:
     /// their reaction is the body's. Without this the piston held over air at +10 kPa felt 93.9 %
     /// of its gauge load at dx = 0.01 (96.5 % at 0.005: about 0.3 dx of width lost per corner).
+    ///
+    /// An adopted particle also moves with the body in the continuity: it takes the velocity of the
+    /// body's nearest first-layer particle, so its image is the body's image of the fluid in the
+    /// corner (reflected across the wall, then across the moving face). With the walls' velocity
+    /// there, the fluid in the corners was compressed as if the face were 0.3 dx narrower at each
+    /// corner: the 2D piston's air, 10 dx across, took 6.5 % less compression than its column.
     pub(super) fn adopt_wall_particles(&mut self) {
+        for &k in &self.adopted {
+            self.boundary.vel[k as usize] = V::ZERO;
+        }
         self.adopted.clear();
         self.adopted_body.clear();
+        self.adopted_source.clear();
         let dx = self.settings.dx;
         let reach2 = (0.75 * dx) * (0.75 * dx);
         let bp = &self.boundary;
@@ -36,12 +46,21 @@ impl<V: Vector> Simulation<V> {
                 if !s.within(lo, hi) {
                     continue;
                 }
-                if first_layer().any(|j| (bp.pos[j] - s).length_squared() <= reach2) {
+                let nearest = first_layer()
+                    .map(|j| ((bp.pos[j] - s).length_squared(), j))
+                    .filter(|&(d2, _)| d2 <= reach2)
+                    .min_by(|x, y| x.0.total_cmp(&y.0));
+                if let Some((_, j)) = nearest {
                     self.adopted.push(k as u32);
                     self.adopted_body.push(b as u32);
+                    self.adopted_source.push(j as u32);
                 }
             }
         }
+        for (&k, &j) in self.adopted.iter().zip(&self.adopted_source) {
+            self.boundary.vel[k as usize] = self.boundary.vel[j as usize];
+        }
+        self.sync_wall_halo_velocities();
     }
 
     /// Adds rigid bodies whose boundary particles are already in `boundary` (their `first..last`),

@@ -41,9 +41,10 @@ fn air_in_a_held_piston_stays_at_rest() {
 }
 
 /// The free piston (thrown down at 2 m/s) turns where the adiabatic energy integral says, 0.4603 m
-/// and 0.5351 m of air column, at dx = 0.01, with `physics.pressure_reference =
-/// "minimum"`: measured 0.4590 and 0.5362 (0.4578 and 0.5371 before the wall particles beyond the
-/// piston's corners were counted as its own), half period 60.8 ms (theory 58.5). The up-stroke
+/// and 0.5351 m of air column, and half a period after, 58.5 ms (within 2 %), at dx = 0.01, with
+/// `physics.pressure_reference = "minimum"`: measured 0.4594 and 0.5351 m, 58.7 ms. Before the wall
+/// particles beyond the piston's corners moved with it in the continuity, the air in the corners
+/// was compressed as by a face 0.3 dx narrower at each: 0.4589 and 0.5363 m, 60.9 ms. The up-stroke
 /// takes the air below the atmosphere: on `P − P_bg` it broke up there and the piston rose past
 /// 0.6 m; on absolute pressures the run failed at 52 ms.
 #[test]
@@ -74,6 +75,11 @@ fn free_piston_turns_at_the_adiabatic_turning_points() {
     );
     assert!((lo / 0.4603 - 1.0).abs() < 0.01, "lowest {lo}");
     assert!((hi / 0.5351 - 1.0).abs() < 0.01, "highest {hi}");
+    let half_period = t_hi - t_lo;
+    assert!(
+        (half_period / 0.0585 - 1.0).abs() < 0.02,
+        "half period {half_period}"
+    );
     assert_eq!(sim.crossings, 0);
 }
 
@@ -98,7 +104,7 @@ fn mean_piston_force(sets: &[&str], from: f64, to: f64) -> f64 {
 /// (`region.pressure`), its top face dry, dx = 0.01, mean over 10–50 ms: `10 kPa × 0.1 m` within
 /// 3 %, the air's own weight (0.6 N/m) aside.
 ///
-/// Measured: 981.4 N/m (−1.9 %; 98.8 % of the 9,930 Pa its air has beside it, probe 9,935 Pa).
+/// Measured: 980.4 N/m (−2.0 %; with the wall particles beside it moving with it in the continuity).
 /// Before the wall particles beyond the piston's corners were counted as the piston's
 /// (`Simulation::adopt_wall_particles`): 932 N/m, 93.9 % (96.5 % at dx = 0.005), about 0.3 dx of
 /// the piston's width lost at each corner where it meets the tube's walls.

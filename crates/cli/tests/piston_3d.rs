@@ -1,9 +1,10 @@
 //! The 3D piston (`piston-3d`) compresses its air adiabatically: thrown down at 2 m/s, it stops at
 //! the adiabatic energy integral's lower turning point within 1 % of the column (the piston's
-//! kinetic energy turned into the air's adiabatic work). At dx = 12.5 mm (8 particles across the
-//! duct), no settling. Measured: 0.4572 m against 0.4603 m (−0.7 %); it gets there at 32.5 ms
-//! against the theory's 29.85 ms (+8.9 %, not asserted: the air is too soft by O(dx) along the
-//! walls, more in a duct than in a 2D tube; docs/validation.md).
+//! kinetic energy turned into the air's adiabatic work), and at the integral's time within the
+//! period's 2 % of `validate`, widened as `--quick` widens for a coarser dx (`(12.5/10)^0.7`: 2.3 %).
+//! At dx = 12.5 mm (8 particles across the duct), no settling. Measured: 0.4601 m against 0.4603 m
+//! (−0.04 %), at 30.20 ms against 29.85 ms (+1.2 %). Before the wall particles beside the piston
+//! moved with it in the continuity (the duct's four corners): 0.4572 m at 32.5 ms (+8.9 %).
 
 use airwater_core::bodies::RigidBody;
 use airwater_validate::theory::piston::Piston;
@@ -43,4 +44,11 @@ fn the_3d_piston_stops_at_the_adiabatic_turning_point() {
         lowest.t * 1e3
     );
     assert!((x / x_min - 1.0).abs() < 0.01, "column {x} against {x_min}");
+    let tol = 0.02 * (0.0125_f64 / 0.01).powf(0.7);
+    assert!(
+        (sim.time / lowest.t - 1.0).abs() < tol,
+        "lowest point at {} s against {} s",
+        sim.time,
+        lowest.t
+    );
 }

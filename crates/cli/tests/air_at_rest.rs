@@ -159,3 +159,39 @@ fn a_body_held_in_still_air_feels_only_the_air_buoyancy() {
     assert!((f.y - buoyancy).abs() < limit, "fy {}", f.y);
     assert_eq!(sim.crossings, 0);
 }
+
+/// A piston run restored from its state mid-stroke continues bit for bit: the wall particles that
+/// move with the piston (beside its corners) are set again from the restored pose, whatever the
+/// rebuilt run had adopted at its start.
+#[test]
+fn a_moving_piston_restored_mid_stroke_continues_bit_for_bit() {
+    let sets = ["resolution.dx=0.02", "run.settle_time=0.0"];
+    let mut run = load("piston", &sets);
+    while run.time < 0.02 {
+        run.step().unwrap();
+    }
+    let state = run.state();
+    let mut again = load("piston", &sets);
+    again.restore(state).unwrap();
+    for _ in 0..200 {
+        run.step().unwrap();
+        again.step().unwrap();
+    }
+    let bits = |v: &[airwater_core::Vec2]| {
+        v.iter()
+            .map(|p| (p.x.to_bits(), p.y.to_bits()))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(bits(&run.boundary.vel), bits(&again.boundary.vel));
+    assert_eq!(bits(&run.particles.pos), bits(&again.particles.pos));
+    assert_eq!(
+        run.bodies[0].pos.y.to_bits(),
+        again.bodies[0].pos.y.to_bits()
+    );
+    // Some wall particles move with the piston.
+    let bp = &run.boundary;
+    let moving_walls = (0..bp.len())
+        .filter(|&k| bp.owner[k] == airwater_core::particles::WALL && bp.vel[k].y != 0.0)
+        .count();
+    assert!(moving_walls > 0);
+}

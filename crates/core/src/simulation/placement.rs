@@ -21,9 +21,6 @@ impl<V: Vector> Simulation<V> {
     /// there, the fluid in the corners was compressed as if the face were 0.3 dx narrower at each
     /// corner: the 2D piston's air, 10 dx across, took 6.5 % less compression than its column.
     pub(super) fn adopt_wall_particles(&mut self) {
-        for &k in &self.adopted {
-            self.boundary.vel[k as usize] = V::ZERO;
-        }
         self.adopted.clear();
         self.adopted_body.clear();
         self.adopted_source.clear();
@@ -57,8 +54,17 @@ impl<V: Vector> Simulation<V> {
                 }
             }
         }
+        // Every wall particle at rest but the adopted ones (a restored run too, whatever it adopted).
+        let bp = &mut self.boundary;
+        if !self.bodies.is_empty() {
+            for k in 0..self.halos.boundary_owned {
+                if bp.owner[k] == crate::particles::WALL {
+                    bp.vel[k] = V::ZERO;
+                }
+            }
+        }
         for (&k, &j) in self.adopted.iter().zip(&self.adopted_source) {
-            self.boundary.vel[k as usize] = self.boundary.vel[j as usize];
+            bp.vel[k as usize] = bp.vel[j as usize];
         }
         self.sync_wall_halo_velocities();
     }

@@ -8,7 +8,7 @@
 //! settling 6.8e-4 m/s.
 
 use airwater_case::sample;
-use airwater_core::Diagnostics;
+use airwater_core::{Diagnostics, Vec2};
 
 mod common;
 
@@ -162,22 +162,24 @@ fn a_body_held_in_still_air_feels_only_the_air_buoyancy() {
 
 /// A piston run restored from its state mid-stroke continues bit for bit: the wall particles that
 /// move with the piston (beside its corners) are set again from the restored pose, whatever the
-/// rebuilt run had adopted at its start.
+/// rebuilt run had adopted at its start. And only those beside the piston move: a wall particle
+/// the piston has passed is at rest again.
 #[test]
 fn a_moving_piston_restored_mid_stroke_continues_bit_for_bit() {
     let sets = ["resolution.dx=0.02", "run.settle_time=0.0"];
     let mut run = load("piston", &sets);
-    while run.time < 0.02 {
+    // Past the lowest point (about 30 ms, 0.46 m): the piston rises, leaving wall rows behind.
+    while run.time < 0.04 {
         run.step().unwrap();
     }
     let state = run.state();
     let mut again = load("piston", &sets);
     again.restore(state).unwrap();
-    for _ in 0..200 {
+    while run.time < 0.085 {
         run.step().unwrap();
         again.step().unwrap();
     }
-    let bits = |v: &[airwater_core::Vec2]| {
+    let bits = |v: &[Vec2]| {
         v.iter()
             .map(|p| (p.x.to_bits(), p.y.to_bits()))
             .collect::<Vec<_>>()
@@ -188,10 +190,22 @@ fn a_moving_piston_restored_mid_stroke_continues_bit_for_bit() {
         run.bodies[0].pos.y.to_bits(),
         again.bodies[0].pos.y.to_bits()
     );
-    // Some wall particles move with the piston.
+    // Some wall particles move with the piston, none below its face (0.025 m under its centre).
     let bp = &run.boundary;
-    let moving_walls = (0..bp.len())
-        .filter(|&k| bp.owner[k] == airwater_core::particles::WALL && bp.vel[k].y != 0.0)
-        .count();
-    assert!(moving_walls > 0);
+    let face = run.bodies[0].pos.y - 0.025;
+    assert!(
+        face > 0.52,
+        "the piston has risen past the wall rows it reached: face at {face}"
+    );
+    let moving: Vec<usize> = (0..bp.len())
+        .filter(|&k| bp.owner[k] == airwater_core::particles::WALL && bp.vel[k] != Vec2::ZERO)
+        .collect();
+    assert!(!moving.is_empty());
+    for &k in &moving {
+        assert!(
+            bp.pos[k].y > face - 0.5 * 0.02,
+            "wall particle at {:?} moves",
+            bp.pos[k]
+        );
+    }
 }

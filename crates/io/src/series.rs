@@ -282,8 +282,8 @@ pub const PEAK_SPEED_COLUMN: &str = "peak_speed";
 
 impl DiagnosticsWriter {
     /// Creates (truncates) `dir/diagnostics.csv` of a run in `dim` dimensions (2 or 3, which adds
-    /// [`DIAGNOSTICS_COLUMNS_3D`] before the last column) for the fluids `names`; for a resume, `len` bytes are
-    /// checked and kept (cut when the run starts).
+    /// [`DIAGNOSTICS_COLUMNS_3D`] before the last column) for the fluids `names`; for a resume,
+    /// `len` bytes are checked and kept (cut when the run starts).
     pub fn open_in(
         dim: usize,
         dir: &Path,

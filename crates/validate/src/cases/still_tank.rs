@@ -1,7 +1,8 @@
 //! Water under air at rest in a closed tank (`still-tank`, `still-tank-3d`): each water probe's gauge pressure
 //! below the air probe's against the hydrostatic difference `ρ_w g (H − z) + ρ_a g (z_air − H)`
 //! (H the still surface), within 3 %, each averaged over the second half of the run; and the
-//! largest speed of any particle at any step after the settling (`diagnostics.csv`'s `peak_speed`) below 2 % of `√(g D)` (D the water's depth).
+//! largest speed of any particle at any step after the settling (`diagnostics.csv`'s
+//! `peak_speed`) below 2 % of `√(g D)` (D the water's depth).
 //! The air's own pressure is not an input in a closed box (it settles a little above `P_atm` as
 //! the particles stand off the walls), so the air probe is the reference.
 

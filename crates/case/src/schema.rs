@@ -271,6 +271,12 @@ pub struct Physics {
     /// airwater-core's `physics::mirror_pass`).
     #[serde(default)]
     pub wall_interpolation: bool,
+    /// The band's images in a liquid's continuity carry the liquid particle's own velocity
+    /// continued to their mirror points by its velocity gradient, not the plain mirror (ours; only
+    /// with `wall_pressure`; a gas keeps the mirror; see airwater-core's
+    /// `physics::continuity::continued_image_velocity`).
+    #[serde(default)]
+    pub wall_velocity_gradient: bool,
     /// Density diffusion δ (Molteni & Colagrossi 2009 with the hydrostatic correction of Fourtakas
     /// et al. 2019; same-fluid pairs; 0 for none; see airwater-core's `physics::continuity`);
     /// `None` is the default of [`Physics::density_diffusion`].
@@ -322,6 +328,7 @@ impl Default for Physics {
             pressure_reference: Default::default(),
             tension_margin: default_tension_margin(),
             wall_interpolation: false,
+            wall_velocity_gradient: false,
             density_diffusion: None,
             shifting: default_shifting(),
         }

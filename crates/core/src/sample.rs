@@ -70,6 +70,7 @@ pub fn params(dx: Real) -> PhysicsParams {
         pressure_reference: Default::default(),
         tension_margin: 0.1,
         wall_interpolation: false,
+        wall_velocity_gradient: false,
         density_diffusion: 0.0,
         shifting: 0.0,
     }
@@ -126,6 +127,7 @@ pub fn params_3d(dx: Real) -> PhysicsParams<Vec3> {
         pressure_reference: p.pressure_reference,
         tension_margin: p.tension_margin,
         wall_interpolation: p.wall_interpolation,
+        wall_velocity_gradient: p.wall_velocity_gradient,
         density_diffusion: p.density_diffusion,
         shifting: p.shifting,
     }

@@ -319,6 +319,7 @@ fn physics_params_with<V: Vector>(
         pressure_reference: case.physics.pressure_reference,
         tension_margin: case.physics.tension_margin,
         wall_interpolation: case.physics.wall_interpolation,
+        wall_velocity_gradient: case.physics.wall_velocity_gradient,
         density_diffusion: case.physics.density_diffusion(),
         shifting: case.physics.shifting,
     }

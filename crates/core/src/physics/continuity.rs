@@ -9,6 +9,10 @@
 //! jump sharp. With the wall band ([`super::boundary_force`], `physics.wall_pressure`, default on)
 //! a boundary particle is the mirror image of the fluid particle, moving at `2 v_k − v_a`, so it
 //! counts with `v_a − v_mirror = 2 (v_a − v_k)`: the exact conjugate of the band's pressure term.
+//! With `physics.wall_velocity_gradient` (ours, default off) the image moves instead with `a`'s
+//! velocity continued to its mirror point by `a`'s renormalised velocity gradient and reflected
+//! ([`continued_image_velocity`]): first-order consistent beside a wall, but no longer the
+//! pressure term's conjugate (docs/method.md gives the figures both ways).
 //!
 //! Density diffusion (Molteni & Colagrossi 2009, with the hydrostatic correction of
 //! Fourtakas et al. 2019), over fluid neighbours of the same fluid only:
@@ -34,6 +38,74 @@ pub fn divergence_term<V: Vector>(volume_b: Real, v_ab: V, grad_w: V) -> Real {
 #[inline(always)]
 pub fn divergence_term_x2<L: LaneOps>(vb_shape: f64x2, v_ab: L, r_ab: L) -> f64x2 {
     vb_shape * v_ab.dot(r_ab)
+}
+
+/// A 3 × 3 matrix (2D uses its upper-left 2 × 2), `m[i][j]`.
+pub type Matrix = [[Real; 3]; 3];
+
+/// The least determinant of the moment matrix `M` ([`renormalised_gradient`]) for which the
+/// gradient is taken: 1 on a complete lattice support, 0.36 beside a straight wall (h = 1.6 dx, 2D),
+/// 0.27 in 3D; below it (a particle nearly alone, or in a corner of a wall and a free surface) the
+/// image velocity falls back to the mirror's.
+pub const MIN_MOMENT_DET: Real = 0.05;
+
+/// The first-order consistent velocity gradient `G_ij = ∂v_i/∂x_j = Σ_l A_il (M⁻¹)_lj` from the
+/// sums `A = Σ_b V_b (v_b − v_a) ⊗ ∇_a W_ab` and `M = Σ_b V_b (x_b − x_a) ⊗ ∇_a W_ab` over `a`'s
+/// own fluid (Bonet & Lok 1999's renormalisation: exact for a linear field on any support, a
+/// wall's half support included). `None` where `det M <` [`MIN_MOMENT_DET`].
+pub fn renormalised_gradient(a: &Matrix, m: &Matrix, dim: usize) -> Option<Matrix> {
+    let inv = invert(m, dim)?;
+    let mut g = [[0.0; 3]; 3];
+    for (i, row) in g.iter_mut().enumerate().take(dim) {
+        for (j, g_ij) in row.iter_mut().enumerate().take(dim) {
+            *g_ij = (0..dim).map(|l| a[i][l] * inv[l][j]).sum();
+        }
+    }
+    Some(g)
+}
+
+/// `m⁻¹` by cofactors (`dim` 2 or 3), `None` where `det m <` [`MIN_MOMENT_DET`].
+fn invert(m: &Matrix, dim: usize) -> Option<Matrix> {
+    let mut r = [[0.0; 3]; 3];
+    if dim == 2 {
+        let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+        if det.is_nan() || det < MIN_MOMENT_DET {
+            return None;
+        }
+        r[0] = [m[1][1] / det, -m[0][1] / det, 0.0];
+        r[1] = [-m[1][0] / det, m[0][0] / det, 0.0];
+        return Some(r);
+    }
+    let cof = |i: usize, j: usize| {
+        let (i1, i2, j1, j2) = ((i + 1) % 3, (i + 2) % 3, (j + 1) % 3, (j + 2) % 3);
+        m[i1][j1] * m[i2][j2] - m[i1][j2] * m[i2][j1]
+    };
+    let det = m[0][0] * cof(0, 0) + m[0][1] * cof(0, 1) + m[0][2] * cof(0, 2);
+    if det.is_nan() || det < MIN_MOMENT_DET {
+        return None;
+    }
+    for (i, row) in r.iter_mut().enumerate() {
+        for (j, r_ij) in row.iter_mut().enumerate() {
+            *r_ij = cof(j, i) / det;
+        }
+    }
+    Some(r)
+}
+
+/// The velocity of boundary particle `k`'s image as fluid particle `a` sees it with
+/// `physics.wall_velocity_gradient` (ours): `a`'s velocity continued to the image's mirror point
+/// by `a`'s own gradient, `v_m = v_a + G (x_m − x_a)` (`offset = x_m − x_a`), then reflected about
+/// the boundary's velocity across its normal `u` (free slip): `v_m − 2 ((v_m − v_k)·u) u`. A linear
+/// field is then continued into the band as a linear field with the same divergence, so a particle
+/// beside a wall sees its velocity's divergence to first order; the plain mirror (`2 v_k − v_a`)
+/// carries no gradient into the band, and in a stagnation flow against a wall (an entering body's)
+/// the first layer's continuity counts the normal compression over the whole support but the
+/// tangential stretching over the fluid's half only.
+#[inline]
+pub fn continued_image_velocity<V: Vector>(v_a: V, g: &Matrix, offset: V, u: V, v_k: V) -> V {
+    let v_m =
+        V::from_axes(|i| v_a.axis(i) + (0..V::DIM).map(|j| g[i][j] * offset.axis(j)).sum::<Real>());
+    v_m - u * (2.0 * (v_m - v_k).dot(u))
 }
 
 /// `2` with the wall band, whose particles stand for the mirror image moving at `2 v_k − v_a`, else 1.
@@ -117,7 +189,8 @@ pub fn fluid_diffusion<V: Vector>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::Vec2;
+    use crate::kernel::WendlandC2;
+    use crate::math::{Vec2, Vec3};
     use crate::physics::lanes::{Lanes, VecX2};
 
     /// A 9 × 9 lattice (spacing `dx`, h = 1.6 dx) with density `rho(x)`, all of fluid 0 except where
@@ -234,5 +307,140 @@ mod tests {
         let fluid = |x: Vec2| u16::from(x.y > 0.005);
         let s = diffusion_sum(40, rho, fluid, Vec2::ZERO);
         assert!(s.abs() < 1e-12, "{s}");
+    }
+
+    /// The sums `A`, `M` of [`renormalised_gradient`] for particle `x_a` over `points` (volume
+    /// `dx^dim`) in the field `v`.
+    fn moment_sums<V: Vector>(
+        kernel: WendlandC2,
+        x_a: V,
+        points: &[V],
+        vol: Real,
+        v: impl Fn(V) -> V,
+    ) -> (Matrix, Matrix) {
+        let (mut a, mut m) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
+        for &x_b in points {
+            let r = x_a - x_b;
+            let d = r.length();
+            if d == 0.0 || d >= kernel.support() {
+                continue;
+            }
+            let grad = r * (vol * kernel.dw_dr_over_r(d));
+            for i in 0..V::DIM {
+                for j in 0..V::DIM {
+                    a[i][j] += (v(x_b) - v(x_a)).axis(i) * grad.axis(j);
+                    m[i][j] -= r.axis(i) * grad.axis(j);
+                }
+            }
+        }
+        (a, m)
+    }
+
+    /// The renormalised gradient is exact for a linear field on a wall's half support, in 2D and
+    /// 3D, where the plain SPH sum `A` alone is off by the half support's moments (0.50 and 0.73).
+    #[test]
+    fn renormalised_gradient_is_exact_for_a_linear_field_beside_a_wall() {
+        let dx = 0.01;
+        let g0 = [[0.3, -1.7, 0.4], [2.1, 0.6, -0.9], [-0.5, 1.1, 0.8]];
+        let linear =
+            |x: Vec3| Vec3::from_axes(|i| 0.2 + (0..3).map(|j| g0[i][j] * x.axis(j)).sum::<Real>());
+        // Rows at (j + ½) dx above a wall at y = 0 (2D) or z = 0 (3D); `a` in the first row.
+        let plane: Vec<Vec2> = (-6..=6)
+            .flat_map(|i| (0..6).map(move |j| Vec2::new(i as Real, j as Real + 0.5) * dx))
+            .collect();
+        let k2 = WendlandC2::new(1.6 * dx);
+        let v2 = |x: Vec2| {
+            let v = linear(Vec3::new(x.x, x.y, 0.0));
+            Vec2::new(v.x, v.y)
+        };
+        let (a, m) = moment_sums(k2, Vec2::new(0.0, 0.5 * dx), &plane, dx * dx, v2);
+        assert!(
+            (m[1][1] - 0.5).abs() < 0.01 && (m[0][0] - 0.73).abs() < 0.01,
+            "{m:?}"
+        );
+        let g = renormalised_gradient(&a, &m, 2).expect("a half support is not singular");
+        for i in 0..2 {
+            for j in 0..2 {
+                assert!((g[i][j] - g0[i][j]).abs() < 1e-9, "2D {i}{j}: {g:?}");
+            }
+        }
+        let space: Vec<Vec3> = (-5..=5)
+            .flat_map(|i| (-5..=5).flat_map(move |k| (0..5).map(move |j| (i, k, j))))
+            .map(|(i, k, j)| Vec3::new(i as Real, k as Real, j as Real + 0.5) * dx)
+            .collect();
+        let k3 = WendlandC2::new_3d(1.6 * dx);
+        let (a, m) = moment_sums(
+            k3,
+            Vec3::new(0.0, 0.0, 0.5 * dx),
+            &space,
+            dx * dx * dx,
+            linear,
+        );
+        let g = renormalised_gradient(&a, &m, 3).expect("a half support is not singular");
+        for i in 0..3 {
+            for j in 0..3 {
+                assert!((g[i][j] - g0[i][j]).abs() < 1e-9, "3D {i}{j}: {g:?}");
+            }
+        }
+        // Two particles in a row span no area: no gradient.
+        let pair = [Vec2::ZERO, Vec2::new(dx, 0.0)];
+        let (a, m) = moment_sums(k2, Vec2::ZERO, &pair, dx * dx, v2);
+        assert!(renormalised_gradient(&a, &m, 2).is_none());
+    }
+
+    /// In a stagnation flow against a wall at rest (`v = G (x, −y)`, no divergence), the first
+    /// fluid row's continuity with the band's images continued by its own gradient sees no
+    /// divergence; with the plain mirror it sees a compression of 0.17 G, which the density
+    /// diffusion alone must carry away (a layer of water over-pressured against an entering body).
+    #[test]
+    fn continued_images_see_no_divergence_in_a_stagnation_flow() {
+        let (dx, g) = (0.01, 50.0);
+        let kernel = WendlandC2::new(1.6 * dx);
+        let flow = |x: Vec2| Vec2::new(g * x.x, -g * x.y);
+        let fluid: Vec<Vec2> = (-6..=6)
+            .flat_map(|i| (0..6).map(move |j| Vec2::new(i as Real, j as Real + 0.5) * dx))
+            .collect();
+        // The band: three rows below the wall line, each mirrored across it.
+        let band: Vec<(Vec2, Vec2)> = (-6..=6)
+            .flat_map(|i| {
+                (0..3).map(move |j| {
+                    let depth = (j as Real + 0.5) * dx;
+                    (
+                        Vec2::new(i as Real * dx, -depth),
+                        Vec2::new(0.0, 2.0 * depth),
+                    )
+                })
+            })
+            .collect();
+        let x_a = Vec2::new(0.0, 0.5 * dx);
+        let v_a = flow(x_a);
+        let vol = dx * dx;
+        let (a, m) = moment_sums(kernel, x_a, &fluid, vol, flow);
+        let grad_v = renormalised_gradient(&a, &m, 2).unwrap();
+        let mut fluid_div = 0.0;
+        for &x_b in &fluid {
+            let r = x_a - x_b;
+            if r != Vec2::ZERO && r.length() < kernel.support() {
+                fluid_div +=
+                    divergence_term(vol, v_a - flow(x_b), r * kernel.dw_dr_over_r(r.length()));
+            }
+        }
+        let (mut mirrored, mut continued) = (fluid_div, fluid_div);
+        for &(x_k, to_mirror) in &band {
+            let r = x_a - x_k;
+            if r.length() >= kernel.support() {
+                continue;
+            }
+            let grad = r * kernel.dw_dr_over_r(r.length());
+            mirrored += boundary_term(vol, mirror_factor(true), v_a, Vec2::ZERO, None, grad);
+            let u = to_mirror.normalize();
+            let image = continued_image_velocity(v_a, &grad_v, to_mirror - r, u, Vec2::ZERO);
+            continued +=
+                boundary_term(vol, mirror_factor(true), v_a, Vec2::ZERO, Some(image), grad);
+        }
+        // `dρ/dt / ρ` in units of the strain rate G.
+        let (mirrored, continued) = (mirrored / g, continued / g);
+        assert!(continued.abs() < 0.01, "continued images: {continued}");
+        assert!((mirrored - 0.17).abs() < 0.02, "plain mirror: {mirrored}");
     }
 }

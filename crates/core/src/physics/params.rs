@@ -43,6 +43,14 @@ pub struct PhysicsParams<V: Vector = Vec2> {
     /// mirror points ([`super::mirror_pass`]), not those of the fluid particle that sees them; only
     /// with `wall_pressure`.
     pub wall_interpolation: bool,
+    /// The band's images in the continuity of a liquid's particle carry its velocity continued to
+    /// their mirror points by its own velocity gradient
+    /// ([`super::continuity::continued_image_velocity`]), not the plain mirror `2 v_k − v_a`; only
+    /// with `wall_pressure`, and where no interpolated image (`wall_interpolation`) is there. A
+    /// gas keeps the mirror: its velocity beside a body is not smooth on the particle scale, and
+    /// continued, the piston's air left its tube at 0.106 s.
+    #[serde(default)]
+    pub wall_velocity_gradient: bool,
     /// Density diffusion δ ([`super::continuity`]); 0 for none.
     pub density_diffusion: Real,
     /// The shifting coefficient `A` of the gas ([`super::shifting_pass`]); 0 for none.

@@ -33,6 +33,7 @@ pub fn continuity_pass<V: Vector>(
     let support2 = kernel.support() * kernel.support();
     let vol_k = params.boundary_volume;
     let mirror_factor = continuity::mirror_factor(params.wall_pressure);
+    let continued = params.wall_pressure && params.wall_velocity_gradient;
     let half = 0.5 * spacing;
     let grad_scale = kernel.grad_scale();
     let n = fp.len();
@@ -74,11 +75,23 @@ pub fn continuity_pass<V: Vector>(
                 let mut div = grad_scale * fluid_div;
                 let mut crossings = 0;
                 let x_old = x_a - v_a * dt;
+                // `a`'s velocity gradient, to continue its velocity into the band's images (a
+                // liquid's only: see `PhysicsParams::wall_velocity_gradient`).
+                let gradient = (continued && !consts.gas && grid.boundary_near(cell))
+                    .then(|| own_fluid_gradient(kernel, a, list, &fields))
+                    .flatten();
                 super::for_boundary_neighbours(grid, bp, cell, x_a, support2, |k, r_ak, r2| {
                     let grad = r_ak * kernel.dw_dr_over_r(r2.sqrt());
-                    // The image's interpolated velocity, where it has one.
-                    let image_v = (!mirror.p[k].is_nan()).then(|| mirror.v[k]);
-                    let (v_k, watch) = (bp.vel[k], bp.watch[k]);
+                    let (v_k, watch, to_mirror) = (bp.vel[k], bp.watch[k], bp.mirror[k]);
+                    // The image's interpolated velocity, where it has one, else `a`'s continued.
+                    let image_v = if !mirror.p[k].is_nan() {
+                        Some(mirror.v[k])
+                    } else {
+                        gradient.filter(|_| to_mirror != V::ZERO).map(|g| {
+                            let u = to_mirror.normalize();
+                            continuity::continued_image_velocity(v_a, &g, to_mirror - r_ak, u, v_k)
+                        })
+                    };
                     div += continuity::boundary_term(vol_k, mirror_factor, v_a, v_k, image_v, grad);
                     if watch && crosses(bp, k, x_old, r_ak, dt, half) {
                         crossings += 1;
@@ -143,6 +156,37 @@ pub fn first_crossing<V: Vector>(
             })
         })
     })
+}
+
+/// The renormalised velocity gradient of particle `a` over the neighbours of its own fluid in
+/// `list` within the support ([`continuity::renormalised_gradient`]); `None` where their moment
+/// matrix is nearly singular. Scalar: only the particles near a boundary take it.
+fn own_fluid_gradient<V: Vector>(
+    kernel: WendlandC2,
+    a: usize,
+    list: &[u32],
+    f: &DensityView<V>,
+) -> Option<continuity::Matrix> {
+    let (x_a, v_a, fluid_a) = (f.pos[a], f.vel[a], f.fluid[a]);
+    let support2 = kernel.support() * kernel.support();
+    let (mut sum_v, mut sum_x) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
+    for &b in list {
+        let b = b as usize;
+        let r_ab = x_a - f.pos[b];
+        let r2 = r_ab.length_squared();
+        if b == a || f.fluid[b] != fluid_a || r2 >= support2 {
+            continue;
+        }
+        let grad = r_ab * (f.vol[b] * kernel.dw_dr_over_r(r2.sqrt()));
+        let dv = f.vel[b] - v_a;
+        for i in 0..V::DIM {
+            for j in 0..V::DIM {
+                sum_v[i][j] += dv.axis(i) * grad.axis(j);
+                sum_x[i][j] -= r_ab.axis(i) * grad.axis(j);
+            }
+        }
+    }
+    continuity::renormalised_gradient(&sum_v, &sum_x, V::DIM)
 }
 
 /// The fluid particles' fields the continuity pass reads, all of the same length.

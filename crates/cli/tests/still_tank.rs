@@ -1,7 +1,7 @@
-//! Still tanks: water alone with a free surface, and water under
-//! air in a closed box, after 1 s of simulated time (after the settling phase): the water's probe pressures
-//! within 3 % of `ρ g d` below the pressure at the surface, maximum speed below 2 % of `√(gH)`, no boundary
-//! crossings, and with air a sharp interface.
+//! Still tanks: water alone with a free surface, and water under air in a closed box, after 1 s of
+//! simulated time (after the settling phase): the water's probe pressures within 3 % of `ρ g d`
+//! below the pressure at the surface, the largest speed at any step below 2 % of `√(gH)`, no
+//! boundary crossings, and with air a sharp interface.
 //!
 //! With air the surface pressure is the air's, and in a closed box that is not an input: the air
 //! settles at `P_atm` plus what its volume change gives, `γ P_atm ΔV/V`. The particles' volume
@@ -39,13 +39,11 @@ fn run(name: &str, dx: f64) -> Outcome {
         sim.step().unwrap();
     }
     let settle_speed = Diagnostics::of(&sim).max_speed;
-    let mut max_speed: f64 = 0.0;
     while sim.time < 1.0 {
         sim.step().unwrap();
-        if sim.step_count.is_multiple_of(20) {
-            max_speed = max_speed.max(Diagnostics::of(&sim).max_speed);
-        }
     }
+    // The largest speed at any step since the release.
+    let max_speed = Diagnostics::of(&sim).peak_speed;
     let probes = built
         .probes
         .iter()
@@ -85,7 +83,7 @@ fn run(name: &str, dx: f64) -> Outcome {
     Outcome {
         probes,
         surface,
-        max_speed: max_speed.max(Diagnostics::of(&sim).max_speed),
+        max_speed,
         crossings: sim.crossings,
         water_above_band,
         air_below_band,

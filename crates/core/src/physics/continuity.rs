@@ -64,6 +64,18 @@ pub fn renormalised_gradient(a: &Matrix, m: &Matrix, dim: usize) -> Option<Matri
     Some(g)
 }
 
+/// Adds one neighbour `b` to the sums `A` and `M` of [`renormalised_gradient`]: `dv = v_b − v_a`,
+/// `r_ab = x_a − x_b`, `vol_grad = V_b ∇_a W_ab`.
+#[inline]
+pub fn add_gradient_pair<V: Vector>(a: &mut Matrix, m: &mut Matrix, dv: V, r_ab: V, vol_grad: V) {
+    for i in 0..V::DIM {
+        for j in 0..V::DIM {
+            a[i][j] += dv.axis(i) * vol_grad.axis(j);
+            m[i][j] -= r_ab.axis(i) * vol_grad.axis(j);
+        }
+    }
+}
+
 /// `m⁻¹` by cofactors (`dim` 2 or 3), `None` where `det m <` [`MIN_MOMENT_DET`].
 fn invert(m: &Matrix, dim: usize) -> Option<Matrix> {
     let mut r = [[0.0; 3]; 3];
@@ -325,13 +337,13 @@ mod tests {
             if d == 0.0 || d >= kernel.support() {
                 continue;
             }
-            let grad = r * (vol * kernel.dw_dr_over_r(d));
-            for i in 0..V::DIM {
-                for j in 0..V::DIM {
-                    a[i][j] += (v(x_b) - v(x_a)).axis(i) * grad.axis(j);
-                    m[i][j] -= r.axis(i) * grad.axis(j);
-                }
-            }
+            add_gradient_pair(
+                &mut a,
+                &mut m,
+                v(x_b) - v(x_a),
+                r,
+                r * (vol * kernel.dw_dr_over_r(d)),
+            );
         }
         (a, m)
     }

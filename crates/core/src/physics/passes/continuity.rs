@@ -177,14 +177,8 @@ fn own_fluid_gradient<V: Vector>(
         if b == a || f.fluid[b] != fluid_a || r2 >= support2 {
             continue;
         }
-        let grad = r_ab * (f.vol[b] * kernel.dw_dr_over_r(r2.sqrt()));
-        let dv = f.vel[b] - v_a;
-        for i in 0..V::DIM {
-            for j in 0..V::DIM {
-                sum_v[i][j] += dv.axis(i) * grad.axis(j);
-                sum_x[i][j] -= r_ab.axis(i) * grad.axis(j);
-            }
-        }
+        let vol_grad = r_ab * (f.vol[b] * kernel.dw_dr_over_r(r2.sqrt()));
+        continuity::add_gradient_pair(&mut sum_v, &mut sum_x, f.vel[b] - v_a, r_ab, vol_grad);
     }
     continuity::renormalised_gradient(&sum_v, &sum_x, V::DIM)
 }

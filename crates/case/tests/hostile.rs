@@ -433,6 +433,24 @@ fn huge_resolutions_are_refused_up_front() {
     assert!(case.build_within(256 << 20, &mut |_| {}).is_ok());
 }
 
+/// A box wall's band is counted as the shell it is, not the box's volume: the 3D dam break at
+/// dx = 5 mm (about 4 million water and 1.8 million wall particles) is a valid case; at dx = 1 mm
+/// (5.6e7 band points, 5e8 water particles) it is refused, naming `resolution.dx`.
+#[test]
+fn a_box_walls_band_is_counted_as_a_shell() {
+    let text = seeds()
+        .into_iter()
+        .find(|s| s.contains("name = \"dam-break-3d\""))
+        .unwrap();
+    if let Err(e) = parse(&text, "x.toml", &["resolution.dx=0.005".into()]) {
+        panic!("{e}");
+    }
+    let e = parse(&text, "x.toml", &["resolution.dx=0.001".into()])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("resolution.dx"), "{e}");
+}
+
 /// Peak resident memory of this test process stays small: no input allocated without bound.
 #[test]
 fn zz_peak_memory_stays_small() {

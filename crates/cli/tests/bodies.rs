@@ -59,7 +59,7 @@ fn bodies_in_vacuum_follow_their_laws() {
     // Rigid: every particle at its offset from the centre of mass, turned by θ.
     let rot = Vec2::from_angle(f.theta);
     for k in f.first..f.last {
-        let expected = f.pos + rot.rotate(sim.boundary.offset[k]);
+        let expected = f.pos + rot.rotate(sim.boundary.body_offset(k));
         assert!((sim.boundary.pos[k] - expected).length() < 1e-14);
     }
 

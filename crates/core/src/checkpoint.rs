@@ -190,7 +190,8 @@ impl<V: Vector> Simulation<V> {
         let bp = &mut self.boundary;
         for body in &self.bodies {
             for k in body.particles() {
-                bp.mirror[k] = body.turn(bp.local_mirror[k]);
+                let f = bp.frame[k] as usize;
+                bp.mirror[k] = body.turn(bp.local_mirror[f]);
             }
         }
         if self.halos.any() {

@@ -99,16 +99,24 @@ pub struct BoundaryParticles<V: Vector = Vec2> {
     pub watch: Vec<bool>,
     /// [`WALL`] or the index of the owning body.
     pub owner: Vec<u32>,
-    /// Position in the owner's body frame, relative to its centre of mass \[m\] (walls: the position).
+    /// For each particle, its entry in the body-frame fields below, or [`NO_FRAME`] (a wall, whose
+    /// world fields never change: walls carry no body frame, 68 bytes a particle saved).
+    pub frame: Vec<u32>,
+    /// Position in the owner's body frame, relative to its centre of mass \[m\], per body entry.
     pub offset: Vec<V>,
-    /// Normal in the owner's body frame (walls: the normal).
+    /// Normal in the owner's body frame, per body entry.
     pub local_normal: Vec<V>,
     /// From the particle to its mirror image across the boundary line, in the owner's body frame
-    /// \[m\]: twice the vector to the nearest point of the line (zero: no image, e.g. a row on the line).
+    /// \[m\], per body entry: twice the vector to the nearest point of the line (zero: no image,
+    /// e.g. a row on the line).
     pub local_mirror: Vec<V>,
-    /// `local_mirror` in the world frame, turned with the owner when it is placed \[m\].
+    /// From the particle to its mirror image in the world frame, turned with the owner when it is
+    /// placed \[m\].
     pub mirror: Vec<V>,
 }
+
+/// [`BoundaryParticles::frame`] of a wall particle.
+pub const NO_FRAME: u32 = u32::MAX;
 
 impl<V: Vector> BoundaryParticles<V> {
     /// Number of boundary particles.
@@ -128,9 +136,7 @@ impl<V: Vector> BoundaryParticles<V> {
         self.normal.push(normal);
         self.watch.push(watch);
         self.owner.push(WALL);
-        self.offset.push(pos);
-        self.local_normal.push(normal);
-        self.local_mirror.push(V::ZERO);
+        self.frame.push(NO_FRAME);
         self.mirror.push(V::ZERO);
     }
 
@@ -142,23 +148,22 @@ impl<V: Vector> BoundaryParticles<V> {
         self.normal.push(normal);
         self.watch.push(watch);
         self.owner.push(owner);
+        self.frame.push(self.offset.len() as u32);
         self.offset.push(offset);
         self.local_normal.push(normal);
         self.local_mirror.push(V::ZERO);
         self.mirror.push(V::ZERO);
     }
 
-    /// Appends a copy of particle `k` shifted by `shift` (a halo across a periodic boundary); its
-    /// body-frame offset is the source's, so it is not placed by its body (its halo is refreshed).
+    /// Appends a copy of particle `k` shifted by `shift` (a halo across a periodic boundary); it
+    /// shares the source's body-frame entry and is not placed by its body (its halo is refreshed).
     pub fn push_copy(&mut self, k: usize, shift: V) {
         self.pos.push(self.pos[k] + shift);
         self.vel.push(self.vel[k]);
         self.normal.push(self.normal[k]);
         self.watch.push(self.watch[k]);
         self.owner.push(self.owner[k]);
-        self.offset.push(self.offset[k]);
-        self.local_normal.push(self.local_normal[k]);
-        self.local_mirror.push(self.local_mirror[k]);
+        self.frame.push(self.frame[k]);
         self.mirror.push(self.mirror[k]);
     }
 
@@ -169,16 +174,35 @@ impl<V: Vector> BoundaryParticles<V> {
         self.normal.truncate(n);
         self.watch.truncate(n);
         self.owner.truncate(n);
-        self.offset.truncate(n);
-        self.local_normal.truncate(n);
-        self.local_mirror.truncate(n);
+        self.frame.truncate(n);
         self.mirror.truncate(n);
+        // Entries are made in push order and copies share their source's: the kept particles use
+        // the entries up to the largest of theirs.
+        let entries = self.frame.iter().filter(|&&f| f != NO_FRAME).max();
+        let entries = entries.map_or(0, |&f| f as usize + 1);
+        self.offset.truncate(entries);
+        self.local_normal.truncate(entries);
+        self.local_mirror.truncate(entries);
+    }
+
+    /// Particle `k`'s entry in the body-frame fields, `None` for a wall.
+    #[inline]
+    pub fn frame_of(&self, k: usize) -> Option<usize> {
+        let f = self.frame[k];
+        (f != NO_FRAME).then_some(f as usize)
+    }
+
+    /// Particle `k`'s position in its owner's body frame \[m\] (a wall's: its position).
+    pub fn body_offset(&self, k: usize) -> V {
+        self.frame_of(k).map_or(self.pos[k], |f| self.offset[f])
     }
 
     /// Sets the vector from particle `k` to its mirror image, in the owner's body frame \[m\] (and
     /// in the world frame, where the owner stands now: a body places it again when it moves).
     pub fn set_mirror(&mut self, k: usize, local: V) {
-        self.local_mirror[k] = local;
+        if let Some(f) = self.frame_of(k) {
+            self.local_mirror[f] = local;
+        }
         self.mirror[k] = local;
     }
 }

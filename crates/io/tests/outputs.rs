@@ -48,12 +48,8 @@ fn tiny_sim() -> Simulation {
     bp.push_wall(Vec2::new(0.05, 0.05), Vec2::Y, true);
     bp.push_wall(Vec2::new(0.95, 0.05), Vec2::Y, true);
     // A body particle (owner 0), as the body code will add them.
-    bp.pos.push(Vec2::new(0.9, 0.9));
-    bp.vel.push(Vec2::new(0.5, -0.25));
-    bp.normal.push(Vec2::ZERO);
-    bp.watch.push(false);
-    bp.owner.push(0);
-    bp.offset.push(Vec2::ZERO);
+    bp.push_body(0, Vec2::new(0.9, 0.9), Vec2::ZERO, Vec2::ZERO, false);
+    bp.vel[2] = Vec2::new(0.5, -0.25);
     let params = sample::params(dx);
     let settings = Settings {
         h_over_dx: 1.3,

@@ -162,7 +162,7 @@ pub(super) fn walls_in_period<V: Vector>(
     let mut kept = BoundaryParticles::default();
     for k in (0..walls.len()).filter(|&k| in_period(case, walls.pos[k])) {
         kept.push_wall(walls.pos[k], walls.normal[k], walls.watch[k]);
-        kept.set_mirror(kept.len() - 1, walls.local_mirror[k]);
+        kept.set_mirror(kept.len() - 1, walls.mirror[k]);
     }
     kept
 }

@@ -203,7 +203,8 @@ impl Case {
                 ));
             }
         }
-        // The lattice is sampled over the regions' bounding boxes, the bands over the walls' faces.
+        // The lattice is sampled over the regions' bounding boxes; a box wall's band is the shell of
+        // lattice points outside it within the band's depth.
         let dx = self.resolution.dx;
         let boxes: Real = self
             .regions
@@ -219,9 +220,9 @@ impl Case {
             .iter()
             .filter_map(|w| w.r#box.as_ref())
             .map(|b| {
-                let e = (DVec3::from_array(b.max.xyz()) - DVec3::from_array(b.min.xyz())) / dx
-                    + 2.0 * crate::limits::WALL_DEPTH;
-                e.element_product()
+                let inner = (DVec3::from_array(b.max.xyz()) - DVec3::from_array(b.min.xyz())) / dx;
+                let outer = inner + 2.0 * crate::limits::WALL_DEPTH + 1.0;
+                outer.element_product() - (inner - 1.0).max(DVec3::ZERO).element_product()
             })
             .sum();
         let max = crate::limits::MAX_PARTICLES as Real;

@@ -181,11 +181,9 @@ pub fn mirror_pressure<V: Vector>(
     g_a: V,
     r_ak: V,
 ) -> Real {
-    let p_m = mirror.p[k];
-    if p_m.is_nan() {
-        p_a_pos - rho_a * g_a.dot(r_ak)
-    } else {
-        p_m + rho_a * g_a.dot(mirror.r[k])
+    match mirror.image(k) {
+        None => p_a_pos - rho_a * g_a.dot(r_ak),
+        Some((p_m, _, r_m)) => p_m + rho_a * g_a.dot(r_m),
     }
 }
 

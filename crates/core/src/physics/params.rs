@@ -97,7 +97,7 @@ pub struct PassInput<'a, V: Vector = Vec2> {
 
 /// The fluid's pressure and velocity at the mirror image of every boundary particle (see
 /// [`super::mirror_pass`]); `p` is NaN where a particle has none (then the fluid particle's own are
-/// used).
+/// used). Empty without `physics.wall_interpolation` (56 bytes a boundary particle saved).
 #[derive(Clone, Debug, Default)]
 pub struct MirrorFields<V: Vector = Vec2> {
     /// Absolute pressure at the mirror point \[Pa\].
@@ -106,4 +106,13 @@ pub struct MirrorFields<V: Vector = Vec2> {
     pub v: Vec<V>,
     /// From the mirror point to the boundary particle \[m\].
     pub r: Vec<V>,
+}
+
+impl<V: Vector> MirrorFields<V> {
+    /// The interpolated image of boundary particle `k`, `(p, v, r)`, where it has one.
+    #[inline(always)]
+    pub fn image(&self, k: usize) -> Option<(Real, V, V)> {
+        let p = *self.p.get(k)?;
+        (!p.is_nan()).then(|| (p, self.v[k], self.r[k]))
+    }
 }

@@ -122,11 +122,13 @@ impl<V: Vector> Simulation<V> {
         let body = &self.bodies[i];
         let bp = &mut self.boundary;
         for k in body.particles() {
-            let r = body.place(bp.offset[k]);
+            // A body's particles always have a body-frame entry.
+            let f = bp.frame[k] as usize;
+            let r = body.place(bp.offset[f]);
             bp.pos[k] = r;
             bp.vel[k] = body.point_velocity(r, vel, omega);
-            bp.normal[k] = body.turn(bp.local_normal[k]);
-            bp.mirror[k] = body.turn(bp.local_mirror[k]);
+            bp.normal[k] = body.turn(bp.local_normal[f]);
+            bp.mirror[k] = body.turn(bp.local_mirror[f]);
         }
     }
 

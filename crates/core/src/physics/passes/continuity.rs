@@ -84,8 +84,8 @@ pub fn continuity_pass<V: Vector>(
                     let grad = r_ak * kernel.dw_dr_over_r(r2.sqrt());
                     let (v_k, watch, to_mirror) = (bp.vel[k], bp.watch[k], bp.mirror[k]);
                     // The image's interpolated velocity, where it has one, else `a`'s continued.
-                    let image_v = if !mirror.p[k].is_nan() {
-                        Some(mirror.v[k])
+                    let image_v = if let Some((_, v_m, _)) = mirror.image(k) {
+                        Some(v_m)
                     } else {
                         gradient.filter(|_| to_mirror != V::ZERO).map(|g| {
                             let u = to_mirror.normalize();

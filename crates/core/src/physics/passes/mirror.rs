@@ -26,14 +26,15 @@ pub fn mirror_pass<V: Vector>(input: &PassInput<V>, out: &mut MirrorFields<V>) {
         params,
         ..
     } = *input;
+    if !(params.wall_pressure && params.wall_interpolation) {
+        // No images: the fields stay empty ([`MirrorFields::image`] is `None` for every particle).
+        *out = MirrorFields::default();
+        return;
+    }
     let nb = bp.len();
     out.p.resize(nb, Real::NAN);
     out.v.resize(nb, V::ZERO);
     out.r.resize(nb, V::ZERO);
-    if !(params.wall_pressure && params.wall_interpolation) {
-        out.p.iter_mut().for_each(|p| *p = Real::NAN);
-        return;
-    }
     let support2 = kernel.support() * kernel.support();
     let inv_h = 1.0 / kernel.h;
     let n = V::DIM + 1;

@@ -286,6 +286,11 @@ pub struct Physics {
     /// none; see airwater-core's `physics::shifting_pass`).
     #[serde(default = "default_shifting")]
     pub shifting: Real,
+    /// The void closure's coefficient `C`: the reference pressure's push given back to a particle
+    /// beside the air whose support is not full (ours; default 1, 0 for none; see airwater-core's
+    /// `physics::void_closure`).
+    #[serde(default = "default_void_closure")]
+    pub void_closure: Real,
 }
 
 impl Physics {
@@ -305,6 +310,10 @@ impl Physics {
 
 fn default_shifting() -> Real {
     16.0
+}
+
+fn default_void_closure() -> Real {
+    1.0
 }
 
 fn default_tension_margin() -> Real {
@@ -331,6 +340,7 @@ impl Default for Physics {
             wall_velocity_gradient: false,
             density_diffusion: None,
             shifting: default_shifting(),
+            void_closure: default_void_closure(),
         }
     }
 }

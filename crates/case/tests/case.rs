@@ -782,3 +782,18 @@ fn a_body_in_three_dimensions_is_a_solid_on_the_lattice() {
         refused_when_edited(name, from, to, key, word);
     }
 }
+
+/// The void closure's coefficient is bounded: outside 0 to 4 (or not a number) it is refused by
+/// its key with what is allowed.
+#[test]
+fn the_void_closure_is_bounded() {
+    for v in ["-0.1", "5", "nan"] {
+        let given = sets(&[&format!("physics.void_closure={v}")]);
+        let e = load("wedge", &given).unwrap_err().to_string();
+        assert!(
+            e.contains("physics.void_closure") && e.contains("from 0 (none) to 4"),
+            "{v}: {e}"
+        );
+    }
+    assert!(load("wedge", &sets(&["physics.void_closure=0"])).is_ok());
+}

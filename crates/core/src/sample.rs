@@ -73,6 +73,7 @@ pub fn params(dx: Real) -> PhysicsParams {
         wall_velocity_gradient: false,
         density_diffusion: 0.0,
         shifting: 0.0,
+        void_closure: 0.0,
     }
 }
 
@@ -130,6 +131,7 @@ pub fn params_3d(dx: Real) -> PhysicsParams<Vec3> {
         wall_velocity_gradient: p.wall_velocity_gradient,
         density_diffusion: p.density_diffusion,
         shifting: p.shifting,
+        void_closure: p.void_closure,
     }
 }
 

@@ -322,6 +322,7 @@ fn physics_params_with<V: Vector>(
         wall_velocity_gradient: case.physics.wall_velocity_gradient,
         density_diffusion: case.physics.density_diffusion(),
         shifting: case.physics.shifting,
+        void_closure: case.physics.void_closure,
     }
 }
 

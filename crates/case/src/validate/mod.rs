@@ -184,6 +184,13 @@ impl Case {
         c.non_negative("physics.interface_epsilon", ph.interface_epsilon)?;
         c.non_negative("physics.shifting", ph.shifting)?;
         c.range(
+            "physics.void_closure",
+            ph.void_closure,
+            0.0,
+            4.0,
+            "from 0 (none) to 4",
+        )?;
+        c.range(
             "physics.tension_margin",
             ph.tension_margin,
             0.0,

@@ -8,6 +8,7 @@
 //! - [`boundary_force`]: the boundary force, its hard core and the wall band's pressure term, one
 //!   pair term for the fluid and the bodies; the boundary particles' volume, mass and strengths.
 //! - [`body_force`]: gravity and the optional central force.
+//! - [`void_closure`]: the reference pressure's push given back beside voids in the air.
 //!
 //! The kernel's shape comes from [`crate::kernel::WendlandC2`]. A term the fluid pair loops call
 //! has a two-lane form (`_x2`, two neighbours per step in an SSE2 register, [`lanes`]) beside its
@@ -34,6 +35,7 @@ pub mod momentum;
 pub mod params;
 pub mod passes;
 pub mod viscosity;
+pub mod void_closure;
 
 pub use fluid_constants::FluidConstants;
 pub use momentum::pressure_offset;

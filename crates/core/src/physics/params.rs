@@ -56,6 +56,9 @@ pub struct PhysicsParams<V: Vector = Vec2> {
     /// The shifting coefficient `A` of the gas ([`super::shifting_pass`]); 0 for none.
     #[serde(default)]
     pub shifting: Real,
+    /// The void closure's coefficient `C` ([`super::void_closure`]); 0 for none.
+    #[serde(default)]
+    pub void_closure: Real,
 }
 
 impl<V: Vector> PhysicsParams<V> {

@@ -12,6 +12,7 @@ use crate::physics::lanes::{LaneOps, Lanes, for_lane_pairs, lanes};
 use crate::physics::momentum;
 use crate::physics::params::{MirrorFields, PassInput};
 use crate::physics::viscosity::{self, ViscosityPairs};
+use crate::physics::void_closure;
 use rayon::prelude::*;
 use wide::f64x2;
 
@@ -191,6 +192,12 @@ fn momentum_impl<V: Vector, const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         fluids,
     };
     let terms = BoundaryTerms::new(kernel, params);
+    let closure = VoidClosure {
+        coefficient: params.void_closure,
+        p_ref: pair.p_offset,
+        band_volume: params.boundary_volume_band(),
+    };
+    let closing = closure.coefficient > 0.0 && closure.p_ref > 0.0 && fluids.iter().any(|f| f.gas);
     acc.par_chunks_mut(CHUNK)
         .zip(neighbours.chunks().par_iter())
         .enumerate()
@@ -214,8 +221,63 @@ fn momentum_impl<V: Vector, const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
                 let wall = boundary_sums(&terms, grid, bp, mirror, cell, x_a, &side);
                 let strength = terms.strength(&fluids[fluid[a] as usize], mass[a], rho_a);
                 *acc_a = wall.add_to(sum, &strength) + g_a;
+                if closing {
+                    *acc_a =
+                        *acc_a + closure.acc(&view, fluids, &kernel, (grid, bp), a, list.of(i));
+                }
             }
         });
+}
+
+/// The constants of the void closure ([`void_closure`]).
+struct VoidClosure {
+    coefficient: Real,
+    /// The reference pressure \[Pa\].
+    p_ref: Real,
+    /// The band's volume per boundary particle (0 without the band).
+    band_volume: Real,
+}
+
+impl VoidClosure {
+    /// The closure's `dv_a/dt` of particle `a` over its fluid neighbours `list` and the band near
+    /// it: zero unless a gas particle is in its support and the support is not full.
+    fn acc<V: Vector>(
+        &self,
+        f: &FluidView<V>,
+        fluids: &[FluidConstants<V>],
+        kernel: &WendlandC2,
+        (grid, bp): (&CellGrid<V>, &BoundaryParticles<V>),
+        a: usize,
+        list: &[u32],
+    ) -> V {
+        let x_a = f.pos[a];
+        let support2 = kernel.support() * kernel.support();
+        // The list holds `a` itself (`r = 0`: its `V_a W(0)` in the sum, nothing in the gradient).
+        let (mut sum, mut grad, mut gas) = (0.0, V::ZERO, false);
+        for &b in list {
+            let b = b as usize;
+            let r = x_a - f.pos[b];
+            let r2 = r.length_squared();
+            if r2 < support2 {
+                let d = r2.sqrt();
+                sum += f.vol[b] * kernel.w(d);
+                grad = grad + r * (f.vol[b] * kernel.dw_dr_over_r(d));
+                gas |= fluids[f.fluid[b] as usize].gas;
+            }
+        }
+        if !gas || void_closure::emptiness(sum) == 0.0 {
+            return V::ZERO;
+        }
+        if self.band_volume > 0.0 {
+            let cell = grid.fluid_cell[a];
+            super::for_boundary_neighbours(grid, bp, cell, x_a, support2, |_, r, r2| {
+                let d = r2.sqrt();
+                sum += self.band_volume * kernel.w(d);
+                grad = grad + r * (self.band_volume * kernel.dw_dr_over_r(d));
+            });
+        }
+        grad * void_closure::factor(self.coefficient, sum, self.p_ref, f.rho[a])
+    }
 }
 
 /// The boundary terms of the fluid particle at `x_a` in cell `cell` over the boundary particles

@@ -10,10 +10,11 @@
 //! 170 Pa (dx = 0.02) above `P_atm`: the water's probes read `ρ g d` plus that. The test takes the
 //! air's pressure above the interface as the surface pressure, and bounds its shift by what moving
 //! the interface by 0.1 dx would give. The largest speed is the air's, near the interface and the
-//! lid. With the default interface term (ε = 0.04) and density diffusion (δ = 0.2): 0.0478 m/s at
-//! dx = 0.02 and 0.0531 at dx = 0.025 (the limit is 0.0485; at δ = 0.1 0.0465 and 0.0481); with
+//! lid. With the default interface term (ε = 0.04) and density diffusion (δ = 0.2): 0.0479 m/s at
+//! dx = 0.02 and 0.0651 at dx = 0.025 (the limit is 0.0485; earlier defaults: at δ = 0.1 0.0465
+//! and 0.0481); with
 //! ε = 0 0.045 and 0.052 at δ = 0.1 (an air column beside the centre line slid at 0.056 m/s after
-//! 0.8 s on the lattice), with ε = 0.05 0.058 at dx = 0.02. The coarser tank fails by 9 %: its
+//! 0.8 s on the lattice), with ε = 0.05 0.058 at dx = 0.02. The coarser tank fails by 34 %: its
 //! test is `ignored`, run with `--include-ignored`.
 
 use airwater_core::Diagnostics;
@@ -143,7 +144,7 @@ fn still_tank_with_air_is_hydrostatic_at_rest_and_sharp() {
 }
 
 #[test]
-#[ignore = "fails by 9 % at dx = 0.025 (0.0531 m/s, limit 0.0485; 0.0481 at δ = 0.1), see the module doc"]
+#[ignore = "fails by 34 % at dx = 0.025 (0.0651 m/s, limit 0.0485), see the module doc"]
 fn still_tank_with_air_at_rest_at_a_coarser_resolution() {
     let o = run("still-tank", 0.025);
     check_with_air(&o, 0.025);

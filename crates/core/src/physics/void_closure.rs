@@ -24,8 +24,10 @@
 //! it is not a pair term, and it does not conserve momentum: the push on the particles around a
 //! closed void sums to zero only as far as the kernel's gradient sum does (a hole of 16 particles
 //! beside water gained a net momentum of 5.8 % of its particles' `Σ m |v|` while it closed).
-//! `physics.void_closure` is `C`, default 1 (0: none); the measurements behind the thresholds and
-//! `C` are in docs/method.md.
+//! `physics.void_closure` is `C`, default 0 (off; 1 is the value measured): on, it pushed an air
+//! particle of the 3D still tank at dx = 0.04 (7.5 particles across, released without settling or
+//! relaxation) out through its wall at 1.5 ms, so it stays an option until the push is kept off
+//! the walls. The measurements behind the thresholds and `C` are in docs/method.md.
 
 use crate::math::Real;
 

@@ -250,6 +250,13 @@ impl VoidClosure {
         a: usize,
         list: &[u32],
     ) -> V {
+        // Most particles (the water's bulk) list no gas particle at all: a cheap look first.
+        if !list
+            .iter()
+            .any(|&b| fluids[f.fluid[b as usize] as usize].gas)
+        {
+            return V::ZERO;
+        }
         let x_a = f.pos[a];
         let support2 = kernel.support() * kernel.support();
         // The list holds `a` itself (`r = 0`: its `V_a W(0)` in the sum, nothing in the gradient).

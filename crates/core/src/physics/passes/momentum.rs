@@ -222,8 +222,7 @@ fn momentum_impl<V: Vector, const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
                 let strength = terms.strength(&fluids[fluid[a] as usize], mass[a], rho_a);
                 *acc_a = wall.add_to(sum, &strength) + g_a;
                 if closing {
-                    *acc_a =
-                        *acc_a + closure.acc(&view, fluids, &kernel, (grid, bp), a, list.of(i));
+                    *acc_a += closure.acc(&view, fluids, &kernel, (grid, bp), a, list.of(i));
                 }
             }
         });
@@ -268,7 +267,7 @@ impl VoidClosure {
             if r2 < support2 {
                 let d = r2.sqrt();
                 sum += f.vol[b] * kernel.w(d);
-                grad = grad + r * (f.vol[b] * kernel.dw_dr_over_r(d));
+                grad += r * (f.vol[b] * kernel.dw_dr_over_r(d));
                 gas |= fluids[f.fluid[b] as usize].gas;
             }
         }
@@ -280,7 +279,7 @@ impl VoidClosure {
             super::for_boundary_neighbours(grid, bp, cell, x_a, support2, |_, r, r2| {
                 let d = r2.sqrt();
                 sum += self.band_volume * kernel.w(d);
-                grad = grad + r * (self.band_volume * kernel.dw_dr_over_r(d));
+                grad += r * (self.band_volume * kernel.dw_dr_over_r(d));
             });
         }
         grad * void_closure::factor(self.coefficient, sum, self.p_ref, f.rho[a])

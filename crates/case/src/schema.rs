@@ -287,7 +287,7 @@ pub struct Physics {
     #[serde(default = "default_shifting")]
     pub shifting: Real,
     /// The void closure's coefficient `C`: the reference pressure's push given back to a particle
-    /// beside the air whose support is not full (ours; 0 for none, the default; 1 measured; see
+    /// beside the air whose support is not full (ours; 0 for none, 1 the default; see
     /// airwater-core's `physics::void_closure`).
     #[serde(default = "default_void_closure")]
     pub void_closure: Real,
@@ -313,7 +313,7 @@ fn default_shifting() -> Real {
 }
 
 fn default_void_closure() -> Real {
-    0.0
+    1.0
 }
 
 fn default_tension_margin() -> Real {

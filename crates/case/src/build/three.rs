@@ -1,6 +1,7 @@
 //! From a 3D case to a [`Simulation<Vec3>`]: the same steps as in 2D, on the cubic lattice.
 //!
-//! - **Lattice**: points `domain.min + (i + ½, j + ½, k + ½) dx`, each of the fluid of the last
+//! - **Lattice**: points `domain.min + (i + ½, j + ½, k + ½) dx` in the domain (one on its face
+//!   included), each of the fluid of the last
 //!   region (a box, sphere, cylinder or cone) containing it.
 //! - **Hydrostatic start**: down each vertical column from its top, as in 2D: the first filled
 //!   point after a gap has gauge pressure `ρ0 |g_z| dx/2`, each next adds `|g_z| dx (ρ0_upper +
@@ -97,8 +98,10 @@ fn lattice(
         (Vec3::splat(Real::INFINITY), Vec3::splat(Real::NEG_INFINITY)),
         |(a, b), s| (a.min(s.bounds().0), b.max(s.bounds().1)),
     );
-    // Whole cells of the lattice in the domain (a span of 7 dx may divide to 6.999…).
-    let n = ((hi - lo) / dx + 1e-9).floor();
+    // The lattice points in the domain, one on its face included (a span of 7 dx may divide to
+    // 6.999…), as in 2D: a point the wall band leaves out is fluid, or a box 7.5 dx wide has a
+    // row of no particle between its fluid and its band.
+    let n = ((hi - lo) / dx - 0.5 + 1e-9).floor() + 1.0;
     let first = ((a.max(lo) - lo) / dx - 0.5).floor().max(Vec3::ZERO);
     let last = ((b.min(hi) - lo) / dx + 0.5).ceil().min(n);
     let (i0, j0, k0) = (first.x as usize, first.y as usize, first.z as usize);

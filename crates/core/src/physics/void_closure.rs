@@ -24,17 +24,23 @@
 //! it is not a pair term, and it does not conserve momentum: the push on the particles around a
 //! closed void sums to zero only as far as the kernel's gradient sum does (a hole of 16 particles
 //! beside water gained a net momentum of 5.8 % of its particles' `Σ m |v|` while it closed).
-//! `physics.void_closure` is `C`, default 0 (off; 1 is the value measured): on, it pushed an air
-//! particle of the 3D still tank at dx = 0.04 (7.5 particles across, released without settling or
-//! relaxation) out through its wall at 1.5 ms, so it stays an option until the push is kept off
-//! the walls. The measurements behind the thresholds and `C` are in docs/method.md.
+//! Nothing of it points into a wall: its component towards the band's own gradient sum
+//! `Σ_k V_k ∇_a W_ak` is taken out, and so is its component into the wall of every boundary
+//! particle within [`AT_WALL`] `h` ([`off_the_wall`]). A support the band does not fill (a band
+//! too thin, a corner) is empty on the wall's side, and that is not a void to be closed: air over
+//! a band of one row, pushed there, went through it. `physics.void_closure` is `C`, default 1
+//! (0 for none), bounded 0 to 4.
+//! The measurements behind the thresholds and `C` are in docs/method.md.
 
-use crate::math::Real;
+use crate::math::{Real, Vector};
 
 /// A support at least this full feels no closure.
 pub const FULL: Real = 0.90;
 /// A support at most this full feels the whole closure.
 pub const EMPTY: Real = 0.72;
+/// A particle within this many `h` of a boundary particle is at the wall (1.2 dx at h = 1.6 dx;
+/// one resting beside a wall is 1 dx from the band's first row): no push into it.
+pub const AT_WALL: Real = 0.75;
 
 /// `s_a`: how empty the support of kernel sum `kernel_sum` is, from 0 (full) to 1.
 #[inline]
@@ -46,6 +52,20 @@ pub fn emptiness(kernel_sum: Real) -> Real {
 #[inline]
 pub fn factor(coefficient: Real, kernel_sum: Real, p_ref: Real, rho_a: Real) -> Real {
     -coefficient * emptiness(kernel_sum) * 2.0 * p_ref / rho_a
+}
+
+/// The push `push` less its component into a boundary of normal `normal` (pointing into the
+/// fluid), where it has one: a support that the wall band does not fill (a corner, a box that is
+/// not a whole number of spacings, a band too thin for the kernel) is empty on the wall's side,
+/// and that is not a void to be closed.
+#[inline]
+pub fn off_the_wall<V: Vector>(push: V, normal: V) -> V {
+    let into = push.dot(normal);
+    if into < 0.0 {
+        push - normal * (into / normal.length_squared())
+    } else {
+        push
+    }
 }
 
 #[cfg(test)]
@@ -61,5 +81,22 @@ mod tests {
         assert!((emptiness(0.5 * (FULL + EMPTY)) - 0.5).abs() < 1e-12);
         assert_eq!(factor(1.0, 0.5, 1e5, 1.0), -2e5);
         assert_eq!(factor(0.0, 0.5, 1e5, 1.0), 0.0);
+    }
+
+    #[test]
+    fn the_push_keeps_only_what_does_not_point_into_a_wall() {
+        use crate::math::Vec2;
+        let floor = Vec2::Y;
+        assert_eq!(
+            off_the_wall(Vec2::new(3.0, -5.0), floor),
+            Vec2::new(3.0, 0.0)
+        );
+        assert_eq!(
+            off_the_wall(Vec2::new(3.0, 5.0), floor),
+            Vec2::new(3.0, 5.0)
+        );
+        // A corner: the floor, then the wall at the right.
+        let push = off_the_wall(Vec2::new(3.0, -5.0), floor);
+        assert_eq!(off_the_wall(push, -Vec2::X), Vec2::ZERO);
     }
 }

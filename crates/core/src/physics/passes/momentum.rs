@@ -196,6 +196,7 @@ fn momentum_impl<V: Vector, const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
         coefficient: params.void_closure,
         p_ref: pair.p_offset,
         band_volume: params.boundary_volume_band(),
+        at_wall2: (void_closure::AT_WALL * h).powi(2),
     };
     let closing = closure.coefficient > 0.0 && closure.p_ref > 0.0 && fluids.iter().any(|f| f.gas);
     acc.par_chunks_mut(CHUNK)
@@ -235,6 +236,8 @@ struct VoidClosure {
     p_ref: Real,
     /// The band's volume per boundary particle (0 without the band).
     band_volume: Real,
+    /// The squared distance from a boundary particle within which a particle is at the wall.
+    at_wall2: Real,
 }
 
 impl VoidClosure {
@@ -274,15 +277,23 @@ impl VoidClosure {
         if !gas || void_closure::emptiness(sum) == 0.0 {
             return V::ZERO;
         }
-        if self.band_volume > 0.0 {
-            let cell = grid.fluid_cell[a];
-            super::for_boundary_neighbours(grid, bp, cell, x_a, support2, |_, r, r2| {
-                let d = r2.sqrt();
-                sum += self.band_volume * kernel.w(d);
-                grad += r * (self.band_volume * kernel.dw_dr_over_r(d));
-            });
+        if self.band_volume == 0.0 {
+            return grad * void_closure::factor(self.coefficient, sum, self.p_ref, f.rho[a]);
         }
-        grad * void_closure::factor(self.coefficient, sum, self.p_ref, f.rho[a])
+        let (cell, mut band) = (grid.fluid_cell[a], V::ZERO);
+        super::for_boundary_neighbours(grid, bp, cell, x_a, support2, |_, r, r2| {
+            let d = r2.sqrt();
+            sum += self.band_volume * kernel.w(d);
+            band += r * (self.band_volume * kernel.dw_dr_over_r(d));
+        });
+        let push =
+            (grad + band) * void_closure::factor(self.coefficient, sum, self.p_ref, f.rho[a]);
+        // Not towards the band as a whole, and not into a wall the particle is at.
+        let mut push = void_closure::off_the_wall(push, -band);
+        super::for_boundary_neighbours(grid, bp, cell, x_a, self.at_wall2, |k, _, _| {
+            push = void_closure::off_the_wall(push, bp.normal[k]);
+        });
+        push
     }
 }
 

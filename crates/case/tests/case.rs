@@ -1,9 +1,9 @@
 //! Case files: parsing, errors with key paths, `--set`, round trips, and what a build produces.
 
 use airwater_case::{Case, builtin, builtins, load, parse};
-use airwater_core::Vec2;
 use airwater_core::math::{G, distance_to_segment};
 use airwater_core::physics::boundary_force::{balance_gap, mass_factor};
+use airwater_core::{Real, Vec2};
 
 mod common;
 
@@ -796,4 +796,30 @@ fn the_void_closure_is_bounded() {
         );
     }
     assert!(load("wedge", &sets(&["physics.void_closure=0"])).is_ok());
+}
+
+/// A 3D box that is not a whole number of spacings (0.3 m at dx = 0.04: 7.5) has no empty row
+/// between its fluid and its band: the lattice point on the box's face is fluid, as in 2D.
+#[test]
+fn a_3d_box_of_half_a_spacing_more_leaves_no_row_empty_beside_its_walls() {
+    let dx = 0.04;
+    let tank = load("still-tank-3d", &sets(&["resolution.dx=0.04"])).unwrap();
+    let built = tank.build_3d().unwrap();
+    let sim = &built.simulation;
+    let fluid_x = sim.particles.pos[..sim.len()]
+        .iter()
+        .map(|p| p.x)
+        .fold(Real::NEG_INFINITY, Real::max);
+    let band_x = sim
+        .boundary
+        .pos
+        .iter()
+        .filter(|p| p.x > 0.3 - 1e-9 && p.y > 0.1 && p.y < 0.2 && p.z > 0.1 && p.z < 0.2)
+        .map(|p| p.x)
+        .fold(Real::INFINITY, Real::min);
+    // Before, the fluid ended at 0.26 and the band began at 0.34: a gap of 2 dx.
+    assert!(
+        (band_x - fluid_x - dx).abs() < 1e-9,
+        "fluid to x = {fluid_x}, band from {band_x}"
+    );
 }

@@ -823,3 +823,28 @@ fn a_3d_box_of_half_a_spacing_more_leaves_no_row_empty_beside_its_walls() {
         "fluid to x = {fluid_x}, band from {band_x}"
     );
 }
+
+/// A gas that faces empty space is refused before the run, naming its region; one closed in by
+/// walls is not, nor one beside a gap that a wall off the lattice leaves.
+#[test]
+fn a_gas_facing_empty_space_is_refused_by_name() {
+    let text = builtin("still-tank").unwrap().toml;
+    let closed = "box = { min = [0.0, 0.0], max = [1.0, 1.0] }";
+    assert!(text.contains(closed));
+    // The lid off: the wall along the left, the floor and the right.
+    let open = text.replace(
+        closed,
+        "points = [[0.0, 1.0], [0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]",
+    );
+    let coarse = sets(&["resolution.dx=0.04"]);
+    let e = parse(&open, "open.toml", &coarse).unwrap().build().err();
+    let msg = e.expect("the open tank built").to_string();
+    for w in ["key `region[1]`", "`air`", "faces empty space", "[[wall]]"] {
+        assert!(msg.contains(w), "no `{w}`: {msg}");
+    }
+    // Closed, at a spacing that is no divisor of the box (a gap of 0.2 dx more beside the walls).
+    for dx in ["resolution.dx=0.04", "resolution.dx=0.033"] {
+        let case = parse(text, "closed.toml", &sets(&[dx])).unwrap();
+        case.build().unwrap_or_else(|e| panic!("{dx}: {e}"));
+    }
+}

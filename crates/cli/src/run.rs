@@ -221,7 +221,8 @@ fn fresh(args: &RunArgs) -> Result<Started, StartError> {
             eprintln!("warning: {line}");
         }
     }
-    let bad = |e: airwater_case::CaseError| (EXIT_BAD_INPUT, e.to_string());
+    // A build's error names the case; the file (or built-in name) goes before it.
+    let bad = |e: airwater_case::CaseError| (EXIT_BAD_INPUT, format!("{source}: {e}"));
     if case.dimension() == 3 {
         if !args.quiet {
             eprintln!("airwater: placing the particles (3D) …");

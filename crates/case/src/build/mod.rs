@@ -24,7 +24,7 @@ mod three;
 mod walls;
 
 use crate::error::CaseError;
-use crate::schema::{Case, EosKind, Relax};
+use crate::schema::{Case, EosKind, Region, Relax};
 use airwater_core::math::Vec3;
 use airwater_core::particles::{BoundaryParticles, FluidParticles};
 use airwater_core::physics::PhysicsParams;
@@ -208,6 +208,7 @@ fn finish<V: Vector>(
         .and_then(|s| s.with_bodies(bodies))
         .map_err(|e| CaseError::whole(origin, format!("cannot build the simulation: {e}")))?;
     simulation.stop_on_crossing = case.run.stop_on_crossing;
+    check_gas_enclosed(case, &simulation, origin)?;
     let probes = case
         .probes
         .iter()
@@ -218,6 +219,56 @@ fn finish<V: Vector>(
         probes,
         relaxed: RelaxReport::default(),
     })
+}
+
+/// A gas support emptier than this, away from every wall, is a free surface of the gas (on the
+/// lattice: 1.004 in the bulk, 0.735 on a flat free surface; the built-in cases' least is 0.91).
+const GAS_SURFACE: Real = 0.8;
+
+/// Refuses a gas that faces empty space ([`GAS_SURFACE`]): the gas's pressure, the atmosphere's
+/// at least, pushes it into that space at once (the still tank with its lid taken off lost its
+/// top row of air through the domain's face in 6 steps). A gas is closed in by walls, bodies,
+/// another fluid or a periodic axis.
+fn check_gas_enclosed<V: Vector>(
+    case: &Case,
+    simulation: &Simulation<V>,
+    origin: &str,
+) -> Result<(), CaseError> {
+    let Some((a, s)) = simulation.emptiest_gas_support() else {
+        return Ok(());
+    };
+    if s >= GAS_SURFACE {
+        return Ok(());
+    }
+    let fp = &simulation.particles;
+    let name = &simulation.fluids[fp.fluid[a] as usize].name;
+    let x = fp.pos[a];
+    let at: Vec<String> = (0..V::DIM).map(|c| format!("{:.4}", x.axis(c))).collect();
+    let region = case
+        .regions
+        .iter()
+        .rposition(|r| r.fluid == *name && region_contains(case, r, x));
+    let key = region.map_or("region".to_owned(), |i| format!("region[{i}]"));
+    Err(CaseError::at(
+        origin,
+        key,
+        format!(
+            "the gas `{name}` at ({}) m faces empty space (its kernel sum {s:.2}, below \
+             {GAS_SURFACE} with no wall within reach): a gas has no free surface here, its \
+             pressure pushes it out; close it in with a [[wall]], a body or another fluid, or \
+             make the axis periodic (`domain.periodic`)",
+            at.join(", ")
+        ),
+    ))
+}
+
+/// Whether the region `r` contains `x` (a 2D shape or a 3D solid by the case's dimension).
+fn region_contains<V: Vector>(case: &Case, r: &Region, x: V) -> bool {
+    if case.dimension() == 3 {
+        crate::validate::region_solid(r).is_ok_and(|s| s.contains(Vec3::from_axes(|c| x.axis(c))))
+    } else {
+        crate::shapes::Shape::of(r).contains(Vec2::new(x.axis(0), x.axis(1)))
+    }
 }
 
 /// The relaxed start: the chosen fluids' interiors off the lattice, the boundary particles held.

@@ -1,5 +1,5 @@
-//! Observations of a simulation off the step: interpolated and particle gauge pressures, and the
-//! mean neighbour counts.
+//! Observations of a simulation off the step: interpolated and particle gauge pressures, the
+//! mean neighbour counts, and the gas particle of the emptiest support away from the walls.
 
 use super::Simulation;
 use crate::math::{Real, Vector};
@@ -46,6 +46,39 @@ impl<V: Vector> Simulation<V> {
         }
         let n = self.len().max(1) as Real;
         (fluid as Real / n, boundary as Real / n)
+    }
+
+    /// Of the gas particles with no boundary particle within the kernel's support, the one whose
+    /// kernel sum `S_a = Σ_b V_b W_ab` (itself and every fluid neighbour) is the least, with that
+    /// sum; `None` if there is none. On the square lattice at h = 1.6 dx, `S` is 1.004 in the bulk
+    /// and 0.735 on a flat free surface ([`crate::physics::void_closure`]): a gas well below 1
+    /// away from every wall faces empty space, which its pressure (the atmosphere's at least)
+    /// pushes it into. (Beside a wall the band fills the support, or a gap that a wall off the
+    /// lattice leaves, which the gas closes.)
+    pub fn emptiest_gas_support(&self) -> Option<(usize, Real)> {
+        let fp = &self.particles;
+        let bp = &self.boundary;
+        let support2 = self.kernel.support() * self.kernel.support();
+        let by_a_wall = |x_a: V| {
+            self.grid.boundary_ranges(x_a).into_iter().any(|range| {
+                self.grid.boundary_order[range]
+                    .iter()
+                    .any(|&k| (x_a - bp.pos[k as usize]).length_squared() < support2)
+            })
+        };
+        let sum = |x_a: V| {
+            let mut s = 0.0;
+            for range in self.grid.all_fluid_ranges(x_a) {
+                for b in range {
+                    s += fp.mass[b] / fp.rho[b] * self.kernel.w((x_a - fp.pos[b]).length());
+                }
+            }
+            s
+        };
+        (0..self.len())
+            .filter(|&a| self.fluids[fp.fluid[a] as usize].is_gas() && !by_a_wall(fp.pos[a]))
+            .map(|a| (a, sum(fp.pos[a])))
+            .min_by(|x, y| x.1.total_cmp(&y.1))
     }
 
     /// Gauge pressure of particle `i` \[Pa\].

@@ -33,6 +33,11 @@ const BUILTINS: &[Builtin] = &[
         toml: include_str!("../../../cases/cone-entry.toml"),
     },
     Builtin {
+        name: "cone-entry-air",
+        description: "3D: the 30° cone of cone-entry driven into water at 1 m/s, with air: force against von Kármán and Wagner",
+        toml: include_str!("../../../cases/cone-entry-air.toml"),
+    },
+    Builtin {
         name: "cone-drop",
         description: "3D: a 30° cone of 1.57 kg dropped into water at 2 m/s, without air: speed against von Kármán and Wagner",
         toml: include_str!("../../../cases/cone-drop.toml"),

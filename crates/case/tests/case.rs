@@ -36,6 +36,11 @@ fn every_builtin_parses_builds_and_round_trips() {
         if b.name == "dam-break" {
             continue; // 20k particles: built below only where cheap; covered by the same code.
         }
+        if b.name == "cone-entry-air" {
+            // 55,000 particles and a relaxation of 17,000 air particles (35 s): `cone-entry` and
+            // `catamaran-extruded` (a 3D body under air) build by the same code.
+            continue;
+        }
         if case.dimension() == 3 {
             let built = case.build_3d().unwrap_or_else(|e| panic!("{e}"));
             assert!(!built.simulation.is_empty());

@@ -35,7 +35,7 @@
 //!
 //! The sums run over neighbour lists kept in the order of a scan of the support's bins, so they
 //! are that scan's bit for bit over a fifth of its candidates in 3D. Setting up
-//! `docs/cone-entry-air.toml` at dx = 10 mm (17,408 air particles relaxed) took 35 s of CPU on one
+//! the built-in `cone-entry-air` at dx = 10 mm (17,408 air particles relaxed) took 35 s of CPU on one
 //! thread of a loaded 2-core AMD EPYC VM against 79 s with the scan (medians of 3).
 //!
 //! Measured (1,000 iterations; the frozen interface is a choice by measurement):

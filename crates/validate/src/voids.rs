@@ -99,11 +99,16 @@ pub fn count_voids(
 }
 
 /// The check of a run with air and a body: the largest void / air fraction near its first body
-/// over the snapshots, with the time of the worst; `None` for a case without air or a body.
+/// over the snapshots, with the time of the worst; `None` for a case without air or a body, and
+/// for a 3D case (the grid and the outline are 2D: on a 3D run's particles, projected onto x–y,
+/// no point would ever be void).
 pub(crate) fn check(run: &Run) -> Result<Option<Check>> {
     let Some(spec) = run.case.bodies.first() else {
         return Ok(None);
     };
+    if run.case.dimension() == 3 {
+        return Ok(None);
+    }
     if !run.case.fluids.iter().any(|f| f.name == "air") {
         return Ok(None);
     }

@@ -50,7 +50,7 @@ impl PaperCase for Case {
 
 /// Every case, in the order `airwater validate` runs them: the wedge at constant speed and in free
 /// fall, the piston, the rising bubble and the catamaran, each with air and without where it has
-/// both; then the 3D cone and sphere at constant speed, the cone and the sphere in free fall, the
+/// both; then the 3D cone (without air and with it) and sphere at constant speed, the cone and the sphere in free fall, the
 /// wedge at constant speed extruded along a periodic axis, the piston in a square duct, the
 /// catamaran extruded along a periodic axis, the bubble in 3D and water under air at rest in
 /// a closed box, in 2D and in 3D. A static, so that each case has one address: [`find`]
@@ -69,6 +69,7 @@ pub static CASES: &[&dyn PaperCase] = &[
     &case("catamaran-no-air", 0.02, catamaran::catamaran),
     &case("catamaran", 0.02, catamaran::catamaran),
     &case("cone-entry", 0.0075, entry3d::constant_speed),
+    &case("cone-entry-air", 0.01, entry3d::constant_speed),
     &case("sphere-entry", 0.0075, entry3d::constant_speed),
     &case("cone-drop", 0.0075, entry3d::free_fall),
     &case("sphere-drop", 0.0075, entry3d::free_fall),
@@ -126,7 +127,7 @@ mod tests {
     #[test]
     fn every_case_is_a_built_in_case_with_its_quick_dx() {
         let names: Vec<&str> = CASES.iter().map(|c| c.name()).collect();
-        assert_eq!(names.len(), 18);
+        assert_eq!(names.len(), 19);
         for c in CASES {
             let case = airwater_case::load(c.name(), &[]).unwrap();
             assert!(c.quick_dx() >= case.resolution.dx, "{}", c.name());

@@ -127,13 +127,20 @@ impl Run {
         }
     }
 
-    /// The water's still surface: the top of the first region (a rectangle or a box) \[m\].
+    /// The water's still surface: the top of the first region of a liquid (a rectangle or a box)
+    /// \[m\]; a gas's region may come first (air filling the box, the water over it).
     pub(crate) fn still_water_level(&self) -> f64 {
-        let region = &self.case.regions[0];
-        region
-            .rectangle
-            .as_ref()
-            .or(region.r#box.as_ref())
+        let liquid = |r: &&airwater_case::Region| {
+            self.case
+                .fluids
+                .iter()
+                .any(|f| f.name == r.fluid && f.eos != airwater_case::EosKind::Adiabatic)
+        };
+        self.case
+            .regions
+            .iter()
+            .find(liquid)
+            .and_then(|r| r.rectangle.as_ref().or(r.r#box.as_ref()))
             .map_or(1.0, |r| r.max[self.up()])
     }
 
@@ -235,4 +242,31 @@ impl BodySeries {
 /// Centred moving average over `width` \[s\] ([`crate::analysis::running_mean`] over ±`width`/2).
 pub(crate) fn smooth(t: &[f64], y: &[f64], width: f64) -> Vec<f64> {
     crate::analysis::running_mean(t, y, 0.5 * width)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The still surface is the top of the first liquid's region, whichever region comes first:
+    /// the water's 0.16 m in `cone-entry-air`, whose air fills the box first (0.3 m), as in
+    /// `cone-entry` without air; so the cone starting on it touches at t = 0.
+    #[test]
+    fn the_still_surface_is_the_liquids_whichever_region_comes_first() {
+        for name in ["cone-entry-air", "cone-entry", "wedge"] {
+            let case = airwater_case::load(name, &[]).unwrap();
+            let run = Run {
+                name: name.into(),
+                dir: PathBuf::new(),
+                dx: case.resolution.dx,
+                case,
+                widen: 1.0,
+                summary: None,
+            };
+            let level = if name == "wedge" { 1.0 } else { 0.16 };
+            assert_eq!(run.still_water_level(), level, "{name}");
+        }
+        let cone = airwater_case::load("cone-entry-air", &[]).unwrap();
+        assert_eq!(cone.regions[0].fluid, "air");
+    }
 }

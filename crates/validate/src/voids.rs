@@ -233,15 +233,20 @@ fn near_3d<'a>(run: &'a Run, spec: &'a BodySpec) -> Result<Near<'a>> {
             .map(|&r| table.number(r, c).map_err(e))
             .collect()
     };
-    let (t, x, y, z, qw) = (col("time")?, col("x")?, col("y")?, col("z")?, col("qw")?);
+    let (t, x, y, z) = (col("time")?, col("x")?, col("y")?, col("z")?);
     if t.is_empty() {
         bail!("{}: no rows of `{}` in bodies.csv", run.name, spec.name);
     }
-    if qw.iter().any(|&w| (w.abs() - 1.0).abs() > 1e-9) {
-        bail!(
-            "{}: the void near a rotating 3D body is not measured",
-            run.name
-        );
+    // The orientation (of the principal frame: constant but not the identity for a box whose
+    // principal axes are the world's in another order) must not change.
+    for q in ["qw", "qx", "qy", "qz"] {
+        let c = col(q)?;
+        if c.iter().any(|&v| (v - c[0]).abs() > 1e-9) {
+            bail!(
+                "{}: the void near a rotating 3D body is not measured",
+                run.name
+            );
+        }
     }
     let start = Vec3::new(x[0], y[0], z[0]);
     let solid = solid.translated(Vec3::from_array(spec.position.xyz()));

@@ -291,6 +291,12 @@ pub struct Physics {
     /// airwater-core's `physics::void_closure`).
     #[serde(default = "default_void_closure")]
     pub void_closure: Real,
+    /// The artificial viscosity `α_w` of the wall band's pairs with a liquid's particles: the
+    /// viscous term of a fluid pair between the particle and its mirror image, which damps the
+    /// sound the liquid's first layer beside a wall or body sends out (ours; default 0, none; see
+    /// airwater-core's `physics::boundary_force`).
+    #[serde(default = "default_wall_viscosity")]
+    pub wall_viscosity: Real,
 }
 
 impl Physics {
@@ -314,6 +320,10 @@ fn default_shifting() -> Real {
 
 fn default_void_closure() -> Real {
     1.0
+}
+
+fn default_wall_viscosity() -> Real {
+    0.0
 }
 
 fn default_tension_margin() -> Real {
@@ -341,6 +351,7 @@ impl Default for Physics {
             density_diffusion: None,
             shifting: default_shifting(),
             void_closure: default_void_closure(),
+            wall_viscosity: default_wall_viscosity(),
         }
     }
 }

@@ -788,19 +788,32 @@ fn a_body_in_three_dimensions_is_a_solid_on_the_lattice() {
     }
 }
 
-/// The void closure's coefficient is bounded: outside 0 to 4 (or not a number) it is refused by
-/// its key with what is allowed.
+/// The void closure's coefficient (0 to 4) and the band's viscosity (0 to 10) are bounded: outside
+/// (or not a number) each is refused by its key with what is allowed.
 #[test]
-fn the_void_closure_is_bounded() {
-    for v in ["-0.1", "5", "nan"] {
-        let given = sets(&[&format!("physics.void_closure={v}")]);
-        let e = load("wedge", &given).unwrap_err().to_string();
-        assert!(
-            e.contains("physics.void_closure") && e.contains("from 0 (none) to 4"),
-            "{v}: {e}"
-        );
+fn the_void_closure_and_the_band_viscosity_are_bounded() {
+    for (key, bad, allowed, good) in [
+        (
+            "physics.void_closure",
+            ["-0.1", "5", "nan"],
+            "from 0 (none) to 4",
+            "0",
+        ),
+        (
+            "physics.wall_viscosity",
+            ["-0.1", "11", "nan"],
+            "from 0 (none) to 10",
+            "1",
+        ),
+    ] {
+        for v in bad {
+            let e = load("wedge", &sets(&[&format!("{key}={v}")]))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(key) && e.contains(allowed), "{key} = {v}: {e}");
+        }
+        assert!(load("wedge", &sets(&[&format!("{key}={good}")])).is_ok());
     }
-    assert!(load("wedge", &sets(&["physics.void_closure=0"])).is_ok());
 }
 
 /// A 3D box that is not a whole number of spacings (0.3 m at dx = 0.04: 7.5) has no empty row

@@ -74,6 +74,7 @@ pub fn params(dx: Real) -> PhysicsParams {
         density_diffusion: 0.0,
         shifting: 0.0,
         void_closure: 0.0,
+        wall_viscosity: 0.0,
     }
 }
 
@@ -132,6 +133,7 @@ pub fn params_3d(dx: Real) -> PhysicsParams<Vec3> {
         density_diffusion: p.density_diffusion,
         shifting: p.shifting,
         void_closure: p.void_closure,
+        wall_viscosity: p.wall_viscosity,
     }
 }
 

@@ -1,7 +1,8 @@
 //! Action and reaction of the boundary terms: the load the body-reaction pass puts on the boundary
 //! particles is minus the boundary part of the fluid's acceleration (from the momentum pass) times
 //! the mass, in force and in torque, to round-off — with the repulsion, the hard core and the
-//! wall band (own and interpolated images, with and without a background pressure) all acting.
+//! wall band (own and interpolated images, with and without a background pressure, with its
+//! viscous term) all acting.
 
 use airwater_core::math::{Real, Vec2, cross};
 use airwater_core::particles::FluidParticles;
@@ -45,6 +46,7 @@ fn tank(p_bg: Real, interpolate: bool) -> Simulation {
         core_h: 0.45 * DX,
         pressure_reference: PressureReference::Background,
         wall_interpolation: interpolate,
+        wall_viscosity: 1.0,
         ..sample::params(DX)
     };
     let settings = sample::settings(DX, Vec2::new(-0.1, -0.1), Vec2::new(0.3, 0.3));
@@ -82,7 +84,7 @@ fn body_reaction_is_minus_the_fluids_boundary_acceleration_times_mass() {
         let mut acc0 = vec![Vec2::ZERO; n];
         momentum_pass(&without, sim.sound_speeds(), &mut acc0);
         let mut loads = vec![Vec2::ZERO; sim.boundary.len()];
-        body_reaction_pass(&input, Reacting::Range(0), &mut loads);
+        body_reaction_pass(&input, sim.sound_speeds(), Reacting::Range(0), &mut loads);
 
         let fp = &sim.particles;
         let (mut action, mut torque_a, mut scale) = (Vec2::ZERO, 0.0, 0.0);

@@ -374,6 +374,7 @@ fn physics_params_with<V: Vector>(
         density_diffusion: case.physics.density_diffusion(),
         shifting: case.physics.shifting,
         void_closure: case.physics.void_closure,
+        wall_viscosity: case.physics.wall_viscosity,
     }
 }
 

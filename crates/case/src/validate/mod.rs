@@ -184,6 +184,13 @@ impl Case {
         c.non_negative("physics.interface_epsilon", ph.interface_epsilon)?;
         c.non_negative("physics.shifting", ph.shifting)?;
         c.range(
+            "physics.wall_viscosity",
+            ph.wall_viscosity,
+            0.0,
+            10.0,
+            "from 0 (none) to 10",
+        )?;
+        c.range(
             "physics.void_closure",
             ph.void_closure,
             0.0,

@@ -19,6 +19,13 @@
 //! ([`super::momentum`]). With the band `K = 0` by default ([`default_wall_strength`]) and the hard
 //! core keeps fluid out: `h_c = 0.45 dx` ([`core_h`]; range 0.9 dx, zero at rest, where the first
 //! fluid layer lies 1.0 dx from the band), `K_core = 10 c0²` ([`default_core_strength`]).
+//!
+//! **The band's viscosity** (`physics.wall_viscosity` α_w, ours; default 0, off): a liquid's
+//! particle and its mirror image form the viscous pair of Monaghan (1992), `ρ_a² Π_ak = α_w h c_a
+//! ρ_a max(−v·r_ak, 0)/(r² + 0.01 h²)` with `v = 2 (v_a − v_k)`, added to the band's pressure
+//! bracket (so it acts along `r_ak`, and the body takes its reaction); a gas's images carry none.
+//! It stills the ringing of an entering body's load but adds a load of its own (docs/method.md
+//! gives both), so it is off.
 
 use super::fluid_constants::FluidConstants;
 use super::params::{MirrorFields, PhysicsParams};
@@ -146,6 +153,8 @@ pub struct FluidSide<V: Vector = Vec2> {
     /// `a` takes the difference form `P_k − P_a⁺` in the band's term, not the sum
     /// ([`crate::physics::momentum::PressureReference::BackgroundGasDifference`]).
     pub difference: bool,
+    /// `α h c_a ρ_a` of the band's viscous term (0 for none).
+    pub visc: Real,
 }
 
 /// The pressure sum `P_a⁺ + P_k − 2 P_ref` of the band's term for a fluid particle at `p_a_pos` ≥ 0
@@ -195,6 +204,10 @@ pub struct BoundaryTerms {
     /// `(2h)²`: pairs at `r² <` this have terms \[m²\].
     pub support2: Real,
     inv_h: Real,
+    /// `0.01 h²` of the band's viscous term \[m²\].
+    eta2: Real,
+    /// `α_w h` of the band's viscous term \[m\].
+    visc_h: Real,
     /// `(2 h_c)²`, 0 without a hard core \[m²\].
     core2: Real,
     inv_core_h: Real,
@@ -216,6 +229,8 @@ impl BoundaryTerms {
             kernel,
             support2: kernel.support() * kernel.support(),
             inv_h: 1.0 / kernel.h,
+            eta2: 0.01 * kernel.h * kernel.h,
+            visc_h: params.wall_viscosity * kernel.h,
             core2,
             inv_core_h,
             band_volume: params.boundary_volume_band(),
@@ -234,18 +249,28 @@ impl BoundaryTerms {
         r_ak: V,
         r2: Real,
         a: &FluidSide<V>,
+        vr: Real,
     ) -> BoundaryPair<V> {
         let p_k = mirror_pressure(mirror, k, a.p_pos, a.rho, a.g, r_ak);
+        let pressure = if a.difference {
+            band_difference(a.p_pos, p_k)
+        } else {
+            band_pressure(a.p_pos, p_k, a.offset2)
+        };
+        let viscous = -a.visc * vr.min(0.0) / (r2 + self.eta2);
         BoundaryPair {
             repulsion: shape(r_ak, r2, self.inv_h),
             core: (r2 < self.core2).then(|| shape(r_ak, r2, self.inv_core_h)),
-            band: if a.difference {
-                band_difference(a.p_pos, p_k)
-            } else {
-                band_pressure(a.p_pos, p_k, a.offset2)
-            },
+            band: pressure + viscous,
             grad: self.kernel.dw_dr_over_r(r2.sqrt()),
         }
+    }
+
+    /// `α_w h c_a ρ_a`, the band's viscous coefficient on a particle of sound speed `c_a` and
+    /// density `rho_a`: 0 for a gas's (its images keep no viscosity).
+    #[inline(always)]
+    pub fn viscosity(&self, c_a: Real, rho_a: Real, gas: bool) -> Real {
+        if gas { 0.0 } else { self.visc_h * c_a * rho_a }
     }
 
     /// The strengths of the terms on a particle of mass `m_a` and density `rho_a` of fluid `consts`.
@@ -410,6 +435,13 @@ pub fn balance_gap(
         }
     }
     0.5 * (lo + hi)
+}
+
+/// `(v_a − v_image)·r_ak` of the band's viscous term ([`BoundaryTerms::pair`]): the image is the
+/// mirror `2 v_k − v_a`, as in the continuity.
+#[inline(always)]
+pub fn image_approach<V: Vector>(v_a: V, v_k: V, r_ak: V) -> Real {
+    2.0 * (v_a - v_k).dot(r_ak)
 }
 
 #[cfg(test)]

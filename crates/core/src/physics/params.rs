@@ -59,6 +59,10 @@ pub struct PhysicsParams<V: Vector = Vec2> {
     /// The void closure's coefficient `C` ([`super::void_closure`]); 0 for none.
     #[serde(default)]
     pub void_closure: Real,
+    /// The artificial viscosity `α_w` of the band's pairs with a liquid's particles
+    /// ([`super::boundary_force`]); 0 for none.
+    #[serde(default)]
+    pub wall_viscosity: Real,
 }
 
 impl<V: Vector> PhysicsParams<V> {

@@ -441,12 +441,18 @@ impl<V: Vector> Simulation<V> {
             let (first, last) = (first.particles().start, last.particles().end);
             let mut loads = std::mem::take(&mut self.body_loads);
             loads.resize(last - first, V::ZERO);
-            physics::body_reaction_pass(&self.input(), physics::Reacting::Range(first), &mut loads);
+            physics::body_reaction_pass(
+                &self.input(),
+                &self.c,
+                physics::Reacting::Range(first),
+                &mut loads,
+            );
             self.adopt_wall_particles();
             let mut adopted_loads = std::mem::take(&mut self.adopted_loads);
             adopted_loads.resize(self.adopted.len(), V::ZERO);
             physics::body_reaction_pass(
                 &self.input(),
+                &self.c,
                 physics::Reacting::List(&self.adopted),
                 &mut adopted_loads,
             );

@@ -2,7 +2,7 @@
 //! boundary terms ([`crate::physics::boundary_force`]) the momentum pass gives the fluid.
 
 use crate::math::Vector;
-use crate::physics::boundary_force::{BoundaryTerms, FluidSide};
+use crate::physics::boundary_force::{BoundaryTerms, FluidSide, image_approach};
 use crate::physics::params::PassInput;
 use rayon::prelude::*;
 
@@ -16,7 +16,12 @@ use rayon::prelude::*;
 /// on the discrete band (its residue would be a spurious load of a few 0.1 % of `P_bg`), and a face
 /// with no fluid beside it (the top of a piston in the open) must feel the atmosphere's `−P_bg`
 /// from outside: gauge pressures do both.
-pub fn body_reaction_pass<V: Vector>(input: &PassInput<V>, which: Reacting, out: &mut [V]) {
+pub fn body_reaction_pass<V: Vector>(
+    input: &PassInput<V>,
+    c: &[crate::math::Real],
+    which: Reacting,
+    out: &mut [V],
+) {
     let PassInput {
         kernel,
         grid,
@@ -48,10 +53,12 @@ pub fn body_reaction_pass<V: Vector>(input: &PassInput<V>, which: Reacting, out:
                     g: body_force.at(fp.pos[a]),
                     offset2: 2.0 * consts_a.p_bg,
                     difference: false,
+                    visc: terms.viscosity(c[a], rho_a, consts_a.gas),
                 };
                 let strength = terms.strength(consts_a, m_a, rho_a);
+                let vr = image_approach(fp.vel[a], bp.vel[k], r_ak);
                 let f_ak = terms
-                    .pair(mirror, k, r_ak, r2, &side)
+                    .pair(mirror, k, r_ak, r2, &side, vr)
                     .acceleration(&strength, r_ak);
                 sum -= f_ak * m_a;
             }

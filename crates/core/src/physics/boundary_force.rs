@@ -153,8 +153,10 @@ pub struct FluidSide<V: Vector = Vec2> {
     /// `a` takes the difference form `P_k − P_a⁺` in the band's term, not the sum
     /// ([`crate::physics::momentum::PressureReference::BackgroundGasDifference`]).
     pub difference: bool,
-    /// `α h c_a ρ_a` of the band's viscous term (0 for none).
+    /// `α_w h c_a ρ_a` of the band's viscous term (0 for none; [`BoundaryTerms::viscosity`]).
     pub visc: Real,
+    /// `a`'s velocity [m/s] (the band's viscous term only).
+    pub vel: V,
 }
 
 /// The pressure sum `P_a⁺ + P_k − 2 P_ref` of the band's term for a fluid particle at `p_a_pos` ≥ 0
@@ -249,7 +251,7 @@ impl BoundaryTerms {
         r_ak: V,
         r2: Real,
         a: &FluidSide<V>,
-        vr: Real,
+        v_k: V,
     ) -> BoundaryPair<V> {
         let p_k = mirror_pressure(mirror, k, a.p_pos, a.rho, a.g, r_ak);
         let pressure = if a.difference {
@@ -257,7 +259,13 @@ impl BoundaryTerms {
         } else {
             band_pressure(a.p_pos, p_k, a.offset2)
         };
-        let viscous = -a.visc * vr.min(0.0) / (r2 + self.eta2);
+        // The image, the mirror `2 v_k − v_a` as in the continuity, approaches at `2 (v_a − v_k)`.
+        let viscous = if a.visc > 0.0 {
+            let vr = 2.0 * (a.vel - v_k).dot(r_ak);
+            -a.visc * vr.min(0.0) / (r2 + self.eta2)
+        } else {
+            0.0
+        };
         BoundaryPair {
             repulsion: shape(r_ak, r2, self.inv_h),
             core: (r2 < self.core2).then(|| shape(r_ak, r2, self.inv_core_h)),
@@ -435,13 +443,6 @@ pub fn balance_gap(
         }
     }
     0.5 * (lo + hi)
-}
-
-/// `(v_a − v_image)·r_ak` of the band's viscous term ([`BoundaryTerms::pair`]): the image is the
-/// mirror `2 v_k − v_a`, as in the continuity.
-#[inline(always)]
-pub fn image_approach<V: Vector>(v_a: V, v_k: V, r_ak: V) -> Real {
-    2.0 * (v_a - v_k).dot(r_ak)
 }
 
 #[cfg(test)]

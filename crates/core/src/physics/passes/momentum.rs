@@ -6,7 +6,7 @@ use crate::kernel::WendlandC2;
 use crate::math::{Real, Vector};
 use crate::neighbours::{CHUNK, CellGrid};
 use crate::particles::{BoundaryParticles, FluidParticles};
-use crate::physics::boundary_force::{BoundarySums, BoundaryTerms, FluidSide, image_approach};
+use crate::physics::boundary_force::{BoundarySums, BoundaryTerms, FluidSide};
 use crate::physics::fluid_constants::FluidConstants;
 use crate::physics::lanes::{LaneOps, Lanes, for_lane_pairs, lanes};
 use crate::physics::momentum;
@@ -218,9 +218,10 @@ fn momentum_impl<V: Vector, const SAME_FLUID_VISC: bool, const INTERFACE: bool>(
                     offset2: 2.0 * pair.p_offset,
                     difference: pair.difference_form(fluid[a], p[a]),
                     visc: terms.viscosity(view.c[a], rho_a, fluids[fluid[a] as usize].gas),
+                    vel: view.vel[a],
                 };
                 let cell = grid.fluid_cell[a];
-                let wall = boundary_sums(&terms, grid, bp, mirror, cell, x_a, view.vel[a], &side);
+                let wall = boundary_sums(&terms, grid, bp, mirror, cell, x_a, &side);
                 let strength = terms.strength(&fluids[fluid[a] as usize], mass[a], rho_a);
                 *acc_a = wall.add_to(sum, &strength) + g_a;
                 if closing {
@@ -308,17 +309,11 @@ fn boundary_sums<V: Vector>(
     mirror: &MirrorFields<V>,
     cell: u32,
     x_a: V,
-    v_a: V,
     side: &FluidSide<V>,
 ) -> BoundarySums<V> {
     let mut sums = BoundarySums::default();
     super::for_boundary_neighbours(grid, bp, cell, x_a, terms.support2, |k, r_ak, r2| {
-        let vr = if side.visc > 0.0 {
-            image_approach(v_a, bp.vel[k], r_ak)
-        } else {
-            0.0
-        };
-        sums.add(&terms.pair(mirror, k, r_ak, r2, side, vr), r_ak);
+        sums.add(&terms.pair(mirror, k, r_ak, r2, side, bp.vel[k]), r_ak);
     });
     sums
 }

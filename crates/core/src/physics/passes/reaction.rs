@@ -1,8 +1,8 @@
 //! The body-reaction pass: the load of the fluid on boundary particles, the reaction of the
 //! boundary terms ([`crate::physics::boundary_force`]) the momentum pass gives the fluid.
 
-use crate::math::Vector;
-use crate::physics::boundary_force::{BoundaryTerms, FluidSide, image_approach};
+use crate::math::{Real, Vector};
+use crate::physics::boundary_force::{BoundaryTerms, FluidSide};
 use crate::physics::params::PassInput;
 use rayon::prelude::*;
 
@@ -15,10 +15,11 @@ use rayon::prelude::*;
 /// feels). A uniform background pressure on a closed outline sums to zero in the continuum but not
 /// on the discrete band (its residue would be a spurious load of a few 0.1 % of `P_bg`), and a face
 /// with no fluid beside it (the top of a piston in the open) must feel the atmosphere's `−P_bg`
-/// from outside: gauge pressures do both.
+/// from outside: gauge pressures do both. `c` is the fluid particles' sound speed (the band's
+/// viscous term).
 pub fn body_reaction_pass<V: Vector>(
     input: &PassInput<V>,
-    c: &[crate::math::Real],
+    c: &[Real],
     which: Reacting,
     out: &mut [V],
 ) {
@@ -54,11 +55,11 @@ pub fn body_reaction_pass<V: Vector>(
                     offset2: 2.0 * consts_a.p_bg,
                     difference: false,
                     visc: terms.viscosity(c[a], rho_a, consts_a.gas),
+                    vel: fp.vel[a],
                 };
                 let strength = terms.strength(consts_a, m_a, rho_a);
-                let vr = image_approach(fp.vel[a], bp.vel[k], r_ak);
                 let f_ak = terms
-                    .pair(mirror, k, r_ak, r2, &side, vr)
+                    .pair(mirror, k, r_ak, r2, &side, bp.vel[k])
                     .acceleration(&strength, r_ak);
                 sum -= f_ak * m_a;
             }
